@@ -1,0 +1,395 @@
+#include "mesher/core/mesh.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace aniquad {
+namespace {
+
+std::uint64_t key(NodeH a, NodeH b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.idx)) << 32) |
+         static_cast<std::uint32_t>(b.idx);
+}
+
+}  // namespace
+
+NodeH Mesh::add_node(const NodeData& d) {
+  uv_.push_back(d.uv);
+  xyz_.push_back(d.xyz);
+  M_.push_back(d.M);
+  cls_.push_back(d.cls);
+  node_he_.emplace_back();
+  node_deleted_.push_back(0);
+  ++n_live_nodes_;
+  return NodeH(n_nodes_allocated() - 1);
+}
+
+HalfedgeH Mesh::new_edge(NodeH a, NodeH b) {
+  const int h = n_halfedges_allocated();
+  he_to_.push_back(b);
+  he_to_.push_back(a);
+  he_next_.resize(he_next_.size() + 2);
+  he_prev_.resize(he_prev_.size() + 2);
+  he_face_.resize(he_face_.size() + 2);
+  edge_deleted_.push_back(0);
+  ++n_live_edges_;
+  return HalfedgeH(h);
+}
+
+void Mesh::link_face(FaceH f, std::span<const HalfedgeH> hs) {
+  const auto n = hs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const HalfedgeH h = hs[i];
+    const HalfedgeH hn = hs[(i + 1) % n];
+    he_next_[h.idx] = hn;
+    he_prev_[hn.idx] = h;
+    he_face_[h.idx] = f;
+  }
+  face_he_[f.idx] = hs[0];
+}
+
+Mesh Mesh::from_index_faces(std::vector<NodeData> nodes, std::span<const std::vector<int>> faces) {
+  std::vector<std::vector<NodeH>> fh;
+  fh.reserve(faces.size());
+  for (const auto& f : faces) {
+    std::vector<NodeH> v;
+    v.reserve(f.size());
+    for (int i : f) v.emplace_back(i);
+    fh.push_back(std::move(v));
+  }
+  return from_faces(std::move(nodes), fh);
+}
+
+Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<NodeH>> faces) {
+  Mesh m;
+  const int nn = static_cast<int>(nodes.size());
+  m.uv_.reserve(nodes.size());
+  for (const auto& d : nodes) m.add_node(d);
+  std::unordered_map<std::uint64_t, HalfedgeH> he_of;
+  he_of.reserve(faces.size() * 4);
+  for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+    const auto& f = faces[fi];
+    const std::string where = "face " + std::to_string(fi);
+    if (f.size() != 3 && f.size() != 4)
+      throw std::invalid_argument(where + " has " + std::to_string(f.size()) + " nodes (3 or 4 expected)");
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (f[i].idx < 0 || f[i].idx >= nn)
+        throw std::invalid_argument(where + " refers to node " + std::to_string(f[i].idx) + ", mesh has " +
+                                    std::to_string(nn) + " nodes");
+      for (std::size_t j = 0; j < i; ++j)
+        if (f[i] == f[j]) throw std::invalid_argument(where + " uses node " + std::to_string(f[i].idx) + " twice");
+    }
+    std::array<HalfedgeH, 4> hs{};
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const NodeH a = f[i];
+      const NodeH b = f[(i + 1) % f.size()];
+      auto it = he_of.find(key(a, b));
+      HalfedgeH h;
+      if (it != he_of.end()) {
+        h = it->second;
+        if (m.he_face_[h.idx].is_valid())
+          throw std::invalid_argument(where + ": edge " + std::to_string(a.idx) + "-" + std::to_string(b.idx) +
+                                      " is used twice in the same direction (non-manifold or inconsistent orientation)");
+      } else {
+        h = m.new_edge(a, b);
+        he_of.emplace(key(a, b), h);
+        he_of.emplace(key(b, a), opposite(h));
+      }
+      hs[i] = h;
+    }
+    m.face_he_.emplace_back();
+    m.face_size_.push_back(static_cast<std::uint8_t>(f.size()));
+    m.face_deleted_.push_back(0);
+    ++m.n_live_faces_;
+    if (f.size() == 3) ++m.n_live_tris_;
+    m.link_face(FaceH(static_cast<int>(fi)), std::span(hs.data(), f.size()));
+  }
+  // Boundary half-edges: link them along their loops; a node with two outgoing boundary
+  // half-edges is a bow-tie (non-manifold vertex).
+  std::vector<HalfedgeH> bnd_out(nodes.size());
+  for (int h = 0; h < m.n_halfedges_allocated(); ++h) {
+    if (m.he_face_[h].is_valid()) continue;
+    const NodeH a = m.from_node(HalfedgeH(h));
+    if (bnd_out[a.idx].is_valid())
+      throw std::invalid_argument("node " + std::to_string(a.idx) +
+                                  " is non-manifold (two boundary fans meet there)");
+    bnd_out[a.idx] = HalfedgeH(h);
+  }
+  for (int h = 0; h < m.n_halfedges_allocated(); ++h) {
+    if (m.he_face_[h].is_valid()) continue;
+    const HalfedgeH hn = bnd_out[m.he_to_[h].idx];
+    m.he_next_[h] = hn;
+    m.he_prev_[hn.idx] = HalfedgeH(h);
+  }
+  std::vector<int> n_out(nodes.size(), 0);
+  for (int h = 0; h < m.n_halfedges_allocated(); ++h) {
+    const NodeH a = m.from_node(HalfedgeH(h));
+    ++n_out[a.idx];
+    if (!m.node_he_[a.idx].is_valid()) m.node_he_[a.idx] = HalfedgeH(h);
+  }
+  for (int n = 0; n < nn; ++n) {
+    if (bnd_out[n].is_valid()) m.node_he_[n] = bnd_out[n];
+    if (!m.node_he_[n].is_valid()) continue;
+    if (static_cast<int>(m.outgoing(NodeH(n)).size()) != n_out[n])
+      throw std::invalid_argument("node " + std::to_string(n) + " is non-manifold (its faces form several fans)");
+  }
+  return m;
+}
+
+HalfedgeH Mesh::find_halfedge(NodeH a, NodeH b) const {
+  const HalfedgeH h0 = halfedge(a);
+  if (!h0.is_valid()) return {};
+  HalfedgeH h = h0;
+  do {
+    if (to_node(h) == b) return h;
+    h = ccw_rotated(h);
+  } while (h != h0);
+  return {};
+}
+
+std::vector<HalfedgeH> Mesh::outgoing(NodeH n) const {
+  std::vector<HalfedgeH> out;
+  const HalfedgeH h0 = halfedge(n);
+  if (!h0.is_valid()) return out;
+  HalfedgeH h = h0;
+  do {
+    out.push_back(h);
+    h = ccw_rotated(h);
+    if (out.size() > static_cast<std::size_t>(n_halfedges_allocated())) break;  // corrupt loop guard
+  } while (h != h0);
+  return out;
+}
+
+std::vector<FaceH> Mesh::faces_around(NodeH n) const {
+  std::vector<FaceH> out;
+  for (HalfedgeH h : outgoing(n))
+    if (face(h).is_valid()) out.push_back(face(h));
+  return out;
+}
+
+int Mesh::valence(NodeH n) const { return static_cast<int>(outgoing(n).size()); }
+
+std::array<NodeH, 4> Mesh::face_nodes(FaceH f) const {
+  std::array<NodeH, 4> out{};
+  HalfedgeH h = halfedge(f);
+  for (int i = 0; i < face_size(f); ++i) {
+    out[i] = from_node(h);
+    h = next(h);
+  }
+  return out;
+}
+
+std::vector<HalfedgeH> Mesh::face_halfedges(FaceH f) const {
+  std::vector<HalfedgeH> out;
+  HalfedgeH h = halfedge(f);
+  for (int i = 0; i < face_size(f); ++i) {
+    out.push_back(h);
+    h = next(h);
+  }
+  return out;
+}
+
+void Mesh::repair_node_halfedge(NodeH n) {
+  HalfedgeH h0 = node_he_[n.idx];
+  if (!h0.is_valid() || is_deleted(h0)) return;
+  HalfedgeH h = h0;
+  do {
+    if (is_boundary(h)) {
+      node_he_[n.idx] = h;
+      return;
+    }
+    h = ccw_rotated(h);
+  } while (h != h0);
+}
+
+std::vector<FaceH> Mesh::replace_faces(std::span<const FaceH> old_faces,
+                                       std::span<const std::vector<NodeH>> new_faces) {
+  // Half-edges of the region, both directions, by (from, to).
+  std::map<std::uint64_t, HalfedgeH> local;
+  std::vector<NodeH> region_nodes;
+  std::vector<std::uint8_t> had_face_both;  // per local edge: both sides were old faces
+  for (FaceH f : old_faces) {
+    assert(!is_deleted(f));
+    for (HalfedgeH h : face_halfedges(f)) {
+      local.emplace(key(from_node(h), to_node(h)), h);
+      local.emplace(key(to_node(h), from_node(h)), opposite(h));
+      region_nodes.push_back(from_node(h));
+    }
+  }
+  // Which local edges were interior to the region (both sides in old_faces)?
+  std::vector<HalfedgeH> local_edges;
+  for (const auto& [k, h] : local) {
+    (void)k;
+    if ((h.idx & 1) == 0) local_edges.push_back(h);
+  }
+  std::vector<FaceH> olds(old_faces.begin(), old_faces.end());
+  std::sort(olds.begin(), olds.end());
+  auto in_old = [&](FaceH f) { return f.is_valid() && std::binary_search(olds.begin(), olds.end(), f); };
+  std::vector<std::uint8_t> interior(local_edges.size());
+  for (std::size_t i = 0; i < local_edges.size(); ++i) {
+    const HalfedgeH h = local_edges[i];
+    interior[i] = static_cast<std::uint8_t>(in_old(face(h)) && in_old(face(opposite(h))));
+  }
+  for (FaceH f : old_faces) {
+    for (HalfedgeH h : face_halfedges(f)) he_face_[h.idx] = FaceH();
+    face_deleted_[f.idx] = 1;
+    --n_live_faces_;
+    if (face_size_[f.idx] == 3) --n_live_tris_;
+  }
+  std::vector<FaceH> created;
+  created.reserve(new_faces.size());
+  std::vector<NodeH> touched = region_nodes;
+  for (const auto& nf : new_faces) {
+    assert(nf.size() == 3 || nf.size() == 4);
+    std::array<HalfedgeH, 4> hs{};
+    for (std::size_t i = 0; i < nf.size(); ++i) {
+      const NodeH a = nf[i];
+      const NodeH b = nf[(i + 1) % nf.size()];
+      auto it = local.find(key(a, b));
+      HalfedgeH h;
+      if (it != local.end()) {
+        h = it->second;
+      } else {
+        h = new_edge(a, b);
+        local.emplace(key(a, b), h);
+        local.emplace(key(b, a), opposite(h));
+        local_edges.push_back(h);
+        interior.push_back(1);
+      }
+      assert(!he_face_[h.idx].is_valid());
+      hs[i] = h;
+      touched.push_back(a);
+    }
+    const FaceH f(n_faces_allocated());
+    face_he_.emplace_back();
+    face_size_.push_back(static_cast<std::uint8_t>(nf.size()));
+    face_deleted_.push_back(0);
+    ++n_live_faces_;
+    if (nf.size() == 3) ++n_live_tris_;
+    link_face(f, std::span(hs.data(), nf.size()));
+    created.push_back(f);
+  }
+  // Interior edges no new face uses are deleted.
+  for (std::size_t i = 0; i < local_edges.size(); ++i) {
+    const HalfedgeH h = local_edges[i];
+    if (edge_deleted_[h.idx >> 1]) continue;
+    if (!he_face_[h.idx].is_valid() && !he_face_[h.idx ^ 1].is_valid()) {
+      assert(interior[i]);
+      edge_deleted_[h.idx >> 1] = 1;
+      --n_live_edges_;
+    }
+  }
+  // Give every touched node a live outgoing half-edge, a boundary one if it has one;
+  // nodes left with none are interior nodes the new faces dropped: delete them.
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  std::vector<HalfedgeH> any_out(touched.size());
+  for (const auto& [k, h] : local) {
+    if (edge_deleted_[h.idx >> 1]) continue;
+    const NodeH a = from_node(h);
+    auto it = std::lower_bound(touched.begin(), touched.end(), a);
+    if (it != touched.end() && *it == a) {
+      auto& slot = any_out[static_cast<std::size_t>(it - touched.begin())];
+      if (!slot.is_valid() || h < slot) slot = h;
+    }
+    (void)k;
+  }
+  for (std::size_t i = 0; i < touched.size(); ++i) {
+    const NodeH n = touched[i];
+    const HalfedgeH cur = node_he_[n.idx];
+    if (cur.is_valid() && !is_deleted(cur)) {
+      repair_node_halfedge(n);
+      continue;
+    }
+    if (any_out[i].is_valid()) {
+      node_he_[n.idx] = any_out[i];
+      repair_node_halfedge(n);
+    } else if (!node_deleted_[n.idx]) {
+      node_deleted_[n.idx] = 1;
+      node_he_[n.idx] = HalfedgeH();
+      --n_live_nodes_;
+    }
+  }
+  return created;
+}
+
+CompactionMaps Mesh::compact() {
+  CompactionMaps maps;
+  maps.node_old2new.assign(uv_.size(), -1);
+  maps.face_old2new.assign(face_he_.size(), -1);
+  std::vector<std::int32_t> he_old2new(he_to_.size(), -1);
+  int k = 0;
+  for (int i = 0; i < n_nodes_allocated(); ++i)
+    if (!node_deleted_[i]) maps.node_old2new[i] = k++;
+  k = 0;
+  for (int e = 0; e < n_edges_allocated(); ++e)
+    if (!edge_deleted_[e]) {
+      he_old2new[2 * e] = 2 * k;
+      he_old2new[2 * e + 1] = 2 * k + 1;
+      ++k;
+    }
+  k = 0;
+  for (int f = 0; f < n_faces_allocated(); ++f)
+    if (!face_deleted_[f]) maps.face_old2new[f] = k++;
+
+  auto mh = [&](HalfedgeH h) { return h.is_valid() ? HalfedgeH(he_old2new[h.idx]) : h; };
+  auto mn = [&](NodeH n) { return n.is_valid() ? NodeH(maps.node_old2new[n.idx]) : n; };
+  auto mf = [&](FaceH f) { return f.is_valid() ? FaceH(maps.face_old2new[f.idx]) : f; };
+
+  Mesh out;
+  for (int i = 0; i < n_nodes_allocated(); ++i) {
+    if (node_deleted_[i]) continue;
+    out.uv_.push_back(uv_[i]);
+    out.xyz_.push_back(xyz_[i]);
+    out.M_.push_back(M_[i]);
+    out.cls_.push_back(cls_[i]);
+    out.node_he_.push_back(mh(node_he_[i]));
+    out.node_deleted_.push_back(0);
+  }
+  for (int h = 0; h < n_halfedges_allocated(); ++h) {
+    if (edge_deleted_[h >> 1]) continue;
+    out.he_to_.push_back(mn(he_to_[h]));
+    out.he_next_.push_back(mh(he_next_[h]));
+    out.he_prev_.push_back(mh(he_prev_[h]));
+    out.he_face_.push_back(mf(he_face_[h]));
+    if ((h & 1) == 0) out.edge_deleted_.push_back(0);
+  }
+  for (int f = 0; f < n_faces_allocated(); ++f) {
+    if (face_deleted_[f]) continue;
+    out.face_he_.push_back(mh(face_he_[f]));
+    out.face_size_.push_back(face_size_[f]);
+    out.face_deleted_.push_back(0);
+  }
+  out.n_live_nodes_ = n_live_nodes_;
+  out.n_live_edges_ = n_live_edges_;
+  out.n_live_faces_ = n_live_faces_;
+  out.n_live_tris_ = n_live_tris_;
+  *this = std::move(out);
+  return maps;
+}
+
+double face_area_uv(const Mesh& m, FaceH f) {
+  const auto n = m.face_nodes(f);
+  const int k = m.face_size(f);
+  double a = 0.0;
+  for (int i = 0; i < k; ++i) {
+    const Vec2& p = m.uv(n[i]);
+    const Vec2& q = m.uv(n[(i + 1) % k]);
+    a += p.x() * q.y() - p.y() * q.x();
+  }
+  return 0.5 * a;
+}
+
+bool is_face_valid_uv(const Mesh& m, FaceH f) {
+  const auto n = m.face_nodes(f);
+  const int k = m.face_size(f);
+  for (int i = 0; i < k; ++i)
+    if (signed_area(m.uv(n[(i + k - 1) % k]), m.uv(n[i]), m.uv(n[(i + 1) % k])) <= 0.0) return false;
+  return true;
+}
+
+}  // namespace aniquad
