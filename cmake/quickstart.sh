@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The README's two commands (and the sanitizer variant):
+#   bash cmake/quickstart.sh demo       install what is missing, build, run the plate case end to end
+#   bash cmake/quickstart.sh test       install what is missing, build, run the whole test suite
+#   bash cmake/quickstart.sh test-asan  the same with AddressSanitizer + UndefinedBehaviorSanitizer
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$here"
+what=${1:-demo}
+jobs=${ANIQUAD_JOBS:-2}
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+
+bash cmake/install_deps.sh
+
+configure_and_build() {  # $1 build dir, rest: cmake options
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" -j"$jobs"
+}
+
+case "$what" in
+  demo)
+    configure_and_build build
+    mkdir -p out
+    ./build/fe_bridge/aniquad mesh --case plate --picture -o out/plate.h5
+    ;;
+  test)
+    configure_and_build build
+    ctest --test-dir build -j"$jobs" --output-on-failure --timeout 900
+    ;;
+  test-asan)
+    configure_and_build build-asan -DANIQUAD_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
+    ;;
+  *)
+    echo "usage: $0 demo|test|test-asan" >&2
+    exit 1
+    ;;
+esac
