@@ -16,6 +16,7 @@
 //     ratio / anisotropy in [√3/2, 2/√3], depending on its orientation).
 // Reports hold counts and sums, not only fractions, so the reports of several patches (or
 // ranks) add up with combine().
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -125,6 +126,9 @@ struct FaceAngles {
 
 /// Metric length of an edge: metric::length with the metrics of its end nodes.
 [[nodiscard]] double metric_edge_length(const Mesh& m, EdgeH e);
+/// Metric corner angles (eq. A5) of a live face, degrees, in face_nodes() order; returns the
+/// number of corners (3 or 4).
+int metric_corner_angles(const Mesh& m, FaceH f, std::array<double, 4>& deg);
 /// Minimum and maximum metric corner angle of a live face, degrees.
 [[nodiscard]] FaceAngles metric_angles(const Mesh& m, FaceH f);
 /// Scaled Jacobian in metric space of a live face (see the file comment); 1 for a square
