@@ -32,7 +32,7 @@ enum class OpStatus : std::uint8_t {
 
 /// Edge swap (Fig. 2). Inverse: swap of the new edge.
 ///      c                c
-///     / \              /|\
+///     / \              /|\     .
 ///    a---b    ==>     a | b
 ///     \ /              \|/
 ///      d                d
