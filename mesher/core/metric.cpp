@@ -208,7 +208,7 @@ Mat2 intersect(const Mat2& A_in, const Mat2& B_in) {
   Mat2 Bsym;
   Bsym << Bs.a, Bs.b, Bs.b, Bs.c;
   const Eig2 e = eig(Mat2(Li * Bsym * Li.transpose()));
-  if (!(e.values(1) > 0.0)) fail("intersect: second metric is not SPD, eigenvalue", e.values(1));
+  if (!(e.values(0) > 0.0)) fail("intersect: second metric is not SPD, eigenvalue", e.values(0));
   Mat2 L;
   L << l11, 0.0, l21, l22;
   const Mat2 LQ = L * e.vectors;
