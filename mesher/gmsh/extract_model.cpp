@@ -1,0 +1,149 @@
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "mesher/gmsh/boundary_loops.hpp"
+#include "mesher/gmsh/detail.hpp"
+#include "mesher/gmsh/gmsh_entities.hpp"
+#include "mesher/gmsh/gmsh_model.hpp"
+
+namespace aniquad::gmsh_detail {
+namespace {
+
+double model_size(const std::string& ctx) {
+  double x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
+  guarded(ctx + ": getBoundingBox", [&] { gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1); });
+  const double d = (Vec3(x1, y1, z1) - Vec3(x0, y0, z0)).norm();
+  return std::isfinite(d) && d > 0.0 ? d : 1.0;
+}
+
+std::vector<PointInfo> read_points(const std::string& ctx) {
+  gmsh::vectorpair ents;
+  guarded(ctx + ": getEntities(0)", [&] { gmsh::model::getEntities(ents, 0); });
+  std::vector<PointInfo> points;
+  for (const auto& [dim, tag] : ents) {
+    std::vector<double> xyz;
+    guarded(ctx + ": point " + entity(0, tag) + ": getValue", [&] { gmsh::model::getValue(0, tag, {}, xyz); });
+    if (xyz.size() != 3) throw GmshError(ctx + ": point " + entity(0, tag) + " has no coordinates");
+    points.push_back({tag, Vec3(xyz[0], xyz[1], xyz[2])});
+  }
+  return points;
+}
+
+/// The end point of a curve: the adjacent point closest to r(t), if close enough.
+int match_point(const std::vector<PointInfo>& points, const std::vector<int>& down, const Vec3& x, double tol) {
+  int best = -1;
+  double best_d = tol;
+  for (int p : down)
+    for (const auto& info : points)
+      if (info.tag == p && (info.xyz - x).norm() <= best_d) best = p, best_d = (info.xyz - x).norm();
+  return best;
+}
+
+CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo>& points, double size,
+                     std::shared_ptr<GmshCurve>& geom) {
+  const std::string ctx = model->source() + ": curve " + entity(1, tag);
+  std::vector<double> lo, hi;
+  std::vector<int> up, down;
+  guarded(ctx, [&] {
+    gmsh::model::getParametrizationBounds(1, tag, lo, hi);
+    gmsh::model::getAdjacencies(1, tag, up, down);
+  });
+  if (lo.size() != 1 || hi.size() != 1) throw GmshError(ctx + ": has no parametrization bounds");
+  geom = std::make_shared<GmshCurve>(model, tag, std::make_pair(lo[0], hi[0]));
+  CurveInfo c;
+  c.tag = tag;
+  c.patches = up;
+  std::sort(c.patches.begin(), c.patches.end());
+  constexpr int n = 17;
+  std::vector<double> ts(n);
+  for (int k = 0; k < n; ++k) ts[static_cast<std::size_t>(k)] = lo[0] + (hi[0] - lo[0]) * k / (n - 1);
+  std::vector<Vec3> x(n);
+  geom->evaluate(ts, x, {});
+  double length = 0.0;
+  for (int k = 1; k < n; ++k) length += (x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(k - 1)]).norm();
+  c.is_degenerate = length <= 1e-9 * size;
+  c.start_point = match_point(points, down, x.front(), 1e-6 * size);
+  c.end_point = match_point(points, down, x.back(), 1e-6 * size);
+  return c;
+}
+
+bool is_periodic(const Surface& s, const Vec2& lo, const Vec2& hi, int d, double tol) {
+  if (!(hi[d] > lo[d])) return false;
+  std::vector<Vec2> a, b;
+  for (int k = 0; k < 5; ++k) {
+    const double other = lo[1 - d] + (hi[1 - d] - lo[1 - d]) * (0.1 + 0.2 * k);
+    Vec2 p, q;
+    p[d] = lo[d], q[d] = hi[d], p[1 - d] = q[1 - d] = other;
+    a.push_back(p), b.push_back(q);
+  }
+  std::vector<Vec3> xa(a.size()), xb(b.size());
+  s.evaluate(a, xa, {}, {});
+  s.evaluate(b, xb, {}, {});
+  for (std::size_t k = 0; k < xa.size(); ++k)
+    if ((xa[k] - xb[k]).norm() > tol) return false;
+  return true;
+}
+
+int orientation(const ModelHandle& model, const Surface& s, int tag, const Vec2& lo, const Vec2& hi) {
+  const std::string ctx = model.source() + ": surface " + entity(2, tag);
+  for (double f : {0.5, 0.3, 0.7, 0.1, 0.9}) {
+    const Vec2 uv = lo + f * (hi - lo);
+    Vec3 ru, rv;
+    s.evaluate({&uv, 1}, {}, {&ru, 1}, {&rv, 1});
+    const Vec3 n_uv = ru.cross(rv);
+    if (n_uv.norm() <= 1e-12 * ru.norm() * rv.norm()) continue;
+    std::vector<double> n;
+    model.make_current();
+    guarded(ctx + ": getNormal", [&] { gmsh::model::getNormal(tag, {uv.x(), uv.y()}, n); });
+    if (n.size() != 3) throw GmshError(ctx + ": getNormal returned " + std::to_string(n.size()) + " values");
+    return n_uv.dot(Vec3(n[0], n[1], n[2])) >= 0.0 ? 1 : -1;
+  }
+  throw GmshError(ctx + ": r_u x r_v vanishes at every sample point, orientation unknown");
+}
+
+}  // namespace
+
+CadModel extract_model(const ModelPtr& model) {
+  const std::string& src = model->source();
+  model->make_current();
+  CadModel out;
+  out.source = src;
+  gmsh::vectorpair surfaces, curve_ents;
+  guarded(src + ": getEntities", [&] {
+    gmsh::model::getEntities(surfaces, 2);
+    gmsh::model::getEntities(curve_ents, 1);
+  });
+  if (surfaces.empty()) throw GmshError(src + ": the model has no surface");
+  const double size = model_size(src);
+  out.points = read_points(src);
+  std::map<int, std::shared_ptr<GmshCurve>> curves;
+  for (const auto& [dim, tag] : curve_ents) out.curves.push_back(read_curve(model, tag, out.points, size, curves[tag]));
+
+  for (const auto& [dim, tag] : surfaces) {
+    const std::string ctx = src + ": surface " + entity(2, tag);
+    PatchInfo p;
+    p.tag = tag;
+    std::vector<double> lo, hi;
+    guarded(ctx, [&] {
+      gmsh::model::getType(2, tag, p.type);
+      gmsh::model::getParametrizationBounds(2, tag, lo, hi);
+    });
+    if (lo.size() != 2 || hi.size() != 2) throw GmshError(ctx + ": has no (u,v) bounds");
+    p.uv_min = Vec2(lo[0], lo[1]);
+    p.uv_max = Vec2(hi[0], hi[1]);
+    auto surface = std::make_shared<GmshSurface>(model, tag);
+    p.periodic_u = is_periodic(*surface, p.uv_min, p.uv_max, 0, 1e-9 * size);
+    p.periodic_v = is_periodic(*surface, p.uv_min, p.uv_max, 1, 1e-9 * size);
+    p.orientation = orientation(*model, *surface, tag, p.uv_min, p.uv_max);
+    p.surface = surface;
+    p.loops = derive_loops(*model, p, curves);
+    out.patches.push_back(std::move(p));
+  }
+  // The evaluators are complete (seam sides recorded): share them read-only.
+  for (auto& c : out.curves) c.geom = curves.at(c.tag);
+  return out;
+}
+
+}  // namespace aniquad::gmsh_detail

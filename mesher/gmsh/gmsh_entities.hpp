@@ -1,0 +1,57 @@
+#pragma once
+// Internal to the Gmsh adapter: Surface and CurveGeometry evaluated through Gmsh's API.
+#include <map>
+#include <utility>
+
+#include "mesher/core/cad_model.hpp"
+#include "mesher/core/surface.hpp"
+#include "mesher/gmsh/gmsh_model.hpp"
+
+namespace aniquad::gmsh_detail {
+
+/// r(u,v), r_u, r_v of Gmsh surface `tag` (batched getValue / getDerivative; the face
+/// orientation is ignored, as in Gmsh).
+class GmshSurface final : public Surface {
+ public:
+  GmshSurface(ModelPtr model, int tag) : model_(std::move(model)), tag_(tag) {}
+  void evaluate(std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Vec3> ru,
+                std::span<Vec3> rv) const override;
+  [[nodiscard]] int tag() const { return tag_; }
+
+ private:
+  ModelPtr model_;
+  int tag_;
+};
+
+/// How a curve lies on one adjacent patch.
+struct CurveOnPatch {
+  bool is_seam = false;    ///< the curve is used twice by the patch (both sides of a seam)
+  bool swap_which = false; ///< Gmsh's which = 0 gives the u_max (v_max) side: swap it
+  /// Shift added to Gmsh's (u,v) to make the curve continuous in (u,v) on a periodic patch
+  /// where Gmsh returns an end point on the wrong side of the period (0 mostly).
+  Vec2 start_shift = Vec2::Zero();
+  Vec2 end_shift = Vec2::Zero();
+};
+
+class GmshCurve final : public CurveGeometry {
+ public:
+  GmshCurve(ModelPtr model, int tag, std::pair<double, double> range)
+      : model_(std::move(model)), tag_(tag), range_(range) {}
+  [[nodiscard]] std::pair<double, double> range() const override { return range_; }
+  void evaluate(std::span<const double> t, std::span<Vec3> xyz, std::span<Vec3> dxdt) const override;
+  [[nodiscard]] Vec2 uv_on(int patch, double t, int which) const override;
+
+  /// Gmsh's reparametrizeOnSurface, raw (no seam or end-point correction).
+  [[nodiscard]] std::vector<Vec2> raw_uv(int patch, const std::vector<double>& t, int gmsh_which) const;
+  /// Set while the model is extracted (before the curve is shared).
+  void set_on_patch(int patch, const CurveOnPatch& info) { on_patch_[patch] = info; }
+  [[nodiscard]] int tag() const { return tag_; }
+
+ private:
+  ModelPtr model_;
+  int tag_;
+  std::pair<double, double> range_;
+  std::map<int, CurveOnPatch> on_patch_;
+};
+
+}  // namespace aniquad::gmsh_detail

@@ -1,0 +1,295 @@
+#include <gmsh.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "mesher/gmsh/gmsh_error.hpp"
+#include "mesher/gmsh/load_geometry.hpp"
+#include "mesher/gmsh/session.hpp"
+
+namespace aniquad {
+namespace {
+namespace fs = std::filesystem;
+
+/// Removes the test files at the end of the run.
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override;
+};
+
+fs::path scratch_dir() {
+  const fs::path d = fs::temp_directory_path() / ("aniquad_gmsh_tests_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+void ScratchCleanup::TearDown() { fs::remove_all(scratch_dir()); }
+[[maybe_unused]] auto* const g_cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
+/// Builds an OCC model with `build`, writes it to `file` (OCC's STEP banner goes to stdout:
+/// silenced) and removes the model.
+template <class F>
+std::string write_occ(const std::string& file, F build) {
+  const std::string path = (scratch_dir() / file).string();
+  gmsh::model::add("writer");
+  build();
+  gmsh::model::occ::synchronize();
+  std::fflush(stdout);
+  const int saved = ::dup(1);
+  std::FILE* null = std::fopen("/dev/null", "w");
+  ::dup2(::fileno(null), 1);
+  gmsh::write(path);
+  std::fflush(stdout);
+  ::dup2(saved, 1);
+  ::close(saved);
+  std::fclose(null);
+  gmsh::model::remove();
+  return path;
+}
+
+std::string write_text(const std::string& file, const std::string& text) {
+  const std::string path = (scratch_dir() / file).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// Signed (u,v) area of a loop, from 32 samples per curve use through CurveGeometry::uv_on.
+double loop_area(const CadModel& m, int patch, const std::vector<CurveUse>& loop) {
+  std::vector<Vec2> poly;
+  for (const CurveUse& use : loop) {
+    const auto [t0, t1] = m.curve(use.curve).geom->range();
+    for (int k = 0; k < 32; ++k) {
+      const double f = k / 32.0;
+      const double t = use.forward ? t0 + f * (t1 - t0) : t1 - f * (t1 - t0);
+      poly.push_back(m.curve(use.curve).geom->uv_on(patch, t, use.which));
+    }
+  }
+  double a = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& p = poly[i];
+    const Vec2& q = poly[(i + 1) % poly.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+/// Consecutive uses of a loop meet in (u,v), the last one closes on the first.
+void expect_closed(const CadModel& m, int patch, const std::vector<CurveUse>& loop) {
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const CurveUse& a = loop[i];
+    const CurveUse& b = loop[(i + 1) % loop.size()];
+    const auto ra = m.curve(a.curve).geom->range();
+    const auto rb = m.curve(b.curve).geom->range();
+    const Vec2 end = m.curve(a.curve).geom->uv_on(patch, a.forward ? ra.second : ra.first, a.which);
+    const Vec2 start = m.curve(b.curve).geom->uv_on(patch, b.forward ? rb.first : rb.second, b.which);
+    EXPECT_LT((end - start).norm(), 1e-7) << "patch " << patch << ": use " << i << " (curve " << a.curve << ") -> curve " << b.curve;
+  }
+}
+
+class LoadCylinder : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LoadCylinder, SeamLoopsAndDerivatives) {
+  GmshSession session;
+  const std::string path = write_occ("cyl" + GetParam(), [] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, 2, 1); });
+  const CadModel m = load_geometry(path);
+  EXPECT_EQ(m.source, path);
+  ASSERT_EQ(m.patches.size(), 3u);
+  ASSERT_EQ(m.curves.size(), 3u);
+  int n_lateral = 0;
+  for (const PatchInfo& p : m.patches) {
+    ASSERT_EQ(p.loops.size(), 1u) << "patch " << p.tag;
+    expect_closed(m, p.tag, p.loops[0]);
+    EXPECT_GT(loop_area(m, p.tag, p.loops[0]), 0.0) << "patch " << p.tag << " outer loop not CCW";
+    if (p.type != "Cylinder") continue;
+    ++n_lateral;
+    EXPECT_TRUE(p.periodic_u);
+    EXPECT_FALSE(p.periodic_v);
+    EXPECT_EQ(p.orientation, 1);  // outward = r_u x r_v on the lateral face
+    ASSERT_EQ(p.loops[0].size(), 4u);
+    std::map<int, std::vector<int>> which_by_curve;
+    for (const CurveUse& u : p.loops[0]) which_by_curve[u.curve].push_back(u.which);
+    int n_seams = 0;
+    for (auto& [c, whiches] : which_by_curve)
+      if (whiches.size() == 2) {
+        ++n_seams;
+        std::sort(whiches.begin(), whiches.end());
+        EXPECT_EQ(whiches, (std::vector<int>{0, 1}));
+        EXPECT_EQ(m.curve(c).patches, std::vector<int>{p.tag});
+        const double tm = 0.5 * (m.curve(c).geom->range().first + m.curve(c).geom->range().second);
+        EXPECT_NEAR(m.curve(c).geom->uv_on(p.tag, tm, 0).x(), p.uv_min.x(), 1e-9);
+        EXPECT_NEAR(m.curve(c).geom->uv_on(p.tag, tm, 1).x(), p.uv_max.x(), 1e-9);
+      } else {
+        EXPECT_EQ(m.curve(c).patches.size(), 2u) << "circle " << c;
+      }
+    EXPECT_EQ(n_seams, 1);
+    // Derivatives against the closed form r = (cos u, sin u, v).
+    std::vector<Vec2> uv{{0.3, 0.2}, {2.0, 1.5}, {5.9, 1.9}};
+    std::vector<Vec3> x(3), ru(3), rv(3);
+    p.surface->evaluate(uv, x, ru, rv);
+    for (std::size_t i = 0; i < uv.size(); ++i) {
+      const double u = uv[i].x(), v = uv[i].y();
+      EXPECT_LT((x[i] - Vec3(std::cos(u), std::sin(u), v)).norm(), 1e-12);
+      EXPECT_LT((ru[i] - Vec3(-std::sin(u), std::cos(u), 0)).norm(), 1e-12);
+      EXPECT_LT((rv[i] - Vec3(0, 0, 1)).norm(), 1e-12);
+    }
+  }
+  EXPECT_EQ(n_lateral, 1);
+  // The caps: the oriented normal orientation * (r_u x r_v) points away from the solid.
+  for (const PatchInfo& p : m.patches) {
+    if (p.type == "Cylinder") continue;
+    const Vec2 uv = 0.5 * (p.uv_min + p.uv_max);
+    Vec3 x, ru, rv;
+    p.surface->evaluate({&uv, 1}, {&x, 1}, {&ru, 1}, {&rv, 1});
+    const Vec3 n = p.orientation * ru.cross(rv);
+    EXPECT_GT(n.z() * (x.z() - 1.0), 0.0) << "cap " << p.tag;
+  }
+  // Curve evaluation: the circles have radius 1.
+  for (const CurveInfo& c : m.curves) {
+    EXPECT_FALSE(c.is_degenerate);
+    const auto [t0, t1] = c.geom->range();
+    std::vector<double> t{t0, 0.5 * (t0 + t1), t1};
+    std::vector<Vec3> x(3), dx(3);
+    c.geom->evaluate(t, x, dx);
+    if (c.patches.size() == 2)  // a circle: radius 1 in a plane z = const, |dx/dt| = 1
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(x[static_cast<std::size_t>(i)].head<2>().norm(), 1.0, 1e-12);
+        EXPECT_NEAR(x[static_cast<std::size_t>(i)].z(), x[0].z(), 1e-12);
+        EXPECT_NEAR(dx[static_cast<std::size_t>(i)].norm(), 1.0, 1e-12);
+      }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(LoadGeometry, LoadCylinder, ::testing::Values(".brep", ".step"),
+                         [](const auto& info) { return info.param.substr(1); });
+
+TEST(LoadGeometry, BoxStepEveryCurveSharedByTwoPatches) {
+  GmshSession session;
+  const std::string path = write_occ("box.step", [] { gmsh::model::occ::addBox(0, 0, 0, 1, 2, 3); });
+  const CadModel m = load_geometry(path);
+  ASSERT_EQ(m.patches.size(), 6u);
+  ASSERT_EQ(m.curves.size(), 12u);
+  ASSERT_EQ(m.points.size(), 8u);
+  for (const CurveInfo& c : m.curves) {
+    EXPECT_EQ(c.patches.size(), 2u) << "curve " << c.tag;
+    EXPECT_NE(c.start_point, c.end_point);
+    const auto [t0, t1] = c.geom->range();
+    std::vector<double> t{t0, t1};
+    std::vector<Vec3> x(2);
+    c.geom->evaluate(t, x, {});
+    EXPECT_LT((m.point(c.start_point).xyz - x[0]).norm(), 1e-9) << "curve " << c.tag;
+    EXPECT_LT((m.point(c.end_point).xyz - x[1]).norm(), 1e-9) << "curve " << c.tag;
+  }
+  for (const PatchInfo& p : m.patches) {
+    EXPECT_EQ(p.type, "Plane");
+    EXPECT_FALSE(p.periodic_u || p.periodic_v);
+    ASSERT_EQ(p.loops.size(), 1u);
+    ASSERT_EQ(p.loops[0].size(), 4u);
+    expect_closed(m, p.tag, p.loops[0]);
+    EXPECT_GT(loop_area(m, p.tag, p.loops[0]), 0.0) << "patch " << p.tag;
+  }
+}
+
+TEST(LoadGeometry, PlateWithHoleOuterCcwHoleCw) {
+  GmshSession session;
+  const std::string path = write_occ("plate.brep", [] {
+    const int r = gmsh::model::occ::addRectangle(0, 0, 0, 4, 2);
+    const int d = gmsh::model::occ::addDisk(2, 1, 0, 0.5, 0.5);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{2, r}}, {{2, d}}, out, map);
+  });
+  const CadModel m = load_geometry(path);
+  ASSERT_EQ(m.patches.size(), 1u);
+  const PatchInfo& p = m.patches[0];
+  ASSERT_EQ(p.loops.size(), 2u);
+  ASSERT_EQ(p.loops[0].size(), 4u);
+  ASSERT_EQ(p.loops[1].size(), 1u);
+  expect_closed(m, p.tag, p.loops[0]);
+  expect_closed(m, p.tag, p.loops[1]);
+  EXPECT_NEAR(loop_area(m, p.tag, p.loops[0]), 8.0, 1e-9);
+  EXPECT_NEAR(loop_area(m, p.tag, p.loops[1]), -std::numbers::pi * 0.25, 0.01);
+}
+
+TEST(LoadGeometry, GeoFileBuiltInKernelWithHole) {
+  GmshSession session;
+  const std::string path = write_text("square.geo",
+                                      "Point(1) = {0,0,0}; Point(2) = {2,0,0}; Point(3) = {2,2,0}; Point(4) = {0,2,0};\n"
+                                      "Point(5) = {0.5,0.5,0}; Point(6) = {1,0.5,0}; Point(7) = {1,1,0};\n"
+                                      "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
+                                      "Line(5) = {5,6}; Line(6) = {6,7}; Line(7) = {7,5};\n"
+                                      "Curve Loop(1) = {1,2,3,4}; Curve Loop(2) = {5,6,7};\n"
+                                      "Plane Surface(1) = {1,2};\n");
+  const CadModel m = load_geometry(path);
+  ASSERT_EQ(m.patches.size(), 1u);
+  const PatchInfo& p = m.patches[0];
+  ASSERT_EQ(p.loops.size(), 2u);
+  EXPECT_EQ(p.loops[0].size(), 4u);
+  EXPECT_EQ(p.loops[1].size(), 3u);
+  expect_closed(m, p.tag, p.loops[0]);
+  expect_closed(m, p.tag, p.loops[1]);
+  const double outer = loop_area(m, p.tag, p.loops[0]);
+  const double hole = loop_area(m, p.tag, p.loops[1]);
+  EXPECT_GT(outer, 0.0);
+  EXPECT_LT(hole, 0.0);
+  EXPECT_NEAR(hole / outer, -0.125 / 4.0, 1e-9);  // areas scale alike under the plane's map
+}
+
+TEST(LoadGeometry, GeoFileOccCylinder) {
+  GmshSession session;
+  const std::string path = write_text("cyl.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0,0,0, 0,0,2, 1};\n");
+  const CadModel m = load_geometry(path);
+  EXPECT_EQ(m.patches.size(), 3u);
+}
+
+TEST(LoadGeometry, ErrorsNameTheFile) {
+  GmshSession session;
+  const std::string missing = (scratch_dir() / "nothere.step").string();
+  try {
+    (void)load_geometry(missing);
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    EXPECT_EQ(std::string(e.what()), missing + ": no such file");
+  }
+  const std::string points = write_text("points.geo", "Point(1) = {0,0,0}; Point(2) = {1,0,0}; Line(1) = {1,2};\n");
+  try {
+    (void)load_geometry(points);
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    EXPECT_EQ(std::string(e.what()), points + ": the model has no surface");
+  }
+  try {
+    (void)load_geometry("model.stl");
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.stl: unsupported geometry format '.stl'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadGeometry, ModelRemovedWhenLastEvaluatorDies) {
+  GmshSession session;
+  const std::string path = write_occ("cyl2.brep", [] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, 2, 1); });
+  std::vector<std::string> before;
+  gmsh::model::list(before);
+  std::shared_ptr<const Surface> kept;
+  {
+    const CadModel m = load_geometry(path);
+    kept = m.patches[0].surface;
+  }
+  std::vector<std::string> during;
+  gmsh::model::list(during);
+  EXPECT_EQ(during.size(), before.size() + 1);
+  EXPECT_TRUE(kept->point(Vec2(0.1, 0.1)).allFinite());
+  kept.reset();
+  std::vector<std::string> after;
+  gmsh::model::list(after);
+  EXPECT_EQ(after, before);
+}
+
+}  // namespace
+}  // namespace aniquad
