@@ -1,0 +1,190 @@
+#include "mesher/background/background.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <stdexcept>
+
+#include "mesher/background/initial_tri.hpp"
+#include "mesher/background/surface_metric.hpp"
+
+namespace aniquad {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Cost of one more segment on a degenerate curve: two nodes at one 3D point, avoid it.
+constexpr double kDegenerateCost = 1e3;
+
+Mesh to_mesh(const bg::TriStore& s) {
+  std::vector<int> old2new(s.p.size(), -1);
+  std::vector<NodeData> nodes;
+  for (std::size_t v = 0; v < s.p.size(); ++v) {
+    if (s.vdead[v] || s.vtri[v] < 0) continue;
+    old2new[v] = static_cast<int>(nodes.size());
+    nodes.push_back({s.p[v], s.x[v], s.M[v], s.cls[v]});
+  }
+  std::vector<std::vector<int>> faces;
+  faces.reserve(static_cast<std::size_t>(s.n_live_tris));
+  for (std::size_t t = 0; t < s.tv.size(); ++t) {
+    if (s.tdead[t]) continue;
+    faces.push_back({old2new[s.tv[t][0]], old2new[s.tv[t][1]], old2new[s.tv[t][2]]});
+  }
+  return Mesh::from_index_faces(std::move(nodes), faces);
+}
+
+}  // namespace
+
+CurveSet discretise_curves(const CadModel& model, const MetricField& field, const BackgroundOptions& opt) {
+  CurveSet out;
+  const std::size_t C = model.curves.size();
+  std::map<int, int> col_of;
+  std::vector<CurveLengthTable> tables(C);
+  std::vector<int> n(C);
+  for (std::size_t c = 0; c < C; ++c) {
+    const CurveInfo& ci = model.curves[c];
+    col_of[ci.tag] = static_cast<int>(c);
+    tables[c] = curve_length_table(ci, field, opt.curves);
+    n[c] = default_segments(ci, tables[c].length());
+  }
+  // Parity: A[p][c] = uses of c in p mod 2, b[p] = boundary segments of p mod 2.
+  ParityProblem pb;
+  for (const CurveInfo& ci : model.curves) {
+    pb.curve_tags.push_back(ci.tag);
+    const int c = col_of.at(ci.tag);
+    pb.cost.push_back(ci.is_degenerate ? kDegenerateCost : one_more_segment_cost(tables[c].length(), n[c]));
+  }
+  for (const PatchInfo& p : model.patches) {
+    std::map<int, int> uses;
+    long segs = 0;
+    for (const auto& loop : p.loops)
+      for (const CurveUse& u : loop) {
+        auto it = col_of.find(u.curve);
+        if (it == col_of.end())
+          throw std::runtime_error("patch " + std::to_string(p.tag) + " uses curve " + std::to_string(u.curve) +
+                                   " which is not in the model");
+        ++uses[it->second];
+        segs += n[it->second];
+      }
+    std::vector<int> odd;
+    for (const auto& [c, k] : uses)
+      if (k % 2 == 1) odd.push_back(c);
+    pb.patch_tags.push_back(p.tag);
+    pb.patch_curves.push_back(odd);
+    pb.patch_odd.push_back(segs % 2 == 1);
+  }
+  if (opt.solve_parity) {
+    const ParityResult pr = solve_parity(pb, opt.parity);
+    for (int c : pr.add) {
+      ++n[c];
+      out.parity_added.push_back(model.curves[c].tag);
+    }
+    out.parity_exact = pr.exact;
+    out.parity_null_dim = pr.null_dim;
+    if (!pr.exact)
+      out.warnings.push_back("parity: null space of dimension " + std::to_string(pr.null_dim) +
+                             " too big to enumerate, greedy solution (cost " + std::to_string(pr.cost) + ")");
+  }
+  // A loop needs 3 segments at least; two more on its longest curve keep every parity.
+  for (const PatchInfo& p : model.patches)
+    for (const auto& loop : p.loops) {
+      long segs = 0;
+      int longest = -1;
+      for (const CurveUse& u : loop) {
+        const int c = col_of.at(u.curve);
+        segs += n[c];
+        if (longest < 0 || tables[c].length() > tables[longest].length()) longest = c;
+      }
+      if (segs < 3 && longest >= 0) {
+        n[longest] += 2;
+        out.warnings.push_back("patch " + std::to_string(p.tag) + ": a loop of " + std::to_string(segs) +
+                               " segments; curve " + std::to_string(model.curves[longest].tag) + " gets 2 more");
+      }
+    }
+  for (std::size_t c = 0; c < C; ++c)
+    out.curves.push_back({model.curves[c].tag, equal_length_params(tables[c], n[c]), tables[c].length()});
+  return out;
+}
+
+Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& field,
+                const BackgroundOptions& opt, bg::RemeshStats* stats, BackgroundSeconds* seconds) {
+  const PatchInfo& patch = model.patch(patch_tag);
+  const std::string what = model.source + ": patch " + std::to_string(patch_tag);
+  if (!patch.surface) throw std::runtime_error(what + " has no surface");
+  if (patch.loops.empty()) throw std::runtime_error(what + " has no boundary loop");
+  const SurfaceMetric sm(*patch.surface, field);
+  auto t0 = Clock::now();
+  bg::TriStore s;
+  std::vector<std::vector<int>> loops;
+  for (const auto& loop : patch.loops) {
+    std::vector<int> ids;
+    for (const CurveUse& u : loop) {
+      const CurveInfo& ci = model.curve(u.curve);
+      auto it = std::find_if(curves.curves.begin(), curves.curves.end(),
+                             [&](const CurveDiscretisation& d) { return d.curve == u.curve; });
+      if (it == curves.curves.end())
+        throw std::runtime_error(what + ": curve " + std::to_string(u.curve) + " is not discretised");
+      const std::vector<double>& t = it->t;
+      const int nseg = static_cast<int>(t.size()) - 1;
+      for (int k = 0; k < nseg; ++k) {  // the last node is the next use's first
+        const int kk = u.forward ? k : nseg - k;
+        const double tk = t[static_cast<std::size_t>(kk)];
+        const Vec2 uv = ci.geom->uv_on(patch_tag, tk, u.which);
+        Classification cls{NodeKind::Curve, ci.tag, tk};
+        Vec3 xyz;
+        const int point = kk == 0 ? ci.start_point : (kk == nseg ? ci.end_point : -1);
+        if (point >= 0) {
+          cls = {NodeKind::Vertex, point, 0.0};
+          xyz = model.point(point).xyz;
+        } else {
+          ci.geom->evaluate({&tk, 1}, {&xyz, 1}, {});
+        }
+        Mat2 M;
+        sm.eval(uv, nullptr, &M);
+        ids.push_back(s.add_vertex(uv, M, xyz, cls, true));
+      }
+    }
+    loops.push_back(std::move(ids));
+  }
+  bg::triangulate_loops(s, loops, what);
+  if (seconds != nullptr) seconds->initial += since(t0);
+  const bg::BatchEval eval = [&sm](std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Mat2> M) {
+    sm.eval_batch(uv, xyz, M);
+  };
+  const bg::RemeshStats st = bg::remesh(s, eval, patch_tag, opt.remesh);
+  if (stats != nullptr) {
+    stats->n_split += st.n_split;
+    stats->n_collapse += st.n_collapse;
+    stats->n_swap += st.n_swap;
+    stats->n_moved += st.n_moved;
+    stats->n_passes += st.n_passes;
+  }
+  t0 = Clock::now();
+  Mesh m = to_mesh(s);
+  if (seconds != nullptr) {
+    seconds->refine += st.seconds_refine;
+    seconds->improve += st.seconds_improve;
+    seconds->to_mesh += since(t0);
+  }
+  return m;
+}
+
+BackgroundResult mesh_background(const CadModel& model, const MetricField& field, const BackgroundOptions& opt) {
+  BackgroundResult res;
+  const auto t_all = Clock::now();
+  auto t0 = Clock::now();
+  res.curves = discretise_curves(model, field, opt);
+  res.seconds.curves = since(t0);  // includes the (small) parity solve
+  res.warnings = res.curves.warnings;
+  for (const PatchInfo& p : model.patches) {
+    Mesh m = mesh_patch(model, p.tag, res.curves, field, opt, &res.remesh, &res.seconds);
+    res.n_triangles += m.n_triangles();
+    res.n_nodes += m.n_nodes();
+    res.patches.push_back({p.tag, std::move(m)});
+  }
+  res.seconds.total = since(t_all);
+  return res;
+}
+
+}  // namespace aniquad

@@ -1,0 +1,75 @@
+#pragma once
+// The background triangulation of every patch, conforming to the metric (DESIGN.md data flow):
+// curves discretised once from the metric, a global parity solve so that every patch boundary
+// has an even number of segments, then per patch an initial triangulation of the boundary
+// nodes in (u,v) remeshed by aniquad's own metric-driven remesher (remesh.hpp).
+#include <string>
+#include <vector>
+
+#include "mesher/background/curves.hpp"
+#include "mesher/background/parity.hpp"
+#include "mesher/background/remesh.hpp"
+#include "mesher/core/cad_model.hpp"
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/metric_field.hpp"
+
+namespace aniquad {
+
+struct BackgroundOptions {
+  CurveOptions curves;
+  ParityOptions parity;
+  bg::RemeshOptions remesh;
+  bool solve_parity = true;  ///< false: leave odd patches odd (for comparisons only)
+};
+
+struct PatchMesh {
+  int patch = -1;
+  Mesh mesh;
+};
+
+struct BackgroundSeconds {
+  double curves = 0.0;   ///< metric lengths and node placement
+  double parity = 0.0;
+  double initial = 0.0;  ///< boundary-only triangulations
+  double refine = 0.0;   ///< remesher: split phase
+  double improve = 0.0;  ///< remesher: collapse / swap / smooth phase
+  double to_mesh = 0.0;  ///< conversion to aniquad::Mesh
+  double total = 0.0;
+};
+
+struct CurveSet {
+  std::vector<CurveDiscretisation> curves;  ///< in the model's curve order
+  std::vector<int> parity_added;            ///< tags of the curves that got one more segment
+  bool parity_exact = true;
+  int parity_null_dim = 0;
+  std::vector<std::string> warnings;
+};
+
+struct BackgroundResult {
+  std::vector<PatchMesh> patches;  ///< in the model's patch order
+  CurveSet curves;
+  long n_triangles = 0;
+  long n_nodes = 0;  ///< summed over patches (shared curve nodes counted per patch)
+  bg::RemeshStats remesh;  ///< summed over patches
+  BackgroundSeconds seconds;
+  std::vector<std::string> warnings;
+};
+
+/// Discretises every curve of the model from the metric and solves the global parity.
+/// Throws std::runtime_error naming the patch when one cannot be made even.
+[[nodiscard]] CurveSet discretise_curves(const CadModel& model, const MetricField& field,
+                                         const BackgroundOptions& opt = {});
+
+/// The metric-conforming triangulation of one patch whose curves are discretised in `curves`.
+/// Boundary nodes: NodeKind::Vertex (point tag) at curve ends, NodeKind::Curve (tag, t)
+/// elsewhere, uv from CurveGeometry::uv_on (seam side from the loop's `which`).
+/// Throws std::runtime_error naming the patch on a broken boundary.
+[[nodiscard]] Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
+                              const MetricField& field, const BackgroundOptions& opt = {},
+                              bg::RemeshStats* stats = nullptr, BackgroundSeconds* seconds = nullptr);
+
+/// Everything: curves, parity, every patch.
+[[nodiscard]] BackgroundResult mesh_background(const CadModel& model, const MetricField& field,
+                                               const BackgroundOptions& opt = {});
+
+}  // namespace aniquad

@@ -1,0 +1,193 @@
+#include "mesher/background/remesh.hpp"
+
+#include <chrono>
+
+namespace aniquad::bg {
+namespace {
+
+struct Remesher {
+  TriStore& s;
+  const BatchEval& eval;
+  const RemeshOptions& opt;
+  Classification surface_cls;
+  RemeshStats st;
+  std::vector<int> pending;  // vertices whose xyz / M must be (re)evaluated
+  std::vector<Vec2> buf_uv;
+  std::vector<Vec3> buf_x;
+  std::vector<Mat2> buf_M;
+  std::vector<int> stack;
+
+  void flush() {
+    if (pending.empty()) return;
+    buf_uv.resize(pending.size());
+    buf_x.resize(pending.size());
+    buf_M.resize(pending.size());
+    for (std::size_t k = 0; k < pending.size(); ++k) buf_uv[k] = s.p[pending[k]];
+    eval(buf_uv, buf_x, buf_M);
+    for (std::size_t k = 0; k < pending.size(); ++k) {
+      s.x[pending[k]] = buf_x[k];
+      s.M[pending[k]] = buf_M[k];
+    }
+    pending.clear();
+  }
+
+  /// One sweep: each untouched triangle splits its longest interior edge above lmax, when
+  /// the neighbour is untouched too (longest-edge bisection keeps shapes).
+  long split_pass() {
+    ++s.pass;
+    long n = 0;
+    const int nt = static_cast<int>(s.tv.size());
+    for (int t = 0; t < nt; ++t) {
+      if (s.tdead[t] || s.stamp[t] == s.pass) continue;
+      int best = -1;
+      double lbest = opt.lmax;
+      for (int k = 0; k < 3; ++k) {
+        if (s.tn[t][k] < 0) continue;
+        const double l = s.edge_len(t, k);
+        if (l > lbest) { lbest = l; best = k; }
+      }
+      if (best < 0 || s.stamp[s.tn[t][best] / 3] == s.pass) continue;
+      const int a = s.tv[t][nx3(best)], b = s.tv[t][pv3(best)];
+      const int m = s.add_vertex(0.5 * (s.p[a] + s.p[b]), 0.5 * (s.M[a] + s.M[b]), 0.5 * (s.x[a] + s.x[b]),
+                                 surface_cls, false);
+      s.split(t, best, m);
+      pending.push_back(m);
+      ++n;
+    }
+    st.n_split += n;
+    flush();
+    return n;
+  }
+
+  /// Swaps from a work stack seeded with every interior edge; a swap re-queues the four
+  /// outer edges of its quad.
+  long swap_all() {
+    ++s.pass;
+    stack.clear();
+    for (int t = 0; t < static_cast<int>(s.tv.size()); ++t) {
+      if (s.tdead[t]) continue;
+      for (int k = 0; k < 3; ++k)
+        if (s.tn[t][k] > 3 * t + k) stack.push_back(3 * t + k);
+    }
+    long n = 0;
+    const long cap = 20L * static_cast<long>(stack.size()) + 100;
+    while (!stack.empty() && n < cap) {
+      const int h = stack.back();
+      stack.pop_back();
+      const int t = h / 3, k = h % 3;
+      if (s.tdead[t] || s.tn[t][k] < 0) continue;
+      const int nb = s.tn[t][k];
+      const int t2 = nb / 3;
+      const int a = s.tv[t][k], b = s.tv[t][nx3(k)], c = s.tv[t][pv3(k)], d = s.tv[t2][nb % 3];
+      const auto& P = s.p;
+      const auto& M = s.M;
+      const double q_old = std::min(s.quality(t), s.quality(t2));
+      const double q_new = std::min(mquality(P[a], P[b], P[d], M[a], M[b], M[d]), mquality(P[d], P[c], P[a], M[d], M[c], M[a]));
+      if (!(q_new > q_old * opt.swap_gain + 1e-12) || !s.can_swap(t, k)) continue;
+      s.swap(t, k);
+      ++n;
+      stack.push_back(3 * t + 0);
+      stack.push_back(3 * t + 2);
+      stack.push_back(3 * t2 + 0);
+      stack.push_back(3 * t2 + 2);
+    }
+    st.n_swap += n;
+    return n;
+  }
+
+  long collapse_pass() {
+    ++s.pass;
+    long n = 0;
+    const int nt = static_cast<int>(s.tv.size());
+    for (int t = 0; t < nt; ++t) {
+      if (s.tdead[t] || s.stamp[t] == s.pass) continue;
+      for (int k = 0; k < 3; ++k) {
+        if (s.tn[t][k] < 0 || s.edge_len(t, k) >= opt.lmin) continue;
+        const int u = s.tv[t][nx3(k)], w = s.tv[t][pv3(k)];
+        // Remove the end with the larger id first (the newer node): deterministic.
+        const int first = std::max(u, w), second = std::min(u, w);
+        if (s.collapse(t, k, first, opt.collapse_lmax) || s.collapse(t, k, second, opt.collapse_lmax)) {
+          ++n;
+          break;
+        }
+      }
+    }
+    st.n_collapse += n;
+    return n;
+  }
+
+  /// Moves every interior node towards the mean of the points at unit metric distance from
+  /// its neighbours along the current edges; accepted only if every triangle of the ball stays
+  /// positive and the ball's minimum quality does not drop.
+  long smooth_sweep() {
+    long n = 0;
+    const int nv = static_cast<int>(s.p.size());
+    for (int v = 0; v < nv; ++v) {
+      if (s.vdead[v] || s.fixed[v] || s.vtri[v] < 0) continue;
+      if (!s.ball(v)) continue;
+      const Vec2 p0 = s.p[v];
+      Vec2 target = Vec2::Zero();
+      double q_old = 1.0;
+      for (int e : s.ball_buf) {
+        const int T = e / 3, li = e % 3;
+        const int w = s.tv[T][nx3(li)];
+        const double l = mlen(p0, s.p[w], s.M[v], s.M[w]);
+        target += s.p[w] + (p0 - s.p[w]) / std::max(l, 1e-12);
+        q_old = std::min(q_old, s.quality(T));
+      }
+      target /= static_cast<double>(s.ball_buf.size());
+      for (double omega : {1.0, 0.5, 0.25}) {
+        s.p[v] = p0 + omega * (target - p0);
+        bool ok = true;
+        for (int e : s.ball_buf) {
+          const double q = s.quality(e / 3);
+          if (!(q > 0.0) || q < q_old) { ok = false; break; }
+        }
+        if (ok) break;
+        s.p[v] = p0;
+      }
+      if (s.p[v] != p0) {
+        pending.push_back(v);
+        ++n;
+      }
+    }
+    flush();
+    st.n_moved += n;
+    return n;
+  }
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const RemeshOptions& opt) {
+  Remesher r{s, eval, opt, Classification{NodeKind::Surface, patch_tag, 0.0}, {}, {}, {}, {}, {}, {}};
+  auto t0 = std::chrono::steady_clock::now();
+  for (int it = 0; it < opt.max_refine_passes; ++it) {
+    const long ns = r.split_pass();
+    r.swap_all();
+    ++r.st.n_passes;
+    if (ns == 0) break;
+  }
+  r.st.seconds_refine = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  for (int cycle = 0; cycle < opt.improve_cycles; ++cycle) {
+    const long nc = r.collapse_pass();
+    r.swap_all();
+    for (int k = 0; k < opt.smooth_sweeps; ++k) r.smooth_sweep();
+    r.swap_all();
+    const long ns = r.split_pass();
+    r.swap_all();
+    ++r.st.n_passes;
+    if (nc + ns == 0) break;
+  }
+  for (int k = 0; k < opt.smooth_sweeps; ++k) r.smooth_sweep();
+  r.swap_all();
+  r.st.seconds_improve = seconds_since(t0);
+  return r.st;
+}
+
+}  // namespace aniquad::bg

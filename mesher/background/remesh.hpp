@@ -1,0 +1,40 @@
+#pragma once
+// aniquad's own metric-driven remesher in (u,v): split edges longer than lmax, collapse edges
+// shorter than lmin, swap to raise the minimum metric quality, smooth nodes towards the
+// metric-unit position, a few passes until nothing changes. Boundary vertices never move;
+// no operation ever makes a triangle non-positive in (u,v).
+#include <functional>
+#include <span>
+
+#include "mesher/background/tri_store.hpp"
+
+namespace aniquad::bg {
+
+/// r(u,v) and M(u,v) at a batch of points (outputs have uv.size() entries).
+using BatchEval = std::function<void(std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Mat2> M)>;
+
+struct RemeshOptions {
+  double lmax = 1.4142135623730951;  ///< split above (metric length)
+  double lmin = 0.7071067811865476;  ///< collapse below
+  double collapse_lmax = 1.3;        ///< a collapse may not create an edge longer than this
+  double swap_gain = 1.01;           ///< swap when the pair's min quality grows by this factor
+  int max_refine_passes = 80;
+  int improve_cycles = 6;
+  int smooth_sweeps = 2;
+};
+
+struct RemeshStats {
+  long n_split = 0;
+  long n_collapse = 0;
+  long n_swap = 0;
+  long n_moved = 0;
+  int n_passes = 0;
+  double seconds_refine = 0.0;
+  double seconds_improve = 0.0;
+};
+
+/// Remeshes the store in place. New and moved vertices get xyz and M from `eval` (batched per
+/// pass). O(NT) per pass; the number of passes grows like log(NT) during refinement.
+RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const RemeshOptions& opt = {});
+
+}  // namespace aniquad::bg
