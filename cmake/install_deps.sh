@@ -6,7 +6,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libgmsh-dev libeigen3-dev libopenmpi-dev openmpi-bin
       libhdf5-openmpi-dev hdf5-tools
       libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev libnanoflann-dev
-      libcairo2-dev libbenchmark-dev
+      libcairo2-dev libbenchmark-dev libpugixml-dev
       python3-h5py python3-meshio python3-numpy)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -1,0 +1,158 @@
+// Round trips through our own files: write_h5 -> read_h5_mesh / read_solution.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "io/io_error.hpp"
+#include "io/read_mesh.hpp"
+#include "io/write_h5.hpp"
+#include "tests/io/io_fixtures.hpp"
+
+namespace aniquad::io {
+namespace {
+using test::TempDir;
+
+void expect_same(const OutputMesh& a, const OutputMesh& b) {
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) EXPECT_EQ(a.nodes[i], b.nodes[i]) << "node " << i;
+  EXPECT_EQ(a.node_metric, b.node_metric);
+  EXPECT_EQ(a.quads, b.quads);
+  EXPECT_EQ(a.quad_patch, b.quad_patch);
+  EXPECT_EQ(a.quad_quality, b.quad_quality);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.triangle_patch, b.triangle_patch);
+  EXPECT_EQ(a.boundary_edges, b.boundary_edges);
+  EXPECT_EQ(a.edge_curve, b.edge_curve);
+  ASSERT_EQ(a.node_fields.size(), b.node_fields.size());
+  for (std::size_t i = 0; i < a.node_fields.size(); ++i) {
+    EXPECT_EQ(a.node_fields[i].name, b.node_fields[i].name);
+    EXPECT_EQ(a.node_fields[i].n_components, b.node_fields[i].n_components);
+    EXPECT_EQ(a.node_fields[i].values, b.node_fields[i].values);
+  }
+  EXPECT_EQ(a.attributes, b.attributes);
+}
+
+TEST(IoRoundTrip, ReadH5MeshGivesIdenticalArrays) {
+  TempDir dir("rt");
+  const OutputMesh m = test::sample_mesh();
+  write_h5(m, dir.file("plate.h5"));
+  expect_same(m, read_h5_mesh(dir.file("plate.h5")));
+  EXPECT_FALSE(test::has_tmp_files(dir));
+}
+
+TEST(IoRoundTrip, FieldsComeBackInWrittenOrder) {
+  TempDir dir("order");
+  OutputMesh m = test::sample_mesh(2, 2);
+  std::swap(m.node_fields[0], m.node_fields[1]);  // "vel" before "u": not name order
+  write_h5(m, dir.file("o.h5"));
+  const OutputMesh r = read_h5_mesh(dir.file("o.h5"));
+  ASSERT_EQ(r.node_fields.size(), 2u);
+  EXPECT_EQ(r.node_fields[0].name, "vel");
+  EXPECT_EQ(r.node_fields[1].name, "u");
+}
+
+TEST(IoRoundTrip, MinimalMeshWithoutOptionalData) {
+  TempDir dir("min");
+  OutputMesh m;
+  m.nodes = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  m.quads = {{0, 1, 2, 3}};
+  m.quad_patch = {5};
+  write_h5(m, dir.file("min.h5"));
+  expect_same(m, read_h5_mesh(dir.file("min.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("min.background.xdmf")));
+}
+
+TEST(IoRoundTrip, XdmfSidecarSharesTheStem) {
+  TempDir dir("xdmf");
+  write_h5(test::sample_mesh(), dir.file("plate.h5"));
+  const std::string x = test::read_bytes(dir.file("plate.xdmf"));
+  EXPECT_NE(x.find("<Grid Name=\"mesh\" GridType=\"Uniform\">"), std::string::npos) << x;
+  EXPECT_NE(x.find("TopologyType=\"Quadrilateral\" NumberOfElements=\"12\""), std::string::npos) << x;
+  EXPECT_NE(x.find("plate.h5:/Mesh/topology"), std::string::npos) << x;
+  EXPECT_NE(x.find("GeometryType=\"XYZ\""), std::string::npos) << x;
+  EXPECT_NE(x.find("AttributeType=\"Tensor6\" Center=\"Node\""), std::string::npos) << x;
+  EXPECT_NE(x.find("Name=\"quality\" AttributeType=\"Scalar\" Center=\"Cell\""), std::string::npos) << x;
+  const std::string b = test::read_bytes(dir.file("plate.background.xdmf"));
+  EXPECT_NE(b.find("TopologyType=\"Triangle\" NumberOfElements=\"8\""), std::string::npos) << b;
+  EXPECT_NE(b.find("plate.h5:/Background/triangles"), std::string::npos) << b;
+}
+
+TEST(IoRoundTrip, ReadSolutionFromOwnXdmf) {
+  TempDir dir("sol");
+  const OutputMesh m = test::sample_mesh();
+  write_h5(m, dir.file("plate.h5"));
+  const Solution s = read_solution(dir.file("plate.xdmf"));
+  ASSERT_EQ(s.mesh.n_nodes(), m.nodes.size());
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) EXPECT_EQ(s.mesh.nodes[i], m.nodes[i]);
+  ASSERT_EQ(s.mesh.n_cells(), m.quads.size());
+  for (std::size_t c = 0; c < m.quads.size(); ++c) {
+    ASSERT_EQ(s.mesh.cell_size(c), 4);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_EQ(s.mesh.cell_nodes[static_cast<std::size_t>(s.mesh.cell_offsets[c] + k)], m.quads[c][static_cast<std::size_t>(k)]);
+  }
+  EXPECT_EQ(s.mesh.cell_tags, m.quad_patch);
+  ASSERT_EQ(s.fields.size(), 3u);  // metric, u, vel
+  EXPECT_EQ(s.fields[0].name, "metric");
+  EXPECT_EQ(s.fields[0].n_components, 6);
+  EXPECT_EQ(s.fields[0].at(5, 3), m.node_metric[5][3]);
+  EXPECT_EQ(s.fields[1].name, "u");
+  EXPECT_EQ(s.fields[1].values, m.node_fields[0].values);
+  EXPECT_EQ(s.fields[2].name, "vel");
+  EXPECT_EQ(s.fields[2].n_components, 3);
+  EXPECT_EQ(s.fields[2].values, m.node_fields[1].values);
+}
+
+TEST(IoRoundTrip, ReadSolutionFromOwnH5) {
+  TempDir dir("solh5");
+  const OutputMesh m = test::sample_mesh();
+  write_h5(m, dir.file("plate.h5"));
+  const Solution s = read_solution(dir.file("plate.h5"));
+  EXPECT_EQ(s.mesh.n_cells(), m.quads.size());
+  EXPECT_EQ(s.mesh.cell_tags, m.quad_patch);
+  ASSERT_EQ(s.fields.size(), 2u);
+  EXPECT_EQ(s.fields[1].values, m.node_fields[1].values);
+}
+
+TEST(IoRoundTrip, TrianglesOnlyMakeTheMainGrid) {
+  TempDir dir("tri");
+  OutputMesh m = test::sample_mesh(2, 2);
+  m.quads.clear(), m.quad_patch.clear(), m.quad_quality.clear();
+  write_h5(m, dir.file("bg.h5"));
+  EXPECT_NE(test::read_bytes(dir.file("bg.xdmf")).find("TopologyType=\"Triangle\""), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bg.background.xdmf")));
+  const Solution s = read_solution(dir.file("bg.xdmf"));
+  ASSERT_EQ(s.mesh.n_cells(), m.triangles.size());
+  EXPECT_EQ(s.mesh.cell_size(1), 3);
+  EXPECT_EQ(s.mesh.cell_nodes[3], m.triangles[1][0]);
+  EXPECT_EQ(s.mesh.cell_tags, m.triangle_patch);
+}
+
+TEST(IoRoundTrip, OverwriteReplacesFileAndStaleSidecar) {
+  TempDir dir("over");
+  write_h5(test::sample_mesh(4, 3), dir.file("a.h5"));
+  ASSERT_TRUE(std::filesystem::exists(dir.file("a.background.xdmf")));
+  OutputMesh m = test::sample_mesh(2, 2);
+  m.triangles.clear(), m.triangle_patch.clear();
+  write_h5(m, dir.file("a.h5"));
+  EXPECT_EQ(read_h5_mesh(dir.file("a.h5")).quads.size(), 4u);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("a.background.xdmf")));
+}
+
+TEST(IoRoundTrip, MpiOverloadWithoutMpiInitWritesSerially) {
+  TempDir dir("nompi");
+  const OutputMesh m = test::sample_mesh(2, 1);
+  write_h5(m, dir.file("s.h5"), MPI_COMM_WORLD);
+  expect_same(m, read_h5_mesh(dir.file("s.h5")));
+}
+
+TEST(IoRoundTrip, NoXdmfWhenNotAsked) {
+  TempDir dir("noxdmf");
+  WriteOptions o;
+  o.write_xdmf = false;
+  write_h5(test::sample_mesh(2, 1), dir.file("n.h5"), o);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("n.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("n.xdmf")));
+}
+
+}  // namespace
+}  // namespace aniquad::io
