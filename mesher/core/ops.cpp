@@ -1,0 +1,37 @@
+// OpStatus names and the refusal path shared by every apply_….
+#include "mesher/core/ops.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "mesher/core/ops_util.hpp"
+
+namespace aniquad {
+
+const char* to_string(OpStatus s) {
+  switch (s) {
+    case OpStatus::Ok: return "Ok";
+    case OpStatus::Deleted: return "Deleted";
+    case OpStatus::BoundaryEdge: return "BoundaryEdge";
+    case OpStatus::BoundaryNode: return "BoundaryNode";
+    case OpStatus::NotTriangles: return "NotTriangles";
+    case OpStatus::NotConvex: return "NotConvex";
+    case OpStatus::WouldInvert: return "WouldInvert";
+    case OpStatus::LinkCondition: return "LinkCondition";
+    case OpStatus::EdgeExists: return "EdgeExists";
+    case OpStatus::WrongValence: return "WrongValence";
+    case OpStatus::NotFound: return "NotFound";
+    case OpStatus::Locked: return "Locked";
+    case OpStatus::NoProgress: return "NoProgress";
+    case OpStatus::NotSimple: return "NotSimple";
+  }
+  return "Unknown";
+}
+
+namespace ops_util {
+void refuse(const char* op, const std::string& what, OpStatus s) {
+  throw std::logic_error(std::string(op) + ": " + what + " refused by its check (" + to_string(s) + ")");
+}
+}  // namespace ops_util
+
+}  // namespace aniquad

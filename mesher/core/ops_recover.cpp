@@ -1,0 +1,128 @@
+// Edge recovery (Fig. 6): the triangle edges crossing the segment a–b are swapped until a–b is
+// an edge (Sloan's scheme: an edge whose quad is not convex goes to the back of the queue).
+//
+//     a . . . . . b        the crossed edges x–y, in order from a to b, each a diagonal of
+//      \ |  /|\  /         the quad of its two triangles; a swap that still crosses a–b
+//       \| / | \/          goes back into the queue.
+#include <deque>
+#include <string>
+
+#include "mesher/core/ops.hpp"
+#include "mesher/core/ops_recover.hpp"
+#include "mesher/core/ops_util.hpp"
+
+namespace aniquad {
+namespace {
+
+double orient(const Vec2& p, const Vec2& q, const Vec2& r) { return signed_area(p, q, r); }
+
+/// True when segment c–d properly crosses segment a–b.
+bool crosses(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double s1 = orient(a, b, c), s2 = orient(a, b, d);
+  const double s3 = orient(c, d, a), s4 = orient(c, d, b);
+  return ((s1 > 0 && s2 < 0) || (s1 < 0 && s2 > 0)) && ((s3 > 0 && s4 < 0) || (s3 < 0 && s4 > 0));
+}
+
+struct Crossing {
+  OpStatus status = OpStatus::Ok;
+  std::vector<EdgeH> edges;  ///< crossed edges, from a to b
+};
+
+/// Walks from a to b through the triangles the segment crosses.
+Crossing crossed_edges(const Mesh& m, NodeH a, NodeH b) {
+  Crossing out;
+  const Vec2 &pa = m.uv(a), &pb = m.uv(b);
+  // The triangle at a whose angle strictly contains the direction a→b.
+  HalfedgeH g;  // the crossed half-edge, in the face the segment is leaving
+  const HalfedgeH h0 = m.halfedge(a);
+  HalfedgeH h = h0;
+  do {
+    if (!m.is_boundary(h)) {
+      const NodeH x = m.to_node(h), w = m.from_node(m.prev(h));  // the face's sides at a
+      const double ox = orient(pa, pb, m.uv(x)), ow = orient(pa, pb, m.uv(w));
+      if ((ox == 0 && (m.uv(x) - pa).dot(pb - pa) > 0) || (ow == 0 && (m.uv(w) - pa).dot(pb - pa) > 0))
+        return {OpStatus::NotFound, {}};  // a–b runs through a neighbour of a
+      if (ox < 0 && ow > 0) {
+        if (!m.is_triangle(m.face(h))) return {OpStatus::NotTriangles, {}};
+        g = m.next(h);
+        break;
+      }
+    }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  if (!g.is_valid()) return {OpStatus::NotFound, {}};
+  // g runs R→L (R right of a→b, L left); step into the face beyond it.
+  for (;;) {
+    out.edges.push_back(Mesh::edge(g));
+    if (m.is_boundary(Mesh::edge(g))) return {OpStatus::BoundaryEdge, {}};
+    const HalfedgeH o = Mesh::opposite(g);  // L→R in the next face (L, R, z)
+    if (!m.is_triangle(m.face(o))) return {OpStatus::NotTriangles, {}};
+    const NodeH z = m.to_node(m.next(o));
+    if (z == b) return out;
+    const double oz = orient(pa, pb, m.uv(z));
+    if (oz == 0) return {OpStatus::NotFound, {}};  // a–b runs through z
+    g = oz > 0 ? m.next(o) : m.next(m.next(o));   // R→z (z left) or z→L (z right)
+  }
+}
+
+}  // namespace
+
+void undo_swaps(Mesh& m, std::span<const SwapRecord> swapped) {
+  for (auto it = swapped.rbegin(); it != swapped.rend(); ++it) {
+    const HalfedgeH h = m.find_halfedge((*it)[0], (*it)[1]);
+    if (!h.is_valid())
+      ops_util::refuse("undo_swaps", "edge " + std::to_string((*it)[0].idx) + "-" + std::to_string((*it)[1].idx),
+                       OpStatus::NotFound);
+    apply_swap(m, Mesh::edge(h));
+  }
+}
+
+RecoverResult recover_edge_logged(Mesh& m, NodeH a, NodeH b, const std::function<bool(EdgeH)>& is_locked,
+                                  std::vector<SwapRecord>* swapped) {
+  RecoverResult res;
+  if (!ops_util::node_ok(m, a) || !ops_util::node_ok(m, b)) return {OpStatus::Deleted, {}, 0};
+  if (a == b || m.is_isolated(a) || m.is_isolated(b)) return {OpStatus::NotFound, {}, 0};
+  if (const HalfedgeH h = m.find_halfedge(a, b); h.is_valid()) return {OpStatus::Ok, Mesh::edge(h), 0};
+  Crossing cr = crossed_edges(m, a, b);
+  if (cr.status != OpStatus::Ok) return {cr.status, {}, 0};
+  for (EdgeH e : cr.edges)
+    if (is_locked && is_locked(e)) return {OpStatus::Locked, {}, 0};
+  std::vector<SwapRecord> done;
+  std::deque<EdgeH> queue(cr.edges.begin(), cr.edges.end());
+  const Vec2 pa = m.uv(a), pb = m.uv(b);
+  // Each pass over the queue must swap something; a bound on the passes catches cycling.
+  const std::size_t n = queue.size() + 2;
+  const std::size_t limit = n * n * n + 64;
+  std::size_t steps = 0;
+  auto fail = [&](OpStatus s) {
+    undo_swaps(m, done);
+    return RecoverResult{s, {}, 0};
+  };
+  while (!queue.empty()) {
+    if (++steps > limit) return fail(OpStatus::NoProgress);
+    const EdgeH e = queue.front();
+    queue.pop_front();
+    if (check_swap(m, e) != OpStatus::Ok) {
+      queue.push_back(e);
+      continue;
+    }
+    if (is_locked && is_locked(e)) return fail(OpStatus::Locked);
+    const EdgeH ne = apply_swap(m, e);
+    const HalfedgeH nh = Mesh::halfedge(ne, 0);
+    done.push_back({m.from_node(nh), m.to_node(nh)});
+    if (crosses(pa, pb, m.uv(m.from_node(nh)), m.uv(m.to_node(nh)))) queue.push_back(ne);
+  }
+  const HalfedgeH h = m.find_halfedge(a, b);
+  if (!h.is_valid()) return fail(OpStatus::NoProgress);
+  res.status = OpStatus::Ok;
+  res.edge = Mesh::edge(h);
+  res.n_swaps = static_cast<int>(done.size());
+  if (swapped) swapped->insert(swapped->end(), done.begin(), done.end());
+  return res;
+}
+
+RecoverResult recover_edge(Mesh& m, NodeH a, NodeH b, const std::function<bool(EdgeH)>& is_locked) {
+  return recover_edge_logged(m, a, b, is_locked, nullptr);
+}
+
+}  // namespace aniquad
