@@ -1,0 +1,190 @@
+#include "adapt/mesh_metric_field.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <nanoflann.hpp>
+
+#include "adapt/adapt_error.hpp"
+#include "adapt/mesh_graph.hpp"
+#include "mesher/core/metric.hpp"
+
+namespace aniquad::adapt {
+namespace {
+
+struct Cloud {
+  const std::vector<Vec3>* pts;
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<Eigen::Index>(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
+                                                   Cloud, 3, std::size_t>;
+
+// Weights on the edge a→b (cell positions ka, kb) at the point closest to x; its distance.
+double closest_on_edge(const Vec3& x, const Vec3& a, const Vec3& b, double& t) {
+  const Vec3 d = b - a;
+  t = std::clamp((x - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (a + t * d - x).norm();
+}
+
+}  // namespace
+
+struct MeshMetricField::Impl {
+  FeMesh mesh;
+  std::vector<Mat3> M, logM;
+  std::string name;
+  MeshGraph graph;
+  Cloud cloud;
+  std::unique_ptr<KdTree> tree;
+
+  // Inside test and weights in the cell's plane; false if x projects outside.
+  bool weights_inside(std::size_t c, const Vec3& x, Location& loc) const {
+    const Frame f = frame_from_normal(graph.cell_normal[c].normalized());
+    const auto T = f.T();
+    const int s = mesh.cell_size(c);
+    std::array<Vec2, 4> p;
+    const Vec3& o = mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, 0))];
+    for (int k = 0; k < s; ++k)
+      p[static_cast<std::size_t>(k)] = T.transpose() * (mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, k))] - o);
+    const Vec2 q = T.transpose() * (x - o);
+    constexpr double eps = 1e-10;
+    loc.w.fill(0.0);
+    if (s == 3) {
+      Mat2 A;
+      A << p[1] - p[0], p[2] - p[0];
+      const Vec2 b = A.inverse() * (q - p[0]);
+      loc.w = {1.0 - b.x() - b.y(), b.x(), b.y(), 0.0};
+      if (std::min({loc.w[0], loc.w[1], loc.w[2]}) < -eps) return false;
+    } else {
+      Vec2 st(0.0, 0.0);  // Newton on the bilinear map of [-1,1]²
+      bool converged = false;
+      for (int it = 0; it < 30 && !converged; ++it) {
+        const double a = st.x(), b = st.y();
+        const Vec2 r = 0.25 * ((1 - a) * (1 - b) * p[0] + (1 + a) * (1 - b) * p[1] +
+                               (1 + a) * (1 + b) * p[2] + (1 - a) * (1 + b) * p[3]) - q;
+        Mat2 J;
+        J << 0.25 * ((1 - b) * (p[1] - p[0]) + (1 + b) * (p[2] - p[3])),
+            0.25 * ((1 - a) * (p[3] - p[0]) + (1 + a) * (p[2] - p[1]));
+        const Vec2 step = J.inverse() * r;
+        st -= step;
+        converged = step.norm() < 1e-14 * (1.0 + st.norm());
+        if (!st.allFinite() || st.norm() > 1e3) return false;
+      }
+      if (!converged || st.cwiseAbs().maxCoeff() > 1.0 + eps) return false;
+      const double a = st.x(), b = st.y();
+      loc.w = {(1 - a) * (1 - b) / 4, (1 + a) * (1 - b) / 4, (1 + a) * (1 + b) / 4, (1 - a) * (1 + b) / 4};
+    }
+    loc.distance = std::abs(f.n.dot(x - o));
+    return true;
+  }
+
+  // The closest point on the cell's boundary (x projects outside the cell).
+  void weights_outside(std::size_t c, const Vec3& x, Location& loc) const {
+    const int s = mesh.cell_size(c);
+    loc.distance = INFINITY;
+    for (int k = 0; k < s; ++k) {
+      const int k1 = (k + 1) % s;
+      double t = 0.0;
+      const double d = closest_on_edge(x, mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, k))],
+                                       mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, k1))], t);
+      if (d < loc.distance) {
+        loc.distance = d;
+        loc.w.fill(0.0);
+        loc.w[static_cast<std::size_t>(k)] = 1.0 - t;
+        loc.w[static_cast<std::size_t>(k1)] = t;
+      }
+    }
+  }
+
+  [[nodiscard]] std::vector<int> candidates(const Vec3& x, std::size_t k) const {
+    std::vector<std::size_t> idx(k);
+    std::vector<double> d2(k);
+    const std::size_t found = tree->knnSearch(x.data(), k, idx.data(), d2.data());
+    std::vector<int> cells;
+    for (std::size_t i = 0; i < found; ++i)
+      for (const int c : graph.node2cells[idx[i]]) cells.push_back(c);
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    return cells;
+  }
+
+  [[nodiscard]] Location locate(const Vec3& x) const {
+    const std::size_t n = mesh.n_nodes();
+    std::vector<int> cells;
+    for (const std::size_t k : {std::size_t{8}, std::size_t{32}, std::size_t{128}}) {
+      cells = candidates(x, std::min(k, n));
+      Location best;
+      for (const int c : cells) {  // ascending ids: ties keep the lowest
+        Location l;
+        l.cell = c;
+        if (weights_inside(static_cast<std::size_t>(c), x, l) && (best.cell < 0 || l.distance < best.distance))
+          best = l, best.inside = true;
+      }
+      if (best.cell >= 0 || k >= n) {
+        if (best.cell >= 0) return best;
+        break;
+      }
+    }
+    Location best;
+    best.distance = INFINITY;
+    for (const int c : cells) {
+      Location l;
+      l.cell = c;
+      weights_outside(static_cast<std::size_t>(c), x, l);
+      if (l.distance < best.distance) best = l;
+    }
+    return best;
+  }
+};
+
+MeshMetricField::MeshMetricField(FeMesh mesh, std::vector<Mat3> metrics, std::string name)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.graph = build_graph(mesh);
+  if (metrics.size() != mesh.n_nodes())
+    throw AdaptError("metric has " + std::to_string(metrics.size()) + " values, mesh has " +
+                     std::to_string(mesh.n_nodes()) + " nodes");
+  m.logM.resize(metrics.size());
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    if (!metrics[i].allFinite() || !metric::is_spd(metrics[i]))
+      throw AdaptError("metric is not SPD at node " + std::to_string(i));
+    m.logM[i] = metric::log(metrics[i]);
+  }
+  m.mesh = std::move(mesh);
+  m.M = std::move(metrics);
+  m.name = std::move(name);
+  m.cloud.pts = &m.mesh.nodes;
+  m.tree = std::make_unique<KdTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+}
+
+MeshMetricField::~MeshMetricField() = default;
+
+MeshMetricField::Location MeshMetricField::locate(const Vec3& x) const { return impl_->locate(x); }
+
+Mat3 MeshMetricField::at(const Vec3& x) const {
+  const Location l = impl_->locate(x);
+  const auto c = static_cast<std::size_t>(l.cell);
+  const FeMesh& mesh = impl_->mesh;
+  // log-Euclidean (metric::interpolate), with the logs precomputed once per node.
+  Mat3 L = Mat3::Zero();
+  for (int k = 0; k < mesh.cell_size(c); ++k) {
+    const auto node = static_cast<std::size_t>(cell_node(mesh, c, k));
+    const double w = l.w[static_cast<std::size_t>(k)];
+    if (w >= 1.0 - 1e-14) return impl_->M[node];  // at a node: the stored value, exactly
+    L += w * impl_->logM[node];
+  }
+  return metric::exp(L);
+}
+
+std::string MeshMetricField::describe() const {
+  return "MeshMetricField '" + impl_->name + "': " + std::to_string(impl_->mesh.n_nodes()) +
+         " nodes, " + std::to_string(impl_->mesh.n_cells()) + " cells, log-Euclidean";
+}
+
+const FeMesh& MeshMetricField::mesh() const { return impl_->mesh; }
+const std::vector<Mat3>& MeshMetricField::metrics() const { return impl_->M; }
+
+}  // namespace aniquad::adapt
