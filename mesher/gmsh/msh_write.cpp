@@ -1,0 +1,138 @@
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "mesher/gmsh/detail.hpp"
+#include "mesher/gmsh/msh_io.hpp"
+
+namespace aniquad {
+namespace {
+using gmsh_detail::guarded;
+
+void check_sizes(const OutputMesh& m, const std::string& path) {
+  auto fail = [&](const std::string& what) { throw GmshError(path + ": " + what); };
+  if (m.quad_patch.size() != m.quads.size())
+    fail(std::to_string(m.quads.size()) + " quads but " + std::to_string(m.quad_patch.size()) + " quad patch tags");
+  if (m.triangle_patch.size() != m.triangles.size())
+    fail(std::to_string(m.triangles.size()) + " triangles but " + std::to_string(m.triangle_patch.size()) + " triangle patch tags");
+  if (m.edge_curve.size() != m.boundary_edges.size())
+    fail(std::to_string(m.boundary_edges.size()) + " edges but " + std::to_string(m.edge_curve.size()) + " edge curve tags");
+  if (!m.node_metric.empty() && m.node_metric.size() != m.nodes.size())
+    fail("metric has " + std::to_string(m.node_metric.size()) + " values, mesh has " + std::to_string(m.nodes.size()) + " nodes");
+  const auto n = static_cast<std::int64_t>(m.nodes.size());
+  auto check_ids = [&](const auto& cells, const char* what) {
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      for (std::int64_t id : cells[c])
+        if (id < 0 || id >= n) fail(std::string(what) + " " + std::to_string(c) + " uses node " + std::to_string(id) + " of " + std::to_string(n));
+  };
+  check_ids(m.quads, "quad");
+  check_ids(m.triangles, "triangle");
+  check_ids(m.boundary_edges, "edge");
+  for (const NodalField& f : m.node_fields)
+    if (f.n_components < 1 || f.values.size() != m.nodes.size() * static_cast<std::size_t>(f.n_components))
+      fail("field '" + f.name + "' has " + std::to_string(f.values.size()) + " values, mesh has " +
+           std::to_string(m.nodes.size()) + " nodes x " + std::to_string(f.n_components) + " components");
+}
+
+/// Adds entities, nodes and elements to the current (scratch) model.
+void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
+  std::set<int> patches(m.quad_patch.begin(), m.quad_patch.end());
+  patches.insert(m.triangle_patch.begin(), m.triangle_patch.end());
+  const std::set<int> curves(m.edge_curve.begin(), m.edge_curve.end());
+  if (patches.empty()) patches.insert(1);  // a node-only mesh still needs an entity to hold its nodes
+  for (int p : patches) gmsh::model::addDiscreteEntity(2, p);
+  for (int c : curves) gmsh::model::addDiscreteEntity(1, c);
+
+  // Every node lives on one entity: the lowest patch tag using it (else the lowest patch).
+  std::vector<int> owner(m.nodes.size(), *patches.begin());
+  std::vector<bool> owned(m.nodes.size(), false);
+  auto claim = [&](std::int64_t id, int patch) {
+    const auto i = static_cast<std::size_t>(id);
+    if (!owned[i] || patch < owner[i]) owner[i] = patch, owned[i] = true;
+  };
+  for (std::size_t q = 0; q < m.quads.size(); ++q)
+    for (std::int64_t id : m.quads[q]) claim(id, m.quad_patch[q]);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (std::int64_t id : m.triangles[t]) claim(id, m.triangle_patch[t]);
+  node_tags.resize(m.nodes.size());
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) node_tags[i] = static_cast<std::size_t>(m.node_offset) + i + 1;
+  for (int p : patches) {
+    std::vector<std::size_t> tags;
+    std::vector<double> xyz;
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)
+      if (owner[i] == p) {
+        tags.push_back(node_tags[i]);
+        xyz.insert(xyz.end(), {m.nodes[i].x(), m.nodes[i].y(), m.nodes[i].z()});
+      }
+    gmsh::model::mesh::addNodes(2, p, tags, xyz);
+  }
+  auto add_cells = [&](const auto& cells, const std::vector<int>& tag_of, int type, std::size_t first_tag) {
+    std::set<int> tags(tag_of.begin(), tag_of.end());
+    for (int t : tags) {
+      std::vector<std::size_t> elems, nodes;
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        if (tag_of[c] == t) {
+          elems.push_back(first_tag + c);
+          for (std::int64_t id : cells[c]) nodes.push_back(node_tags[static_cast<std::size_t>(id)]);
+        }
+      gmsh::model::mesh::addElementsByType(t, type, elems, nodes);
+    }
+  };
+  // Element tags: quads first, then triangles, then edges, all unique and positive.
+  add_cells(m.quads, m.quad_patch, 3, 1);
+  add_cells(m.triangles, m.triangle_patch, 2, 1 + m.quads.size());
+  add_cells(m.boundary_edges, m.edge_curve, 1, 1 + m.quads.size() + m.triangles.size());
+}
+
+/// Removes the views it created, even on failure.
+struct ViewGuard {
+  std::vector<int> tags;
+  ~ViewGuard() {
+    for (int t : tags) try {
+        gmsh::view::remove(t);
+      } catch (...) {  // nothing to report from a destructor
+      }
+  }
+};
+
+}  // namespace
+
+void write_msh(const OutputMesh& m, const std::string& path) {
+  namespace fs = std::filesystem;
+  check_sizes(m, path);
+  const std::string tmp = path + ".tmp.msh";
+  gmsh_detail::ScratchModel scratch("msh");
+  gmsh_detail::ScopedOption version("Mesh.MshFileVersion", 4.1);
+  gmsh_detail::ScopedOption binary("Mesh.Binary", 0);
+  gmsh_detail::ScopedOption save_all("Mesh.SaveAll", 1);
+  gmsh_detail::ScopedOption no_mesh_in_views("PostProcessing.SaveMesh", 0);  // the mesh is written once
+  ViewGuard views;
+  std::error_code ec;
+  try {
+    guarded(path, [&] {
+      std::vector<std::size_t> node_tags;
+      add_mesh(m, node_tags);
+      gmsh::write(tmp);
+      auto add_view = [&](const std::string& name, int n_comp, const std::vector<double>& values) {
+        const int v = gmsh::view::add(name);
+        views.tags.push_back(v);
+        gmsh::view::addHomogeneousModelData(v, 0, scratch.name(), "NodeData", node_tags, values, 0.0, n_comp);
+        gmsh::view::write(v, tmp, /*append=*/true);
+      };
+      for (const NodalField& f : m.node_fields) add_view(f.name, f.n_components, f.values);
+      if (!m.node_metric.empty()) {
+        std::vector<double> full;  // the 9 components, row-major, from (xx yy zz xy yz xz)
+        for (const auto& c : m.node_metric) full.insert(full.end(), {c[0], c[3], c[5], c[3], c[1], c[4], c[5], c[4], c[2]});
+        add_view("metric", 9, full);
+      }
+    });
+    if (!fs::is_regular_file(tmp, ec)) throw GmshError(path + ": Gmsh wrote no file (is the directory writable?)");
+    fs::rename(tmp, path, ec);
+    if (ec) throw GmshError(path + ": cannot rename " + tmp + ": " + ec.message());
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace aniquad
