@@ -1,3 +1,12 @@
 aniquad_test(NAME io_tests
              SOURCES io_fixtures.cpp test_roundtrip.cpp test_bad_files.cpp test_foreign.cpp
              DEPS aniquad::io)
+
+# Two ranks writing one file collectively; its own main (MPI_Init, RUN_ALL_TESTS, MPI_Allreduce).
+add_executable(io_mpi_tests test_mpi.cpp io_fixtures.cpp)
+target_link_libraries(io_mpi_tests PRIVATE aniquad::io aniquad_test_support GTest::gtest MPI::MPI_CXX)
+aniquad_warnings(io_mpi_tests)
+add_test(NAME io_mpi_np2 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
+         ${MPIEXEC_PREFLAGS} $<TARGET_FILE:io_mpi_tests> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(io_mpi_np2 PROPERTIES PROCESSORS 2
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
