@@ -157,6 +157,8 @@ class Mesh {
   CompactionMaps compact();
 
  private:
+  friend struct MeshCorruptor;  ///< tests/core/test_validate.cpp breaks invariants on purpose
+
   HalfedgeH new_edge(NodeH a, NodeH b);  ///< returns a→b; opposite is b→a
   void link_face(FaceH f, std::span<const HalfedgeH> hs);
   void repair_node_halfedge(NodeH n);

@@ -107,15 +107,16 @@ struct Checker {
       }
       HalfedgeH h = h0;
       std::array<NodeH, 4> corner{};
-      for (int i = 0; i < k; ++i) {
+      bool closed_early = false;
+      for (int i = 0; i < k && !closed_early; ++i) {
         if (!he_good[h.idx]) return;  // reported as Dangling
         corner[i] = m.from_node(h);
         h = m.next(h);
-        if (h == h0 && i + 1 < k) break;
+        closed_early = h == h0 && i + 1 < k;
       }
-      if (h != h0) {
-        add(Invariant::FaceSize, name + " has size " + std::to_string(k) + " but its loop does not close after " +
-                                     std::to_string(k) + " half-edges");
+      if (h != h0 || closed_early) {
+        add(Invariant::FaceSize, name + " has size " + std::to_string(k) + " but its half-edge loop does not close after " +
+                                     std::to_string(k) + " steps");
         return;
       }
       for (int i = 0; i < k; ++i)
