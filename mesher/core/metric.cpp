@@ -158,7 +158,8 @@ bool is_spd(const Mat3& M) {
 // ---- matrix functions --------------------------------------------------------------------
 
 Mat2 sqrt(const Mat2& M) {
-  return apply2(M, "sqrt: matrix is not SPD, smallest eigenvalue", true, [](double x) { return std::sqrt(x); });
+  return apply2(M, "sqrt: matrix is not SPD, smallest eigenvalue", true,
+                [](double x) { return std::sqrt(x); });
 }
 Mat2 inv_sqrt(const Mat2& M) {
   return apply2(M, "inv_sqrt: matrix is not SPD, smallest eigenvalue", true,
@@ -171,7 +172,8 @@ Mat2 exp(const Mat2& S) {
   return apply2(S, "exp", false, [](double x) { return std::exp(x); });
 }
 Mat3 sqrt(const Mat3& M) {
-  return apply3(M, "sqrt: matrix is not SPD, smallest eigenvalue", true, [](double x) { return std::sqrt(x); });
+  return apply3(M, "sqrt: matrix is not SPD, smallest eigenvalue", true,
+                [](double x) { return std::sqrt(x); });
 }
 Mat3 inv_sqrt(const Mat3& M) {
   return apply3(M, "inv_sqrt: matrix is not SPD, smallest eigenvalue", true,
@@ -250,8 +252,12 @@ M interpolate_impl(std::span<const M> Ms, std::span<const double> w) {
 }
 }  // namespace
 
-Mat2 interpolate(std::span<const Mat2> Ms, std::span<const double> w) { return interpolate_impl(Ms, w); }
-Mat3 interpolate(std::span<const Mat3> Ms, std::span<const double> w) { return interpolate_impl(Ms, w); }
+Mat2 interpolate(std::span<const Mat2> Ms, std::span<const double> w) {
+  return interpolate_impl(Ms, w);
+}
+Mat3 interpolate(std::span<const Mat3> Ms, std::span<const double> w) {
+  return interpolate_impl(Ms, w);
+}
 
 // ---- lengths, angles ---------------------------------------------------------------------
 
@@ -302,7 +308,11 @@ double h_value(const Mat2& MA, const Mat2& MB) {
 }
 
 std::array<double, 6> to_voigt(const Mat3& M) {
-  return {M(0, 0), M(1, 1), M(2, 2), 0.5 * (M(0, 1) + M(1, 0)), 0.5 * (M(1, 2) + M(2, 1)),
+  return {M(0, 0),
+          M(1, 1),
+          M(2, 2),
+          0.5 * (M(0, 1) + M(1, 0)),
+          0.5 * (M(1, 2) + M(2, 1)),
           0.5 * (M(0, 2) + M(2, 0))};
 }
 

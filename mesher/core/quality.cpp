@@ -148,12 +148,24 @@ void combine(QualityReport& t, const QualityReport& p) {
   append(t.face_aspect, p.face_aspect);
 }
 
-double QualityReport::fraction_length_in_sqrt2() const { return ratio(n_length_in_sqrt2, n_edges); }
-double QualityReport::fraction_length_in_2() const { return ratio(n_length_in_2, n_edges); }
-double QualityReport::fraction_quads_45_135() const { return ratio(n_quads_45_135, n_quads); }
-double QualityReport::fraction_quads_60_120() const { return ratio(n_quads_60_120, n_quads); }
-double QualityReport::fraction_inverted() const { return ratio(n_inverted, n_quads + n_triangles); }
-double QualityReport::fraction_irregular_interior() const { return ratio(n_irregular_interior, n_interior_nodes); }
+double QualityReport::fraction_length_in_sqrt2() const {
+  return ratio(n_length_in_sqrt2, n_edges);
+}
+double QualityReport::fraction_length_in_2() const {
+  return ratio(n_length_in_2, n_edges);
+}
+double QualityReport::fraction_quads_45_135() const {
+  return ratio(n_quads_45_135, n_quads);
+}
+double QualityReport::fraction_quads_60_120() const {
+  return ratio(n_quads_60_120, n_quads);
+}
+double QualityReport::fraction_inverted() const {
+  return ratio(n_inverted, n_quads + n_triangles);
+}
+double QualityReport::fraction_irregular_interior() const {
+  return ratio(n_irregular_interior, n_interior_nodes);
+}
 
 double QualityReport::mean_scaled_jacobian() const {
   const std::int64_t n = sj_quads.n + sj_triangles.n;

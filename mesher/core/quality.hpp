@@ -53,15 +53,17 @@ struct Stats {
   std::int64_t n = 0;
   void add(double x);
   void merge(const Stats& other);
-  [[nodiscard]] double mean() const { return n > 0 ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN(); }
+  [[nodiscard]] double mean() const {
+    return n > 0 ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+  }
 };
 
 struct QualityOptions {
-  int length_bins = 30;       ///< metric edge length histogram on [0, length_max)
+  int length_bins = 30;  ///< metric edge length histogram on [0, length_max)
   double length_max = 3.0;
-  int angle_bins = 36;        ///< min / max angle histograms on [0°, angle_max_deg)
+  int angle_bins = 36;  ///< min / max angle histograms on [0°, angle_max_deg)
   double angle_max_deg = 180.0;
-  bool keep_values = true;    ///< fill the per-edge / per-face vectors of the report
+  bool keep_values = true;  ///< fill the per-edge / per-face vectors of the report
 };
 
 struct QualityReport {
@@ -69,9 +71,9 @@ struct QualityReport {
   std::int64_t n_nodes = 0;
   std::int64_t n_quads = 0;
   std::int64_t n_triangles = 0;
-  std::int64_t n_inverted = 0;              ///< faces with !is_face_valid_uv
-  std::int64_t n_interior_nodes = 0;        ///< not on the boundary, not isolated
-  std::int64_t n_irregular_interior = 0;    ///< interior nodes with valence ≠ 4
+  std::int64_t n_inverted = 0;            ///< faces with !is_face_valid_uv
+  std::int64_t n_interior_nodes = 0;      ///< not on the boundary, not isolated
+  std::int64_t n_irregular_interior = 0;  ///< interior nodes with valence ≠ 4
 
   // ---- metric edge lengths (all live edges) ----
   std::int64_t n_edges = 0;
@@ -81,22 +83,22 @@ struct QualityReport {
   Histogram length_hist;
 
   // ---- metric angles of quads, degrees ----
-  Stats angle;                         ///< over all quad corners
-  Stats quad_min_angle;                ///< over quads, of the per-quad minimum
-  Stats quad_max_angle;                ///< over quads, of the per-quad maximum
-  std::int64_t n_quads_45_135 = 0;     ///< quads with every angle in [45°, 135°]
-  std::int64_t n_quads_60_120 = 0;     ///< quads with every angle in [60°, 120°]
-  Histogram min_angle_hist;            ///< per-quad minimum angle (Fig. 23b)
-  Histogram max_angle_hist;            ///< per-quad maximum angle (Fig. 23b)
+  Stats angle;                      ///< over all quad corners
+  Stats quad_min_angle;             ///< over quads, of the per-quad minimum
+  Stats quad_max_angle;             ///< over quads, of the per-quad maximum
+  std::int64_t n_quads_45_135 = 0;  ///< quads with every angle in [45°, 135°]
+  std::int64_t n_quads_60_120 = 0;  ///< quads with every angle in [60°, 120°]
+  Histogram min_angle_hist;         ///< per-quad minimum angle (Fig. 23b)
+  Histogram max_angle_hist;         ///< per-quad maximum angle (Fig. 23b)
 
   // ---- scaled Jacobian in metric space ----
   Stats sj_quads;
   Stats sj_triangles;
 
   // ---- triangles: metric-aligned aspect ratio ----
-  Stats tri_aspect;                    ///< extent along e_big / extent along e_small
-  Stats tri_anisotropy;                ///< h_big / h_small of the centroid metric
-  Stats tri_aspect_over_anisotropy;    ///< ratio of the two, ≈ 1 when aligned with M
+  Stats tri_aspect;                  ///< extent along e_big / extent along e_small
+  Stats tri_anisotropy;              ///< h_big / h_small of the centroid metric
+  Stats tri_aspect_over_anisotropy;  ///< ratio of the two, ≈ 1 when aligned with M
 
   // ---- raw values (when QualityOptions::keep_values) ----
   // Per-face vectors have one entry per live face, in index order (= the face index after
@@ -112,7 +114,7 @@ struct QualityReport {
   [[nodiscard]] double fraction_length_in_2() const;
   [[nodiscard]] double fraction_quads_45_135() const;
   [[nodiscard]] double fraction_quads_60_120() const;
-  [[nodiscard]] double fraction_inverted() const;           ///< of all faces
+  [[nodiscard]] double fraction_inverted() const;            ///< of all faces
   [[nodiscard]] double fraction_irregular_interior() const;  ///< of interior nodes
   [[nodiscard]] double mean_scaled_jacobian() const;         ///< over all faces
   [[nodiscard]] double min_scaled_jacobian() const;          ///< over all faces
@@ -142,10 +144,12 @@ struct TriangleAspect {
   double ratio = 0.0;       ///< extent along e_big / extent along e_small
   double anisotropy = 1.0;  ///< h_big / h_small of the centroid metric
 };
-/// Metric-aligned aspect ratio of a live triangle. Throws std::invalid_argument for a quad.
+/// Metric-aligned aspect ratio of a live triangle. Throws std::invalid_argument for a quad,
+/// std::domain_error when a node metric is not SPD.
 [[nodiscard]] TriangleAspect triangle_aspect(const Mesh& m, FaceH f);
 
 /// Every measure of the file comment over the live entities of m. O(size of the mesh).
+/// Throws std::domain_error when a triangle's node metric is not SPD (log-Euclidean mean).
 [[nodiscard]] QualityReport measure_quality(const Mesh& m, const QualityOptions& opt = {});
 /// Adds part's counts, statistics, histograms and raw values to total. A default-constructed
 /// total (no histogram bins yet) takes part's binning. Throws std::invalid_argument when the

@@ -1,6 +1,4 @@
 // Per-entity quality measures and the Histogram / Stats accumulators (see quality.hpp).
-#include "mesher/core/quality.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 
 #include "mesher/core/metric.hpp"
+#include "mesher/core/quality.hpp"
 
 namespace aniquad {
 
@@ -122,7 +121,8 @@ int metric_corner_angles(const Mesh& m, FaceH f, std::array<double, 4>& deg) {
 FaceAngles metric_angles(const Mesh& m, FaceH f) {
   std::array<double, 4> deg{};
   const int k = metric_corner_angles(m, f, deg);
-  return FaceAngles{*std::min_element(deg.begin(), deg.begin() + k), *std::max_element(deg.begin(), deg.begin() + k)};
+  return FaceAngles{*std::min_element(deg.begin(), deg.begin() + k),
+                    *std::max_element(deg.begin(), deg.begin() + k)};
 }
 
 double scaled_jacobian(const Mesh& m, FaceH f) {
@@ -135,7 +135,8 @@ double scaled_jacobian(const Mesh& m, FaceH f) {
 }
 
 std::vector<double> face_scaled_jacobians(const Mesh& m) {
-  std::vector<double> out(static_cast<std::size_t>(m.n_faces_allocated()), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> out(static_cast<std::size_t>(m.n_faces_allocated()),
+                          std::numeric_limits<double>::quiet_NaN());
   m.for_each_face([&](FaceH f) { out[static_cast<std::size_t>(f.idx)] = scaled_jacobian(m, f); });
   return out;
 }

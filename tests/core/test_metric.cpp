@@ -30,7 +30,8 @@ Mat3 random_metric3(std::mt19937& rng) {
   std::uniform_real_distribution<double> lg(-2.0, 0.0);
   Mat3 E;
   for (int i = 0; i < 9; ++i) E.data()[i] = g(rng);
-  return metric::from_sizes(E, Vec3(std::pow(10.0, lg(rng)), std::pow(10.0, lg(rng)), std::pow(10.0, lg(rng))));
+  return metric::from_sizes(E,
+                            Vec3(std::pow(10.0, lg(rng)), std::pow(10.0, lg(rng)), std::pow(10.0, lg(rng))));
 }
 
 template <class M>
@@ -51,17 +52,13 @@ TEST(Metric, Eig2DecomposesRandomSymmetric) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
   for (int it = 0; it < 200; ++it) {
-    Mat2 M;
-    M << g(rng), g(rng), 0.0, g(rng);
-    M(1, 0) = M(0, 1);
+    const double a = g(rng), b = g(rng), c = g(rng);
+    const Mat2 M{{a, b}, {b, c}};
     const metric::Eig2 e = metric::eig(M);
     EXPECT_LE(e.values(0), e.values(1));
     EXPECT_LT((e.vectors.transpose() * e.vectors - Mat2::Identity()).norm(), 1e-14);
     EXPECT_LT((M * e.vectors - e.vectors * e.values.asDiagonal()).norm(), 1e-13 * (1.0 + M.norm()));
   }
-}
-
-TEST(Metric, Eig2RepeatedAndDiagonal) {
   const metric::Eig2 r = metric::eig(Mat2(3.0 * Mat2::Identity()));
   EXPECT_EQ(r.values, Vec2(3.0, 3.0));
   EXPECT_EQ(r.vectors, Mat2::Identity());
@@ -127,16 +124,12 @@ TEST(Metric, FromSizesAndIsotropicRejectNonPositiveSizes) {
 
 TEST(Metric, IsSpd) {
   EXPECT_TRUE(metric::is_spd(Mat2(Mat2::Identity())));
-  Mat2 indefinite;
-  indefinite << 1, 2, 2, 1;
+  const Mat2 indefinite{{1, 2}, {2, 1}};
   EXPECT_FALSE(metric::is_spd(indefinite));
-  Mat2 asym;
-  asym << 2, 1, 0, 2;
+  const Mat2 asym{{2, 1}, {0, 2}};
   EXPECT_FALSE(metric::is_spd(asym));
   EXPECT_FALSE(metric::is_spd(Mat2(Mat2::Zero())));
-  Mat2 nan = Mat2::Identity();
-  nan(0, 0) = std::nan("");
-  EXPECT_FALSE(metric::is_spd(nan));
+  EXPECT_FALSE(metric::is_spd(Mat2{{std::nan(""), 0}, {0, 1}}));
   EXPECT_TRUE(metric::is_spd(metric::isotropic(0.1)));
   Mat3 semi = Mat3::Identity();
   semi(2, 2) = 0.0;
@@ -182,8 +175,7 @@ TEST(Metric, MatrixFunctionRoundTrips3) {
 }
 
 TEST(Metric, MatrixFunctionsOfNonSpdThrow) {
-  Mat2 bad;
-  bad << 1, 2, 2, 1;  // eigenvalues −1, 3
+  const Mat2 bad{{1, 2}, {2, 1}};  // eigenvalues −1, 3
   try {
     (void)metric::log(bad);
     FAIL() << "no throw";
@@ -192,6 +184,9 @@ TEST(Metric, MatrixFunctionsOfNonSpdThrow) {
   }
   EXPECT_THROW((void)metric::sqrt(Mat3(-Mat3::Identity())), std::domain_error);
   EXPECT_NO_THROW((void)metric::exp(bad));  // exp takes any symmetric matrix
+  EXPECT_THROW((void)metric::intersect(bad, Mat2(Mat2::Identity())), std::domain_error);
+  EXPECT_THROW((void)metric::intersect(Mat2(Mat2::Identity()), bad), std::domain_error);
+  EXPECT_THROW((void)metric::intersect(Mat3(Mat3::Identity()), Mat3(-Mat3::Identity())), std::domain_error);
 }
 
 // Checks the defining properties of A ∩ B on random directions and on the generalised
@@ -268,13 +263,6 @@ TEST(Metric, IntersectionOfCoaxialMetricsIsExact) {
   EXPECT_LT(rel_diff(metric::intersect(A3, B3), metric::from_sizes(E, Vec3(0.1, 0.2, 0.3))), 1e-12);
 }
 
-TEST(Metric, IntersectionRejectsNonSpd) {
-  Mat2 bad;
-  bad << 1, 2, 2, 1;
-  EXPECT_THROW((void)metric::intersect(bad, Mat2(Mat2::Identity())), std::domain_error);
-  EXPECT_THROW((void)metric::intersect(Mat2(Mat2::Identity()), bad), std::domain_error);
-}
-
 TEST(Metric, InterpolationOfEqualMetricsIsExact) {
   std::mt19937 rng(5);
   const Mat2 A = random_metric2(rng);
@@ -294,7 +282,8 @@ TEST(Metric, InterpolationIsLogEuclidean) {
   const std::vector<double> half{1.0, 1.0};  // normalised to ½, ½
   EXPECT_LT(rel_diff(metric::interpolate(Ms, half), metric::from_sizes(e, 0.1, 0.1)), 1e-12);
   const std::vector<double> quarter{3.0, 1.0};
-  EXPECT_LT(rel_diff(metric::interpolate(Ms, quarter), metric::from_sizes(e, std::pow(10.0, -1.5), std::pow(10.0, -0.5))),
+  EXPECT_LT(rel_diff(metric::interpolate(Ms, quarter),
+                     metric::from_sizes(e, std::pow(10.0, -1.5), std::pow(10.0, -0.5))),
             1e-12);
   const std::vector<double> first{1.0, 0.0};
   EXPECT_LT(rel_diff(metric::interpolate(Ms, first), Ms[0]), 1e-12);
@@ -345,8 +334,7 @@ TEST(Metric, AngleMatchesLiteralEqA5OnRandomInput) {
     const Vec2 du(g(rng), g(rng));
     const Vec2 dv(g(rng), g(rng));
     const double t = metric::angle(M, du, dv);
-    EXPECT_GE(t, 0.0);
-    EXPECT_LT(t, 2 * kPi);
+    EXPECT_TRUE(t >= 0.0 && t < 2 * kPi) << t;
     // acos loses √ε near 0 and π; compare with that tolerance.
     EXPECT_NEAR(t, angle_a5(M, du, dv), 1e-6);
     // The angles from du to dv and from dv to du add up to a full turn.
@@ -380,8 +368,7 @@ TEST(Metric, SurfaceMetricOfCylinder) {
     EXPECT_NEAR(Ma(0, 1), 0.0, 1e-8);
     // Constant M3D coupling x and z: M = [R²(a sin²u + b cos²u), −R d sin u; ·, c].
     const double a = 3.0, b = 5.0, c = 7.0, d = 1.5;
-    Mat3 M3;
-    M3 << a, 0, d, 0, b, 0, d, 0, c;
+    const Mat3 M3{{a, 0, d}, {0, b, 0}, {d, 0, c}};
     const Mat2 Mc = metric::surface_metric(M3, ru, rv);
     EXPECT_NEAR(Mc(0, 0), R * R * (a * std::sin(u) * std::sin(u) + b * std::cos(u) * std::cos(u)), 1e-12);
     EXPECT_NEAR(Mc(0, 1), -R * d * std::sin(u), 1e-12);
@@ -403,8 +390,7 @@ TEST(Metric, HValueEq1) {
 }
 
 TEST(Metric, VoigtOrderAndRoundTrip) {
-  Mat3 M;
-  M << 1, 4, 6, 4, 2, 5, 6, 5, 3;
+  const Mat3 M{{1, 4, 6}, {4, 2, 5}, {6, 5, 3}};
   const std::array<double, 6> c = metric::to_voigt(M);
   EXPECT_EQ(c, (std::array<double, 6>{1, 2, 3, 4, 5, 6}));  // xx yy zz xy yz xz
   EXPECT_EQ(metric::from_voigt(c), M);
