@@ -373,15 +373,11 @@ CompactionMaps Mesh::compact() {
 }
 
 double face_area_uv(const Mesh& m, FaceH f) {
+  // A fan from the first corner (relative coordinates: no cancellation far from the origin).
   const auto n = m.face_nodes(f);
-  const int k = m.face_size(f);
-  double a = 0.0;
-  for (int i = 0; i < k; ++i) {
-    const Vec2& p = m.uv(n[i]);
-    const Vec2& q = m.uv(n[(i + 1) % k]);
-    a += p.x() * q.y() - p.y() * q.x();
-  }
-  return 0.5 * a;
+  double a = signed_area(m.uv(n[0]), m.uv(n[1]), m.uv(n[2]));
+  if (m.face_size(f) == 4) a += signed_area(m.uv(n[0]), m.uv(n[2]), m.uv(n[3]));
+  return a;
 }
 
 bool is_face_valid_uv(const Mesh& m, FaceH f) {

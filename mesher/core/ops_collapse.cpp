@@ -15,18 +15,6 @@
 namespace aniquad {
 namespace {
 
-/// True when y is a corner of a face around a other than f0, f1.
-bool in_star(const Mesh& m, NodeH a, NodeH y, FaceH f0, FaceH f1) {
-  bool found = false;
-  ops_util::for_each_face_around(m, a, [&](FaceH f, HalfedgeH out) {
-    if (found || f == f0 || f == f1) return;
-    HalfedgeH g = out;
-    for (int i = 0; i < m.face_size(f); ++i, g = m.next(g))
-      if (m.to_node(g) == y) found = true;
-  });
-  return found;
-}
-
 /// Whether face f (around `moved` or `gone`) stays unfolded when `gone` becomes `moved` and
 /// `moved` sits at p.
 bool face_ok_after(const Mesh& m, FaceH f, NodeH gone, NodeH moved, const Vec2& p) {
@@ -52,17 +40,17 @@ OpStatus check_collapse(const Mesh& m, HalfedgeH h, const Vec2& new_uv) {
   if (!m.is_triangle(f0) || !m.is_triangle(f1)) return OpStatus::NotTriangles;
   const NodeH c = m.to_node(m.next(h));
   const NodeH d = m.to_node(m.next(o));
-  // Link condition, generalised to quads: the closed stars of a and b may share only c and d
-  // (and the two triangles); otherwise the collapse pinches the mesh or repeats a node in a face.
+  // Link condition: a and b may share no neighbour but c and d (else the collapse pinches
+  // the mesh or doubles an edge), and no face but f0, f1 (a quad with a, b opposite would
+  // repeat a node). Quads that merely share a corner with the other star are left to the
+  // fold check below.
   if (c == d) return OpStatus::LinkCondition;
   bool linked = false;
   ops_util::for_each_face_around(m, b, [&](FaceH f, HalfedgeH out) {
     if (linked || f == f0 || f == f1) return;
-    HalfedgeH g = out;
-    for (int i = 0; i < m.face_size(f) - 1; ++i, g = m.next(g)) {
-      const NodeH y = m.to_node(g);
-      if (y == a || (y != c && y != d && in_star(m, a, y, f0, f1))) linked = true;
-    }
+    const NodeH y = m.to_node(out);  // reaches every neighbour of b but a and c
+    if (y != a && y != c && y != d && m.find_halfedge(a, y).is_valid()) linked = true;
+    if (m.is_quad(f) && m.to_node(m.next(out)) == a) linked = true;  // the corner opposite b
   });
   if (linked) return OpStatus::LinkCondition;
   // No fold: every re-attached face around b, and every face around a when a moves.

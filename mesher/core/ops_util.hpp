@@ -22,8 +22,19 @@ namespace aniquad::ops_util {
   return e.idx >= 0 && e.idx < m.n_edges_allocated() && !m.is_deleted(e);
 }
 
+/// signed_area(a,b,c), evaluated from the lexicographically smallest corner, so that every
+/// rotation of the same triangle gives the same rounded value: a face's validity must not
+/// depend on which corner it happens to be stored from (a split undone by a collapse gives
+/// back the same triangles, starting elsewhere).
+[[nodiscard]] inline double area(const Vec2& a, const Vec2& b, const Vec2& c) {
+  auto less = [](const Vec2& p, const Vec2& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); };
+  if (less(b, a) && !less(c, b)) return signed_area(b, c, a);
+  if (less(c, a) && less(c, b)) return signed_area(c, a, b);
+  return signed_area(a, b, c);
+}
+
 /// A positive (CCW, non-degenerate) triangle.
-[[nodiscard]] inline bool tri_ok(const Vec2& a, const Vec2& b, const Vec2& c) { return signed_area(a, b, c) > 0.0; }
+[[nodiscard]] inline bool tri_ok(const Vec2& a, const Vec2& b, const Vec2& c) { return area(a, b, c) > 0.0; }
 
 /// A strictly convex CCW quad: every corner turns left.
 [[nodiscard]] inline bool quad_convex(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3) {
@@ -34,8 +45,7 @@ namespace aniquad::ops_util {
 /// one: one of its diagonals cuts it into two positive triangles (which then lie on opposite
 /// sides of that diagonal), and no corner is degenerate (a zero Jacobian there).
 [[nodiscard]] inline bool quad_simple(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3) {
-  if (signed_area(p3, p0, p1) == 0.0 || signed_area(p0, p1, p2) == 0.0 || signed_area(p1, p2, p3) == 0.0 ||
-      signed_area(p2, p3, p0) == 0.0)
+  if (area(p3, p0, p1) == 0.0 || area(p0, p1, p2) == 0.0 || area(p1, p2, p3) == 0.0 || area(p2, p3, p0) == 0.0)
     return false;
   return (tri_ok(p0, p1, p2) && tri_ok(p0, p2, p3)) || (tri_ok(p1, p2, p3) && tri_ok(p1, p3, p0));
 }

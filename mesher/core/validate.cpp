@@ -202,15 +202,17 @@ struct Checker {
       if (!face_good[f.idx]) return;
       const auto n = m.face_nodes(f);
       const int k = m.face_size(f);
-      const double area = face_area_uv(m, f);
-      bool ok = area > 0.0;
+      // The operations' own predicates (each implies a positive area), so that validate()
+      // and the checks agree even on nearly degenerate faces.
+      bool ok = false;
       if (k == 3) {
-        ok = ok && ops_util::tri_ok(m.uv(n[0]), m.uv(n[1]), m.uv(n[2]));
+        ok = ops_util::tri_ok(m.uv(n[0]), m.uv(n[1]), m.uv(n[2]));
       } else {
         const Vec2 &p0 = m.uv(n[0]), &p1 = m.uv(n[1]), &p2 = m.uv(n[2]), &p3 = m.uv(n[3]);
-        ok = ok && (strict_quads ? ops_util::quad_convex(p0, p1, p2, p3) : ops_util::quad_simple(p0, p1, p2, p3));
+        ok = strict_quads ? ops_util::quad_convex(p0, p1, p2, p3) : ops_util::quad_simple(p0, p1, p2, p3);
       }
       if (!ok) {
+        const double area = face_area_uv(m, f);
         std::ostringstream s;
         s << "face " << f.idx << " is inverted or folded in (u,v): area " << area;
         add(Invariant::Orientation, s.str());
