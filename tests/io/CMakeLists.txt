@@ -1,5 +1,5 @@
 aniquad_test(NAME io_tests
-             SOURCES io_fixtures.cpp test_roundtrip.cpp test_bad_files.cpp test_foreign.cpp test_quality_report.cpp
+             SOURCES io_fixtures.cpp test_roundtrip.cpp test_bad_files.cpp test_foreign.cpp test_quality_report.cpp test_pictures.cpp
              DEPS aniquad::io)
 
 # Two ranks writing one file collectively; its own main (MPI_Init, RUN_ALL_TESTS, MPI_Allreduce).
