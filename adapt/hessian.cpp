@@ -102,19 +102,43 @@ std::vector<Vec3> gradients_of(const FeMesh& m, const std::vector<double>& u) {
   return G;
 }
 
+// u ≈ a + bξ + cη + dξ² + eξη + fη² over the node patch of node i (whitened coordinates).
+PatchFit nodal_quadratic(const FeMesh& m, const MeshGraph& g, const std::vector<double>& u,
+                         std::size_t i, const HessianOptions& opt) {
+  const auto T = g.frame[i].T();
+  auto sample = [&](int rings, std::vector<Vec2>& xi, MatX& rhs) {
+    const std::vector<int> nodes = node_patch(m, g, static_cast<int>(i), rings);
+    rhs.resize(static_cast<Eigen::Index>(nodes.size()), 1);
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const auto j = static_cast<std::size_t>(nodes[k]);
+      xi.push_back(T.transpose() * (m.nodes[j] - m.nodes[i]));
+      rhs(static_cast<Eigen::Index>(k), 0) = u[j];
+    }
+  };
+  return fit_growing(g, static_cast<int>(i), 2, std::max(6, opt.min_points), opt, sample);
+}
+
 std::vector<Vec3> spr_gradient(const FeMesh& m, const MeshGraph& g, const std::vector<double>& u,
                                const HessianOptions& opt) {
   const std::vector<Vec3> G = gradients_of(m, u);
   std::vector<Vec3> out(m.n_nodes());
   for (std::size_t i = 0; i < m.n_nodes(); ++i) {
     const auto T = g.frame[i].T();
-    const Vec3& xi0 = m.nodes[i];
+    if (g.is_boundary[i]) {
+      // SPR is superconvergent on the symmetric patches of interior nodes only; on the
+      // one-sided patch of a boundary node it extrapolates the O(h) oscillation of the P1
+      // cell gradients, which method (b)'s second differentiation would turn into an O(1)
+      // error. There the gradient of the least-squares quadratic of the nodal values is O(h²).
+      const PatchFit f = nodal_quadratic(m, g, u, i, opt);
+      out[i] = T * (f.A.transpose() * Vec2(f.coef(1, 0), f.coef(2, 0)));
+      continue;
+    }
     auto sample = [&](int rings, std::vector<Vec2>& xi, MatX& rhs) {
       const std::vector<int> cells = cell_patch(m, g, static_cast<int>(i), rings);
       rhs.resize(static_cast<Eigen::Index>(cells.size()), 2);
       for (std::size_t k = 0; k < cells.size(); ++k) {
         const auto c = static_cast<std::size_t>(cells[k]);
-        xi.push_back(T.transpose() * (g.cell_centroid[c] - xi0));
+        xi.push_back(T.transpose() * (g.cell_centroid[c] - m.nodes[i]));
         rhs.row(static_cast<Eigen::Index>(k)) = (T.transpose() * G[c]).transpose();
       }
     };
@@ -129,20 +153,11 @@ std::vector<Mat3> quadratic_fit(const FeMesh& m, const MeshGraph& g, const std::
                                 const HessianOptions& opt) {
   std::vector<Mat3> H(m.n_nodes());
   for (std::size_t i = 0; i < m.n_nodes(); ++i) {
-    const auto T = g.frame[i].T();
-    auto sample = [&](int rings, std::vector<Vec2>& xi, MatX& rhs) {
-      const std::vector<int> nodes = node_patch(m, g, static_cast<int>(i), rings);
-      rhs.resize(static_cast<Eigen::Index>(nodes.size()), 1);
-      for (std::size_t k = 0; k < nodes.size(); ++k) {
-        const auto j = static_cast<std::size_t>(nodes[k]);
-        xi.push_back(T.transpose() * (m.nodes[j] - m.nodes[i]));
-        rhs(static_cast<Eigen::Index>(k), 0) = u[j];
-      }
-    };
-    const PatchFit f = fit_growing(g, static_cast<int>(i), 2, std::max(6, opt.min_points), opt, sample);
+    const PatchFit f = nodal_quadratic(m, g, u, i, opt);
     Mat2 Hw;
     Hw << 2.0 * f.coef(3, 0), f.coef(4, 0), f.coef(4, 0), 2.0 * f.coef(5, 0);
     const Mat2 Ht = f.A.transpose() * Hw * f.A;  // back from whitened coordinates
+    const auto T = g.frame[i].T();
     H[i] = T * Ht * T.transpose();
   }
   return H;

@@ -1,5 +1,6 @@
 #include "adapt/mesh_graph.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>

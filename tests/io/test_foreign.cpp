@@ -25,9 +25,17 @@ print(json.dumps({'types': [c.type for c in m.cells], 'n_points': len(m.points),
                   'point_data': sorted(m.point_data.keys()),
                   'metric_shape': list(m.point_data['metric'].shape),
                   'patch': m.cell_data['patch'][0].tolist()}))
+b = meshio.read('plate.background.xdmf')
+print(json.dumps({'types': [c.type for c in b.cells], 'tris': b.cells[0].data.tolist()}))
 )", out);
   ASSERT_EQ(rc, 0) << out;
-  const auto j = nlohmann::json::parse(out);
+  const auto nl = out.find('\n');
+  const auto j = nlohmann::json::parse(out.substr(0, nl));
+  const auto bg = nlohmann::json::parse(out.substr(nl + 1));
+  EXPECT_EQ(bg["types"], nlohmann::json::array({"triangle"}));
+  ASSERT_EQ(bg["tris"].size(), m.triangles.size());
+  EXPECT_EQ(bg["tris"][3].get<std::vector<std::int64_t>>(),
+            std::vector<std::int64_t>(m.triangles[3].begin(), m.triangles[3].end()));
   EXPECT_EQ(j["types"], nlohmann::json::array({"quad"}));
   ASSERT_EQ(j["n_points"], m.nodes.size());
   for (std::size_t i = 0; i < m.nodes.size(); ++i)
