@@ -16,6 +16,7 @@ struct Remesher {
   std::vector<Vec3> buf_x;
   std::vector<Mat2> buf_M;
   std::vector<int> stack;
+  std::uint32_t last_swap = 0;  // triangles stamped after this pass need a swap check
 
   void flush() {
     if (pending.empty()) return;
@@ -59,13 +60,13 @@ struct Remesher {
     return n;
   }
 
-  /// Swaps from a work stack seeded with every interior edge; a swap re-queues the four
-  /// outer edges of its quad.
+  /// Swaps from a work stack seeded with the interior edges of the triangles touched since
+  /// the last swap sweep; a swap re-queues the four outer edges of its quad.
   long swap_all() {
     ++s.pass;
     stack.clear();
     for (int t = 0; t < static_cast<int>(s.tv.size()); ++t) {
-      if (s.tdead[t]) continue;
+      if (s.tdead[t] || s.stamp[t] <= last_swap) continue;
       for (int k = 0; k < 3; ++k)
         if (s.tn[t][k] > 3 * t + k) stack.push_back(3 * t + k);
     }
@@ -92,6 +93,7 @@ struct Remesher {
       stack.push_back(3 * t2 + 2);
     }
     st.n_swap += n;
+    last_swap = s.pass;
     return n;
   }
 
@@ -120,6 +122,7 @@ struct Remesher {
   /// its neighbours along the current edges; accepted only if every triangle of the ball stays
   /// positive and the ball's minimum quality does not drop.
   long smooth_sweep() {
+    ++s.pass;
     long n = 0;
     const int nv = static_cast<int>(s.p.size());
     for (int v = 0; v < nv; ++v) {
@@ -147,6 +150,7 @@ struct Remesher {
         s.p[v] = p0;
       }
       if (s.p[v] != p0) {
+        for (int e : s.ball_buf) s.stamp[e / 3] = s.pass;
         pending.push_back(v);
         ++n;
       }
@@ -166,12 +170,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const RemeshOptions& opt) {
   Remesher r{s, eval, opt, Classification{NodeKind::Surface, patch_tag, 0.0}, {}, {}, {}, {}, {}, {}};
   auto t0 = std::chrono::steady_clock::now();
+  int n_sorted = s.n_live_tris;
   for (int it = 0; it < opt.max_refine_passes; ++it) {
+    if (s.n_live_tris > 4 * n_sorted + 1000) {  // keep neighbours close in memory as it grows
+      s.renumber();
+      n_sorted = s.n_live_tris;
+    }
     const long ns = r.split_pass();
     r.swap_all();
     ++r.st.n_passes;
     if (ns == 0) break;
   }
+  s.renumber();
+  r.last_swap = 0;  // stamps were permuted, not reset: every triangle counts as touched
   r.st.seconds_refine = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   for (int cycle = 0; cycle < opt.improve_cycles; ++cycle) {

@@ -1,6 +1,7 @@
 #include "mesher/background/tri_store.hpp"
 
 #include <cassert>
+#include <numeric>
 
 namespace aniquad::bg {
 
@@ -210,6 +211,82 @@ bool TriStore::collapse(int t, int i, int rm, double lmax) {
     for (int v : tv[T]) vtri[v] = T;
   }
   return true;
+}
+
+namespace {
+/// Interleaves the low 16 bits of x and y.
+std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
+  auto spread = [](std::uint32_t v) {
+    v &= 0xFFFF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<int>& new2old) {
+  std::vector<T> out;
+  out.reserve(new2old.size());
+  for (int o : new2old) out.push_back(v[static_cast<std::size_t>(o)]);
+  v.swap(out);
+}
+}  // namespace
+
+void TriStore::renumber() {
+  const int nv = static_cast<int>(p.size()), nt = static_cast<int>(tv.size());
+  Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+  for (int v = 0; v < nv; ++v)
+    if (!vdead[v]) { lo = lo.cwiseMin(p[v]); hi = hi.cwiseMax(p[v]); }
+  const Vec2 ext = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
+  auto code = [&](const Vec2& q) {
+    const Vec2 r = (q - lo).cwiseQuotient(ext) * 65535.0;
+    return morton(static_cast<std::uint32_t>(std::clamp(r.x(), 0.0, 65535.0)),
+                  static_cast<std::uint32_t>(std::clamp(r.y(), 0.0, 65535.0)));
+  };
+  std::vector<std::uint64_t> vkey;
+  vkey.reserve(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v)
+    if (!vdead[v]) vkey.push_back((static_cast<std::uint64_t>(code(p[v])) << 32) | static_cast<std::uint32_t>(v));
+  std::sort(vkey.begin(), vkey.end());
+  std::vector<int> v_new2old(vkey.size()), v_old2new(static_cast<std::size_t>(nv), -1);
+  for (std::size_t k = 0; k < vkey.size(); ++k) {
+    v_new2old[k] = static_cast<int>(vkey[k] & 0xFFFFFFFFU);
+    v_old2new[static_cast<std::size_t>(v_new2old[k])] = static_cast<int>(k);
+  }
+  std::vector<std::uint64_t> tkey;
+  tkey.reserve(static_cast<std::size_t>(n_live_tris));
+  for (int t = 0; t < nt; ++t)
+    if (!tdead[t]) tkey.push_back((static_cast<std::uint64_t>(code((p[tv[t][0]] + p[tv[t][1]] + p[tv[t][2]]) / 3.0)) << 32) |
+                                  static_cast<std::uint32_t>(t));
+  std::sort(tkey.begin(), tkey.end());
+  std::vector<int> t_new2old(tkey.size()), t_old2new(static_cast<std::size_t>(nt), -1);
+  for (std::size_t k = 0; k < tkey.size(); ++k) {
+    t_new2old[k] = static_cast<int>(tkey[k] & 0xFFFFFFFFU);
+    t_old2new[static_cast<std::size_t>(t_new2old[k])] = static_cast<int>(k);
+  }
+  permute(p, v_new2old);
+  permute(M, v_new2old);
+  permute(x, v_new2old);
+  permute(cls, v_new2old);
+  permute(fixed, v_new2old);
+  permute(vtri, v_new2old);
+  for (int& t : vtri) t = t >= 0 ? t_old2new[static_cast<std::size_t>(t)] : -1;
+  vdead.assign(v_new2old.size(), 0);
+  vmark.assign(v_new2old.size(), 0);
+  mark_counter = 0;
+  permute(tv, t_new2old);
+  permute(tn, t_new2old);
+  permute(stamp, t_new2old);
+  for (auto& tri : tv)
+    for (int& v : tri) v = v_old2new[static_cast<std::size_t>(v)];
+  for (auto& nb : tn)
+    for (int& h : nb) h = h >= 0 ? 3 * t_old2new[static_cast<std::size_t>(h / 3)] + h % 3 : -1;
+  tdead.assign(t_new2old.size(), 0);
+  free_tris.clear();
 }
 
 }  // namespace aniquad::bg

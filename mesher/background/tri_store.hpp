@@ -90,6 +90,10 @@ struct TriStore {
   /// the other end. Refused (returns false, nothing changed) on a link-condition failure, an
   /// inverted result, or a new edge longer than lmax. O(valence²).
   bool collapse(int t, int i, int rm, double lmax);
+  /// Renumbers live vertices and triangles along a Morton curve of (u,v) (ties on the old id)
+  /// and drops dead entities, so that neighbours sit close in memory. Invalidates every id.
+  /// O(N log N).
+  void renumber();
   [[nodiscard]] double edge_len(int t, int i) const {
     const int a = tv[t][nx3(i)], b = tv[t][pv3(i)];
     return mlen(p[a], p[b], M[a], M[b]);

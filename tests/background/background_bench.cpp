@@ -1,0 +1,139 @@
+// background_bench: the background triangulation of the reference cases (plate, wing, nozzle)
+// and the cylinder sweep c = 2^(-k/2), printed as a table. Not a test.
+//   background_bench [k_max=14] [k_min=0]   (k_min > 0: only the sweep k_min..k_max)
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "mesher/background/background.hpp"
+#include "mesher/cases/case.hpp"
+#include "mesher/core/quality.hpp"
+#include "mesher/core/validate.hpp"
+
+namespace {
+
+using namespace aniquad;
+
+double peak_rss_bytes() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) * 1024.0;
+}
+
+struct Row {
+  std::string name;
+  long nt = 0;
+  double cpu = 0;  // process CPU seconds of mesh_background (robust to a loaded machine)
+  double s_curves = 0, s_initial = 0, s_refine = 0, s_improve = 0, s_mesh = 0, s_total = 0;
+  double frac_in = 0;
+  double mean_len = 0;
+  double nt_unit = 0;  // metric area / (√3/4): the triangle count of an ideal unit mesh
+  long n_inverted = 0;
+  bool valid = true;
+  double aspect0 = NAN, aniso0 = NAN;  // cylinder: triangles touching θ = 0
+};
+
+Row run(const std::string& name, const Case& c) {
+  Row r;
+  r.name = name;
+  const std::clock_t c0 = std::clock();
+  const BackgroundResult res = mesh_background(c.model, *c.metric);
+  r.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  r.nt = res.n_triangles;
+  r.s_curves = res.seconds.curves;
+  r.s_initial = res.seconds.initial;
+  r.s_refine = res.seconds.refine;
+  r.s_improve = res.seconds.improve;
+  r.s_mesh = res.seconds.to_mesh;
+  r.s_total = res.seconds.total;
+  QualityOptions qo;
+  qo.keep_values = false;
+  QualityReport total;
+  double asum = 0, nsum = 0;
+  long na = 0;
+  for (const PatchMesh& pm : res.patches) {
+    combine(total, measure_quality(pm.mesh, qo));
+    pm.mesh.for_each_face([&](FaceH f) {
+      const auto v = pm.mesh.face_nodes(f);
+      const Mat2 M = (pm.mesh.metric(v[0]) + pm.mesh.metric(v[1]) + pm.mesh.metric(v[2])) / 3.0;
+      r.nt_unit += face_area_uv(pm.mesh, f) * std::sqrt(M.determinant()) / (std::sqrt(3.0) / 4.0);
+    });
+    r.valid = r.valid && validate(pm.mesh).ok();
+    if (c.name != "cylinder") continue;
+    pm.mesh.for_each_face([&](FaceH f) {
+      bool at0 = false;
+      for (NodeH n : pm.mesh.face_nodes(f))
+        if (n.is_valid() && std::abs(std::atan2(pm.mesh.xyz(n).y(), pm.mesh.xyz(n).x())) < 1e-9) at0 = true;
+      if (!at0) return;
+      const TriangleAspect ta = triangle_aspect(pm.mesh, f);
+      asum += ta.ratio;
+      nsum += ta.anisotropy;
+      ++na;
+    });
+  }
+  r.frac_in = total.fraction_length_in_sqrt2();
+  r.mean_len = total.length.mean();
+  r.n_inverted = total.n_inverted;
+  if (na > 0) {
+    r.aspect0 = asum / na;
+    r.aniso0 = nsum / na;
+  }
+  return r;
+}
+
+void print_header() {
+  std::printf("%-14s %9s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %4s %5s %8s %7s %7s\n", "case", "NT", "curves", "init",
+              "refine", "improve", "to_mesh", "total", "cpu", "NT_unit", "mean_l", "in√2", "inv", "valid", "cpu/MT", "asp@0", "M@0");
+}
+
+void print(const Row& r) {
+  std::printf("%-14s %9ld %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.0f %6.3f %6.3f %4ld %5s %8.2f %7.2f %7.2f\n", r.name.c_str(),
+              r.nt, r.s_curves, r.s_initial, r.s_refine, r.s_improve, r.s_mesh, r.s_total, r.cpu, r.nt_unit, r.mean_len, r.frac_in,
+              r.n_inverted, r.valid ? "yes" : "NO", r.cpu / (static_cast<double>(r.nt) * 1e-6), r.aspect0, r.aniso0);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const int k_max = argc > 1 ? std::atoi(argv[1]) : 14;
+    const int k_min = argc > 2 ? std::atoi(argv[2]) : 0;  // > 0: the sweep only, from k_min
+    print_header();
+    if (k_min == 0)
+      for (const char* name : {"plate", "wing", "nozzle"}) print(run(name, make_case(name)));
+    std::vector<double> lx, ly;
+    for (int k = k_min; k <= k_max; ++k) {
+      const double cval = std::pow(2.0, -0.5 * k);
+      const Row r = run("cylinder k=" + std::to_string(k), make_case("cylinder", {{"c", cval}}));
+      print(r);
+      if (r.nt >= 20000) {
+        lx.push_back(std::log(static_cast<double>(r.nt)));
+        ly.push_back(std::log(r.cpu));
+      }
+      if (k == k_max) std::printf("peak RSS %.0f MB, %.0f bytes per triangle of the largest case\n",
+                                  peak_rss_bytes() / 1e6, peak_rss_bytes() / static_cast<double>(r.nt));
+    }
+    if (lx.size() >= 2) {
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < lx.size(); ++i) { mx += lx[i]; my += ly[i]; }
+      mx /= static_cast<double>(lx.size());
+      my /= static_cast<double>(lx.size());
+      double sxy = 0, sxx = 0;
+      for (std::size_t i = 0; i < lx.size(); ++i) { sxy += (lx[i] - mx) * (ly[i] - my); sxx += (lx[i] - mx) * (lx[i] - mx); }
+      std::printf("fitted exponent k (cpu time ∝ NT^k, NT >= 20000, %zu sizes): %.3f\n", lx.size(), sxy / sxx);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
