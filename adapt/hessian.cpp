@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "adapt/adapt_error.hpp"
 
@@ -153,7 +154,12 @@ std::vector<Mat3> quadratic_fit(const FeMesh& m, const MeshGraph& g, const std::
                                 const HessianOptions& opt) {
   std::vector<Mat3> H(m.n_nodes());
   for (std::size_t i = 0; i < m.n_nodes(); ++i) {
-    const PatchFit f = nodal_quadratic(m, g, u, i, opt);
+    PatchFit f = nodal_quadratic(m, g, u, i, opt);
+    // Quadratic coefficients at round-off level of the data are noise (a linear field must
+    // give H = 0, not an arbitrary anisotropic tensor once normalised by lp_metric).
+    const double noise = 1e2 * std::numeric_limits<double>::epsilon() / f.rcond *
+                         f.coef.col(0).head<3>().cwiseAbs().sum();
+    if (f.coef.col(0).tail<3>().cwiseAbs().maxCoeff() <= noise) f.coef.col(0).tail<3>().setZero();
     Mat2 Hw;
     Hw << 2.0 * f.coef(3, 0), f.coef(4, 0), f.coef(4, 0), 2.0 * f.coef(5, 0);
     const Mat2 Ht = f.A.transpose() * Hw * f.A;  // back from whitened coordinates
