@@ -1,0 +1,148 @@
+// convert_to_quads: the driver of the SMT (§2.1 (ii)–(vi)).
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "mesher/smt/fallback.hpp"
+#include "mesher/smt/former.hpp"
+#include "mesher/smt/front.hpp"
+#include "mesher/smt/smoothing.hpp"
+#include "mesher/smt/smt.hpp"
+
+namespace aniquad {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Lengths of the boundary loops (the patch's outer boundary and holes).
+std::vector<int> boundary_loops(const Mesh& m, std::vector<NodeH>* first_nodes) {
+  std::vector<int> lens;
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(m.n_halfedges_allocated()), 0);
+  for (int i = 0; i < m.n_halfedges_allocated(); ++i) {
+    const HalfedgeH h(i);
+    if (seen[i] || m.is_deleted(h) || !m.is_boundary(h)) continue;
+    int n = 0;
+    HalfedgeH g = h;
+    do {
+      seen[g.idx] = 1;
+      ++n;
+      g = m.next(g);
+    } while (g != h && n <= m.n_halfedges_allocated());
+    lens.push_back(n);
+    if (first_nodes) first_nodes->push_back(m.from_node(h));
+  }
+  return lens;
+}
+
+// Re-queues the front segments at the nodes given (their keys changed).
+void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes) {
+  for (NodeH n : nodes) {
+    if (m.is_deleted(n) || m.is_isolated(n)) continue;
+    const HalfedgeH h0 = m.halfedge(n);
+    HalfedgeH g = h0;
+    do {
+      if (smt::is_segment(m, g)) q.push(g);
+      if (smt::is_segment(m, Mesh::opposite(g))) q.push(Mesh::opposite(g));
+      g = m.ccw_rotated(g);
+    } while (g != h0);
+  }
+}
+
+}  // namespace
+
+SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric* metric) {
+  SmtResult res;
+  const auto t0 = Clock::now();
+  {
+    std::vector<NodeH> first;
+    const std::vector<int> loops = boundary_loops(mesh, &first);
+    for (std::size_t i = 0; i < loops.size(); ++i)
+      if (loops[i] % 2 != 0) {
+        res.status = SmtStatus::InvalidInput;
+        res.message = "convert_to_quads: boundary loop " + std::to_string(i) + " (through node " +
+                      std::to_string(first[i].idx) + ") has " + std::to_string(loops[i]) +
+                      " segments; a full-quad conversion needs an even number";
+        res.n_quads = mesh.n_quads();
+        res.n_triangles_left = mesh.n_triangles();
+        return res;
+      }
+  }
+  smt::Ctx c{mesh, opt, metric, res.counts, {}, {}, {}};
+  smt::FrontQueue queue(mesh, opt);
+  for (int i = 0; i < mesh.n_halfedges_allocated(); ++i) {
+    const HalfedgeH h(i);
+    if (!smt::is_segment(mesh, h)) continue;
+    queue.set_level(h, 0);
+    queue.push(h);
+  }
+  std::vector<std::uint8_t> attempts(static_cast<std::size_t>(mesh.n_halfedges_allocated()), 0);
+  std::vector<NodeH> touched;
+  int split_budget = mesh.n_triangles() + 16;
+  std::size_t snap = 0;
+  std::vector<int> snaps = opt.snapshot_at;
+  std::sort(snaps.begin(), snaps.end());
+  for (HalfedgeH h = queue.pop(); h.is_valid(); h = queue.pop()) {
+    if (static_cast<std::size_t>(h.idx) >= attempts.size()) attempts.resize(2 * h.idx + 2, 0);
+    if (attempts[h.idx] >= opt.max_attempts) continue;
+    const int lv = std::max(queue.level(h), 0);
+    smt::FormKind kind;
+    const FaceH q = smt::form_quad(c, h, &kind, &split_budget);
+    if (!q.is_valid()) {
+      ++attempts[h.idx];
+      ++res.counts.failed_bases;
+      continue;
+    }
+    if (kind == smt::FormKind::Closing) ++res.counts.quads_closing;
+    else ++res.counts.quads_front;
+    touched.clear();
+    const auto qn = mesh.face_nodes(q);
+    touched.assign(qn.begin(), qn.end());
+    // New segments on the quad's sides belong to the next level (Fig. 17).
+    for (HalfedgeH g : mesh.face_halfedges(q)) {
+      const HalfedgeH o = Mesh::opposite(g);
+      if (smt::is_segment(mesh, o) && queue.level(o) < 0) queue.set_level(o, lv + 1);
+    }
+    if (opt.structural_enhancement) smt::enhance_around(c, q);
+    if (opt.seaming)
+      for (int i = 0; i < 4; ++i)
+        if (!mesh.is_deleted(qn[i]) && smt::is_front_node(mesh, qn[i])) {
+          const NodeH s = smt::seam_at(c, qn[i]);
+          if (s.is_valid()) touched.push_back(s);
+        }
+    FaceH qs = q;  // a seam re-creates the faces around it: find the quad again
+    if (mesh.is_deleted(qs)) {
+      const HalfedgeH e = mesh.is_deleted(qn[0]) || mesh.is_deleted(qn[1]) ? HalfedgeH()
+                                                                          : mesh.find_halfedge(qn[0], qn[1]);
+      qs = e.is_valid() && mesh.face(e).is_valid() && mesh.is_quad(mesh.face(e)) ? mesh.face(e) : FaceH();
+    }
+    if (opt.smoothing_passes > 0 && qs.is_valid()) smt::local_smoothing(c, qs, touched);
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    requeue_at(mesh, queue, touched);
+    if (opt.snapshot && snap < snaps.size() && mesh.n_quads() >= snaps[snap]) {
+      opt.snapshot(mesh, mesh.n_quads());
+      while (snap < snaps.size() && snaps[snap] <= mesh.n_quads()) ++snap;
+    }
+  }
+  res.seconds_front = since(t0);
+  const auto t1 = Clock::now();
+  if (opt.fallback && mesh.n_triangles() > 0) smt::finish_leftovers(c);
+  res.seconds_fallback = since(t1);
+  if (opt.post) {
+    const PostResult pr = post_process(mesh, PostOptions{}, metric);
+    res.seconds_post = pr.seconds;
+  }
+  res.n_quads = mesh.n_quads();
+  res.n_triangles_left = mesh.n_triangles();
+  if (res.n_triangles_left > 0) {
+    res.status = SmtStatus::Partial;
+    res.message = "convert_to_quads: " + std::to_string(res.n_triangles_left) + " triangles left, " +
+                  std::to_string(res.n_quads) + " quads formed";
+  } else {
+    res.message = "convert_to_quads: " + std::to_string(res.n_quads) + " quads";
+  }
+  return res;
+}
+
+}  // namespace aniquad

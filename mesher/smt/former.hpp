@@ -1,0 +1,29 @@
+#pragma once
+// Quadrilateral formation from a base segment (§3.4), the closing rules for small fronts and
+// the local structural enhancements (§3.5.1). Internal to mesher/smt.
+#include "mesher/smt/front.hpp"
+#include "mesher/smt/local_ops.hpp"
+
+namespace aniquad::smt {
+
+enum class FormKind : std::uint8_t { None, Front, Closing, Pairing };
+
+/// Forms one quad on the base segment h (a front segment): closing rules when h's loop has 4
+/// or 6 segments, else side edges (reused, chosen, swapped or divided), top edge recovery and
+/// merging; when that fails, the base triangle merged with a neighbour. Returns the quad or
+/// invalid (the mesh is then still valid; swaps or divisions may have been done).
+FaceH form_quad(Ctx& c, HalfedgeH h, FormKind* kind, int* split_budget);
+
+/// Frontal segment seaming (Fig. 10) at front node n when its frontal angle ≤ opt.seam_angle.
+/// Returns the surviving node or invalid.
+NodeH seam_at(Ctx& c, NodeH n);
+
+/// Fig. 9: swaps of triangles with an angle above opt.max_tri_angle and deletion of valence-3
+/// triangle nodes, around the quad.
+void enhance_around(Ctx& c, FaceH quad);
+
+/// The 6-segment closing rule: the diagonal giving the two best quads is recovered and both
+/// halves merged. Returns the number of quads formed (0, 1 or 2).
+int close_six(Ctx& c, HalfedgeH h, FaceH* first);
+
+}  // namespace aniquad::smt

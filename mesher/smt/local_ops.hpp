@@ -1,0 +1,90 @@
+#pragma once
+// The SMT's working context and its elementary operations (§2.2), written over
+// Mesh::replace_faces with the geometric checks the conversion needs (strict convexity in
+// (u,v), patch boundary fixed). Internal to mesher/smt.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/metric.hpp"
+#include "mesher/core/patch_metric.hpp"
+#include "mesher/smt/smt.hpp"
+
+namespace aniquad::smt {
+
+struct Ctx {
+  Mesh& m;
+  const SmtOptions& opt;
+  const PatchMetric* pm;
+  SmtCounts& cnt;
+  // scratch, reused to keep the inner loops allocation-free in the steady state
+  std::vector<FaceH> faces;
+  std::vector<std::vector<NodeH>> new_faces;
+  std::vector<std::array<NodeH, 2>> pairs;
+};
+
+[[nodiscard]] inline bool is_fixed(const Mesh& m, NodeH n) {
+  return m.cls(n).kind != NodeKind::Surface || m.is_boundary(n);
+}
+
+/// Metric length of a→b (the core's rule: mean of the two end metrics, eq. A4).
+[[nodiscard]] inline double mlen(const Mesh& m, NodeH a, NodeH b) {
+  return metric::length(m.uv(a), m.uv(b), m.metric(a), m.metric(b));
+}
+
+/// Metric angle at node o from o→a counter-clockwise to o→b, in M(o) (eq. A5).
+[[nodiscard]] inline double mangle(const Mesh& m, NodeH o, NodeH a, NodeH b) {
+  return metric::angle(m.metric(o), m.uv(a) - m.uv(o), m.uv(b) - m.uv(o));
+}
+
+/// Corners flatter than this (sine of the turn) count as not convex.
+inline constexpr double kMinTurnSine = 1e-9;
+
+/// Strictly convex polygon of k positions: every corner turns left, by more than kMinTurnSine.
+[[nodiscard]] bool is_convex(const Vec2* p, int k);
+
+/// Face f stays valid (positive triangle / strictly convex quad) when node n sits at p.
+[[nodiscard]] bool face_valid_with(const Mesh& m, FaceH f, NodeH n, const Vec2& p);
+/// Every face around n stays valid when n sits at p.
+[[nodiscard]] bool star_valid_with(const Mesh& m, NodeH n, const Vec2& p);
+
+/// Moves node n to p (no check), updating xyz and M: through the evaluator when given, else M
+/// kept and xyz moved by an affine fit of its neighbours.
+void move_node(Ctx& c, NodeH n, const Vec2& p);
+/// A new surface node at p with metric and xyz interpolated from the parents (or evaluated).
+NodeH new_node(Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k);
+
+/// Minimum metric angle of a triangle or quad (radians), measured at each corner in its metric.
+[[nodiscard]] double min_angle(const Mesh& m, FaceH f);
+
+// ---- swap (Fig. 2): edge between two triangles whose union is strictly convex ----
+[[nodiscard]] bool can_swap(const Mesh& m, EdgeH e);
+/// Returns the new edge.
+EdgeH do_swap(Ctx& c, EdgeH e);
+
+// ---- split (Fig. 4): interior edge between two triangles, at its midpoint ----
+[[nodiscard]] bool can_split(const Mesh& m, EdgeH e);
+NodeH do_split(Ctx& c, EdgeH e);
+
+// ---- collapse (Fig. 3): b = to_node(h) merged into a = from_node(h), a moved to p ----
+[[nodiscard]] bool can_collapse(const Mesh& m, HalfedgeH h, const Vec2& p);
+NodeH do_collapse(Ctx& c, HalfedgeH h, const Vec2& p);
+
+// ---- node deletion (Fig. 5a): interior node of valence 3 surrounded by triangles ----
+[[nodiscard]] bool can_delete_node3(const Mesh& m, NodeH n);
+void do_delete_node3(Ctx& c, NodeH n);
+
+// ---- edge recovery (Fig. 6): straight a–b by swaps of triangle–triangle edges ----
+/// Edges in `locked` (node pairs) are never swapped. On failure the swaps are undone.
+/// Returns the half-edge a→b or invalid.
+HalfedgeH recover(Ctx& c, NodeH a, NodeH b, const std::array<NodeH, 4>& locked, int* n_swaps);
+
+// ---- merge (Fig. 7d): the CCW loop n0→n1→n2→n3 encloses only triangles ----
+/// Collects the enclosed triangles into c.faces; false when the loop is not closed, encloses
+/// a quad or the boundary, more than max_tris triangles, or the quad is not strictly convex.
+[[nodiscard]] bool can_merge(Ctx& c, const std::array<NodeH, 4>& q, int max_tris);
+/// Applies the merge prepared by can_merge (c.faces). Returns the quad.
+FaceH do_merge(Ctx& c, const std::array<NodeH, 4>& q);
+
+}  // namespace aniquad::smt

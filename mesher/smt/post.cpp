@@ -1,0 +1,137 @@
+// post_process: the global post-processing of §3.6 — topological clean-up, then smoothing in
+// metric space that never inverts an element.
+#include <algorithm>
+#include <chrono>
+
+#include "mesher/smt/local_ops.hpp"
+#include "mesher/smt/smoothing.hpp"
+#include "mesher/smt/smt.hpp"
+
+namespace aniquad {
+namespace {
+
+using smt::Ctx;
+
+bool all_quads_around(const Mesh& m, NodeH n, int* valence) {
+  int k = 0;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    if (!m.is_quad(m.face(h))) return false;
+    ++k;
+    h = m.ccw_rotated(h);
+  } while (h != h0 && k < 64);
+  *valence = k;
+  return true;
+}
+
+//   a                a
+//  / \              / \.
+// x   n   y  ==>   x   y     a doublet: the interior node n of valence 2 and its two quads
+//  \ /  /           \ / .    become one quad (a, x, b, y). Inverse: none elementary.
+//   b                b
+bool remove_doublet(Ctx& c, NodeH n) {
+  Mesh& m = c.m;
+  int val = 0;
+  if (smt::is_fixed(m, n) || !all_quads_around(m, n, &val) || val != 2) return false;
+  const HalfedgeH h0 = m.halfedge(n), h1 = m.ccw_rotated(h0);
+  const FaceH q1 = m.face(h0), q2 = m.face(h1);
+  const auto n1 = m.face_nodes(q1);  // starts anywhere: rotate to n
+  int i = 0;
+  while (n1[i] != n) ++i;
+  const NodeH a = n1[(i + 1) % 4], x = n1[(i + 2) % 4], b = n1[(i + 3) % 4];
+  const auto n2 = m.face_nodes(q2);
+  int j = 0;
+  while (n2[j] != n) ++j;
+  if (n2[(j + 1) % 4] != b || n2[(j + 3) % 4] != a) return false;
+  const NodeH y = n2[(j + 2) % 4];
+  const std::array<Vec2, 4> p{m.uv(a), m.uv(x), m.uv(b), m.uv(y)};
+  if (x == y || !smt::is_convex(p.data(), 4)) return false;
+  const std::array<FaceH, 2> old{q1, q2};
+  c.new_faces.assign(1, {a, x, b, y});
+  m.replace_faces(old, c.new_faces);
+  return true;
+}
+
+// A quad (p, r, s, t) with p and s interior of valence 3 (all quads): p and s merge at the
+// quad's centre, the quad disappears (the "diamond" / 3-3 pattern).
+bool collapse_diamond(Ctx& c, FaceH q) {
+  Mesh& m = c.m;
+  const auto ns = m.face_nodes(q);
+  for (int i = 0; i < 2; ++i) {
+    const NodeH p = ns[i], s = ns[i + 2];
+    int vp = 0, vs = 0;
+    if (smt::is_fixed(m, p) || smt::is_fixed(m, s)) continue;
+    if (!all_quads_around(m, p, &vp) || !all_quads_around(m, s, &vs) || vp != 3 || vs != 3) continue;
+    std::vector<FaceH> region;
+    for (NodeH n : {p, s}) {
+      const HalfedgeH h0 = m.halfedge(n);
+      HalfedgeH h = h0;
+      do {
+        if (std::find(region.begin(), region.end(), m.face(h)) == region.end()) region.push_back(m.face(h));
+        h = m.ccw_rotated(h);
+      } while (h != h0);
+    }
+    if (region.size() != 5) continue;  // another face holds both p and s
+    const Vec2 mid = 0.5 * (m.uv(p) + m.uv(s));
+    c.new_faces.clear();
+    bool ok = true;
+    for (FaceH f : region) {
+      if (f == q) continue;
+      const auto fn = m.face_nodes(f);
+      std::vector<NodeH> v(fn.begin(), fn.end());
+      std::array<Vec2, 4> pos;
+      for (int k = 0; k < 4; ++k) {
+        if (v[k] == s) v[k] = p;
+        pos[k] = v[k] == p ? mid : m.uv(v[k]);
+      }
+      ok = ok && smt::is_convex(pos.data(), 4);
+      c.new_faces.push_back(std::move(v));
+    }
+    if (!ok) continue;
+    m.replace_faces(region, c.new_faces);
+    smt::move_node(c, p, mid);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* metric) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PostResult res;
+  SmtOptions so;
+  SmtCounts cnt;
+  Ctx c{mesh, so, metric, cnt, {}, {}, {}};
+  if (opt.remove_doublets) {
+    // Removing a doublet can make a neighbour one: sweep until none is left.
+    for (bool again = true; again;) {
+      again = false;
+      for (int i = 0; i < mesh.n_nodes_allocated(); ++i)
+        if (!mesh.is_deleted(NodeH(i)) && !mesh.is_isolated(NodeH(i)) && remove_doublet(c, NodeH(i)))
+          ++res.doublets, again = true;
+    }
+  }
+  if (opt.collapse_diamonds) {
+    const int nf = mesh.n_faces_allocated();  // faces created by a collapse are not revisited
+    for (int i = 0; i < nf; ++i)
+      if (!mesh.is_deleted(FaceH(i)) && mesh.is_quad(FaceH(i)) && collapse_diamond(c, FaceH(i))) ++res.diamonds;
+  }
+  for (int pass = 0; pass < opt.smoothing_passes; ++pass)
+    for (int i = 0; i < mesh.n_nodes_allocated(); ++i) {
+      const NodeH n(i);
+      if (mesh.is_deleted(n) || mesh.is_isolated(n) || smt::is_fixed(mesh, n)) continue;
+      const Vec2 p = smt::area_target(mesh, n);
+      if (p.allFinite() && smt::star_valid_with(mesh, n, p)) {
+        smt::move_node(c, n, p);
+        ++res.moves;
+      } else {
+        ++res.rejected_moves;
+      }
+    }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace aniquad

@@ -1,0 +1,115 @@
+#pragma once
+// The anisotropic systemic merging technique (the paper's §2.1 steps (ii)–(vi), §3.2–3.6):
+// converts the triangles of one patch into quads, measuring every length and angle in the
+// node metrics (eqs. A4, A5), then cleans up and smooths the all-quad mesh.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/patch_metric.hpp"
+
+namespace aniquad {
+
+/// How the base segment of the next quad is chosen (§3.3).
+enum class BaseSelection : std::uint8_t {
+  HValue,  ///< smallest score log(H) + w·(angle deviation), eq. 1 (Fig. 16)
+  Level,   ///< smallest front level first (a boundary layer of quads first, Fig. 17), then as HValue
+};
+
+struct SmtOptions {
+  BaseSelection selection = BaseSelection::HValue;
+  /// θrect: the ideal frontal angle of a base segment's ends (radians, §3.3).
+  double theta_rect = 1.5707963267948966;
+  /// Weight of the frontal-angle deviation (radians / (π/2)) against log(H) in the base key.
+  double angle_weight = 1.0;
+  /// An adjacent front segment is reused as side edge when the frontal angle at that end is
+  /// below this (radians; Q-Morph's 3π/4).
+  double reuse_angle = 2.356194490192345;
+  /// A side edge whose metric angle with the base deviates more than this from 90° is
+  /// improved by one swap when the swap helps (radians).
+  double side_swap_tol = 0.436;
+  /// Frontal segment seaming (§3.5.1 (2)) at frontal angles ≤ this (radians, the paper's 30°)…
+  double seam_angle = 0.5235987755982988;
+  /// …when the two segments' metric lengths differ by at most this ratio (otherwise a
+  /// transition seam would be needed; those are not attempted, the front just goes on).
+  double seam_length_ratio = 2.5;
+  /// Structural enhancement (Fig. 9): a triangle next to the new quad with a metric angle above
+  /// this is swapped when the swap raises its minimum angle (radians).
+  double max_tri_angle = 2.6179938779914944;
+  bool structural_enhancement = true;
+  bool seaming = true;
+  /// Local smoothing after each quad (§3.5.2): passes of the paper's order (i)–(iv).
+  int smoothing_passes = 3;
+  double omega = 0.5;  ///< eq. 4 weight
+  /// Most triangles one merge may swallow (a larger enclosed region means the top edge went
+  /// astray; the base segment is then tried otherwise).
+  int max_enclosed_triangles = 16;
+  /// Attempts per base segment before it is left for the fallback.
+  int max_attempts = 2;
+  /// Guaranteed fallback for the triangles the front leaves (see fallback.hpp).
+  bool fallback = true;
+  /// Run post_process() with default options after the conversion.
+  bool post = true;
+  /// Called with the mesh after the n-th quad for every n listed (Fig. 16 pictures).
+  std::vector<int> snapshot_at;
+  std::function<void(const Mesh&, int n_quads)> snapshot;
+};
+
+enum class SmtStatus : std::uint8_t { Done, Partial, InvalidInput };
+
+/// Counts of every operation done (for reports and tests).
+struct SmtCounts {
+  int quads_front = 0;      ///< quads formed by the merging front (§3.4)
+  int quads_closing = 0;    ///< quads formed by the 4/6-segment closing rules
+  int quads_pairing = 0;    ///< quads from adjacent leftover triangle pairs (fallback)
+  int fallback_rings = 0;   ///< star-polygon ring quadrangulations (fallback)
+  int fallback_moves = 0;   ///< triangle moves along dual paths (fallback)
+  int swaps = 0;
+  int splits = 0;           ///< side-edge divisions (even-front condition)
+  int recoveries = 0;       ///< top edges recovered by swaps
+  int seams = 0;
+  int node_deletions = 0;
+  int enhancement_swaps = 0;
+  int failed_bases = 0;     ///< base segment attempts that formed no quad
+  int smooth_floating = 0, smooth_row = 0, smooth_area = 0, smooth_rejected = 0;
+};
+
+struct SmtResult {
+  SmtStatus status = SmtStatus::Done;
+  std::string message;
+  int n_quads = 0;
+  int n_triangles_left = 0;
+  SmtCounts counts;
+  double seconds_front = 0.0;     ///< steps (ii)–(v)
+  double seconds_fallback = 0.0;
+  double seconds_post = 0.0;      ///< step (vi)
+};
+
+/// Converts every triangle of the mesh into quads. The patch boundary (nodes and edges) is
+/// never changed. Preconditions: a valid mesh (validate()), faces CCW in (u,v), boundary nodes
+/// classified Curve/Vertex. Odd boundary loops are refused (InvalidInput, the mesh untouched).
+/// metric: evaluates xyz and M where nodes move or are created; when null, new nodes take the
+/// log-Euclidean mean of their parents' metrics and moved nodes keep theirs, xyz follows an
+/// affine fit of the neighbourhood. Deterministic. O(NQ log NQ).
+SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt = {}, const PatchMetric* metric = nullptr);
+
+struct PostOptions {
+  bool remove_doublets = true;   ///< valence-2 interior nodes: their two quads become one
+  bool collapse_diamonds = true; ///< quads with two opposite valence-3 interior nodes
+  int smoothing_passes = 5;      ///< global metric-space smoothing, never inverting
+};
+
+struct PostResult {
+  int doublets = 0;
+  int diamonds = 0;
+  int moves = 0;
+  int rejected_moves = 0;
+  double seconds = 0.0;
+};
+
+/// Global post-processing (§3.6) of a mixed or all-quad mesh: topological clean-up, then
+/// smoothing in metric space. Boundary nodes never move; no element is ever inverted.
+PostResult post_process(Mesh& mesh, const PostOptions& opt = {}, const PatchMetric* metric = nullptr);
+
+}  // namespace aniquad

@@ -1,0 +1,122 @@
+// smt_bench: robustness over seeded random cases and a size sweep of the SMT.
+//   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose]
+// Prints: all-quad %, inverted, failures over the random family; then for the graded
+// (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
+// exponent k of t ∝ NQ^k, peak RSS per quad, and quality figures (mesher/core/quality.hpp).
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "mesher/core/quality.hpp"
+#include "mesher/core/validate.hpp"
+#include "mesher/smt/smt.hpp"
+#include "tests/support/random_trimesh_gmsh.hpp"
+
+using namespace aniquad;
+
+namespace {
+
+long peak_rss_kb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss;
+}
+
+void print_quality(const Mesh& m) {
+  QualityOptions qo;
+  qo.keep_values = false;
+  const QualityReport q = measure_quality(m, qo);
+  std::printf("    quality: inverted %lld, lengths in [1/√2,√2] %.1f%%, in [0.5,2] %.1f%%, angles min/mean/max "
+              "%.1f/%.1f/%.1f°, quads all angles in [45,135] %.1f%%, [60,120] %.1f%%, irregular interior %.1f%%\n",
+              static_cast<long long>(q.n_inverted), 100.0 * q.n_length_in_sqrt2 / std::max<double>(1, q.n_edges),
+              100.0 * q.n_length_in_2 / std::max<double>(1, q.n_edges), q.angle.min, q.angle.mean(), q.angle.max,
+              100.0 * q.n_quads_45_135 / std::max<double>(1, q.n_quads),
+              100.0 * q.n_quads_60_120 / std::max<double>(1, q.n_quads),
+              100.0 * q.n_irregular_interior / std::max<double>(1, q.n_interior_nodes));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int n_random = 2000;
+  int max_quads = 1000000;
+  bool verbose = false;
+  SmtOptions opt;
+  std::vector<std::string> pos;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--level")) opt.selection = BaseSelection::Level;
+    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else pos.emplace_back(argv[i]);
+  }
+  if (!pos.empty()) n_random = std::atoi(pos[0].c_str());
+  if (pos.size() > 1) max_quads = std::atoi(pos[1].c_str());
+
+  int all_quad = 0, inverted = 0, failures = 0, invalid = 0;
+  long total_quads = 0;
+  SmtCounts sum;
+  for (int s = 1; s <= n_random; ++s) {
+    Mesh m = test::random_trimesh(static_cast<std::uint64_t>(s), test::random_tri_family(static_cast<std::uint64_t>(s)));
+    const SmtResult r = convert_to_quads(m, opt);
+    int inv = 0;
+    m.for_each_face([&](FaceH f) { inv += is_face_valid_uv(m, f) ? 0 : 1; });
+    const ValidationReport vr = validate(m);
+    const bool ok_valid = vr.ok();
+    inverted += inv;
+    invalid += ok_valid ? 0 : 1;
+    total_quads += m.n_quads();
+    if (r.status == SmtStatus::Done && m.n_triangles() == 0) ++all_quad;
+    else ++failures;
+    sum.quads_front += r.counts.quads_front;
+    sum.quads_closing += r.counts.quads_closing;
+    sum.quads_pairing += r.counts.quads_pairing;
+    sum.fallback_rings += r.counts.fallback_rings;
+    sum.fallback_moves += r.counts.fallback_moves;
+    sum.seams += r.counts.seams;
+    sum.splits += r.counts.splits;
+    if (verbose && (r.status != SmtStatus::Done || inv || !ok_valid))
+      std::printf("  seed %d: %s, inverted %d, valid %d %s\n", s, r.message.c_str(), inv, ok_valid ? 1 : 0,
+                  vr.summary().substr(0, 300).c_str());
+  }
+  std::printf("random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, failures %d, quads %ld\n", n_random,
+              100.0 * all_quad / std::max(1, n_random), inverted, invalid, failures, total_quads);
+  std::printf("  quads by front %d, closing %d, pairing %d; fallback rings %d (in %.2f%% of quads), moves %d; "
+              "seams %d, divisions %d\n",
+              sum.quads_front, sum.quads_closing, sum.quads_pairing, sum.fallback_rings,
+              100.0 * sum.fallback_rings / std::max<double>(1, static_cast<double>(total_quads)), sum.fallback_moves,
+              sum.seams, sum.splits);
+
+  std::printf("size sweep (graded anisotropic triangulations, local smoothing on):\n");
+  std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback", "RSS B/quad");
+  std::vector<double> lx, ly;
+  for (int target = 1000; target <= max_quads; target *= 4) {
+    Mesh m = test::graded_trimesh(1, target);
+    const int nt = m.n_triangles();
+    const long rss0 = peak_rss_kb();
+    const auto t0 = std::chrono::steady_clock::now();
+    const SmtResult r = convert_to_quads(m, opt);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const long rss1 = peak_rss_kb();
+    std::printf("  %10d %10d %10.3f %12.0f %10d %12.0f  (front %.3f s, fallback %.3f s, post %.3f s) %s\n", nt,
+                r.n_quads, sec, r.n_quads / sec, r.counts.fallback_rings,
+                1024.0 * static_cast<double>(rss1 - rss0) / std::max(1, r.n_quads), r.seconds_front,
+                r.seconds_fallback, r.seconds_post, r.status == SmtStatus::Done ? "" : r.message.c_str());
+    lx.push_back(std::log(r.n_quads));
+    ly.push_back(std::log(sec));
+    if (target == 4000 || target * 4 > max_quads) print_quality(m);
+  }
+  if (lx.size() >= 2) {
+    const std::size_t n = lx.size();
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < n; ++i) mx += lx[i] / n, my += ly[i] / n;
+    double sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < n; ++i) sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+    std::printf("  fitted exponent k (t ∝ NQ^k): %.3f\n", sxy / sxx);
+  }
+  return failures == 0 && inverted == 0 && invalid == 0 ? 0 : 1;
+}

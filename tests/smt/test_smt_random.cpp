@@ -1,0 +1,71 @@
+// Property tests: seeded random even-boundary triangulations convert to valid all-quad meshes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
+
+#include "mesher/core/validate.hpp"
+#include "mesher/smt/smt.hpp"
+#include "tests/smt/smt_test_util.hpp"
+#include "tests/support/random_trimesh_gmsh.hpp"
+
+namespace aniquad {
+namespace {
+
+void check_case(std::uint64_t seed, const SmtOptions& opt) {
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  Mesh m = test::random_trimesh(seed, test::random_tri_family(seed));
+  const auto before = test::boundary_signature(m);
+  const SmtResult r = convert_to_quads(m, opt);
+  EXPECT_EQ(r.status, SmtStatus::Done) << r.message;
+  EXPECT_EQ(m.n_triangles(), 0);
+  EXPECT_GT(m.n_quads(), 0);
+  int inverted = 0;
+  m.for_each_face([&](FaceH f) { inverted += is_face_valid_uv(m, f) ? 0 : 1; });
+  EXPECT_EQ(inverted, 0);
+  const auto rep = validate(m);
+  EXPECT_TRUE(rep.ok()) << rep.summary();
+  EXPECT_EQ(test::boundary_signature(m), before);
+}
+
+TEST(SmtRandom, AllQuadValidBoundaryKept) {
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) check_case(seed, {});
+}
+
+TEST(SmtRandom, LevelOptionAllQuad) {
+  SmtOptions o;
+  o.selection = BaseSelection::Level;
+  for (std::uint64_t seed = 1000; seed < 1100; ++seed) check_case(seed, o);
+}
+
+TEST(SmtRandom, Deterministic) {
+  for (std::uint64_t seed = 7; seed < 27; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Mesh a = test::random_trimesh(seed, test::random_tri_family(seed));
+    Mesh b = test::random_trimesh(seed, test::random_tri_family(seed));
+    convert_to_quads(a);
+    convert_to_quads(b);
+    EXPECT_EQ(test::mesh_signature(a), test::mesh_signature(b));
+  }
+}
+
+TEST(SmtRandom, OddBoundaryRefusedUntouched) {
+  // Three triangles around a node of an odd (5-segment) boundary.
+  std::vector<NodeData> nd(6);
+  const double xs[6][2] = {{0, 0}, {1, 0}, {1.3, 0.8}, {0.5, 1.3}, {-0.3, 0.8}, {0.5, 0.5}};
+  for (int i = 0; i < 6; ++i) {
+    nd[i].uv = Vec2(xs[i][0], xs[i][1]);
+    nd[i].cls = i < 5 ? Classification{NodeKind::Curve, 1, 0.0} : Classification{};
+  }
+  const std::vector<std::vector<int>> f{{0, 1, 5}, {1, 2, 5}, {2, 3, 5}, {3, 4, 5}, {4, 0, 5}};
+  Mesh m = Mesh::from_index_faces(nd, f);
+  const SmtResult r = convert_to_quads(m);
+  EXPECT_EQ(r.status, SmtStatus::InvalidInput);
+  EXPECT_NE(r.message.find("has 5 segments"), std::string::npos) << r.message;
+  EXPECT_EQ(m.n_triangles(), 5);
+  EXPECT_EQ(m.n_quads(), 0);
+}
+
+}  // namespace
+}  // namespace aniquad
