@@ -74,6 +74,67 @@ struct SizeCallbackGuard {
   }
 };
 
+/// Reads the mesh of the scratch model: loop points first (the input values), then Gmsh's
+/// interior nodes; triangles made counter-clockwise.
+UvTriangulation read_mesh(const std::vector<std::vector<Vec2>>& loops, const std::vector<int>& point_tags) {
+  UvTriangulation out;
+  std::unordered_map<std::size_t, int> node2index;
+  std::size_t k = 0;
+  for (const auto& loop : loops)
+    for (const Vec2& p : loop) {
+      std::vector<std::size_t> tags;
+      std::vector<double> xyz, par;
+      gmsh::model::mesh::getNodes(tags, xyz, par, 0, point_tags[k], false, false);
+      if (tags.size() != 1) throw std::string("point " + std::to_string(k) + " has no mesh node");
+      node2index.emplace(tags[0], static_cast<int>(out.points.size()));
+      out.points.push_back(p);
+      ++k;
+    }
+  out.n_boundary = static_cast<int>(out.points.size());
+  std::vector<std::size_t> tags;
+  std::vector<double> xyz, par;
+  gmsh::model::mesh::getNodes(tags, xyz, par, 1, -1, false, false);
+  if (!tags.empty()) throw std::string(std::to_string(tags.size()) + " nodes inside boundary segments");
+  gmsh::model::mesh::getNodes(tags, xyz, par, 2, -1, false, false);
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    node2index.emplace(tags[i], static_cast<int>(out.points.size()));
+    out.points.emplace_back(xyz[3 * i], xyz[3 * i + 1]);
+  }
+  std::vector<std::size_t> elem_tags, elem_nodes;
+  gmsh::model::mesh::getElementsByType(2, elem_tags, elem_nodes, -1);
+  double area = 0.0;
+  for (std::size_t e = 0; e < elem_tags.size(); ++e) {
+    std::array<int, 3> t{};
+    for (std::size_t j = 0; j < 3; ++j) t[j] = node2index.at(elem_nodes[3 * e + j]);
+    const Vec2 a = out.points[static_cast<std::size_t>(t[1])] - out.points[static_cast<std::size_t>(t[0])];
+    const Vec2 b = out.points[static_cast<std::size_t>(t[2])] - out.points[static_cast<std::size_t>(t[0])];
+    area += a.x() * b.y() - a.y() * b.x();
+    out.triangles.push_back(t);
+  }
+  // Gmsh orients a plane surface's elements by its own normal, which may be −z.
+  if (area < 0.0)
+    for (auto& t : out.triangles) std::swap(t[1], t[2]);
+  return out;
+}
+
+/// Gmsh 4.8's Frontal-Delaunay silently stops early when the boundary segments are much
+/// longer than the target size (e.g. spacing 0.1, size 0.02: 126 triangles instead of
+/// ~5800, no error logged). Detect it: the number of equilateral triangles of the target size
+/// that fit in each triangle, summed, must not exceed the triangle count by much.
+bool is_too_coarse(const UvTriangulation& t, const std::function<double(const Vec2&)>& size) {
+  if (t.triangles.empty()) return true;
+  double expected = 0.0;
+  for (const auto& tri : t.triangles) {
+    const Vec2& a = t.points[static_cast<std::size_t>(tri[0])];
+    const Vec2& b = t.points[static_cast<std::size_t>(tri[1])];
+    const Vec2& c = t.points[static_cast<std::size_t>(tri[2])];
+    const double h = size((a + b + c) / 3.0);
+    const double area = 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+    expected += area / (0.25 * std::sqrt(3.0) * h * h);
+  }
+  return expected > 3.0 * static_cast<double>(t.triangles.size());
+}
+
 }  // namespace
 
 UvTriangulation triangulate_uv(const std::vector<std::vector<Vec2>>& loops,
@@ -109,49 +170,19 @@ UvTriangulation triangulate_uv(const std::vector<std::vector<Vec2>>& loops,
       }
       return h;
     });
-    gmsh::model::mesh::generate(2);
   });
-  if (!callback_error.empty()) throw GmshError("triangulate_uv: size callback failed: " + callback_error);
-
   UvTriangulation out;
-  std::unordered_map<std::size_t, int> node2index;
-  guarded("triangulate_uv: reading the mesh", [&] {
-    std::size_t k = 0;
-    for (const auto& loop : loops)
-      for (const Vec2& p : loop) {
-        std::vector<std::size_t> tags;
-        std::vector<double> xyz, par;
-        gmsh::model::mesh::getNodes(tags, xyz, par, 0, point_tags[k], false, false);
-        if (tags.size() != 1) throw std::string("point " + std::to_string(k) + " has no mesh node");
-        node2index.emplace(tags[0], static_cast<int>(out.points.size()));
-        out.points.push_back(p);
-        ++k;
-      }
-    out.n_boundary = static_cast<int>(out.points.size());
-    std::vector<std::size_t> tags;
-    std::vector<double> xyz, par;
-    gmsh::model::mesh::getNodes(tags, xyz, par, 1, -1, false, false);
-    if (!tags.empty()) throw std::string(std::to_string(tags.size()) + " nodes inside boundary segments");
-    gmsh::model::mesh::getNodes(tags, xyz, par, 2, -1, false, false);
-    for (std::size_t i = 0; i < tags.size(); ++i) {
-      node2index.emplace(tags[i], static_cast<int>(out.points.size()));
-      out.points.emplace_back(xyz[3 * i], xyz[3 * i + 1]);
-    }
-    std::vector<std::size_t> elem_tags, elem_nodes;
-    gmsh::model::mesh::getElementsByType(2, elem_tags, elem_nodes, -1);
-    double area = 0.0;
-    for (std::size_t e = 0; e < elem_tags.size(); ++e) {
-      std::array<int, 3> t{};
-      for (int j = 0; j < 3; ++j) t[static_cast<std::size_t>(j)] = node2index.at(elem_nodes[3 * e + static_cast<std::size_t>(j)]);
-      const Vec2 a = out.points[static_cast<std::size_t>(t[1])] - out.points[static_cast<std::size_t>(t[0])];
-      const Vec2 b = out.points[static_cast<std::size_t>(t[2])] - out.points[static_cast<std::size_t>(t[0])];
-      area += a.x() * b.y() - a.y() * b.x();
-      out.triangles.push_back(t);
-    }
-    // Gmsh orients a plane surface's elements by its own normal, which may be −z.
-    if (area < 0.0)
-      for (auto& t : out.triangles) std::swap(t[1], t[2]);
-  });
+  for (int algorithm : {6, 5}) {  // Frontal-Delaunay, else plain Delaunay (see is_too_coarse)
+    guarded("triangulate_uv: meshing (algorithm " + std::to_string(algorithm) + ")", [&] {
+      gmsh::option::setNumber("Mesh.Algorithm", algorithm);
+      gmsh::model::mesh::clear();
+      gmsh::model::mesh::generate(2);
+    });
+    if (!callback_error.empty()) throw GmshError("triangulate_uv: size callback failed: " + callback_error);
+    out = guarded("triangulate_uv: reading the mesh", [&] { return read_mesh(loops, point_tags); });
+    out.algorithm = algorithm;
+    if (!is_too_coarse(out, size)) break;
+  }
   return out;
 }
 

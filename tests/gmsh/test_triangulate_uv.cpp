@@ -82,6 +82,7 @@ TEST(TriangulateUv, SquareUniformSize) {
   const std::vector<std::vector<Vec2>> loops{rectangle(1.0, 1.0, 10, 10)};
   const UvTriangulation t = triangulate_uv(loops, [](const Vec2&) { return 0.1; });
   expect_valid(t, loops);
+  EXPECT_EQ(t.algorithm, 6);
   EXPECT_GT(t.points.size(), 100u);
   EXPECT_LT(t.points.size(), 200u);
 }
@@ -109,6 +110,18 @@ TEST(TriangulateUv, RectangleWithHoleStronglyGraded) {
   ASSERT_GT(n_left, 0);
   ASSERT_GT(n_right, 0);
   EXPECT_LT(left / n_left * 5.0, right / n_right);
+}
+
+TEST(TriangulateUv, CoarseBoundaryFineSizeFallsBackToDelaunay) {
+  GmshSession session;
+  // Boundary spacing 0.125, target size 0.025: Gmsh 4.8's Frontal-Delaunay stops after a few
+  // hundred triangles; the result must still follow the size (about 2/(0.433 h²) ≈ 3700).
+  const std::vector<std::vector<Vec2>> loops{rectangle(1.0, 1.0, 8, 8)};
+  const UvTriangulation t = triangulate_uv(loops, [](const Vec2&) { return 0.025; });
+  expect_valid(t, loops);
+  EXPECT_GT(t.triangles.size(), 2500u);
+  EXPECT_LT(t.triangles.size(), 6000u);
+  RecordProperty("algorithm", t.algorithm);  // 5 with Gmsh 4.8.4: the fallback was needed
 }
 
 TEST(TriangulateUv, LeavesNoModelBehind) {
