@@ -66,8 +66,10 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
   if (f.k <= 2 || f.ang[f.k - 1] < c.opt.reuse_angle) return reuse;
   int best = -1;
   double bs = 1e300;
+  // Fan edges ending on the front would pinch it: they score a penalty, so that an interior
+  // end is preferred and divisions stay rare.
   for (int i = 1; i < f.k - 1; ++i) {
-    const double s = side_score(m, o, f.node[i], f.ang[i]);
+    const double s = side_score(m, o, f.node[i], f.ang[i]) + (is_front_node(m, f.node[i]) ? 0.6 : 0.0);
     if (s < bs) bs = s, best = i;
   }
   NodeH x = f.node[best];
@@ -88,8 +90,12 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
     }
   }
   if (is_front_node(m, x)) {
+    // Division (the even-front rule) only of an edge long enough to halve (metric length ≥
+    // opt.min_divide_length); otherwise the adjacent segment when the corner allows it.
     const HalfedgeH e = m.find_halfedge(o, x);
-    if (*split_budget <= 0 || !e.is_valid() || !can_split(m, Mesh::edge(e))) return {};
+    const bool long_enough = e.is_valid() && mlen(m, o, x) >= c.opt.min_divide_length;
+    if (!long_enough && f.ang[f.k - 1] < std::numbers::pi) return reuse;
+    if (*split_budget <= 0 || !long_enough || !can_split(m, Mesh::edge(e))) return {};
     --*split_budget;
     x = do_split(c, Mesh::edge(e));
   }

@@ -143,6 +143,30 @@ RoleInfo node_role(const Mesh& m, NodeH n) {
   return r;
 }
 
+double star_quality(const Mesh& m, NodeH n, const Vec2& p) {
+  // The smallest corner sine over the faces around n with n at p, all in the metric at n
+  // (one M^(1/2) for the whole star keeps it cheap).
+  const Mat2 S = metric::sqrt(m.metric(n));
+  double q = 1.0;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const FaceH f = m.face(h);
+    if (f.is_valid()) {
+      const auto ns = m.face_nodes(f);
+      const int k = m.face_size(f);
+      std::array<Vec2, 4> t;
+      for (int i = 0; i < k; ++i) t[i] = S * (ns[i] == n ? p : m.uv(ns[i]));
+      for (int i = 0; i < k; ++i) {
+        const Vec2 a = t[(i + 1) % k] - t[i], b = t[(i + k - 1) % k] - t[i];
+        q = std::min(q, cross(a, b) / std::max(a.norm() * b.norm(), 1e-300));
+      }
+    }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  return q;
+}
+
 bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   Mesh& m = c.m;
   const RoleInfo r = node_role(m, n);
@@ -156,12 +180,19 @@ bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
     as = NodeRole::Other;
     p = area_target(m, n);
   }
-  if (as != NodeRole::Other && !(p.allFinite() && star_valid_with(m, n, p))) {
+  // A move must keep every element valid and, when opt.guarded_smoothing, must not lower the
+  // worst corner of the star (in the metric): otherwise the area-weighted move is tried, then
+  // the node stays (§3.5.2 (4)).
+  const double q0 = c.opt.guarded_smoothing ? star_quality(m, n, m.uv(n)) : -2.0;
+  auto good = [&](const Vec2& x) {
+    return x.allFinite() && star_valid_with(m, n, x) && (q0 < -1.0 || star_quality(m, n, x) >= q0);
+  };
+  if (as != NodeRole::Other && !good(p)) {
     ++c.cnt.smooth_rejected;
     as = NodeRole::Other;
     p = area_target(m, n);
   }
-  if (!p.allFinite() || !star_valid_with(m, n, p)) {
+  if (!good(p)) {
     ++c.cnt.smooth_rejected;
     return false;
   }
@@ -199,7 +230,9 @@ void local_smoothing(Ctx& c, FaceH quad, std::vector<NodeH>& moved) {
         if (qrole[i] == want && smooth_node(c, qn[i], want)) moved.push_back(qn[i]);
     for (NodeRole want : order)  // (ii), (iii), (iv): the neighbours
       for (int i = 0; i < k; ++i)
-        if (nrole[i] == want && smooth_node(c, nb[i], want)) moved.push_back(nb[i]);
+        if (nrole[i] == want && (want != NodeRole::Other || c.opt.smooth_neighbours) &&
+            smooth_node(c, nb[i], want))
+          moved.push_back(nb[i]);
   }
 }
 

@@ -29,6 +29,9 @@ struct SmtOptions {
   /// A side edge whose metric angle with the base deviates more than this from 90° is
   /// improved by one swap when the swap helps (radians).
   double side_swap_tol = 0.436;
+  /// A side edge ending on the front is divided (to keep the front's loops even) only when
+  /// its metric length is at least this; shorter ones make the base try the adjacent segment.
+  double min_divide_length = 1.3;
   /// Frontal segment seaming (§3.5.1 (2)) at frontal angles ≤ this (radians, the paper's 30°)…
   double seam_angle = 0.5235987755982988;
   /// …when the two segments' metric lengths differ by at most this ratio (otherwise a
@@ -39,9 +42,16 @@ struct SmtOptions {
   double max_tri_angle = 2.6179938779914944;
   bool structural_enhancement = true;
   bool seaming = true;
-  /// Local smoothing after each quad (§3.5.2): passes of the paper's order (i)–(iv).
-  int smoothing_passes = 3;
+  /// Local smoothing after each quad (§3.5.2): passes of the paper's order (i)–(iv). The paper
+  /// uses 3 passes with step (iv); on our graded anisotropic sweep 1 pass without (iv) keeps
+  /// 99.7% of the metric lengths in [1/√2, √2] against 77% for 3 passes with (iv) (smt_bench).
+  int smoothing_passes = 1;
   double omega = 0.5;  ///< eq. 4 weight
+  /// A smoothing move is kept only when it does not lower the smallest metric corner sine of
+  /// the node's elements (beyond the paper, which only undoes inverting moves).
+  bool guarded_smoothing = true;
+  /// Step (iv): area-weighted smoothing of the other neighbours of the new quad.
+  bool smooth_neighbours = false;
   /// Most triangles one merge may swallow (a larger enclosed region means the top edge went
   /// astray; the base segment is then tried otherwise).
   int max_enclosed_triangles = 16;

@@ -1,5 +1,6 @@
 // smt_bench: robustness over seeded random cases and a size sweep of the SMT.
-//   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose]
+//   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose] [--passes N] [--nopost]
+//             [--unguarded]
 // Prints: all-quad %, inverted, failures over the random family; then for the graded
 // (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
 // exponent k of t ∝ NQ^k, peak RSS per quad, and quality figures (mesher/core/quality.hpp).
@@ -52,6 +53,11 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--level")) opt.selection = BaseSelection::Level;
     else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc) opt.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--nopost")) opt.post = false;
+    else if (!std::strcmp(argv[i], "--unguarded")) opt.guarded_smoothing = false;
+    else if (!std::strcmp(argv[i], "--no-neighbours")) opt.smooth_neighbours = false;
+    else if (!std::strcmp(argv[i], "--no-enhance")) opt.structural_enhancement = false, opt.seaming = false;
     else pos.emplace_back(argv[i]);
   }
   if (!pos.empty()) n_random = std::atoi(pos[0].c_str());
