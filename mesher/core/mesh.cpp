@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cassert>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -208,57 +207,55 @@ void Mesh::repair_node_halfedge(NodeH n) {
 
 std::vector<FaceH> Mesh::replace_faces(std::span<const FaceH> old_faces,
                                        std::span<const std::vector<NodeH>> new_faces) {
-  // Half-edges of the region, both directions, by (from, to).
-  std::map<std::uint64_t, HalfedgeH> local;
-  std::vector<NodeH> region_nodes;
-  std::vector<std::uint8_t> had_face_both;  // per local edge: both sides were old faces
+  // The region's half-edges, both directions, keyed by (from, to) and sorted for lookup; the
+  // edges the new faces create are appended after them (few: searched linearly). Scratch
+  // vectors are members so that local operations do not allocate once warmed up.
+  auto& local = scratch_he_;
+  auto& touched = scratch_nodes_;
+  local.clear();
+  touched.clear();
   for (FaceH f : old_faces) {
     assert(!is_deleted(f));
-    for (HalfedgeH h : face_halfedges(f)) {
-      local.emplace(key(from_node(h), to_node(h)), h);
-      local.emplace(key(to_node(h), from_node(h)), opposite(h));
-      region_nodes.push_back(from_node(h));
+    HalfedgeH h = face_he_[f.idx];
+    for (int i = 0; i < face_size_[f.idx]; ++i, h = he_next_[h.idx]) {
+      const NodeH a = from_node(h), b = to_node(h);
+      local.push_back({key(a, b), h});
+      local.push_back({key(b, a), opposite(h)});
+      touched.push_back(a);
     }
   }
-  // Which local edges were interior to the region (both sides in old_faces)?
-  std::vector<HalfedgeH> local_edges;
-  for (const auto& [k, h] : local) {
-    (void)k;
-    if ((h.idx & 1) == 0) local_edges.push_back(h);
-  }
-  std::vector<FaceH> olds(old_faces.begin(), old_faces.end());
-  std::sort(olds.begin(), olds.end());
-  auto in_old = [&](FaceH f) { return f.is_valid() && std::binary_search(olds.begin(), olds.end(), f); };
-  std::vector<std::uint8_t> interior(local_edges.size());
-  for (std::size_t i = 0; i < local_edges.size(); ++i) {
-    const HalfedgeH h = local_edges[i];
-    interior[i] = static_cast<std::uint8_t>(in_old(face(h)) && in_old(face(opposite(h))));
-  }
+  std::sort(local.begin(), local.end(), [](const LocalHe& x, const LocalHe& y) { return x.key < y.key; });
+  local.erase(std::unique(local.begin(), local.end(), [](const LocalHe& x, const LocalHe& y) { return x.key == y.key; }),
+              local.end());
+  const auto n_old = static_cast<std::ptrdiff_t>(local.size());
+  auto find = [&](std::uint64_t k) -> HalfedgeH {
+    const auto end = local.begin() + n_old;
+    const auto it = std::lower_bound(local.begin(), end, k, [](const LocalHe& x, std::uint64_t v) { return x.key < v; });
+    if (it != end && it->key == k) return it->h;
+    for (auto j = end; j != local.end(); ++j)
+      if (j->key == k) return j->h;
+    return {};
+  };
   for (FaceH f : old_faces) {
-    for (HalfedgeH h : face_halfedges(f)) he_face_[h.idx] = FaceH();
+    HalfedgeH h = face_he_[f.idx];
+    for (int i = 0; i < face_size_[f.idx]; ++i, h = he_next_[h.idx]) he_face_[h.idx] = FaceH();
     face_deleted_[f.idx] = 1;
     --n_live_faces_;
     if (face_size_[f.idx] == 3) --n_live_tris_;
   }
   std::vector<FaceH> created;
   created.reserve(new_faces.size());
-  std::vector<NodeH> touched = region_nodes;
   for (const auto& nf : new_faces) {
     assert(nf.size() == 3 || nf.size() == 4);
     std::array<HalfedgeH, 4> hs{};
     for (std::size_t i = 0; i < nf.size(); ++i) {
       const NodeH a = nf[i];
       const NodeH b = nf[(i + 1) % nf.size()];
-      auto it = local.find(key(a, b));
-      HalfedgeH h;
-      if (it != local.end()) {
-        h = it->second;
-      } else {
+      HalfedgeH h = find(key(a, b));
+      if (!h.is_valid()) {
         h = new_edge(a, b);
-        local.emplace(key(a, b), h);
-        local.emplace(key(b, a), opposite(h));
-        local_edges.push_back(h);
-        interior.push_back(1);
+        local.push_back({key(a, b), h});
+        local.push_back({key(b, a), opposite(h)});
       }
       assert(!he_face_[h.idx].is_valid());
       hs[i] = h;
@@ -273,40 +270,30 @@ std::vector<FaceH> Mesh::replace_faces(std::span<const FaceH> old_faces,
     link_face(f, std::span(hs.data(), nf.size()));
     created.push_back(f);
   }
-  // Interior edges no new face uses are deleted.
-  for (std::size_t i = 0; i < local_edges.size(); ++i) {
-    const HalfedgeH h = local_edges[i];
-    if (edge_deleted_[h.idx >> 1]) continue;
-    if (!he_face_[h.idx].is_valid() && !he_face_[h.idx ^ 1].is_valid()) {
-      assert(interior[i]);
-      edge_deleted_[h.idx >> 1] = 1;
+  // Edges of the region no face uses any more (interior ones, by the precondition) go.
+  for (const LocalHe& x : local) {
+    const int e = x.h.idx >> 1;
+    if ((x.h.idx & 1) || edge_deleted_[e]) continue;
+    if (!he_face_[x.h.idx].is_valid() && !he_face_[x.h.idx ^ 1].is_valid()) {
+      edge_deleted_[e] = 1;
       --n_live_edges_;
     }
   }
-  // Give every touched node a live outgoing half-edge, a boundary one if it has one;
-  // nodes left with none are interior nodes the new faces dropped: delete them.
+  // Give every touched node a live outgoing half-edge, a boundary one if it has one; nodes
+  // left with none are interior nodes the new faces dropped: delete them.
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-  std::vector<HalfedgeH> any_out(touched.size());
-  for (const auto& [k, h] : local) {
-    if (edge_deleted_[h.idx >> 1]) continue;
-    const NodeH a = from_node(h);
-    auto it = std::lower_bound(touched.begin(), touched.end(), a);
-    if (it != touched.end() && *it == a) {
-      auto& slot = any_out[static_cast<std::size_t>(it - touched.begin())];
-      if (!slot.is_valid() || h < slot) slot = h;
-    }
-    (void)k;
-  }
-  for (std::size_t i = 0; i < touched.size(); ++i) {
-    const NodeH n = touched[i];
+  for (const NodeH n : touched) {
     const HalfedgeH cur = node_he_[n.idx];
     if (cur.is_valid() && !is_deleted(cur)) {
       repair_node_halfedge(n);
       continue;
     }
-    if (any_out[i].is_valid()) {
-      node_he_[n.idx] = any_out[i];
+    HalfedgeH best;  // the smallest live one: deterministic
+    for (const LocalHe& x : local)
+      if (!edge_deleted_[x.h.idx >> 1] && from_node(x.h) == n && (!best.is_valid() || x.h < best)) best = x.h;
+    if (best.is_valid()) {
+      node_he_[n.idx] = best;
       repair_node_halfedge(n);
     } else if (!node_deleted_[n.idx]) {
       node_deleted_[n.idx] = 1;

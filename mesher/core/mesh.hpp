@@ -185,6 +185,14 @@ class Mesh {
   int n_live_edges_ = 0;
   int n_live_faces_ = 0;
   int n_live_tris_ = 0;
+
+  // scratch of replace_faces, kept so that local operations do not allocate once warmed up
+  struct LocalHe {
+    std::uint64_t key;
+    HalfedgeH h;
+  };
+  std::vector<LocalHe> scratch_he_;
+  std::vector<NodeH> scratch_nodes_;
 };
 
 /// Signed area of triangle (a,b,c) in the plane (positive when CCW).

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mesher/core/ops_util.hpp"
+#include "mesher/core/validate.hpp"
 
 namespace aniquad {
 
@@ -31,6 +32,13 @@ const char* to_string(OpStatus s) {
 namespace ops_util {
 void refuse(const char* op, const std::string& what, OpStatus s) {
   throw std::logic_error(std::string(op) + ": " + what + " refused by its check (" + to_string(s) + ")");
+}
+
+void paranoid_check([[maybe_unused]] const Mesh& m, [[maybe_unused]] const char* op) {
+#ifdef ANIQUAD_PARANOID
+  const ValidationReport rep = validate(m, {.check_orientation = true, .check_classification = false, .strict_quads = false});
+  if (!rep.ok()) throw std::logic_error(std::string(op) + " left an invalid mesh:\n" + rep.summary());
+#endif
 }
 }  // namespace ops_util
 

@@ -86,6 +86,7 @@ NodeH apply_collapse(Mesh& m, HalfedgeH h, const Vec2& new_uv) {
   });
   m.set_uv(a, new_uv);
   m.replace_faces(old, nf);
+  ops_util::paranoid_check(m, "apply_collapse");
   return a;
 }
 

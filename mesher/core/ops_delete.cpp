@@ -102,7 +102,9 @@ std::vector<FaceH> apply_delete_node(Mesh& m, NodeH n) {
     nf.push_back({r.p[i], r.p[i + 1], r.p[(i + 2) % 4]});
     nf.push_back({r.p[i], r.p[(i + 2) % 4], r.p[(i + 3) % 4]});
   }
-  return m.replace_faces(std::span<const FaceH>(r.f, static_cast<std::size_t>(r.k)), nf);
+  std::vector<FaceH> created = m.replace_faces(std::span<const FaceH>(r.f, static_cast<std::size_t>(r.k)), nf);
+  ops_util::paranoid_check(m, "apply_delete_node");
+  return created;
 }
 
 }  // namespace aniquad

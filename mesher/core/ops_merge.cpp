@@ -103,7 +103,9 @@ FaceH apply_merge_quad(Mesh& m, const std::array<NodeH, 4>& loop) {
                      s);
   const Region r = enclosed(m, loop);
   const std::vector<std::vector<NodeH>> nf{{loop[0], loop[1], loop[2], loop[3]}};
-  return m.replace_faces(r.faces, nf).front();
+  const FaceH f = m.replace_faces(r.faces, nf).front();
+  ops_util::paranoid_check(m, "apply_merge_quad");
+  return f;
 }
 
 }  // namespace aniquad

@@ -56,6 +56,7 @@ EdgeH apply_swap(Mesh& m, EdgeH e) {
   const FaceH old[2] = {q.f0, q.f1};
   const std::vector<std::vector<NodeH>> nf{{q.c, q.a, q.d}, {q.d, q.b, q.c}};
   m.replace_faces(old, nf);
+  ops_util::paranoid_check(m, "apply_swap");
   return Mesh::edge(m.find_halfedge(q.c, q.d));
 }
 
@@ -78,6 +79,7 @@ NodeH apply_split(Mesh& m, EdgeH e, const NodeData& d) {
   const FaceH old[2] = {q.f0, q.f1};
   const std::vector<std::vector<NodeH>> nf{{q.a, p, q.c}, {p, q.b, q.c}, {q.b, p, q.d}, {p, q.a, q.d}};
   m.replace_faces(old, nf);
+  ops_util::paranoid_check(m, "apply_split");
   return p;
 }
 

@@ -78,4 +78,9 @@ void for_each_face_around(const Mesh& m, NodeH n, Fn&& fn) {
 /// The throw behind every apply_…: applying a refused operation would corrupt the mesh.
 [[noreturn]] void refuse(const char* op, const std::string& what, OpStatus s);
 
+/// Paranoid mode (-DANIQUAD_PARANOID=ON): validates the whole mesh (topology, orientation with
+/// simple quads allowed) after every apply_… and throws std::logic_error naming the operation.
+/// A no-op otherwise.
+void paranoid_check(const Mesh& m, const char* op);
+
 }  // namespace aniquad::ops_util
