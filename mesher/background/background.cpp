@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 
@@ -34,9 +35,35 @@ Mesh to_mesh(const bg::TriStore& s) {
   return Mesh::from_index_faces(std::move(nodes), faces);
 }
 
+/// Consecutive curve uses of a loop must meet in (u,v): the end of one is the start of the next.
+void check_closed(const CadModel& model, const PatchInfo& patch, const std::vector<CurveUse>& loop,
+                  const std::string& what) {
+  const double tol = 1e-7 * std::max(1.0, (patch.uv_max - patch.uv_min).norm());
+  auto end_uv = [&](const CurveUse& u, bool at_end) {
+    const CurveInfo& ci = model.curve(u.curve);
+    const auto [t0, t1] = ci.geom->range();
+    return ci.geom->uv_on(patch.tag, (u.forward == at_end) ? t1 : t0, u.which);
+  };
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const CurveUse& a = loop[k];
+    const CurveUse& b = loop[(k + 1) % loop.size()];
+    const Vec2 pa = end_uv(a, true), pb = end_uv(b, false);
+    Vec2 gap = pa - pb;
+    // A closed curve's far end may come back wrapped by a period: that node is never used.
+    const Vec2 period = patch.uv_max - patch.uv_min;
+    if (patch.periodic_u && period.x() > 0) gap.x() -= period.x() * std::round(gap.x() / period.x());
+    if (patch.periodic_v && period.y() > 0) gap.y() -= period.y() * std::round(gap.y() / period.y());
+    if (gap.norm() > tol)
+      throw std::runtime_error(what + ": loop not closed in (u,v) between curve " + std::to_string(a.curve) +
+                               " and curve " + std::to_string(b.curve) + " (gap " + std::to_string(gap.norm()) + ")");
+  }
+}
+
 }  // namespace
 
-CurveSet discretise_curves(const CadModel& model, const MetricField& field, const BackgroundOptions& opt) {
+CurveSet discretise_curves(const CadModel& model, const MetricField& field, const BackgroundOptions& opt,
+                           BackgroundSeconds* seconds) {
+  const auto t_start = Clock::now();
   CurveSet out;
   const std::size_t C = model.curves.size();
   std::map<int, int> col_of;
@@ -74,6 +101,7 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     pb.patch_curves.push_back(odd);
     pb.patch_odd.push_back(segs % 2 == 1);
   }
+  const auto t_parity = Clock::now();
   if (opt.solve_parity) {
     const ParityResult pr = solve_parity(pb, opt.parity);
     for (int c : pr.add) {
@@ -86,6 +114,7 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
       out.warnings.push_back("parity: null space of dimension " + std::to_string(pr.null_dim) +
                              " too big to enumerate, greedy solution (cost " + std::to_string(pr.cost) + ")");
   }
+  const double s_parity = since(t_parity);
   // A loop needs 3 segments at least; two more on its longest curve keep every parity.
   for (const PatchInfo& p : model.patches)
     for (const auto& loop : p.loops) {
@@ -104,6 +133,10 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     }
   for (std::size_t c = 0; c < C; ++c)
     out.curves.push_back({model.curves[c].tag, equal_length_params(tables[c], n[c]), tables[c].length()});
+  if (seconds != nullptr) {
+    seconds->parity += s_parity;
+    seconds->curves += since(t_start) - s_parity;
+  }
   return out;
 }
 
@@ -145,6 +178,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
         ids.push_back(s.add_vertex(uv, M, xyz, cls, true));
       }
     }
+    check_closed(model, patch, loop, what);
     loops.push_back(std::move(ids));
   }
   bg::triangulate_loops(s, loops, what);
@@ -173,9 +207,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
 BackgroundResult mesh_background(const CadModel& model, const MetricField& field, const BackgroundOptions& opt) {
   BackgroundResult res;
   const auto t_all = Clock::now();
-  auto t0 = Clock::now();
-  res.curves = discretise_curves(model, field, opt);
-  res.seconds.curves = since(t0);  // includes the (small) parity solve
+  res.curves = discretise_curves(model, field, opt, &res.seconds);
   res.warnings = res.curves.warnings;
   for (const PatchInfo& p : model.patches) {
     Mesh m = mesh_patch(model, p.tag, res.curves, field, opt, &res.remesh, &res.seconds);

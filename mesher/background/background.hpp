@@ -28,7 +28,7 @@ struct PatchMesh {
 };
 
 struct BackgroundSeconds {
-  double curves = 0.0;   ///< metric lengths and node placement
+  double curves = 0.0;   ///< metric lengths and node placement (parity excluded)
   double parity = 0.0;
   double initial = 0.0;  ///< boundary-only triangulations
   double refine = 0.0;   ///< remesher: split phase
@@ -57,8 +57,9 @@ struct BackgroundResult {
 
 /// Discretises every curve of the model from the metric and solves the global parity.
 /// Throws std::runtime_error naming the patch when one cannot be made even.
+/// `seconds` (optional) receives the curve and parity times.
 [[nodiscard]] CurveSet discretise_curves(const CadModel& model, const MetricField& field,
-                                         const BackgroundOptions& opt = {});
+                                         const BackgroundOptions& opt = {}, BackgroundSeconds* seconds = nullptr);
 
 /// The metric-conforming triangulation of one patch whose curves are discretised in `curves`.
 /// Boundary nodes: NodeKind::Vertex (point tag) at curve ends, NodeKind::Curve (tag, t)

@@ -32,7 +32,7 @@ struct Row {
   std::string name;
   long nt = 0;
   double cpu = 0;  // process CPU seconds of mesh_background (robust to a loaded machine)
-  double s_curves = 0, s_initial = 0, s_refine = 0, s_improve = 0, s_mesh = 0, s_total = 0;
+  double s_curves = 0, s_parity = 0, s_initial = 0, s_refine = 0, s_improve = 0, s_mesh = 0, s_total = 0;
   double frac_in = 0;
   double mean_len = 0;
   double nt_unit = 0;  // metric area / (√3/4): the triangle count of an ideal unit mesh
@@ -49,6 +49,7 @@ Row run(const std::string& name, const Case& c) {
   r.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   r.nt = res.n_triangles;
   r.s_curves = res.seconds.curves;
+  r.s_parity = res.seconds.parity;
   r.s_initial = res.seconds.initial;
   r.s_refine = res.seconds.refine;
   r.s_improve = res.seconds.improve;
@@ -90,13 +91,13 @@ Row run(const std::string& name, const Case& c) {
 }
 
 void print_header() {
-  std::printf("%-14s %9s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %4s %5s %8s %7s %7s\n", "case", "NT", "curves", "init",
+  std::printf("%-14s %9s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %4s %5s %8s %7s %7s\n", "case", "NT", "curves", "parity", "init",
               "refine", "improve", "to_mesh", "total", "cpu", "NT_unit", "mean_l", "in√2", "inv", "valid", "cpu/MT", "asp@0", "M@0");
 }
 
 void print(const Row& r) {
-  std::printf("%-14s %9ld %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.0f %6.3f %6.3f %4ld %5s %8.2f %7.2f %7.2f\n", r.name.c_str(),
-              r.nt, r.s_curves, r.s_initial, r.s_refine, r.s_improve, r.s_mesh, r.s_total, r.cpu, r.nt_unit, r.mean_len, r.frac_in,
+  std::printf("%-14s %9ld %7.3f %7.4f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.0f %6.3f %6.3f %4ld %5s %8.2f %7.2f %7.2f\n", r.name.c_str(),
+              r.nt, r.s_curves, r.s_parity, r.s_initial, r.s_refine, r.s_improve, r.s_mesh, r.s_total, r.cpu, r.nt_unit, r.mean_len, r.frac_in,
               r.n_inverted, r.valid ? "yes" : "NO", r.cpu / (static_cast<double>(r.nt) * 1e-6), r.aspect0, r.aniso0);
   std::fflush(stdout);
 }
