@@ -42,7 +42,8 @@ Params merged(const std::string& name, const Params& overrides) {
     if (it == p.end()) {
       std::vector<std::string> keys;
       for (const auto& kv : p) keys.push_back(kv.first);
-      throw std::invalid_argument("case '" + name + "': unknown parameter '" + key + "' (valid: " + join(keys) + ")");
+      throw std::invalid_argument("case '" + name + "': unknown parameter '" + key +
+                                  "' (valid: " + join(keys) + ")");
     }
     if (!(value > 0.0) || !std::isfinite(value))
       throw std::invalid_argument("case '" + name + "': parameter '" + key + "' = " + std::to_string(value) +
@@ -54,9 +55,13 @@ Params merged(const std::string& name, const Params& overrides) {
 
 }  // namespace
 
-std::vector<std::string> case_names() { return {"cylinder", "nozzle", "plate", "wing"}; }
+std::vector<std::string> case_names() {
+  return {"cylinder", "nozzle", "plate", "wing"};
+}
 
-std::map<std::string, double> case_parameters(const std::string& name) { return defaults(name); }
+std::map<std::string, double> case_parameters(const std::string& name) {
+  return defaults(name);
+}
 
 Case make_case(const std::string& name, const std::map<std::string, double>& overrides) {
   Case c;
@@ -65,16 +70,18 @@ Case make_case(const std::string& name, const std::map<std::string, double>& ove
   const Params& p = c.params;
   if (name == "plate") {
     if (p.at("h0") >= p.at("h_max"))
-      throw std::invalid_argument("case 'plate': h0 = " + std::to_string(p.at("h0")) + " must be below h_max = " +
-                                  std::to_string(p.at("h_max")));
+      throw std::invalid_argument("case 'plate': h0 = " + std::to_string(p.at("h0")) +
+                                  " must be below h_max = " + std::to_string(p.at("h_max")));
     c.model = cases::plate_geometry();
-    c.metric = std::make_shared<cases::PlateMetric>(cases::PlateParams{p.at("h_max"), p.at("h0"), p.at("s"), p.at("scale")});
+    c.metric = std::make_shared<cases::PlateMetric>(
+        cases::PlateParams{p.at("h_max"), p.at("h0"), p.at("s"), p.at("scale")});
   } else if (name == "wing") {
     if (p.at("h0") >= p.at("h"))
-      throw std::invalid_argument("case 'wing': h0 = " + std::to_string(p.at("h0")) + " must be below h = " +
-                                  std::to_string(p.at("h")));
+      throw std::invalid_argument("case 'wing': h0 = " + std::to_string(p.at("h0")) +
+                                  " must be below h = " + std::to_string(p.at("h")));
     c.model = cases::wing_geometry();
-    c.metric = std::make_shared<cases::WingMetric>(cases::WingParams{p.at("h"), p.at("h0"), p.at("delta"), p.at("scale")});
+    c.metric = std::make_shared<cases::WingMetric>(
+        cases::WingParams{p.at("h"), p.at("h0"), p.at("delta"), p.at("scale")});
   } else if (name == "nozzle") {
     c.model = cases::nozzle_geometry();
     c.metric = std::make_shared<cases::NozzleMetric>(cases::NozzleParams{p.at("scale")});

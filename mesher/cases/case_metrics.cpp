@@ -36,8 +36,8 @@ PlateMetric::PlateMetric(const PlateParams& p) : p_(p) {}
 
 Mat3 PlateMetric::at(const Vec3& x) const {
   const double sq = std::sqrt(0.5);
-  const Vec2 e1(sq, sq), e2(-sq, sq);                  // diagonals (0,0)–(1,1) and (1,0)–(0,1)
-  const double d1 = std::abs(x.x() - x.y()) * sq;      // distance to diagonal 1
+  const Vec2 e1(sq, sq), e2(-sq, sq);                    // diagonals (0,0)–(1,1) and (1,0)–(0,1)
+  const double d1 = std::abs(x.x() - x.y()) * sq;        // distance to diagonal 1
   const double d2 = std::abs(x.x() + x.y() - 1.0) * sq;  // distance to diagonal 2
   const double h1 = p_.h_max - (p_.h_max - p_.h0) * std::exp(-d1 / p_.s);
   const double h2 = p_.h_max - (p_.h_max - p_.h0) * std::exp(-d2 / p_.s);
@@ -48,7 +48,8 @@ Mat3 PlateMetric::at(const Vec3& x) const {
 }
 
 std::string PlateMetric::describe() const {
-  return "plate: M1 ∩ M2, h_max=" + fmt(p_.h_max) + " h0=" + fmt(p_.h0) + " s=" + fmt(p_.s) + " scale=" + fmt(p_.scale);
+  return "plate: M1 ∩ M2, h_max=" + fmt(p_.h_max) + " h0=" + fmt(p_.h0) + " s=" + fmt(p_.s) +
+         " scale=" + fmt(p_.scale);
 }
 
 WingMetric::WingMetric(const WingParams& p) : p_(p) {}
@@ -80,7 +81,9 @@ Mat3 NozzleMetric::at(const Vec3& x) const {
   return Vec3(1.0 / (h2 * h2), 1.0 / (h2 * h2), 1.0 / (h1 * h1)).asDiagonal();
 }
 
-std::string NozzleMetric::describe() const { return "nozzle: h1 along z, h2=h3 across, d=z, scale=" + fmt(p_.scale); }
+std::string NozzleMetric::describe() const {
+  return "nozzle: h1 along z, h2=h3 across, d=z, scale=" + fmt(p_.scale);
+}
 
 CylinderMetric::CylinderMetric(const CylinderParams& p) : p_(p) {}
 

@@ -32,8 +32,8 @@ void unwrap(std::vector<Vec2>& uv, const Vec2& period) {
   for (std::size_t k = mid; k-- > 0;) fix(k, k + 1);
 }
 
-Piece sample_piece(const PatchInfo& patch, GmshCurve& curve, bool is_seam,
-                   int gmsh_which, const Vec2& period, CurveOnPatch& info) {
+Piece sample_piece(const PatchInfo& patch, GmshCurve& curve, bool is_seam, int gmsh_which, const Vec2& period,
+                   CurveOnPatch& info) {
   const auto [t0, t1] = curve.range();
   std::vector<double> ts(kSamples);
   for (int k = 0; k < kSamples; ++k) ts[static_cast<std::size_t>(k)] = t0 + (t1 - t0) * k / (kSamples - 1);
@@ -100,8 +100,8 @@ std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const std::strin
         if (db < best_d) best = j, best_forward = false, best_d = db;
       }
       if (best == pieces.size())
-        throw GmshError(ctx + ": boundary curves do not close in (u,v) at (" + std::to_string(end.x()) + ", " +
-                        std::to_string(end.y()) + ")");
+        throw GmshError(ctx + ": boundary curves do not close in (u,v) at (" + std::to_string(end.x()) +
+                        ", " + std::to_string(end.y()) + ")");
       used[best] = true;
       Piece& p = pieces[best];
       if (!best_forward) std::reverse(p.uv.begin(), p.uv.end());
@@ -122,7 +122,9 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
   const std::string ctx = model.source() + ": surface " + entity(2, patch.tag);
   gmsh::vectorpair boundary;
   model.make_current();
-  guarded(ctx + ": getBoundary", [&] { gmsh::model::getBoundary({{2, patch.tag}}, boundary, false, true, false); });
+  guarded(ctx + ": getBoundary", [&] {
+    gmsh::model::getBoundary({{2, patch.tag}}, boundary, false, true, false);
+  });
   std::map<int, int> n_uses;
   for (const auto& [dim, tag] : boundary) ++n_uses[std::abs(tag)];
   const Vec2 extent = patch.uv_max - patch.uv_min;
@@ -133,7 +135,8 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
   for (const auto& [dim, signed_tag] : boundary) {
     const int c = std::abs(signed_tag);
     const auto it = curves.find(c);
-    if (it == curves.end()) throw GmshError(ctx + ": boundary curve " + entity(1, c) + " is not in the model");
+    if (it == curves.end())
+      throw GmshError(ctx + ": boundary curve " + entity(1, c) + " is not in the model");
     GmshCurve& curve = *it->second;
     const bool is_seam = n_uses[c] == 2;
     CurveOnPatch info;

@@ -16,6 +16,7 @@ namespace aniquad::gmsh_detail {
 /// how it lies on the patch (seam side swap, end-point shifts across the period).
 /// Throws GmshError naming the source and the surface when the curves do not close.
 [[nodiscard]] std::vector<std::vector<CurveUse>> derive_loops(
-    const ModelHandle& model, const PatchInfo& patch, const std::map<int, std::shared_ptr<GmshCurve>>& curves);
+    const ModelHandle& model, const PatchInfo& patch,
+    const std::map<int, std::shared_ptr<GmshCurve>>& curves);
 
 }  // namespace aniquad::gmsh_detail

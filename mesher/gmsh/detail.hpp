@@ -21,7 +21,13 @@ decltype(auto) guarded(const std::string& context, F&& f) {
 
 /// "(dim, tag)" for messages.
 inline std::string entity(int dim, int tag) {
-  return "(" + std::to_string(dim) + ", " + std::to_string(tag) + ")";
+  // Appended piece by piece: `"(" + std::to_string(…)` trips GCC 12's bogus -Wrestrict.
+  std::string s(1, '(');
+  s += std::to_string(dim);
+  s += ", ";
+  s += std::to_string(tag);
+  s += ')';
+  return s;
 }
 
 /// Sets a numeric Gmsh option for the lifetime of the object and restores the old value.

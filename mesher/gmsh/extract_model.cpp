@@ -1,7 +1,6 @@
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "mesher/gmsh/boundary_loops.hpp"
 #include "mesher/gmsh/detail.hpp"
@@ -24,7 +23,8 @@ std::vector<PointInfo> read_points(const std::string& ctx) {
   std::vector<PointInfo> points;
   for (const auto& [dim, tag] : ents) {
     std::vector<double> xyz;
-    guarded(ctx + ": point " + entity(0, tag) + ": getValue", [&] { gmsh::model::getValue(0, tag, {}, xyz); });
+    guarded(ctx + ": point " + entity(0, tag) + ": getValue",
+            [&] { gmsh::model::getValue(0, tag, {}, xyz); });
     if (xyz.size() != 3) throw GmshError(ctx + ": point " + entity(0, tag) + " has no coordinates");
     points.push_back({tag, Vec3(xyz[0], xyz[1], xyz[2])});
   }
@@ -32,7 +32,8 @@ std::vector<PointInfo> read_points(const std::string& ctx) {
 }
 
 /// The end point of a curve: the adjacent point closest to r(t), if close enough.
-int match_point(const std::vector<PointInfo>& points, const std::vector<int>& down, const Vec3& x, double tol) {
+int match_point(const std::vector<PointInfo>& points, const std::vector<int>& down, const Vec3& x,
+                double tol) {
   int best = -1;
   double best_d = tol;
   for (int p : down)
@@ -62,7 +63,8 @@ CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo
   std::vector<Vec3> x(n);
   geom->evaluate(ts, x, {});
   double length = 0.0;
-  for (int k = 1; k < n; ++k) length += (x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(k - 1)]).norm();
+  for (int k = 1; k < n; ++k)
+    length += (x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(k - 1)]).norm();
   c.is_degenerate = length <= 1e-9 * size;
   c.start_point = match_point(points, down, x.front(), 1e-6 * size);
   c.end_point = match_point(points, down, x.back(), 1e-6 * size);
@@ -119,7 +121,8 @@ CadModel extract_model(const ModelPtr& model) {
   const double size = model_size(src);
   out.points = read_points(src);
   std::map<int, std::shared_ptr<GmshCurve>> curves;
-  for (const auto& [dim, tag] : curve_ents) out.curves.push_back(read_curve(model, tag, out.points, size, curves[tag]));
+  for (const auto& [dim, tag] : curve_ents)
+    out.curves.push_back(read_curve(model, tag, out.points, size, curves[tag]));
 
   for (const auto& [dim, tag] : surfaces) {
     const std::string ctx = src + ": surface " + entity(2, tag);

@@ -21,13 +21,15 @@ void GmshSurface::evaluate(std::span<const Vec2> uv, std::span<Vec3> xyz, std::s
   if (!xyz.empty()) {
     std::vector<double> out;
     guarded(ctx + ": getValue", [&] { gmsh::model::getValue(2, tag_, flat, out); });
-    if (out.size() != 3 * uv.size()) throw GmshError(ctx + ": getValue returned " + std::to_string(out.size()) + " values");
+    if (out.size() != 3 * uv.size())
+      throw GmshError(ctx + ": getValue returned " + std::to_string(out.size()) + " values");
     for (std::size_t i = 0; i < uv.size(); ++i) xyz[i] = Vec3(out[3 * i], out[3 * i + 1], out[3 * i + 2]);
   }
   if (!ru.empty() || !rv.empty()) {
     std::vector<double> d;
     guarded(ctx + ": getDerivative", [&] { gmsh::model::getDerivative(2, tag_, flat, d); });
-    if (d.size() != 6 * uv.size()) throw GmshError(ctx + ": getDerivative returned " + std::to_string(d.size()) + " values");
+    if (d.size() != 6 * uv.size())
+      throw GmshError(ctx + ": getDerivative returned " + std::to_string(d.size()) + " values");
     for (std::size_t i = 0; i < uv.size(); ++i) {
       if (!ru.empty()) ru[i] = Vec3(d[6 * i], d[6 * i + 1], d[6 * i + 2]);
       if (!rv.empty()) rv[i] = Vec3(d[6 * i + 3], d[6 * i + 4], d[6 * i + 5]);
@@ -43,13 +45,15 @@ void GmshCurve::evaluate(std::span<const double> t, std::span<Vec3> xyz, std::sp
   if (!xyz.empty()) {
     std::vector<double> out;
     guarded(ctx + ": getValue", [&] { gmsh::model::getValue(1, tag_, par, out); });
-    if (out.size() != 3 * t.size()) throw GmshError(ctx + ": getValue returned " + std::to_string(out.size()) + " values");
+    if (out.size() != 3 * t.size())
+      throw GmshError(ctx + ": getValue returned " + std::to_string(out.size()) + " values");
     for (std::size_t i = 0; i < t.size(); ++i) xyz[i] = Vec3(out[3 * i], out[3 * i + 1], out[3 * i + 2]);
   }
   if (!dxdt.empty()) {
     std::vector<double> out;
     guarded(ctx + ": getDerivative", [&] { gmsh::model::getDerivative(1, tag_, par, out); });
-    if (out.size() != 3 * t.size()) throw GmshError(ctx + ": getDerivative returned " + std::to_string(out.size()) + " values");
+    if (out.size() != 3 * t.size())
+      throw GmshError(ctx + ": getDerivative returned " + std::to_string(out.size()) + " values");
     for (std::size_t i = 0; i < t.size(); ++i) dxdt[i] = Vec3(out[3 * i], out[3 * i + 1], out[3 * i + 2]);
   }
 }
@@ -57,10 +61,12 @@ void GmshCurve::evaluate(std::span<const double> t, std::span<Vec3> xyz, std::sp
 std::vector<Vec2> GmshCurve::raw_uv(int patch, const std::vector<double>& t, int gmsh_which) const {
   model_->make_current();
   std::vector<double> out;
-  guarded(model_->source() + ": curve " + entity(1, tag_) + " on surface " + entity(2, patch) + ": reparametrizeOnSurface",
+  guarded(model_->source() + ": curve " + entity(1, tag_) + " on surface " + entity(2, patch) +
+              ": reparametrizeOnSurface",
           [&] { gmsh::model::reparametrizeOnSurface(1, tag_, t, patch, out, gmsh_which); });
   if (out.size() != 2 * t.size())
-    throw GmshError(model_->source() + ": curve " + entity(1, tag_) + " cannot be reparametrized on surface " + entity(2, patch));
+    throw GmshError(model_->source() + ": curve " + entity(1, tag_) +
+                    " cannot be reparametrized on surface " + entity(2, patch));
   std::vector<Vec2> uv(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) uv[i] = Vec2(out[2 * i], out[2 * i + 1]);
   return uv;
@@ -69,7 +75,8 @@ std::vector<Vec2> GmshCurve::raw_uv(int patch, const std::vector<double>& t, int
 Vec2 GmshCurve::uv_on(int patch, double t, int which) const {
   const auto it = on_patch_.find(patch);
   if (it == on_patch_.end())
-    throw GmshError(model_->source() + ": curve " + entity(1, tag_) + " is not on surface " + entity(2, patch));
+    throw GmshError(model_->source() + ": curve " + entity(1, tag_) + " is not on surface " +
+                    entity(2, patch));
   const CurveOnPatch& info = it->second;
   const int gmsh_which = info.is_seam ? ((which != 0) != info.swap_which ? 1 : 0) : 0;
   Vec2 uv = raw_uv(patch, {t}, gmsh_which)[0];

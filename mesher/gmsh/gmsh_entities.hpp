@@ -25,8 +25,8 @@ class GmshSurface final : public Surface {
 
 /// How a curve lies on one adjacent patch.
 struct CurveOnPatch {
-  bool is_seam = false;    ///< the curve is used twice by the patch (both sides of a seam)
-  bool swap_which = false; ///< Gmsh's which = 0 gives the u_max (v_max) side: swap it
+  bool is_seam = false;     ///< the curve is used twice by the patch (both sides of a seam)
+  bool swap_which = false;  ///< Gmsh's which = 0 gives the u_max (v_max) side: swap it
   /// Shift added to Gmsh's (u,v) to make the curve continuous in (u,v) on a periodic patch
   /// where Gmsh returns an end point on the wrong side of the period (0 mostly).
   Vec2 start_shift = Vec2::Zero();

@@ -34,7 +34,8 @@ std::vector<std::pair<int, int>> boundary_edges(const std::vector<std::array<int
 void build(const std::vector<Vec2>& pts, const std::vector<std::array<int, 3>>& tris) {
   const auto bnd = boundary_edges(tris);
   std::vector<bool> on_boundary(pts.size(), false);
-  for (const auto& [a, b] : bnd) on_boundary[static_cast<std::size_t>(a)] = on_boundary[static_cast<std::size_t>(b)] = true;
+  for (const auto& [a, b] : bnd)
+    on_boundary[static_cast<std::size_t>(a)] = on_boundary[static_cast<std::size_t>(b)] = true;
   gmsh::model::addDiscreteEntity(1, 1);
   gmsh::model::addDiscreteEntity(2, 1, {1});
   std::vector<std::size_t> tags_c, tags_s;
@@ -48,7 +49,8 @@ void build(const std::vector<Vec2>& pts, const std::vector<std::array<int, 3>>& 
   gmsh::model::mesh::addNodes(1, 1, tags_c, xyz_c);
   gmsh::model::mesh::addNodes(2, 1, tags_s, xyz_s);
   std::vector<std::size_t> lines;
-  for (const auto& [a, b] : bnd) lines.insert(lines.end(), {static_cast<std::size_t>(a) + 1, static_cast<std::size_t>(b) + 1});
+  for (const auto& [a, b] : bnd)
+    lines.insert(lines.end(), {static_cast<std::size_t>(a) + 1, static_cast<std::size_t>(b) + 1});
   std::vector<std::size_t> line_tags(bnd.size()), tri_tags(tris.size()), tri_nodes;
   for (std::size_t e = 0; e < bnd.size(); ++e) line_tags[e] = tris.size() + e + 1;
   for (std::size_t e = 0; e < tris.size(); ++e) {
@@ -83,12 +85,13 @@ std::vector<std::array<int, N>> read_cells(int type, const std::unordered_map<st
 GmshRecombineResult gmsh_recombine(const std::vector<Vec2>& pts, const std::vector<std::array<int, 3>>& tris,
                                    int algorithm) {
   if (algorithm < 0 || algorithm > 3)
-    throw std::invalid_argument("gmsh_recombine: algorithm " + std::to_string(algorithm) + " is not 0, 1, 2 or 3");
+    throw std::invalid_argument("gmsh_recombine: algorithm " + std::to_string(algorithm) +
+                                " is not 0, 1, 2 or 3");
   for (std::size_t t = 0; t < tris.size(); ++t)
     for (int v : tris[t])
       if (v < 0 || static_cast<std::size_t>(v) >= pts.size())
-        throw std::invalid_argument("gmsh_recombine: triangle " + std::to_string(t) + " uses point " + std::to_string(v) +
-                                    " of " + std::to_string(pts.size()));
+        throw std::invalid_argument("gmsh_recombine: triangle " + std::to_string(t) + " uses point " +
+                                    std::to_string(v) + " of " + std::to_string(pts.size()));
   gmsh_detail::ScratchModel scratch("recombine");
   gmsh_detail::ScopedOption algo("Mesh.RecombinationAlgorithm", algorithm);
   gmsh_detail::ScopedOption subdivision("Mesh.SubdivisionAlgorithm", algorithm >= 2 ? 1 : 0);

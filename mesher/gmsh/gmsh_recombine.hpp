@@ -8,7 +8,7 @@
 namespace aniquad {
 
 struct GmshRecombineResult {
-  int algorithm = 0;                          ///< Mesh.RecombinationAlgorithm used (0–3)
+  int algorithm = 0;  ///< Mesh.RecombinationAlgorithm used (0–3)
   /// points[i] is input point i (where Gmsh left it; unused if Gmsh's topological clean-up
   /// removed it), then the nodes Gmsh added (full-quad subdivision).
   std::vector<Vec2> points;

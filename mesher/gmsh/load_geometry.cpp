@@ -13,10 +13,12 @@ namespace aniquad {
 CadModel load_geometry(const std::string& path) {
   namespace fs = std::filesystem;
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   static const char* const kExtensions[] = {".step", ".stp", ".brep", ".iges", ".igs", ".geo"};
   if (std::find(std::begin(kExtensions), std::end(kExtensions), ext) == std::end(kExtensions))
-    throw GmshError(path + ": unsupported geometry format '" + ext + "' (expected .step, .stp, .brep, .iges, .igs or .geo)");
+    throw GmshError(path + ": unsupported geometry format '" + ext +
+                    "' (expected .step, .stp, .brep, .iges, .igs or .geo)");
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw GmshError(path + ": no such file");
   auto model = std::make_shared<gmsh_detail::ModelHandle>(path);

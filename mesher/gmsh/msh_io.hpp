@@ -19,8 +19,8 @@ namespace aniquad {
 void write_msh(const OutputMesh& m, const std::string& path);
 
 struct MshSolution {
-  FeMesh mesh;                      ///< nodes in ascending tag order; triangles and quads
-  std::vector<NodalField> fields;   ///< the NodeData views (first time step), in view order
+  FeMesh mesh;                         ///< nodes in ascending tag order; triangles and quads
+  std::vector<NodalField> fields;      ///< the NodeData views (first time step), in view order
   std::vector<std::size_t> node_tags;  ///< Gmsh tag of each node
 };
 

@@ -20,7 +20,8 @@ struct ViewGuard {
   }
 };
 
-void read_mesh(const std::string& path, MshSolution& out, std::unordered_map<std::size_t, std::size_t>& tag2index) {
+void read_mesh(const std::string& path, MshSolution& out,
+               std::unordered_map<std::size_t, std::size_t>& tag2index) {
   std::vector<std::size_t> tags;
   std::vector<double> xyz, par;
   gmsh::model::mesh::getNodes(tags, xyz, par, -1, -1, false, false);
@@ -51,7 +52,8 @@ void read_mesh(const std::string& path, MshSolution& out, std::unordered_map<std
 }
 
 NodalField read_field(const std::string& path, int view, const std::size_t n_nodes,
-                      const std::unordered_map<std::size_t, std::size_t>& tag2index, const std::vector<std::size_t>& node_tags) {
+                      const std::unordered_map<std::size_t, std::size_t>& tag2index,
+                      const std::vector<std::size_t>& node_tags) {
   NodalField f;
   const int index = gmsh::view::getIndex(view);
   gmsh::option::getString("View[" + std::to_string(index) + "].Name", f.name);
@@ -61,15 +63,16 @@ NodalField read_field(const std::string& path, int view, const std::size_t n_nod
   double time = 0.0;
   gmsh::view::getHomogeneousModelData(view, 0, type, tags, data, time, f.n_components);
   if (tags.size() != n_nodes)
-    throw GmshError(path + ": field '" + f.name + "' has " + std::to_string(tags.size()) + " values, mesh has " +
-                    std::to_string(n_nodes) + " nodes");
+    throw GmshError(path + ": field '" + f.name + "' has " + std::to_string(tags.size()) +
+                    " values, mesh has " + std::to_string(n_nodes) + " nodes");
   const auto nc = static_cast<std::size_t>(f.n_components);
   f.values.assign(n_nodes * nc, 0.0);
   std::vector<bool> seen(n_nodes, false);
   for (std::size_t k = 0; k < tags.size(); ++k) {
     const auto it = tag2index.find(tags[k]);
     if (it == tag2index.end() || seen[it->second])
-      throw GmshError(path + ": field '" + f.name + "' has a value for unknown or repeated node " + std::to_string(tags[k]));
+      throw GmshError(path + ": field '" + f.name + "' has a value for unknown or repeated node " +
+                      std::to_string(tags[k]));
     seen[it->second] = true;
     for (std::size_t c = 0; c < nc; ++c) {
       const double v = data[k * nc + c];

@@ -12,18 +12,24 @@ using gmsh_detail::guarded;
 void check_sizes(const OutputMesh& m, const std::string& path) {
   auto fail = [&](const std::string& what) { throw GmshError(path + ": " + what); };
   if (m.quad_patch.size() != m.quads.size())
-    fail(std::to_string(m.quads.size()) + " quads but " + std::to_string(m.quad_patch.size()) + " quad patch tags");
+    fail(std::to_string(m.quads.size()) + " quads but " + std::to_string(m.quad_patch.size()) +
+         " quad patch tags");
   if (m.triangle_patch.size() != m.triangles.size())
-    fail(std::to_string(m.triangles.size()) + " triangles but " + std::to_string(m.triangle_patch.size()) + " triangle patch tags");
+    fail(std::to_string(m.triangles.size()) + " triangles but " + std::to_string(m.triangle_patch.size()) +
+         " triangle patch tags");
   if (m.edge_curve.size() != m.boundary_edges.size())
-    fail(std::to_string(m.boundary_edges.size()) + " edges but " + std::to_string(m.edge_curve.size()) + " edge curve tags");
+    fail(std::to_string(m.boundary_edges.size()) + " edges but " + std::to_string(m.edge_curve.size()) +
+         " edge curve tags");
   if (!m.node_metric.empty() && m.node_metric.size() != m.nodes.size())
-    fail("metric has " + std::to_string(m.node_metric.size()) + " values, mesh has " + std::to_string(m.nodes.size()) + " nodes");
+    fail("metric has " + std::to_string(m.node_metric.size()) + " values, mesh has " +
+         std::to_string(m.nodes.size()) + " nodes");
   const auto n = static_cast<std::int64_t>(m.nodes.size());
   auto check_ids = [&](const auto& cells, const char* what) {
     for (std::size_t c = 0; c < cells.size(); ++c)
       for (std::int64_t id : cells[c])
-        if (id < 0 || id >= n) fail(std::string(what) + " " + std::to_string(c) + " uses node " + std::to_string(id) + " of " + std::to_string(n));
+        if (id < 0 || id >= n)
+          fail(std::string(what) + " " + std::to_string(c) + " uses node " + std::to_string(id) + " of " +
+               std::to_string(n));
   };
   check_ids(m.quads, "quad");
   check_ids(m.triangles, "triangle");
@@ -55,7 +61,8 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
     for (std::int64_t id : m.triangles[t]) claim(id, m.triangle_patch[t]);
   node_tags.resize(m.nodes.size());
-  for (std::size_t i = 0; i < m.nodes.size(); ++i) node_tags[i] = static_cast<std::size_t>(m.node_offset) + i + 1;
+  for (std::size_t i = 0; i < m.nodes.size(); ++i)
+    node_tags[i] = static_cast<std::size_t>(m.node_offset) + i + 1;
   for (int p : patches) {
     std::vector<std::size_t> tags;
     std::vector<double> xyz;
@@ -122,11 +129,13 @@ void write_msh(const OutputMesh& m, const std::string& path) {
       for (const NodalField& f : m.node_fields) add_view(f.name, f.n_components, f.values);
       if (!m.node_metric.empty()) {
         std::vector<double> full;  // the 9 components, row-major, from (xx yy zz xy yz xz)
-        for (const auto& c : m.node_metric) full.insert(full.end(), {c[0], c[3], c[5], c[3], c[1], c[4], c[5], c[4], c[2]});
+        for (const auto& c : m.node_metric)
+          full.insert(full.end(), {c[0], c[3], c[5], c[3], c[1], c[4], c[5], c[4], c[2]});
         add_view("metric", 9, full);
       }
     });
-    if (!fs::is_regular_file(tmp, ec)) throw GmshError(path + ": Gmsh wrote no file (is the directory writable?)");
+    if (!fs::is_regular_file(tmp, ec))
+      throw GmshError(path + ": Gmsh wrote no file (is the directory writable?)");
     fs::rename(tmp, path, ec);
     if (ec) throw GmshError(path + ": cannot rename " + tmp + ": " + ec.message());
   } catch (...) {

@@ -22,7 +22,8 @@ gmsh::vectorpair curves_of(const std::vector<int>& curves) {
 }
 }  // namespace
 
-OccBuilder::OccBuilder(std::string source) : model_(std::make_shared<gmsh_detail::ModelHandle>(std::move(source))) {}
+OccBuilder::OccBuilder(std::string source)
+    : model_(std::make_shared<gmsh_detail::ModelHandle>(std::move(source))) {}
 OccBuilder::~OccBuilder() = default;
 
 int OccBuilder::point(const Vec3& x) {
@@ -63,7 +64,8 @@ int OccBuilder::rectangle(const Vec3& corner, double dx, double dy) {
                  [&] { return occ::addRectangle(corner.x(), corner.y(), corner.z(), dx, dy); });
 }
 
-std::vector<int> OccBuilder::revolve(const std::vector<int>& curves, const Vec3& p, const Vec3& a, double angle) {
+std::vector<int> OccBuilder::revolve(const std::vector<int>& curves, const Vec3& p, const Vec3& a,
+                                     double angle) {
   model_->make_current();
   gmsh::vectorpair out;
   guarded(model_->source() + ": occ revolve",
@@ -74,7 +76,8 @@ std::vector<int> OccBuilder::revolve(const std::vector<int>& curves, const Vec3&
 std::vector<int> OccBuilder::extrude(const std::vector<int>& curves, const Vec3& d) {
   model_->make_current();
   gmsh::vectorpair out;
-  guarded(model_->source() + ": occ extrude", [&] { occ::extrude(curves_of(curves), d.x(), d.y(), d.z(), out); });
+  guarded(model_->source() + ": occ extrude",
+          [&] { occ::extrude(curves_of(curves), d.x(), d.y(), d.z(), out); });
   return surfaces_of(out);
 }
 

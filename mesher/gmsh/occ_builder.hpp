@@ -33,7 +33,8 @@ class OccBuilder {
   int plane_surface(const std::vector<int>& loops);
   int rectangle(const Vec3& corner, double dx, double dy);
   /// Sweeps the curves about the axis (point, direction) by `angle`; returns the new surfaces.
-  std::vector<int> revolve(const std::vector<int>& curves, const Vec3& axis_point, const Vec3& axis_dir, double angle);
+  std::vector<int> revolve(const std::vector<int>& curves, const Vec3& axis_point, const Vec3& axis_dir,
+                           double angle);
   /// Sweeps the curves along d; returns the new surfaces.
   std::vector<int> extrude(const std::vector<int>& curves, const Vec3& d);
   /// Merges coincident entities (shared curves between swept surfaces, etc.).

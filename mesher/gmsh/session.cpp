@@ -32,6 +32,8 @@ GmshSession::~GmshSession() {
   }
 }
 
-int GmshSession::count() { return g_session_count; }
+int GmshSession::count() {
+  return g_session_count;
+}
 
 }  // namespace aniquad

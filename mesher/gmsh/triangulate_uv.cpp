@@ -30,14 +30,16 @@ void check_loops(const std::vector<std::vector<Vec2>>& loops) {
     if (loop.size() < 3)
       throw std::invalid_argument(name + " has " + std::to_string(loop.size()) + " points, needs >= 3");
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      if (!loop[i].allFinite()) throw std::invalid_argument(name + ": point " + std::to_string(i) + " is not finite");
+      if (!loop[i].allFinite())
+        throw std::invalid_argument(name + ": point " + std::to_string(i) + " is not finite");
       if (loop[i] == loop[(i + 1) % loop.size()])
         throw std::invalid_argument(name + ": points " + std::to_string(i) + " and next coincide");
     }
     const double a = signed_area(loop);
     if ((l == 0) != (a > 0.0))
-      throw std::invalid_argument(name + (l == 0 ? " (outer) must be counter-clockwise" : " (hole) must be clockwise") +
-                                  ", signed area " + std::to_string(a));
+      throw std::invalid_argument(
+          name + (l == 0 ? " (outer) must be counter-clockwise" : " (hole) must be clockwise") +
+          ", signed area " + std::to_string(a));
   }
 }
 
@@ -141,7 +143,8 @@ UvTriangulation triangulate_uv(const std::vector<std::vector<Vec2>>& loops,
                                const std::function<double(const Vec2&)>& size) {
   check_loops(loops);
   gmsh_detail::ScratchModel scratch("uv");
-  std::vector<int> point_tags = guarded("triangulate_uv: building the domain", [&] { return build_geometry(loops); });
+  std::vector<int> point_tags =
+      guarded("triangulate_uv: building the domain", [&] { return build_geometry(loops); });
 
   // Only the callback sets sizes: no size from points, boundary or curvature.
   gmsh_detail::ScopedOption algo("Mesh.Algorithm", 6);
@@ -165,7 +168,8 @@ UvTriangulation triangulate_uv(const std::vector<std::vector<Vec2>>& loops,
       }
       if (!(h > 0.0) || !std::isfinite(h)) {
         if (callback_error.empty())
-          callback_error = "size(" + std::to_string(x) + ", " + std::to_string(y) + ") = " + std::to_string(h);
+          callback_error =
+              "size(" + std::to_string(x) + ", " + std::to_string(y) + ") = " + std::to_string(h);
         return 1e22;
       }
       return h;

@@ -26,7 +26,9 @@ double signed_loop_area(const CadModel& m, int patch, const std::vector<CurveUse
 }
 
 /// Size of M along the unit vector e: 1/sqrt(eᵀMe).
-double size_along(const Mat3& M, const Vec3& e) { return 1.0 / std::sqrt(e.dot(M * e)); }
+double size_along(const Mat3& M, const Vec3& e) {
+  return 1.0 / std::sqrt(e.dot(M * e));
+}
 
 void expect_points(const CadModel& m, std::vector<Vec3> expected) {
   ASSERT_EQ(m.points.size(), expected.size());
@@ -55,7 +57,8 @@ TEST(Cases, NamesAndErrors) {
     (void)make_case("cylinder", {{"c", -1.0}});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("case 'cylinder': parameter 'c' = -1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("case 'cylinder': parameter 'c' = -1"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -180,7 +183,8 @@ TEST(Cases, CylinderQuarterShellAndMetric) {
     EXPECT_NEAR(size_along(M, Vec3::UnitZ()), 0.5 * 0.25, 1e-12);
     EXPECT_NEAR(size_along(M, e_r), 0.5 * 0.25, 1e-12);
   }
-  EXPECT_NEAR(size_along(c.metric->at(Vec3(1, 0, 0)), Vec3::UnitY()) / size_along(c.metric->at(Vec3(1, 0, 0)), Vec3::UnitZ()),
+  EXPECT_NEAR(size_along(c.metric->at(Vec3(1, 0, 0)), Vec3::UnitY()) /
+                  size_along(c.metric->at(Vec3(1, 0, 0)), Vec3::UnitZ()),
               1.0 / 20.0, 1e-12);  // 20:1 at θ = 0
 }
 

@@ -41,7 +41,8 @@ TEST_P(GmshRecombine, ValidQuadsSameDomain) {
   EXPECT_GE(r.seconds, 0.0);
   ASSERT_GE(r.points.size(), bg.points.size());
   for (int i = 0; i < bg.n_boundary; ++i)  // the boundary stays where it was
-    EXPECT_LT((r.points[static_cast<std::size_t>(i)] - bg.points[static_cast<std::size_t>(i)]).norm(), 1e-12) << "node " << i;
+    EXPECT_LT((r.points[static_cast<std::size_t>(i)] - bg.points[static_cast<std::size_t>(i)]).norm(), 1e-12)
+        << "node " << i;
   double total = 0.0;
   for (const auto& q : r.quads) {
     const double a = area(r.points, q);

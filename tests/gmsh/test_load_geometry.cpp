@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,7 +29,9 @@ fs::path scratch_dir() {
   return d;
 }
 
-void ScratchCleanup::TearDown() { fs::remove_all(scratch_dir()); }
+void ScratchCleanup::TearDown() {
+  fs::remove_all(scratch_dir());
+}
 [[maybe_unused]] auto* const g_cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 /// Builds an OCC model with `build`, writes it to `file` (OCC's STEP banner goes to stdout:
@@ -88,7 +90,8 @@ void expect_closed(const CadModel& m, int patch, const std::vector<CurveUse>& lo
     const auto rb = m.curve(b.curve).geom->range();
     const Vec2 end = m.curve(a.curve).geom->uv_on(patch, a.forward ? ra.second : ra.first, a.which);
     const Vec2 start = m.curve(b.curve).geom->uv_on(patch, b.forward ? rb.first : rb.second, b.which);
-    EXPECT_LT((end - start).norm(), 1e-7) << "patch " << patch << ": use " << i << " (curve " << a.curve << ") -> curve " << b.curve;
+    EXPECT_LT((end - start).norm(), 1e-7)
+        << "patch " << patch << ": use " << i << " (curve " << a.curve << ") -> curve " << b.curve;
   }
 }
 
@@ -96,7 +99,8 @@ class LoadCylinder : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(LoadCylinder, SeamLoopsAndDerivatives) {
   GmshSession session;
-  const std::string path = write_occ("cyl" + GetParam(), [] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, 2, 1); });
+  const std::string path =
+      write_occ("cyl" + GetParam(), [] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, 2, 1); });
   const CadModel m = load_geometry(path);
   EXPECT_EQ(m.source, path);
   ASSERT_EQ(m.patches.size(), 3u);
@@ -218,13 +222,14 @@ TEST(LoadGeometry, PlateWithHoleOuterCcwHoleCw) {
 
 TEST(LoadGeometry, GeoFileBuiltInKernelWithHole) {
   GmshSession session;
-  const std::string path = write_text("square.geo",
-                                      "Point(1) = {0,0,0}; Point(2) = {2,0,0}; Point(3) = {2,2,0}; Point(4) = {0,2,0};\n"
-                                      "Point(5) = {0.5,0.5,0}; Point(6) = {1,0.5,0}; Point(7) = {1,1,0};\n"
-                                      "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
-                                      "Line(5) = {5,6}; Line(6) = {6,7}; Line(7) = {7,5};\n"
-                                      "Curve Loop(1) = {1,2,3,4}; Curve Loop(2) = {5,6,7};\n"
-                                      "Plane Surface(1) = {1,2};\n");
+  const std::string path =
+      write_text("square.geo",
+                 "Point(1) = {0,0,0}; Point(2) = {2,0,0}; Point(3) = {2,2,0}; Point(4) = {0,2,0};\n"
+                 "Point(5) = {0.5,0.5,0}; Point(6) = {1,0.5,0}; Point(7) = {1,1,0};\n"
+                 "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
+                 "Line(5) = {5,6}; Line(6) = {6,7}; Line(7) = {7,5};\n"
+                 "Curve Loop(1) = {1,2,3,4}; Curve Loop(2) = {5,6,7};\n"
+                 "Plane Surface(1) = {1,2};\n");
   const CadModel m = load_geometry(path);
   ASSERT_EQ(m.patches.size(), 1u);
   const PatchInfo& p = m.patches[0];
@@ -242,7 +247,8 @@ TEST(LoadGeometry, GeoFileBuiltInKernelWithHole) {
 
 TEST(LoadGeometry, GeoFileOccCylinder) {
   GmshSession session;
-  const std::string path = write_text("cyl.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0,0,0, 0,0,2, 1};\n");
+  const std::string path =
+      write_text("cyl.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0,0,0, 0,0,2, 1};\n");
   const CadModel m = load_geometry(path);
   EXPECT_EQ(m.patches.size(), 3u);
 }
@@ -256,7 +262,8 @@ TEST(LoadGeometry, ErrorsNameTheFile) {
   } catch (const GmshError& e) {
     EXPECT_EQ(std::string(e.what()), missing + ": no such file");
   }
-  const std::string points = write_text("points.geo", "Point(1) = {0,0,0}; Point(2) = {1,0,0}; Line(1) = {1,2};\n");
+  const std::string points =
+      write_text("points.geo", "Point(1) = {0,0,0}; Point(2) = {1,0,0}; Line(1) = {1,2};\n");
   try {
     (void)load_geometry(points);
     FAIL() << "no throw";
@@ -267,7 +274,8 @@ TEST(LoadGeometry, ErrorsNameTheFile) {
     (void)load_geometry("model.stl");
     FAIL() << "no throw";
   } catch (const GmshError& e) {
-    EXPECT_NE(std::string(e.what()).find("model.stl: unsupported geometry format '.stl'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("model.stl: unsupported geometry format '.stl'"), std::string::npos)
+        << e.what();
   }
 }
 

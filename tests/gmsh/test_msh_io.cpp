@@ -26,7 +26,8 @@ std::string temp_path(const std::string& name) {
 ///   0---1---2---6       (node 7 is at (3,0.5): unused, still written)
 OutputMesh sample_mesh() {
   OutputMesh m;
-  m.nodes = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0.5}, {3, 0, 0}, {3, 0.5, 0}, {3, 1, 0}};
+  m.nodes = {{0, 0, 0},   {1, 0, 0}, {2, 0, 0},   {0, 1, 0}, {1, 1, 0},
+             {2, 1, 0.5}, {3, 0, 0}, {3, 0.5, 0}, {3, 1, 0}};
   m.nodes[5] = Vec3(2, 1, 0);
   m.nodes[6] = Vec3(3, 0, 0);
   m.nodes.erase(m.nodes.begin() + 7);  // 8 nodes: 0..5, 6 = (3,0), 7 = (3,1)
@@ -71,8 +72,10 @@ TEST(MshIo, RoundTripMeshAndFields) {
   ASSERT_EQ(s.mesh.n_cells(), 4u);
   std::vector<std::vector<std::int64_t>> cells;
   for (std::size_t c = 0; c < s.mesh.n_cells(); ++c)
-    cells.emplace_back(s.mesh.cell_nodes.begin() + s.mesh.cell_offsets[c], s.mesh.cell_nodes.begin() + s.mesh.cell_offsets[c + 1]);
-  EXPECT_EQ(cells, (std::vector<std::vector<std::int64_t>>{{2, 6, 7}, {2, 7, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}}));
+    cells.emplace_back(s.mesh.cell_nodes.begin() + s.mesh.cell_offsets[c],
+                       s.mesh.cell_nodes.begin() + s.mesh.cell_offsets[c + 1]);
+  EXPECT_EQ(cells,
+            (std::vector<std::vector<std::int64_t>>{{2, 6, 7}, {2, 7, 5}, {0, 1, 4, 3}, {1, 2, 5, 4}}));
   EXPECT_EQ(s.mesh.cell_tags, (std::vector<int>{3, 3, 7, 7}));
   ASSERT_EQ(s.fields.size(), 3u);
   EXPECT_EQ(s.fields[0].name, "u");
@@ -110,7 +113,8 @@ TEST(MshIo, WriteErrorsNameTheFileAndLeaveNothing) {
 }
 
 /// A hand-written msh 2.2 file: 4 nodes, 2 triangles, one NodeData view with `values`.
-std::string hand_msh(const std::string& name, const std::vector<std::string>& values, bool with_elements = true) {
+std::string hand_msh(const std::string& name, const std::vector<std::string>& values,
+                     bool with_elements = true) {
   std::ostringstream s;
   s << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n$EndNodes\n";
   if (with_elements) s << "$Elements\n2\n1 2 2 0 1 1 2 3\n2 2 2 0 1 1 3 4\n$EndElements\n";

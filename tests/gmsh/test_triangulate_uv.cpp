@@ -12,7 +12,9 @@
 namespace aniquad {
 namespace {
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 std::vector<Vec2> rectangle(double w, double h, int nx, int ny) {
   std::vector<Vec2> p;
@@ -63,7 +65,8 @@ void expect_valid(const UvTriangulation& t, const std::vector<std::vector<Vec2>>
     const double a2 = cross(b - a, c - a);
     ASSERT_GT(a2, 0.0) << "triangle " << tri[0] << " " << tri[1] << " " << tri[2] << " is not CCW";
     area += 0.5 * a2;
-    for (int j = 0; j < 3; ++j) ++edge_use[{tri[static_cast<std::size_t>(j)], tri[static_cast<std::size_t>((j + 1) % 3)]}];
+    for (int j = 0; j < 3; ++j)
+      ++edge_use[{tri[static_cast<std::size_t>(j)], tri[static_cast<std::size_t>((j + 1) % 3)]}];
   }
   double expected = 0.0;
   for (const auto& loop : loops) expected += polygon_area(loop);
@@ -74,7 +77,8 @@ void expect_valid(const UvTriangulation& t, const std::vector<std::vector<Vec2>>
     const bool on_boundary = segments.count(e) > 0;
     EXPECT_NE(reverse, on_boundary) << "edge " << e.first << "->" << e.second;
   }
-  for (const auto& [s, unused] : segments) EXPECT_EQ(edge_use.count(s), 1u) << "segment " << s.first << "->" << s.second << " missing";
+  for (const auto& [s, unused] : segments)
+    EXPECT_EQ(edge_use.count(s), 1u) << "segment " << s.first << "->" << s.second << " missing";
 }
 
 TEST(TriangulateUv, SquareUniformSize) {
@@ -156,7 +160,8 @@ TEST(TriangulateUv, RejectsBadInput) {
     (void)triangulate_uv({cw}, [](const Vec2&) { return 0.3; });
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("loop 0 (outer) must be counter-clockwise"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("loop 0 (outer) must be counter-clockwise"), std::string::npos)
+        << e.what();
   }
   try {
     (void)triangulate_uv({rectangle(1.0, 1.0, 4, 4)}, [](const Vec2& p) { return p.x() - 0.5; });
