@@ -1,12 +1,11 @@
 #include "io/canvas.hpp"
 
 #include <cairo-svg.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "io/io_error.hpp"
 
@@ -65,23 +64,27 @@ void Canvas::finish() {
 Rgb quality_colour(double t) {
   if (!std::isfinite(t)) return {0.6, 0.6, 0.6};
   t = std::clamp(t, 0.0, 1.0);
-  static constexpr std::array<Rgb, 5> stops{{{0.75, 0.10, 0.10}, {0.95, 0.45, 0.15}, {0.98, 0.85, 0.30},
-                                             {0.60, 0.82, 0.35}, {0.15, 0.60, 0.30}}};
+  static constexpr std::array<Rgb, 5> stops{
+      {{0.75, 0.10, 0.10}, {0.95, 0.45, 0.15}, {0.98, 0.85, 0.30}, {0.60, 0.82, 0.35}, {0.15, 0.60, 0.30}}};
   const double s = t * 4.0;
   const auto k = std::min<std::size_t>(3, static_cast<std::size_t>(s));
   const double w = s - static_cast<double>(k);
   Rgb c;
-  for (int i = 0; i < 3; ++i) c[static_cast<std::size_t>(i)] = (1 - w) * stops[k][static_cast<std::size_t>(i)] + w * stops[k + 1][static_cast<std::size_t>(i)];
+  for (int i = 0; i < 3; ++i)
+    c[static_cast<std::size_t>(i)] =
+        (1 - w) * stops[k][static_cast<std::size_t>(i)] + w * stops[k + 1][static_cast<std::size_t>(i)];
   return c;
 }
 
 Rgb series_colour(int i) {
-  static constexpr std::array<Rgb, 4> c{{{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63, 0.17}, {0.58, 0.40, 0.74}}};
+  static constexpr std::array<Rgb, 4> c{
+      {{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63, 0.17}, {0.58, 0.40, 0.74}}};
   return c[static_cast<std::size_t>(i) % c.size()];
 }
 
 void text(cairo_t* cr, double x, double y, const std::string& s, double size, Align a, bool bold) {
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
   cairo_text_extents(cr, s.c_str(), &e);
@@ -104,7 +107,10 @@ std::vector<double> nice_ticks(double lo, double hi, int n) {
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   double step = mag;
   for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) { step = m * mag; break; }
+    if (m * mag >= raw) {
+      step = m * mag;
+      break;
+    }
   std::vector<double> t;
   for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
     t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);

@@ -1,9 +1,9 @@
 // draw_histogram and the two Fig. 23 pictures: per-bin fractions of each series as
 // translucent bars with an outline, common axes, ticks, labels and a legend.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "io/canvas.hpp"
 #include "io/io_error.hpp"
@@ -25,7 +25,10 @@ Binned bin(const std::vector<double>& v, const HistogramOptions& o) {
     if (!std::isfinite(x)) continue;
     ++b.n_finite;
     const double k = std::floor((x - o.lo) / w);
-    if (x < o.lo || x >= o.hi || k < 0 || k >= o.bins) { ++b.n_outside; continue; }
+    if (x < o.lo || x >= o.hi || k < 0 || k >= o.bins) {
+      ++b.n_outside;
+      continue;
+    }
     b.percent[static_cast<std::size_t>(k)] += 1.0;
   }
   for (double& p : b.percent) p = b.n_finite > 0 ? 100.0 * p / static_cast<double>(b.n_finite) : 0.0;

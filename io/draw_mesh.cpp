@@ -1,10 +1,10 @@
 // draw_mesh_quality: faces filled by quality, projected flat (xy) or axonometric, with a
 // colour bar. Painter's ordering handles the hidden faces of a 3D surface.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "io/canvas.hpp"
 #include "io/io_error.hpp"
@@ -14,8 +14,8 @@ namespace aniquad::io {
 
 namespace {
 struct Projected {
-  std::vector<Vec2> p;       // screen-plane coordinates, y up
-  std::vector<double> depth; // larger is farther from the viewer
+  std::vector<Vec2> p;        // screen-plane coordinates, y up
+  std::vector<double> depth;  // larger is farther from the viewer
 };
 
 Projected project(const std::vector<Vec3>& x) {
@@ -69,17 +69,21 @@ void draw_mesh_quality(const OutputMesh& mesh, const std::vector<double>& face_q
                        const std::string& path, const MeshPictureOptions& o) {
   const bool quads = !mesh.quads.empty() || mesh.triangles.empty();
   const std::size_t nf = quads ? mesh.quads.size() : mesh.triangles.size();
-  const std::vector<double>& q = !face_quality.empty() ? face_quality : quads ? mesh.quad_quality : face_quality;
+  const std::vector<double>& q = !face_quality.empty() ? face_quality
+                                 : quads               ? mesh.quad_quality
+                                                       : face_quality;
   if (!q.empty() && q.size() != nf)
     throw IoError(fmt::format("{}: {} quality values for {} faces", path, q.size(), nf));
   if (!(o.quality_hi > o.quality_lo))
     throw IoError(fmt::format("{}: empty quality range [{}, {}]", path, o.quality_lo, o.quality_hi));
   const auto nn = static_cast<std::int64_t>(mesh.nodes.size());
   auto corners = [&](std::size_t f) {
-    std::vector<std::int64_t> c = quads ? std::vector<std::int64_t>(mesh.quads[f].begin(), mesh.quads[f].end())
-                                        : std::vector<std::int64_t>(mesh.triangles[f].begin(), mesh.triangles[f].end());
+    std::vector<std::int64_t> c =
+        quads ? std::vector<std::int64_t>(mesh.quads[f].begin(), mesh.quads[f].end())
+              : std::vector<std::int64_t>(mesh.triangles[f].begin(), mesh.triangles[f].end());
     for (std::int64_t id : c)
-      if (id < 0 || id >= nn) throw IoError(fmt::format("{}: face {} references node {}, mesh has {} nodes", path, f, id, nn));
+      if (id < 0 || id >= nn)
+        throw IoError(fmt::format("{}: face {} references node {}, mesh has {} nodes", path, f, id, nn));
     return c;
   };
 
@@ -104,7 +108,8 @@ void draw_mesh_quality(const OutputMesh& mesh, const std::vector<double>& face_q
     for (std::int64_t id : corners(f)) depth[f] += pr.depth[static_cast<std::size_t>(id)];
   std::vector<std::size_t> order(nf);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return depth[a] > depth[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return depth[a] > depth[b]; });
 
   const double lw = nf < 3000 ? 0.8 : nf < 30000 ? 0.4 : 0.2;
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -115,8 +120,9 @@ void draw_mesh_quality(const OutputMesh& mesh, const std::vector<double>& face_q
       k == 0 ? cairo_move_to(cr, p.x(), p.y()) : cairo_line_to(cr, p.x(), p.y());
     }
     cairo_close_path(cr);
-    const draw::Rgb col = q.empty() ? draw::Rgb{0.55, 0.72, 0.9}
-                                    : draw::quality_colour((q[f] - o.quality_lo) / (o.quality_hi - o.quality_lo));
+    const draw::Rgb col = q.empty()
+                              ? draw::Rgb{0.55, 0.72, 0.9}
+                              : draw::quality_colour((q[f] - o.quality_lo) / (o.quality_hi - o.quality_lo));
     cairo_set_source_rgb(cr, col[0], col[1], col[2]);
     if (o.draw_edges) {
       cairo_fill_preserve(cr);

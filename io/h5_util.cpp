@@ -1,24 +1,39 @@
 #include "io/h5_util.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <new>
-
-#include <fmt/format.h>
 
 namespace aniquad::io::h5 {
 
 void Hid::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
-    default: break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;
   }
   id_ = H5I_INVALID_HID;
 }
@@ -28,7 +43,9 @@ QuietErrors::QuietErrors() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
-QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_); }
+QuietErrors::~QuietErrors() {
+  H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_);
+}
 
 namespace {
 herr_t innermost(unsigned n, const H5E_error2_t* err, void* out) {
@@ -83,7 +100,10 @@ bool exists(hid_t file, const std::string& path) {
     pos = path.find('/', pos + 1);
     const std::string part = path.substr(0, pos);
     if (part.empty() || part == "/") continue;
-    if (H5Lexists(file, part.c_str(), H5P_DEFAULT) <= 0) { (void)last_error(); return false; }
+    if (H5Lexists(file, part.c_str(), H5P_DEFAULT) <= 0) {
+      (void)last_error();
+      return false;
+    }
   }
   return true;
 }
@@ -121,8 +141,8 @@ Array<T> read_numeric(hid_t file, const std::string& file_name, const std::strin
   Hid type = check(H5Dget_type(ds.get()), file_name, path + ": cannot read type");
   const H5T_class_t cls = H5Tget_class(type.get());
   if (cls != H5T_INTEGER && !(want_float && cls == H5T_FLOAT))
-    throw IoError(fmt::format("{}: {}: expected {} data", file_name, path,
-                              want_float ? "numeric" : "integer"));
+    throw IoError(
+        fmt::format("{}: {}: expected {} data", file_name, path, want_float ? "numeric" : "integer"));
   Hid space = check(H5Dget_space(ds.get()), file_name, path + ": cannot read dataspace");
   const int nd = H5Sget_simple_extent_ndims(space.get());
   if (nd < 0) fail(file_name, path + ": cannot read dataspace");
@@ -153,8 +173,8 @@ Array<double> read_doubles(hid_t file, const std::string& file_name, const std::
   Array<double> a = read_numeric<double>(file, file_name, path, ranks, true);
   for (std::size_t i = 0; i < a.values.size(); ++i)
     if (!std::isfinite(a.values[i]))
-      throw IoError(fmt::format("{}: {}: non-finite value {} at flat index {}", file_name, path,
-                                a.values[i], i));
+      throw IoError(
+          fmt::format("{}: {}: non-finite value {} at flat index {}", file_name, path, a.values[i], i));
   return a;
 }
 

@@ -21,7 +21,10 @@ class Hid {
   Hid& operator=(const Hid&) = delete;
   Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)) {}
   Hid& operator=(Hid&& o) noexcept {
-    if (this != &o) { reset(); id_ = std::exchange(o.id_, H5I_INVALID_HID); }
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, H5I_INVALID_HID);
+    }
     return *this;
   }
   ~Hid() { reset(); }

@@ -11,7 +11,7 @@
 namespace aniquad::io {
 
 struct MeshPictureOptions {
-  int width = 1200;   ///< pixels (PNG) or points (SVG)
+  int width = 1200;  ///< pixels (PNG) or points (SVG)
   int height = 900;
   std::string title;
   std::string quality_label = "scaled Jacobian (metric)";

@@ -1,26 +1,28 @@
 #include "io/quality_report.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <fmt/format.h>
 
 #include "io/io_error.hpp"
 
 namespace aniquad::io {
 
 namespace {
-nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json num(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
 
 nlohmann::json stats(const Stats& s) {
   return {{"n", s.n}, {"min", num(s.min)}, {"mean", num(s.mean())}, {"max", num(s.max)}};
 }
 
 nlohmann::json hist(const Histogram& h) {
-  return {{"lo", h.lo}, {"hi", h.hi}, {"counts", h.counts}, {"underflow", h.underflow},
-          {"overflow", h.overflow}};
+  return {
+      {"lo", h.lo}, {"hi", h.hi}, {"counts", h.counts}, {"underflow", h.underflow}, {"overflow", h.overflow}};
 }
 
 nlohmann::json nullable_values(const std::vector<double>& v) {
@@ -30,7 +32,8 @@ nlohmann::json nullable_values(const std::vector<double>& v) {
 }
 
 std::vector<PatchQuality> sorted(std::vector<PatchQuality> p) {
-  std::stable_sort(p.begin(), p.end(), [](const PatchQuality& a, const PatchQuality& b) { return a.patch < b.patch; });
+  std::stable_sort(p.begin(), p.end(),
+                   [](const PatchQuality& a, const PatchQuality& b) { return a.patch < b.patch; });
   return p;
 }
 
@@ -40,8 +43,12 @@ QualityReport total_of(const std::vector<PatchQuality>& patches) {
   return t;
 }
 
-std::string pct(double f) { return std::isfinite(f) ? fmt::format("{:.1f}%", 100.0 * f) : "-"; }
-std::string fix(double x) { return std::isfinite(x) ? fmt::format("{:.3f}", x) : "-"; }
+std::string pct(double f) {
+  return std::isfinite(f) ? fmt::format("{:.1f}%", 100.0 * f) : "-";
+}
+std::string fix(double x) {
+  return std::isfinite(x) ? fmt::format("{:.3f}", x) : "-";
+}
 
 std::string row(const std::string& name, const QualityReport& r) {
   return fmt::format("{:>7} {:>8} {:>8} {:>6} {:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>7}\n", name,
@@ -53,26 +60,38 @@ std::string row(const std::string& name, const QualityReport& r) {
 }  // namespace
 
 nlohmann::json quality_json(const QualityReport& r, bool with_values) {
-  nlohmann::json j = {
-      {"counts", {{"nodes", r.n_nodes}, {"quads", r.n_quads}, {"triangles", r.n_triangles},
-                  {"edges", r.n_edges}, {"inverted", r.n_inverted}, {"interior_nodes", r.n_interior_nodes},
-                  {"irregular_interior_nodes", r.n_irregular_interior}}},
-      {"metric_edge_length", {{"stats", stats(r.length)},
-                              {"fraction_in_sqrt2", num(r.fraction_length_in_sqrt2())},
-                              {"fraction_in_2", num(r.fraction_length_in_2())},
-                              {"histogram", hist(r.length_hist)}}},
-      {"metric_angle_deg", {{"corners", stats(r.angle)}, {"quad_min", stats(r.quad_min_angle)},
-                            {"quad_max", stats(r.quad_max_angle)},
-                            {"fraction_quads_45_135", num(r.fraction_quads_45_135())},
-                            {"fraction_quads_60_120", num(r.fraction_quads_60_120())},
-                            {"min_histogram", hist(r.min_angle_hist)},
-                            {"max_histogram", hist(r.max_angle_hist)}}},
-      {"scaled_jacobian", {{"quads", stats(r.sj_quads)}, {"triangles", stats(r.sj_triangles)},
-                           {"min", num(r.min_scaled_jacobian())}, {"mean", num(r.mean_scaled_jacobian())}}},
-      {"triangle_aspect", {{"ratio", stats(r.tri_aspect)}, {"anisotropy", stats(r.tri_anisotropy)},
-                           {"ratio_over_anisotropy", stats(r.tri_aspect_over_anisotropy)}}},
-      {"fraction_inverted", num(r.fraction_inverted())},
-      {"fraction_irregular_interior", num(r.fraction_irregular_interior())}};
+  nlohmann::json j = {{"counts",
+                       {{"nodes", r.n_nodes},
+                        {"quads", r.n_quads},
+                        {"triangles", r.n_triangles},
+                        {"edges", r.n_edges},
+                        {"inverted", r.n_inverted},
+                        {"interior_nodes", r.n_interior_nodes},
+                        {"irregular_interior_nodes", r.n_irregular_interior}}},
+                      {"metric_edge_length",
+                       {{"stats", stats(r.length)},
+                        {"fraction_in_sqrt2", num(r.fraction_length_in_sqrt2())},
+                        {"fraction_in_2", num(r.fraction_length_in_2())},
+                        {"histogram", hist(r.length_hist)}}},
+                      {"metric_angle_deg",
+                       {{"corners", stats(r.angle)},
+                        {"quad_min", stats(r.quad_min_angle)},
+                        {"quad_max", stats(r.quad_max_angle)},
+                        {"fraction_quads_45_135", num(r.fraction_quads_45_135())},
+                        {"fraction_quads_60_120", num(r.fraction_quads_60_120())},
+                        {"min_histogram", hist(r.min_angle_hist)},
+                        {"max_histogram", hist(r.max_angle_hist)}}},
+                      {"scaled_jacobian",
+                       {{"quads", stats(r.sj_quads)},
+                        {"triangles", stats(r.sj_triangles)},
+                        {"min", num(r.min_scaled_jacobian())},
+                        {"mean", num(r.mean_scaled_jacobian())}}},
+                      {"triangle_aspect",
+                       {{"ratio", stats(r.tri_aspect)},
+                        {"anisotropy", stats(r.tri_anisotropy)},
+                        {"ratio_over_anisotropy", stats(r.tri_aspect_over_anisotropy)}}},
+                      {"fraction_inverted", num(r.fraction_inverted())},
+                      {"fraction_irregular_interior", num(r.fraction_irregular_interior())}};
   if (with_values)
     j["values"] = {{"edge_lengths", nullable_values(r.edge_lengths)},
                    {"face_min_angle", nullable_values(r.face_min_angle)},
@@ -97,8 +116,8 @@ nlohmann::json quality_json(const std::vector<PatchQuality>& patches, bool with_
 std::string quality_table(const std::vector<PatchQuality>& patches) {
   const std::vector<PatchQuality> ps = sorted(patches);
   std::string s = fmt::format("{:>7} {:>8} {:>8} {:>6} {:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>7}\n",
-                              "patch", "nodes", "quads", "tris", "inv", "L.71-1.41", "L.5-2",
-                              "ang45-135", "ang60-120", "minSJ", "meanSJ", "irreg");
+                              "patch", "nodes", "quads", "tris", "inv", "L.71-1.41", "L.5-2", "ang45-135",
+                              "ang60-120", "minSJ", "meanSJ", "irreg");
   s += std::string(s.size() - 1, '-') + "\n";
   for (const auto& p : ps) s += row(std::to_string(p.patch), p.report);
   if (ps.size() != 1) s += row("total", total_of(ps));

@@ -1,10 +1,9 @@
 #pragma once
 // The quality report for people and scripts: JSON (per patch and in total) and a plain-text
 // table for the terminal, both from mesher/core/quality.hpp's QualityReport.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mesher/core/quality.hpp"
 
@@ -22,8 +21,7 @@ struct PatchQuality {
 
 /// {"patches": [{"patch": tag, …}, …], "total": {…}}; the total is combine() of the patches,
 /// patches sorted by tag.
-[[nodiscard]] nlohmann::json quality_json(const std::vector<PatchQuality>& patches,
-                                          bool with_values = false);
+[[nodiscard]] nlohmann::json quality_json(const std::vector<PatchQuality>& patches, bool with_values = false);
 
 /// A fixed-width table, one row per patch (sorted by tag) and a "total" row: counts, the
 /// fractions of metric edge lengths in [1/√2, √2] and [0.5, 2], of quads with all angles in

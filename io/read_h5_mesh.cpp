@@ -17,8 +17,8 @@ std::vector<std::array<std::int64_t, K>> cells(const Array<std::int64_t>& a, std
     for (std::size_t k = 0; k < K; ++k) {
       const std::int64_t id = a.values[c * K + k];
       if (id < 0 || id >= n_nodes)
-        throw IoError(fmt::format("{}: {}: row {} references node {}, mesh has {} nodes", file, path,
-                                  c, id, n_nodes));
+        throw IoError(
+            fmt::format("{}: {}: row {} references node {}, mesh has {} nodes", file, path, c, id, n_nodes));
       out[c][k] = id;
     }
   return out;
@@ -86,8 +86,8 @@ OutputMesh read_h5_mesh(const std::string& file) {
       for (std::size_t k = 0; k < 6; ++k) m.node_metric[i][k] = mt.values[6 * i + k];
   }
   if (h5::exists(f, "/Background/triangles")) {
-    m.triangles = cells<3>(h5::read_ints(f, file, "/Background/triangles", {2}), nn, file,
-                           "/Background/triangles");
+    m.triangles =
+        cells<3>(h5::read_ints(f, file, "/Background/triangles", {2}), nn, file, "/Background/triangles");
     m.triangle_patch = tags(f, file, "/Background/patch", m.triangles.size());
   }
   if (h5::exists(f, "/Boundary/edges")) {

@@ -1,17 +1,16 @@
 // read_solution: XDMF3 parsed with pugixml, data from HDF5 (or inline XML). Handles the
 // layouts of aniquad (Grid "mesh"), meshio (Grid "Grid", /data0…) and dolfinx (mesh grid plus
 // temporal collections of grids that xi:include its topology and carry /Function/<u>/<t>).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <sstream>
-
-#include <fmt/format.h>
-
 #include <pugixml.hpp>
+#include <sstream>
 
 #include "io/h5_util.hpp"
 #include "io/read_mesh.hpp"
@@ -76,7 +75,8 @@ hid_t XdmfReader::open_h5(const std::string& file) {
 Data XdmfReader::item(pugi::xml_node parent, const std::string& what) {
   pugi::xml_node it = parent.child("DataItem");
   if (!it) fail(what + ": no DataItem");
-  if (it.attribute("Reference") || (it.attribute("ItemType") && !iequals(it.attribute("ItemType").value(), "Uniform")))
+  if (it.attribute("Reference") ||
+      (it.attribute("ItemType") && !iequals(it.attribute("ItemType").value(), "Uniform")))
     fail(what + ": DataItem type not supported (only plain HDF or XML data)");
   const std::vector<hsize_t> dims = declared_dims(it, what);
   const std::string format = it.attribute("Format") ? it.attribute("Format").value() : "XML";
@@ -106,13 +106,15 @@ Data XdmfReader::item(pugi::xml_node parent, const std::string& what) {
       char* end = nullptr;
       const double v = std::strtod(tok.c_str(), &end);
       if (*end != '\0') fail(what + ": bad number '" + tok + "'");
-      if (!std::isfinite(v)) fail(fmt::format("{}: non-finite value {} at flat index {}", what, v, d.values.size()));
+      if (!std::isfinite(v))
+        fail(fmt::format("{}: non-finite value {} at flat index {}", what, v, d.values.size()));
       d.values.push_back(v);
     }
     d.dims = dims;
     hsize_t want = 1;
     for (hsize_t x : dims) want *= x;
-    if (want != d.values.size()) fail(fmt::format("{}: {} inline values, Dimensions say {}", what, d.values.size(), want));
+    if (want != d.values.size())
+      fail(fmt::format("{}: {} inline values, Dimensions say {}", what, d.values.size(), want));
   } else {
     fail(what + ": DataItem Format '" + format + "' not supported");
   }
@@ -121,7 +123,8 @@ Data XdmfReader::item(pugi::xml_node parent, const std::string& what) {
 
 void XdmfReader::read_geometry(pugi::xml_node grid, FeMesh& mesh) {
   pugi::xml_node g = grid.child("Geometry");
-  std::string type = g.attribute("GeometryType") ? g.attribute("GeometryType").value() : g.attribute("Type").value();
+  std::string type =
+      g.attribute("GeometryType") ? g.attribute("GeometryType").value() : g.attribute("Type").value();
   if (type.empty()) type = "XYZ";
   const int dim = iequals(type, "XYZ") ? 3 : iequals(type, "XY") ? 2 : 0;
   if (dim == 0) fail("Geometry: GeometryType '" + type + "' not supported (XY or XYZ)");
@@ -135,7 +138,8 @@ void XdmfReader::read_geometry(pugi::xml_node grid, FeMesh& mesh) {
 
 void XdmfReader::read_topology(pugi::xml_node grid, FeMesh& mesh) {
   pugi::xml_node t = grid.child("Topology");
-  const std::string type = t.attribute("TopologyType") ? t.attribute("TopologyType").value() : t.attribute("Type").value();
+  const std::string type =
+      t.attribute("TopologyType") ? t.attribute("TopologyType").value() : t.attribute("Type").value();
   const Data d = item(t, "Topology");
   const auto nn = static_cast<std::int64_t>(mesh.nodes.size());
   auto id = [&](std::size_t k) {
@@ -150,7 +154,8 @@ void XdmfReader::read_topology(pugi::xml_node grid, FeMesh& mesh) {
   };
   const int nv = iequals(type, "Quadrilateral") ? 4 : iequals(type, "Triangle") ? 3 : 0;
   if (nv > 0) {
-    if (d.values.size() != d.rows() * static_cast<std::size_t>(nv) || (d.dims.size() == 2 && d.dims[1] != static_cast<hsize_t>(nv)))
+    if (d.values.size() != d.rows() * static_cast<std::size_t>(nv) ||
+        (d.dims.size() == 2 && d.dims[1] != static_cast<hsize_t>(nv)))
       fail(fmt::format("Topology: shape {}, expected cells x {}", h5::shape_str(d.dims), nv));
     for (std::size_t c = 0; c < d.rows(); ++c) add(c * static_cast<std::size_t>(nv), nv);
   } else if (iequals(type, "Mixed")) {
@@ -159,7 +164,8 @@ void XdmfReader::read_topology(pugi::xml_node grid, FeMesh& mesh) {
     for (std::size_t k = 0; k < d.values.size();) {
       const auto code = static_cast<int>(d.values[k]);
       if (code == 4 || code == 5) {
-        if (k + static_cast<std::size_t>(code - 1) >= d.values.size()) fail("Topology: Mixed data ends inside a cell");
+        if (k + static_cast<std::size_t>(code - 1) >= d.values.size())
+          fail("Topology: Mixed data ends inside a cell");
         add(k + 1, code - 1);
         k += static_cast<std::size_t>(code);
       } else if ((code == 1 || code == 2) && k + 1 < d.values.size()) {
@@ -192,9 +198,12 @@ void XdmfReader::read_attributes(pugi::xml_node grid, Solution& s, bool is_mesh_
       fail(fmt::format("field '{}' has {} values, mesh has {} nodes", name, d.rows(), n));
     NodalField f{name, static_cast<int>(d.values.size() / n), std::move(d.values)};
     // A later time step of the same field replaces the earlier one (the last is the solution).
-    auto same = std::find_if(s.fields.begin(), s.fields.end(), [&](const NodalField& x) { return x.name == name; });
-    if (same != s.fields.end()) *same = std::move(f);
-    else s.fields.push_back(std::move(f));
+    auto same =
+        std::find_if(s.fields.begin(), s.fields.end(), [&](const NodalField& x) { return x.name == name; });
+    if (same != s.fields.end())
+      *same = std::move(f);
+    else
+      s.fields.push_back(std::move(f));
   }
 }
 
@@ -212,7 +221,10 @@ Solution XdmfReader::read() {
   pugi::xml_node mesh_grid;
   for (pugi::xml_node g : grids) {
     if (!g.child("Topology") || !g.child("Geometry")) continue;
-    if (std::string(g.attribute("Name").value()) == "mesh") { mesh_grid = g; break; }
+    if (std::string(g.attribute("Name").value()) == "mesh") {
+      mesh_grid = g;
+      break;
+    }
     if (!mesh_grid) mesh_grid = g;
   }
   if (!mesh_grid) fail("no Grid with a Topology and a Geometry");

@@ -1,10 +1,10 @@
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <utility>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "io/write_detail.hpp"
 
@@ -48,10 +48,11 @@ std::string check_fields(const OutputMesh& m, const Layout& g) {
       return fmt::format("{}: differs from rank 0's field '{}'", ds, g.fields[i].name);
     const std::size_t want = n * static_cast<std::size_t>(std::max(f.n_components, 0));
     if (f.values.size() != want)
-      return fmt::format("{}: field '{}' has {} values, mesh has {} nodes x {} components", ds,
-                         f.name, f.values.size(), n, f.n_components);
-    if (auto e = check_finite(f.values.data(), want, m.node_offset,
-                              static_cast<std::size_t>(f.n_components), ds); !e.empty())
+      return fmt::format("{}: field '{}' has {} values, mesh has {} nodes x {} components", ds, f.name,
+                         f.values.size(), n, f.n_components);
+    if (auto e =
+            check_finite(f.values.data(), want, m.node_offset, static_cast<std::size_t>(f.n_components), ds);
+        !e.empty())
       return e;
   }
   return {};
@@ -63,23 +64,21 @@ std::string check_rows(const OutputMesh& m, const Layout& g) {
     return "offsets: negative row offset";
   const std::size_t n = m.nodes.size();
   std::string e;
-  if (n > 0 && !(e = check_finite(m.nodes.data()->data(), 3 * n, m.node_offset, 3,
-                                  "/Mesh/geometry")).empty())
+  if (n > 0 && !(e = check_finite(m.nodes.data()->data(), 3 * n, m.node_offset, 3, "/Mesh/geometry")).empty())
     return e;
   if (e = check_ids(m.quads, g.n_nodes, m.quad_offset, "/Mesh/topology", "quad"); !e.empty()) return e;
-  if (e = check_size(m.quad_patch.size(), m.quads.size(), "/Mesh/patch", "topology"); !e.empty())
-    return e;
+  if (e = check_size(m.quad_patch.size(), m.quads.size(), "/Mesh/patch", "topology"); !e.empty()) return e;
   if (g.has_quality) {
     if (e = check_size(m.quad_quality.size(), m.quads.size(), "/Mesh/quality", "topology"); !e.empty())
       return e;
-    if (e = check_finite(m.quad_quality.data(), m.quad_quality.size(), m.quad_offset, 1,
-                         "/Mesh/quality"); !e.empty())
+    if (e = check_finite(m.quad_quality.data(), m.quad_quality.size(), m.quad_offset, 1, "/Mesh/quality");
+        !e.empty())
       return e;
   }
   if (g.has_metric) {
     if (e = check_size(m.node_metric.size(), n, "/Mesh/metric", "geometry"); !e.empty()) return e;
-    if (n > 0 && !(e = check_finite(m.node_metric.data()->data(), 6 * n, m.node_offset, 6,
-                                    "/Mesh/metric")).empty())
+    if (n > 0 &&
+        !(e = check_finite(m.node_metric.data()->data(), 6 * n, m.node_offset, 6, "/Mesh/metric")).empty())
       return e;
   }
   if (e = check_ids(m.triangles, g.n_nodes, m.triangle_offset, "/Background/triangles", "triangle");
@@ -90,8 +89,7 @@ std::string check_rows(const OutputMesh& m, const Layout& g) {
     return e;
   if (e = check_ids(m.boundary_edges, g.n_nodes, m.edge_offset, "/Boundary/edges", "edge"); !e.empty())
     return e;
-  if (e = check_size(m.edge_curve.size(), m.boundary_edges.size(), "/Boundary/curve", "edges");
-      !e.empty())
+  if (e = check_size(m.edge_curve.size(), m.boundary_edges.size(), "/Boundary/curve", "edges"); !e.empty())
     return e;
   return check_fields(m, g);
 }
@@ -105,8 +103,10 @@ std::string check_tiling(const std::string& what, const std::vector<std::int64_t
   std::int64_t next = 0;
   for (const auto& [off, cnt] : blocks) {
     if (off != next)
-      return fmt::format("{}: rank blocks do not tile the global rows (block at {} where {} was "
-                         "expected)", what, off, next);
+      return fmt::format(
+          "{}: rank blocks do not tile the global rows (block at {} where {} was "
+          "expected)",
+          what, off, next);
     next = off + cnt;
   }
   if (next != total) return fmt::format("{}: rank blocks cover {} of {} rows", what, next, total);

@@ -28,8 +28,7 @@ struct Layout {
 [[nodiscard]] std::string check_rows(const OutputMesh& m, const Layout& g);
 
 /// Whether the row blocks (offset, count) of all ranks tile [0, total); "" when they do.
-[[nodiscard]] std::string check_tiling(const std::string& what,
-                                       const std::vector<std::int64_t>& offset_count,
+[[nodiscard]] std::string check_tiling(const std::string& what, const std::vector<std::int64_t>& offset_count,
                                        std::int64_t total);
 
 /// Serialises / parses the field list and attributes (for broadcasting rank 0's).
@@ -39,7 +38,7 @@ void decode(const std::string& s, std::vector<FieldInfo>& f, std::map<std::strin
 
 /// Writes the XDMF3 text for the main grid (or the background triangles) to `path`;
 /// `h5_name` is the HDF5 file name the DataItems refer to. Throws IoError.
-void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g,
-                bool background, const std::string& error_name);
+void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g, bool background,
+                const std::string& error_name);
 
 }  // namespace aniquad::io::detail

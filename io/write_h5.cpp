@@ -3,11 +3,11 @@
 // failure on any rank makes all ranks clean up and throw the same message (no rank hangs).
 #include "io/write_h5.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <set>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "io/h5_util.hpp"
 #include "io/write_detail.hpp"
@@ -87,14 +87,12 @@ std::string check_layout(const Ctx& c, const OutputMesh& m, const Layout& g) {
   for (const auto& f : g.fields) {
     if (f.name.empty() || f.name.find('/') != std::string::npos || !names.insert(f.name).second)
       return fmt::format("/Fields: invalid or repeated field name '{}'", f.name);
-    if (f.n_components < 1)
-      return fmt::format("/Fields/{}: {} components", f.name, f.n_components);
+    if (f.n_components < 1) return fmt::format("/Fields/{}: {} components", f.name, f.n_components);
   }
-  std::vector<std::int64_t> mine = {
-      m.node_offset, static_cast<std::int64_t>(m.nodes.size()), m.quad_offset,
-      static_cast<std::int64_t>(m.quads.size()), m.triangle_offset,
-      static_cast<std::int64_t>(m.triangles.size()), m.edge_offset,
-      static_cast<std::int64_t>(m.boundary_edges.size())};
+  std::vector<std::int64_t> mine = {m.node_offset,     static_cast<std::int64_t>(m.nodes.size()),
+                                    m.quad_offset,     static_cast<std::int64_t>(m.quads.size()),
+                                    m.triangle_offset, static_cast<std::int64_t>(m.triangles.size()),
+                                    m.edge_offset,     static_cast<std::int64_t>(m.boundary_edges.size())};
   std::vector<std::int64_t> all = mine;
   if (c.parallel) {
     all.resize(mine.size() * static_cast<std::size_t>(c.size));
@@ -120,21 +118,22 @@ struct Writer {
     Hid gcpl = check(H5Pcreate(H5P_GROUP_CREATE), c.name, path + ": group property list");
     // Readers list /Fields in creation order, so fields come back in the order written.
     if (track_order)
-      check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
-            c.name, path + ": creation order");
+      check(H5Pset_link_creation_order(gcpl.get(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), c.name,
+            path + ": creation order");
     Hid g = check(H5Gcreate2(file, path.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), c.name,
                   path + ": cannot create group");
   }
 
   // Rows [offset, offset+local) of a [global] or [global, cols] dataset (cols == 0: 1-D).
-  void rows(const std::string& path, hid_t file_type, hid_t mem_type, const void* data,
-            std::int64_t global, std::int64_t cols, std::int64_t offset, std::int64_t local) const {
+  void rows(const std::string& path, hid_t file_type, hid_t mem_type, const void* data, std::int64_t global,
+            std::int64_t cols, std::int64_t offset, std::int64_t local) const {
     step(c, path, [&] {
       const int rank = cols == 0 ? 1 : 2;
       hsize_t dims[2] = {static_cast<hsize_t>(global), static_cast<hsize_t>(cols)};
       Hid space = check(H5Screate_simple(rank, dims, nullptr), c.name, path + ": dataspace");
-      Hid ds = check(H5Dcreate2(file, path.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                                H5P_DEFAULT), c.name, path + ": cannot create dataset");
+      Hid ds =
+          check(H5Dcreate2(file, path.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                c.name, path + ": cannot create dataset");
       if (global > 0) {
         hsize_t off[2] = {static_cast<hsize_t>(offset), 0};
         hsize_t cnt[2] = {static_cast<hsize_t>(local), static_cast<hsize_t>(cols)};
@@ -162,8 +161,8 @@ struct Writer {
     H5Tset_size(type.get(), H5T_VARIABLE);
     H5Tset_cset(type.get(), H5T_CSET_UTF8);
     Hid space = check(H5Screate(H5S_SCALAR), c.name, "attribute space");
-    Hid a = check(H5Acreate2(file, key.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
-                  c.name, "attribute '" + key + "': cannot create");
+    Hid a = check(H5Acreate2(file, key.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), c.name,
+                  "attribute '" + key + "': cannot create");
     const char* s = value.c_str();
     check(H5Awrite(a.get(), type.get(), &s), c.name, "attribute '" + key + "': cannot write");
   }
@@ -181,8 +180,7 @@ void write_datasets(const Writer& w, const OutputMesh& m, const Layout& g) {
   w.rows("/Mesh/patch", i32, n_int, m.quad_patch.data(), g.n_quads, 0, m.quad_offset, nq);
   if (g.has_quality)
     w.rows("/Mesh/quality", f64, n_dbl, m.quad_quality.data(), g.n_quads, 0, m.quad_offset, nq);
-  if (g.has_metric)
-    w.rows("/Mesh/metric", f64, n_dbl, m.node_metric.data(), g.n_nodes, 6, m.node_offset, nn);
+  if (g.has_metric) w.rows("/Mesh/metric", f64, n_dbl, m.node_metric.data(), g.n_nodes, 6, m.node_offset, nn);
   if (g.n_triangles > 0) {
     const auto nt = static_cast<std::int64_t>(m.triangles.size());
     step(w.c, "/Background", [&] { w.group("/Background"); });
@@ -257,8 +255,10 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
       fs::rename(tmp, path);
       if (!o.write_xdmf) return;
       fs::rename(xdmf + ".tmp", xdmf);
-      if (with_bg) fs::rename(bg_xdmf + ".tmp", bg_xdmf);
-      else remove_quietly(bg_xdmf);  // a stale sidecar would point at datasets that are gone
+      if (with_bg)
+        fs::rename(bg_xdmf + ".tmp", bg_xdmf);
+      else
+        remove_quietly(bg_xdmf);  // a stale sidecar would point at datasets that are gone
     });
   } catch (...) {
     if (c.parallel) MPI_Barrier(c.comm);  // every rank has closed the file

@@ -33,11 +33,16 @@ void attribute(pugi::xml_node grid, const std::string& name, const char* type, c
 
 const char* attribute_type(int n_components) {
   switch (n_components) {
-    case 1: return "Scalar";
-    case 3: return "Vector";
-    case 6: return "Tensor6";
-    case 9: return "Tensor";
-    default: return "Matrix";
+    case 1:
+      return "Scalar";
+    case 3:
+      return "Vector";
+    case 6:
+      return "Tensor6";
+    case 9:
+      return "Tensor";
+    default:
+      return "Matrix";
   }
 }
 
@@ -46,14 +51,13 @@ void node_attributes(pugi::xml_node grid, const std::string& h5, const Layout& g
   if (g.has_metric) attribute(grid, "metric", "Tensor6", "Node", n + " 6", false, 8, h5, "/Mesh/metric");
   for (const FieldInfo& f : g.fields) {
     const std::string dims = f.n_components == 1 ? n : fmt::format("{} {}", n, f.n_components);
-    attribute(grid, f.name, attribute_type(f.n_components), "Node", dims, false, 8, h5,
-              "/Fields/" + f.name);
+    attribute(grid, f.name, attribute_type(f.n_components), "Node", dims, false, 8, h5, "/Fields/" + f.name);
   }
 }
 }  // namespace
 
-void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g,
-                bool background, const std::string& error_name) {
+void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g, bool background,
+                const std::string& error_name) {
   // The triangles make the main grid only when there are no quads (a partial result).
   const bool tris = background || (g.n_quads == 0 && g.n_triangles > 0);
   const std::int64_t n_cells = tris ? g.n_triangles : g.n_quads;
@@ -82,8 +86,7 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const Layou
 
   attribute(grid, "patch", "Scalar", "Cell", std::to_string(n_cells), true, 4, h5_name, group + "/patch");
   if (!tris && g.has_quality)
-    attribute(grid, "quality", "Scalar", "Cell", std::to_string(n_cells), false, 8, h5_name,
-              "/Mesh/quality");
+    attribute(grid, "quality", "Scalar", "Cell", std::to_string(n_cells), false, 8, h5_name, "/Mesh/quality");
   node_attributes(grid, h5_name, g);
 
   if (!doc.save_file(path.c_str(), "  "))

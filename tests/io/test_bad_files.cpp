@@ -33,8 +33,8 @@ std::string error_of(F&& f) {
 std::string edited_file(const TempDir& dir, const std::string& name, const std::string& edit) {
   write_h5(test::sample_mesh(), dir.file(name));
   std::string out;
-  const int rc = test::run_python(dir, "import h5py, numpy as np\nf = h5py.File('" + name +
-                                           "', 'r+')\n" + edit + "\nf.close()\n", out);
+  const int rc = test::run_python(
+      dir, "import h5py, numpy as np\nf = h5py.File('" + name + "', 'r+')\n" + edit + "\nf.close()\n", out);
   EXPECT_EQ(rc, 0) << out;
   return dir.file(name);
 }
@@ -43,7 +43,8 @@ TEST(IoBadFiles, MissingFile) {
   TempDir dir("missing");
   const std::string p = dir.file("nope.h5");
   EXPECT_EQ(error_of([&] { (void)read_h5_mesh(p); }), p + ": cannot open: no such file or not readable");
-  EXPECT_TRUE(contains(error_of([&] { (void)read_solution(dir.file("nope.xdmf")); }), "nope.xdmf: cannot open: no such file"));
+  EXPECT_TRUE(contains(error_of([&] { (void)read_solution(dir.file("nope.xdmf")); }),
+                       "nope.xdmf: cannot open: no such file"));
 }
 
 TEST(IoBadFiles, NotHdf5) {
@@ -84,15 +85,16 @@ TEST(IoBadFiles, WrongShape) {
 TEST(IoBadFiles, NanValue) {
   TempDir dir("nan");
   const std::string p = edited_file(dir, "n.h5", "f['/Fields/u'][3] = np.nan");
-  EXPECT_EQ(error_of([&] { (void)read_h5_mesh(p); }), p + ": /Fields/u: non-finite value nan at flat index 3");
+  EXPECT_EQ(error_of([&] { (void)read_h5_mesh(p); }),
+            p + ": /Fields/u: non-finite value nan at flat index 3");
   EXPECT_EQ(error_of([&] { (void)read_solution(dir.file("n.xdmf")); }),
             p + ": /Fields/u: non-finite value nan at flat index 3");
 }
 
 TEST(IoBadFiles, FieldSizeMismatch) {
   TempDir dir("fsize");
-  const std::string p = edited_file(dir, "f.h5",
-                                    "u = f['/Fields/u'][:-1]\ndel f['/Fields/u']\nf['/Fields/u'] = u");
+  const std::string p =
+      edited_file(dir, "f.h5", "u = f['/Fields/u'][:-1]\ndel f['/Fields/u']\nf['/Fields/u'] = u");
   EXPECT_EQ(error_of([&] { (void)read_h5_mesh(p); }),
             p + ": /Fields/u: field 'u' has 19 values, mesh has 20 nodes");
 }
@@ -109,7 +111,8 @@ TEST(IoBadFiles, NodeIdOutOfRange) {
 TEST(IoBadFiles, XdmfNotXml) {
   TempDir dir("xml");
   test::write_bytes(dir.file("b.xdmf"), "<Xdmf><Domain><Grid></Domain>");
-  EXPECT_TRUE(contains(error_of([&] { (void)read_solution(dir.file("b.xdmf")); }), dir.file("b.xdmf") + ": not valid XML ("));
+  EXPECT_TRUE(contains(error_of([&] { (void)read_solution(dir.file("b.xdmf")); }),
+                       dir.file("b.xdmf") + ": not valid XML ("));
 }
 
 TEST(IoBadFiles, XdmfWithoutMesh) {
@@ -148,7 +151,8 @@ TEST(IoBadFiles, WriteRejectsWrongSizes) {
 TEST(IoBadFiles, WriteIntoMissingDirectoryNamesTheFile) {
   TempDir dir("wdir");
   const std::string p = dir.file("no/such/dir/x.h5");
-  EXPECT_TRUE(contains(error_of([&] { write_h5(test::sample_mesh(), p); }), p + ": cannot create " + p + ".tmp"));
+  EXPECT_TRUE(
+      contains(error_of([&] { write_h5(test::sample_mesh(), p); }), p + ": cannot create " + p + ".tmp"));
 }
 
 TEST(IoBadFiles, FailureHalfWayLeavesOldFileByteIdentical) {

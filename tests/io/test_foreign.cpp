@@ -27,7 +27,8 @@ print(json.dumps({'types': [c.type for c in m.cells], 'n_points': len(m.points),
                   'patch': m.cell_data['patch'][0].tolist()}))
 b = meshio.read('plate.background.xdmf')
 print(json.dumps({'types': [c.type for c in b.cells], 'tris': b.cells[0].data.tolist()}))
-)", out);
+)",
+                                  out);
   ASSERT_EQ(rc, 0) << out;
   const auto nl = out.find('\n');
   const auto j = nlohmann::json::parse(out.substr(0, nl));
@@ -42,7 +43,8 @@ print(json.dumps({'types': [c.type for c in b.cells], 'tris': b.cells[0].data.to
     for (int k = 0; k < 3; ++k) EXPECT_EQ(j["points"][i][k].get<double>(), m.nodes[i][k]);
   ASSERT_EQ(j["quads"].size(), m.quads.size());
   for (std::size_t c = 0; c < m.quads.size(); ++c)
-    EXPECT_EQ(j["quads"][c].get<std::vector<std::int64_t>>(), std::vector<std::int64_t>(m.quads[c].begin(), m.quads[c].end()));
+    EXPECT_EQ(j["quads"][c].get<std::vector<std::int64_t>>(),
+              std::vector<std::int64_t>(m.quads[c].begin(), m.quads[c].end()));
   EXPECT_EQ(j["point_data"], nlohmann::json::array({"metric", "u", "vel"}));
   EXPECT_EQ(j["metric_shape"], nlohmann::json::array({20, 6}));
   EXPECT_EQ(j["patch"].get<std::vector<int>>(), m.quad_patch);
@@ -59,7 +61,8 @@ cells = [('quad', np.array([[0, 1, 4, 3], [1, 2, 5, 4]]))]
 u = pts[:, 0] ** 2 + 3 * pts[:, 1]
 v = np.column_stack([pts[:, 1], -pts[:, 0], np.ones(6)])
 meshio.write('m.xdmf', meshio.Mesh(pts, cells, point_data={'u': u, 'v': v}))
-)", out);
+)",
+                                  out);
   ASSERT_EQ(rc, 0) << out;
   const std::string x = test::read_bytes(dir.file("m.xdmf"));
   ASSERT_NE(x.find("Name=\"Grid\""), std::string::npos) << x;  // meshio's own layout
@@ -86,7 +89,8 @@ import meshio, numpy as np
 pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [2, 0, 0]], dtype=float)
 cells = [('quad', np.array([[0, 1, 2, 3]])), ('triangle', np.array([[1, 4, 2]]))]
 meshio.write('x.xdmf', meshio.Mesh(pts, cells, point_data={'t': np.arange(5.0)}))
-)", out);
+)",
+                                  out);
   ASSERT_EQ(rc, 0) << out;
   const Solution s = read_solution(dir.file("x.xdmf"));
   ASSERT_EQ(s.mesh.n_cells(), 2u);
@@ -142,7 +146,8 @@ with h5py.File('sol.h5', 'w') as f:
     f['/Mesh/mesh/topology'] = topo
     f['/Function/u/0'] = np.zeros((9, 1))
     f['/Function/u/1'] = (1 + geo[:, 0] ** 2 + 2 * geo[:, 1] ** 2).reshape(9, 1)
-)", out);
+)",
+                                  out);
   ASSERT_EQ(rc, 0) << out;
   test::write_bytes(dir.file("sol.xdmf"), kDolfinxXdmf);
   const Solution s = read_solution(dir.file("sol.xdmf"));
@@ -169,7 +174,8 @@ with h5py.File('sol.h5', 'w') as f:
     f['/Mesh/mesh/topology'] = np.array([[0, 1, 4, 3], [1, 2, 5, 4], [3, 4, 7, 6], [4, 5, 8, 7]])
     f['/Function/u/0'] = np.zeros((9, 1))
     f['/Function/u/1'] = np.zeros((8, 1))
-)", out);
+)",
+                                  out);
   ASSERT_EQ(rc, 0) << out;
   std::string x = kDolfinxXdmf;
   x.replace(x.rfind("Dimensions=\"9 1\""), 16, "Dimensions=\"8 1\"");

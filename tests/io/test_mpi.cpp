@@ -28,7 +28,8 @@ int size() {
 std::string shared_dir(const std::string& tag) {
   std::string d;
   if (rank() == 0) {
-    d = (std::filesystem::temp_directory_path() / ("aniquad_io_mpi_" + tag + "_" + std::to_string(getpid()))).string();
+    d = (std::filesystem::temp_directory_path() / ("aniquad_io_mpi_" + tag + "_" + std::to_string(getpid())))
+            .string();
     std::filesystem::create_directories(d);
   }
   int len = static_cast<int>(d.size());

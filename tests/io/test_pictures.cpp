@@ -1,8 +1,7 @@
 // Pictures: the files exist, have the asked size, are not blank, and bad requests are errors.
 // Set ANIQUAD_IO_PICTURE_DIR to keep the pictures for a look.
-#include <gtest/gtest.h>
-
 #include <cairo.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -61,7 +60,8 @@ OutputMesh cylinder(int nu, int nv) {
     }
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
-      const auto a = static_cast<std::int64_t>(j * nu + i), b = static_cast<std::int64_t>(j * nu + (i + 1) % nu);
+      const auto a = static_cast<std::int64_t>(j * nu + i),
+                 b = static_cast<std::int64_t>(j * nu + (i + 1) % nu);
       m.quads.push_back({a, b, b + nu, a + nu});
       m.quad_patch.push_back(1);
       m.quad_quality.push_back(std::abs(std::sin(M_PI * i / nu)));
@@ -73,7 +73,8 @@ TEST(IoPictures, PlanarMeshPngColouredByQuality) {
   test::TempDir tmp("pic_planar");
   OutputMesh m = test::sample_mesh(12, 8);
   for (Vec3& p : m.nodes) p.z() = 0.0;
-  for (std::size_t f = 0; f < m.quad_quality.size(); ++f) m.quad_quality[f] = static_cast<double>(f % 12) / 11.0;
+  for (std::size_t f = 0; f < m.quad_quality.size(); ++f)
+    m.quad_quality[f] = static_cast<double>(f % 12) / 11.0;
   const std::string p = out_dir(tmp) + "/planar.png";
   MeshPictureOptions o;
   o.width = 640, o.height = 480, o.title = "plate, quality by face";

@@ -13,7 +13,8 @@ namespace {
 // so u-edges have length 1 and v-edges length 4.
 std::vector<PatchQuality> two_patches() {
   Mesh a = aniquad::test::quad_grid(2, 2);
-  for (int i = 0; i < static_cast<int>(a.n_nodes_allocated()); ++i) a.set_metric(NodeH(i), 4.0 * Mat2::Identity());
+  for (int i = 0; i < static_cast<int>(a.n_nodes_allocated()); ++i)
+    a.set_metric(NodeH(i), 4.0 * Mat2::Identity());
   Mesh b = aniquad::test::quad_grid(2, 1);
   for (int i = 0; i < static_cast<int>(b.n_nodes_allocated()); ++i)
     b.set_metric(NodeH(i), Eigen::Vector2d(4.0, 16.0).asDiagonal());
@@ -65,7 +66,8 @@ TEST(IoQualityReport, TableHasARowPerPatchAndTotal) {
   const std::string s = quality_table(two_patches());
   SCOPED_TRACE(s);
   std::vector<std::string> lines;
-  for (std::size_t p = 0, q; (q = s.find('\n', p)) != std::string::npos; p = q + 1) lines.push_back(s.substr(p, q - p));
+  for (std::size_t p = 0, q; (q = s.find('\n', p)) != std::string::npos; p = q + 1)
+    lines.push_back(s.substr(p, q - p));
   ASSERT_EQ(lines.size(), 5u);  // header, rule, patch 1, patch 2, total
   EXPECT_NE(lines[0].find("patch"), std::string::npos);
   EXPECT_EQ(lines[1], std::string(lines[0].size(), '-'));

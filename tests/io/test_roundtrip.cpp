@@ -88,7 +88,8 @@ TEST(IoRoundTrip, ReadSolutionFromOwnXdmf) {
   for (std::size_t c = 0; c < m.quads.size(); ++c) {
     ASSERT_EQ(s.mesh.cell_size(c), 4);
     for (int k = 0; k < 4; ++k)
-      EXPECT_EQ(s.mesh.cell_nodes[static_cast<std::size_t>(s.mesh.cell_offsets[c] + k)], m.quads[c][static_cast<std::size_t>(k)]);
+      EXPECT_EQ(s.mesh.cell_nodes[static_cast<std::size_t>(s.mesh.cell_offsets[c] + k)],
+                m.quads[c][static_cast<std::size_t>(k)]);
   }
   EXPECT_EQ(s.mesh.cell_tags, m.quad_patch);
   ASSERT_EQ(s.fields.size(), 3u);  // metric, u, vel
