@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "mesher/core/mesh.hpp"
+#include "mesher/core/ops.hpp"
+#include "mesher/core/validate.hpp"
+#include "tests/support/random_grid.hpp"
 #include "tests/support/tiny_meshes.hpp"
 
 namespace aniquad {
@@ -65,6 +68,44 @@ TEST(Mesh, RejectsNonManifoldInput) {
   EXPECT_THROW(Mesh::from_index_faces(nodes, faces), std::invalid_argument);
   std::vector<std::vector<int>> bad_size{{0, 1}};
   EXPECT_THROW(Mesh::from_index_faces(nodes, bad_size), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace aniquad
+
+namespace aniquad {
+namespace {
+
+TEST(Mesh, CompactAfterOperationsKeepsConnectivity) {
+  Mesh m = test::tri_grid(3, 3);
+  test::classify_by_boundary(m);
+  // Collapse the interior node 5 into 10 (joined by a grid diagonal), then swap an edge.
+  const HalfedgeH h = m.find_halfedge(NodeH(10), NodeH(5));
+  ASSERT_EQ(check_collapse(m, h, m.uv(NodeH(10))), OpStatus::Ok);
+  apply_collapse(m, h, m.uv(NodeH(10)));
+  const std::vector<int> ring10 = test::neighbours(m, NodeH(10));
+  const int n_faces = m.n_faces(), n_edges = m.n_edges();
+  const auto maps = m.compact();
+  EXPECT_EQ(maps.node_old2new[5], -1);
+  EXPECT_EQ(maps.node_old2new[10], 9);
+  EXPECT_EQ(m.n_nodes_allocated(), 15);
+  EXPECT_EQ(m.n_faces_allocated(), n_faces);
+  EXPECT_EQ(m.n_edges_allocated(), n_edges);
+  std::vector<int> mapped;
+  for (int x : ring10) mapped.push_back(maps.node_old2new[static_cast<std::size_t>(x)]);
+  EXPECT_EQ(test::neighbours(m, NodeH(9)), mapped);
+  const auto rep = validate(m);
+  EXPECT_TRUE(rep.ok()) << rep.summary();
+}
+
+TEST(Mesh, FaceAreaIsExactForTrianglesAndQuads) {
+  Mesh q = test::quad_grid(2, 1);
+  EXPECT_DOUBLE_EQ(face_area_uv(q, FaceH(0)), 0.5);
+  Mesh t = test::two_triangles();
+  EXPECT_DOUBLE_EQ(face_area_uv(t, FaceH(0)) + face_area_uv(t, FaceH(1)), 1.0);
+  t.set_uv(NodeH(1), Vec2(0.5, 2.0));  // past the diagonal: face 0 turns over
+  EXPECT_DOUBLE_EQ(face_area_uv(t, FaceH(0)), -0.75);
+  EXPECT_FALSE(is_face_valid_uv(t, FaceH(0)));
 }
 
 }  // namespace
