@@ -165,7 +165,11 @@ int close_six(Ctx& c, HalfedgeH h, FaceH* first) {
   const std::array<NodeH, 4> q2{v[(i + 3) % 6], v[(i + 4) % 6], v[(i + 5) % 6], v[i]};
   int made = 0;
   if (can_merge(c, q1, c.opt.max_enclosed_triangles)) *first = do_merge(c, q1), ++made;
-  if (made && can_merge(c, q2, c.opt.max_enclosed_triangles)) do_merge(c, q2), ++made;
+  if (made && can_merge(c, q2, c.opt.max_enclosed_triangles)) {
+    do_merge(c, q2);
+    ++made;
+    ++c.cnt.quads_closing;  // the caller counts the first
+  }
   return made;
 }
 
