@@ -253,6 +253,30 @@ TEST(LoadGeometry, GeoFileOccCylinder) {
   EXPECT_EQ(m.patches.size(), 3u);
 }
 
+TEST(LoadGeometry, DegenerateCurvesConeApexAndSpherePoles) {
+  GmshSession session;
+  const std::string cone = write_occ("cone.brep", [] { gmsh::model::occ::addCone(0, 0, 0, 0, 0, 1, 1, 0); });
+  const std::string sphere = write_occ("sphere.brep", [] { gmsh::model::occ::addSphere(0, 0, 0, 1); });
+  for (const auto& [path, n_degenerate] : {std::pair{cone, 1}, std::pair{sphere, 2}}) {
+    const CadModel m = load_geometry(path);
+    int n = 0;
+    for (const CurveInfo& c : m.curves) {
+      if (!c.is_degenerate) continue;
+      ++n;
+      EXPECT_EQ(c.start_point, c.end_point) << path << ": curve " << c.tag;
+    }
+    EXPECT_EQ(n, n_degenerate) << path;
+    for (const PatchInfo& p : m.patches) {
+      if (p.type == "Plane") continue;
+      EXPECT_TRUE(p.periodic_u) << path;
+      ASSERT_EQ(p.loops.size(), 1u) << path;
+      ASSERT_EQ(p.loops[0].size(), 4u) << path;  // seam twice, circle and/or degenerate edges
+      expect_closed(m, p.tag, p.loops[0]);
+      EXPECT_NEAR(loop_area(m, p.tag, p.loops[0]), (p.uv_max - p.uv_min).prod(), 1e-9) << path;
+    }
+  }
+}
+
 TEST(LoadGeometry, ErrorsNameTheFile) {
   GmshSession session;
   const std::string missing = (scratch_dir() / "nothere.step").string();
