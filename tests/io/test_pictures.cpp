@@ -129,6 +129,24 @@ TEST(IoPictures, Fig23Histograms) {
   EXPECT_GT(inspect_png(dir + "/angles.png").reddish, 500);  // the maximum-angle series
 }
 
+TEST(IoPictures, BackgroundTrianglesWhenThereAreNoQuads) {
+  test::TempDir tmp("pic_tri");
+  OutputMesh m = test::sample_mesh(6, 2);
+  for (Vec3& p : m.nodes) p.z() = 0.0;
+  m.quads.clear(), m.quad_patch.clear(), m.quad_quality.clear();
+  std::vector<double> q(m.triangles.size());
+  for (std::size_t f = 0; f < q.size(); ++f) q[f] = f % 2 == 0 ? 0.0 : 1.0;
+  const std::string p = out_dir(tmp) + "/triangles.png";
+  MeshPictureOptions o;
+  o.width = 500, o.height = 300;
+  draw_mesh_quality(m, q, p, o);
+  const PngInfo info = inspect_png(p);
+  EXPECT_EQ(info.width, 500);
+  EXPECT_EQ(info.height, 300);
+  EXPECT_GT(info.reddish, 500);
+  EXPECT_GT(info.greenish, 500);
+}
+
 TEST(IoPictures, BadRequestsAreErrorsAndLeaveNoFile) {
   test::TempDir tmp("pic_bad");
   const OutputMesh m = test::sample_mesh(3, 2);

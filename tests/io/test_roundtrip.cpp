@@ -146,6 +146,18 @@ TEST(IoRoundTrip, MpiOverloadWithoutMpiInitWritesSerially) {
   expect_same(m, read_h5_mesh(dir.file("s.h5")));
 }
 
+TEST(IoRoundTrip, DatasetsOfTheSchema) {
+  TempDir dir("schema");
+  std::vector<std::string> seen;
+  WriteOptions o;
+  o.after_dataset = [&](const std::string& ds) { seen.push_back(ds); };
+  write_h5(test::sample_mesh(2, 2), dir.file("s.h5"), o);
+  EXPECT_EQ(seen,
+            (std::vector<std::string>{"/Mesh/geometry", "/Mesh/topology", "/Mesh/patch", "/Mesh/quality",
+                                      "/Mesh/metric", "/Background/triangles", "/Background/patch",
+                                      "/Boundary/edges", "/Boundary/curve", "/Fields/u", "/Fields/vel"}));
+}
+
 TEST(IoRoundTrip, NoXdmfWhenNotAsked) {
   TempDir dir("noxdmf");
   WriteOptions o;
