@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -186,6 +187,20 @@ TEST(Cases, CylinderQuarterShellAndMetric) {
   EXPECT_NEAR(size_along(c.metric->at(Vec3(1, 0, 0)), Vec3::UnitY()) /
                   size_along(c.metric->at(Vec3(1, 0, 0)), Vec3::UnitZ()),
               1.0 / 20.0, 1e-12);  // 20:1 at θ = 0
+}
+
+TEST(Cases, OutwardSideIsAwayFromTheAxisOrUp) {
+  for (const std::string name : case_names()) {
+    const Case c = make_case(name);
+    for (const PatchInfo& p : c.model.patches) {
+      const Vec2 uv = 0.5 * (p.uv_min + p.uv_max);
+      Vec3 x, ru, rv;
+      p.surface->evaluate({&uv, 1}, {&x, 1}, {&ru, 1}, {&rv, 1});
+      const Vec3 n = p.orientation * ru.cross(rv);
+      const Vec3 away = name == "plate" || name == "wing" ? Vec3::UnitZ() : Vec3(x.x(), x.y(), 0.0);
+      EXPECT_GT(n.dot(away), 0.0) << name << " patch " << p.tag;
+    }
+  }
 }
 
 TEST(BasicMetrics, ConstantAndIsotropic) {
