@@ -53,6 +53,8 @@ Crossing crossed_edges(const Mesh& m, NodeH a, NodeH b) {
   if (!g.is_valid()) return {OpStatus::NotFound, {}};
   // g runs R→L (R right of a→b, L left); step into the face beyond it.
   for (;;) {
+    // Each step moves on along a–b; more steps than faces means a corrupt mesh.
+    if (out.edges.size() > static_cast<std::size_t>(m.n_faces())) return {OpStatus::NoProgress, {}};
     out.edges.push_back(Mesh::edge(g));
     if (m.is_boundary(Mesh::edge(g))) return {OpStatus::BoundaryEdge, {}};
     const HalfedgeH o = Mesh::opposite(g);  // L→R in the next face (L, R, z)

@@ -109,7 +109,7 @@ struct Checker {
       std::array<NodeH, 4> corner{};
       bool closed_early = false;
       for (int i = 0; i < k && !closed_early; ++i) {
-        if (!he_good[h.idx]) return;  // reported as Dangling
+        if (!he_good[h.idx] || !he_good[h.idx ^ 1]) return;  // reported as Dangling
         corner[i] = m.from_node(h);
         h = m.next(h);
         closed_early = h == h0 && i + 1 < k;

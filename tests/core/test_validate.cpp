@@ -15,6 +15,8 @@ struct MeshCorruptor {
   static void set_to(Mesh& m, HalfedgeH h, NodeH n) { m.he_to_[h.idx] = n; }
   static void set_node_he(Mesh& m, NodeH n, HalfedgeH h) { m.node_he_[n.idx] = h; }
   static void set_face_size(Mesh& m, FaceH f, int k) { m.face_size_[f.idx] = static_cast<std::uint8_t>(k); }
+  static void set_raw_next(Mesh& m, int h, int n) { m.he_next_[static_cast<std::size_t>(h)] = HalfedgeH(n); }
+  static void set_raw_to(Mesh& m, int h, int n) { m.he_to_[static_cast<std::size_t>(h)] = NodeH(n); }
   static void bump_face_counter(Mesh& m) { ++m.n_live_faces_; }
   static void delete_node_flag(Mesh& m, NodeH n) {
     m.node_deleted_[n.idx] = 1;
@@ -125,6 +127,27 @@ TEST(Validate, Counts) {
   ASSERT_TRUE(only(rep, Invariant::Counts)) << rep.summary();
   EXPECT_EQ(rep.violations[0].detail, "faces: counter says 19, flags say 18");
   EXPECT_EQ(rep.summary(), "Counts: faces: counter says 19, flags say 18\n");
+}
+
+TEST(Validate, RandomCorruptionsAreCaughtWithoutCrashing) {
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    test::Rng rng(seed);
+    Mesh m = test::random_grid({.seed = seed, .nx = 4, .ny = 4, .quad_fraction = 0.3, .n_flips = 20});
+    int h = rng.below(m.n_halfedges_allocated());
+    while (m.is_deleted(HalfedgeH(h))) h = rng.below(m.n_halfedges_allocated());  // live ones only
+    // Any other value breaks an invariant: only next(h) has prev h, and to_node(h) must be
+    // from_node(next(h)); out-of-range values are dangling.
+    const int value = rng.below(3) == 0 ? 100000 : (rng.below(2) == 0 ? -5 : -1);
+    if (seed % 2 == 0) {
+      const int n = seed % 6 == 0 ? value : (m.next(HalfedgeH(h)).idx + 1 + rng.below(m.n_halfedges_allocated() - 1)) % m.n_halfedges_allocated();
+      MeshCorruptor::set_raw_next(m, h, n);
+    } else {
+      const int n = seed % 6 == 1 ? value : (m.to_node(HalfedgeH(h)).idx + 1 + rng.below(m.n_nodes_allocated() - 1)) % m.n_nodes_allocated();
+      MeshCorruptor::set_raw_to(m, h, n);
+    }
+    EXPECT_FALSE(validate(m).ok());
+  }
 }
 
 }  // namespace
