@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -12,8 +13,16 @@
 namespace aniquad {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+/// Stage times are CPU seconds of the calling thread: meaningful on a loaded machine too.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
+double since(double t0) { return Clock::now() - t0; }
 
 /// Cost of one more segment on a degenerate curve: two nodes at one 3D point, avoid it.
 constexpr double kDegenerateCost = 1e3;
@@ -207,6 +216,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
 BackgroundResult mesh_background(const CadModel& model, const MetricField& field, const BackgroundOptions& opt) {
   BackgroundResult res;
   const auto t_all = Clock::now();
+  const auto w_all = std::chrono::steady_clock::now();
   res.curves = discretise_curves(model, field, opt, &res.seconds);
   res.warnings = res.curves.warnings;
   for (const PatchInfo& p : model.patches) {
@@ -216,6 +226,7 @@ BackgroundResult mesh_background(const CadModel& model, const MetricField& field
     res.patches.push_back({p.tag, std::move(m)});
   }
   res.seconds.total = since(t_all);
+  res.seconds.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w_all).count();
   return res;
 }
 

@@ -27,6 +27,7 @@ struct PatchMesh {
   Mesh mesh;
 };
 
+/// CPU seconds of the calling thread per stage (robust to a loaded machine), and the wall time.
 struct BackgroundSeconds {
   double curves = 0.0;   ///< metric lengths and node placement (parity excluded)
   double parity = 0.0;
@@ -34,7 +35,8 @@ struct BackgroundSeconds {
   double refine = 0.0;   ///< remesher: split phase
   double improve = 0.0;  ///< remesher: collapse / swap / smooth phase
   double to_mesh = 0.0;  ///< conversion to aniquad::Mesh
-  double total = 0.0;
+  double total = 0.0;     ///< CPU, all stages
+  double wall = 0.0;      ///< wall-clock seconds of mesh_background
 };
 
 struct CurveSet {

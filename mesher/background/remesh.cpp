@@ -1,6 +1,6 @@
 #include "mesher/background/remesh.hpp"
 
-#include <chrono>
+#include <ctime>
 
 namespace aniquad::bg {
 namespace {
@@ -161,15 +161,19 @@ struct Remesher {
   }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// CPU seconds of the calling thread.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+double seconds_since(double t0) { return cpu_now() - t0; }
 
 }  // namespace
 
 RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const RemeshOptions& opt) {
   Remesher r{s, eval, opt, Classification{NodeKind::Surface, patch_tag, 0.0}, {}, {}, {}, {}, {}, {}};
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = cpu_now();
   int n_sorted = s.n_live_tris;
   for (int it = 0; it < opt.max_refine_passes; ++it) {
     if (s.n_live_tris > 4 * n_sorted + 1000) {  // keep neighbours close in memory as it grows
@@ -184,7 +188,7 @@ RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const Reme
   s.renumber();
   r.last_swap = 0;  // stamps were permuted, not reset: every triangle counts as touched
   r.st.seconds_refine = seconds_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = cpu_now();
   for (int cycle = 0; cycle < opt.improve_cycles; ++cycle) {
     const long nc = r.collapse_pass();
     r.swap_all();

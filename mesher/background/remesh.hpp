@@ -32,7 +32,7 @@ struct RemeshStats {
   long n_swap = 0;
   long n_moved = 0;
   int n_passes = 0;
-  double seconds_refine = 0.0;
+  double seconds_refine = 0.0;  ///< CPU seconds of the calling thread
   double seconds_improve = 0.0;
 };
 

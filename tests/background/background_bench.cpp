@@ -54,7 +54,7 @@ Row run(const std::string& name, const Case& c) {
   r.s_refine = res.seconds.refine;
   r.s_improve = res.seconds.improve;
   r.s_mesh = res.seconds.to_mesh;
-  r.s_total = res.seconds.total;
+  r.s_total = res.seconds.wall;
   QualityOptions qo;
   qo.keep_values = false;
   QualityReport total;
@@ -92,7 +92,7 @@ Row run(const std::string& name, const Case& c) {
 
 void print_header() {
   std::printf("%-14s %9s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %4s %5s %8s %7s %7s\n", "case", "NT", "curves", "parity", "init",
-              "refine", "improve", "to_mesh", "total", "cpu", "NT_unit", "mean_l", "in√2", "inv", "valid", "cpu/MT", "asp@0", "M@0");
+              "refine", "improve", "to_mesh", "wall", "cpu", "NT_unit", "mean_l", "in√2", "inv", "valid", "cpu/MT", "asp@0", "M@0");
 }
 
 void print(const Row& r) {
