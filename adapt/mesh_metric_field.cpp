@@ -32,24 +32,48 @@ double closest_on_edge(const Vec3& x, const Vec3& a, const Vec3& b, double& t) {
 
 }  // namespace
 
+// Per-cell data precomputed once: the cell's plane frame, its nodes in that plane, and a
+// bounding sphere for a cheap rejection of far candidates.
+struct CellGeo {
+  Eigen::Matrix<double, 3, 2> T;
+  Vec3 n, o, centre;
+  std::array<Vec2, 4> p;
+  double radius2 = 0.0;
+};
+
 struct MeshMetricField::Impl {
   FeMesh mesh;
   std::vector<Mat3> M, logM;
   std::string name;
   MeshGraph graph;
+  std::vector<CellGeo> geo;
   Cloud cloud;
   std::unique_ptr<KdTree> tree;
 
+  void build_geo() {
+    geo.resize(mesh.n_cells());
+    for (std::size_t c = 0; c < geo.size(); ++c) {
+      CellGeo& G = geo[c];
+      const Frame f = frame_from_normal(graph.cell_normal[c].normalized());
+      G.T = f.T(), G.n = f.n, G.o = mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, 0))];
+      G.centre = graph.cell_centroid[c];
+      for (int k = 0; k < mesh.cell_size(c); ++k) {
+        const Vec3& x = mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, k))];
+        G.p[static_cast<std::size_t>(k)] = G.T.transpose() * (x - G.o);
+        G.radius2 = std::max(G.radius2, (x - G.centre).squaredNorm());
+      }
+    }
+  }
+
   // Inside test and weights in the cell's plane; false if x projects outside.
   bool weights_inside(std::size_t c, const Vec3& x, Location& loc) const {
-    const Frame f = frame_from_normal(graph.cell_normal[c].normalized());
-    const auto T = f.T();
+    const CellGeo& G = geo[c];
+    const Vec3 r3 = x - G.centre;
+    const double off = G.n.dot(r3);
+    if ((r3 - off * G.n).squaredNorm() > G.radius2 * (1 + 1e-9)) return false;  // bounding disc
     const int s = mesh.cell_size(c);
-    std::array<Vec2, 4> p;
-    const Vec3& o = mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, 0))];
-    for (int k = 0; k < s; ++k)
-      p[static_cast<std::size_t>(k)] = T.transpose() * (mesh.nodes[static_cast<std::size_t>(cell_node(mesh, c, k))] - o);
-    const Vec2 q = T.transpose() * (x - o);
+    const auto& p = G.p;
+    const Vec2 q = G.T.transpose() * (x - G.o);
     constexpr double eps = 1e-10;
     loc.w.fill(0.0);
     if (s == 3) {
@@ -77,7 +101,7 @@ struct MeshMetricField::Impl {
       const double a = st.x(), b = st.y();
       loc.w = {(1 - a) * (1 - b) / 4, (1 + a) * (1 - b) / 4, (1 + a) * (1 + b) / 4, (1 - a) * (1 + b) / 4};
     }
-    loc.distance = std::abs(f.n.dot(x - o));
+    loc.distance = std::abs(off);
     return true;
   }
 
@@ -103,12 +127,16 @@ struct MeshMetricField::Impl {
     std::vector<std::size_t> idx(k);
     std::vector<double> d2(k);
     const std::size_t found = tree->knnSearch(x.data(), k, idx.data(), d2.data());
-    std::vector<int> cells;
+    std::vector<int> cells;  // may repeat a cell; the choice below breaks ties on ids
+    cells.reserve(found * 6);
     for (std::size_t i = 0; i < found; ++i)
       for (const int c : graph.node2cells[idx[i]]) cells.push_back(c);
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
     return cells;
+  }
+
+  // Deterministic choice: the smaller distance, then the lower cell id.
+  static bool better(const Location& a, const Location& b) {
+    return b.cell < 0 || a.distance < b.distance || (a.distance == b.distance && a.cell < b.cell);
   }
 
   [[nodiscard]] Location locate(const Vec3& x) const {
@@ -117,11 +145,10 @@ struct MeshMetricField::Impl {
     for (const std::size_t k : {std::size_t{8}, std::size_t{32}, std::size_t{128}}) {
       cells = candidates(x, std::min(k, n));
       Location best;
-      for (const int c : cells) {  // ascending ids: ties keep the lowest
+      for (const int c : cells) {
         Location l;
         l.cell = c;
-        if (weights_inside(static_cast<std::size_t>(c), x, l) && (best.cell < 0 || l.distance < best.distance))
-          best = l, best.inside = true;
+        if (weights_inside(static_cast<std::size_t>(c), x, l) && better(l, best)) best = l, best.inside = true;
       }
       if (best.cell >= 0 || k >= n) {
         if (best.cell >= 0) return best;
@@ -129,12 +156,11 @@ struct MeshMetricField::Impl {
       }
     }
     Location best;
-    best.distance = INFINITY;
     for (const int c : cells) {
       Location l;
       l.cell = c;
       weights_outside(static_cast<std::size_t>(c), x, l);
-      if (l.distance < best.distance) best = l;
+      if (better(l, best)) best = l;
     }
     return best;
   }
@@ -156,6 +182,7 @@ MeshMetricField::MeshMetricField(FeMesh mesh, std::vector<Mat3> metrics, std::st
   m.mesh = std::move(mesh);
   m.M = std::move(metrics);
   m.name = std::move(name);
+  m.build_geo();
   m.cloud.pts = &m.mesh.nodes;
   m.tree = std::make_unique<KdTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
 }
