@@ -3,7 +3,8 @@
 //             [--unguarded]
 // Prints: all-quad %, inverted, failures over the random family; then for the graded
 // (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
-// exponent k of t ∝ NQ^k, peak RSS per quad, and quality figures (mesher/core/quality.hpp).
+// exponent k of t ∝ NQ^k, the process's peak RSS (input mesh included; sizes grow, so the
+// largest case sets it) per quad, and quality figures (mesher/core/quality.hpp).
 #include <sys/resource.h>
 
 #include <chrono>
@@ -98,19 +99,18 @@ int main(int argc, char** argv) {
               sum.seams, sum.splits);
 
   std::printf("size sweep (graded anisotropic triangulations, local smoothing on):\n");
-  std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback", "RSS B/quad");
+  std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback", "peakRSS B/q");
   std::vector<double> lx, ly;
   for (int target = 1000; target <= max_quads; target *= 4) {
     Mesh m = test::graded_trimesh(1, target);
     const int nt = m.n_triangles();
-    const long rss0 = peak_rss_kb();
     const auto t0 = std::chrono::steady_clock::now();
     const SmtResult r = convert_to_quads(m, opt);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const long rss1 = peak_rss_kb();
     std::printf("  %10d %10d %10.3f %12.0f %10d %12.0f  (front %.3f s, fallback %.3f s, post %.3f s) %s\n", nt,
                 r.n_quads, sec, r.n_quads / sec, r.counts.fallback_rings,
-                1024.0 * static_cast<double>(rss1 - rss0) / std::max(1, r.n_quads), r.seconds_front,
+                1024.0 * static_cast<double>(rss1) / std::max(1, r.n_quads), r.seconds_front,
                 r.seconds_fallback, r.seconds_post, r.status == SmtStatus::Done ? "" : r.message.c_str());
     lx.push_back(std::log(r.n_quads));
     ly.push_back(std::log(sec));

@@ -82,6 +82,7 @@ void fill_hull_notches(const std::vector<NodeData>& nodes, std::vector<std::vect
   }
 }
 
+
 }  // namespace
 
 RandomTriOptions random_tri_family(std::uint64_t seed) {
@@ -95,7 +96,9 @@ RandomTriOptions random_tri_family(std::uint64_t seed) {
   return o;
 }
 
-Mesh random_trimesh(std::uint64_t seed, const RandomTriOptions& opt) {
+namespace {
+
+Mesh random_trimesh_once(std::uint64_t seed, const RandomTriOptions& opt, int* n_bnd_nodes) {
   ensure_gmsh();
   TriRng rng(seed);
   const int ns = std::max(3, opt.n_sides);
@@ -193,8 +196,28 @@ Mesh random_trimesh(std::uint64_t seed, const RandomTriOptions& opt) {
   Mesh m = Mesh::from_index_faces(std::move(nodes), faces);
   random_flips(m, rng, static_cast<int>(opt.flip_fraction * m.n_edges()));
   m.compact();
-  (void)n_bnd;
+  *n_bnd_nodes = n_bnd;
   return m;
+}
+
+int n_boundary_edges(const Mesh& m) {
+  int n = 0;
+  for (int i = 0; i < m.n_halfedges_allocated(); ++i) n += m.is_boundary(HalfedgeH(i)) ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+Mesh random_trimesh(std::uint64_t seed, const RandomTriOptions& opt) {
+  // Gmsh's triangulate rarely misses a hull point even so: such a draw (its boundary is not
+  // exactly the polygon's points) is redrawn from a derived seed, deterministically.
+  for (std::uint64_t attempt = 0;; ++attempt) {
+    int nb = 0;
+    Mesh m = random_trimesh_once(seed + attempt * 0x100000001ULL, opt, &nb);
+    bool ok = n_boundary_edges(m) == nb;
+    m.for_each_node([&](NodeH n) { ok = ok && !m.is_isolated(n); });
+    if (ok || attempt == 16) return m;
+  }
 }
 
 Mesh graded_trimesh(std::uint64_t seed, int target_quads) {
