@@ -1,4 +1,5 @@
 # Tests of adapt/ (error estimator, metric) and fe_bridge/solver (reference FE solver).
 aniquad_test(NAME adapt_tests
-             SOURCES test_hessian.cpp test_metric.cpp test_gradation.cpp test_mesh_metric_field.cpp random_mesh.cpp
+             SOURCES test_hessian.cpp test_metric.cpp test_gradation.cpp test_mesh_metric_field.cpp
+                     test_adapt_errors.cpp random_mesh.cpp
              DEPS aniquad::adapt aniquad::fe_solver)
