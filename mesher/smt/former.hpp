@@ -22,6 +22,10 @@ NodeH seam_at(Ctx& c, NodeH n);
 /// triangle nodes, around the quad.
 void enhance_around(Ctx& c, FaceH quad);
 
+/// Closing rules: a 4-segment loop is merged as it is; a 6-segment loop by close_six; a
+/// 2-segment loop cannot occur (two segments between the same two nodes would be one edge of a
+/// manifold mesh). Loops of other sizes go on with the general formation; whatever the front
+/// leaves goes to the fallback.
 /// The 6-segment closing rule: the diagonal giving the two best quads is recovered and both
 /// halves merged. Returns the number of quads formed (0, 1 or 2).
 int close_six(Ctx& c, HalfedgeH h, FaceH* first);
