@@ -60,7 +60,11 @@ GradationResult gradate(const FeMesh& mesh, const MeshGraph& g, std::vector<Mat3
   while (r.sweeps < opt.max_sweeps) {
     ++r.sweeps;
     int changed = 0;
-    for (const auto& [a, b] : g.edges) {
+    // Gauss–Seidel sweeps alternately forward and backward over the (id-sorted) edges, so
+    // a refinement travels across the mesh in a few sweeps whichever way it has to go.
+    const bool forward = r.sweeps % 2 == 1;
+    for (std::size_t k = 0; k < g.edges.size(); ++k) {
+      const auto& [a, b] = g.edges[forward ? k : g.edges.size() - 1 - k];
       const auto p = static_cast<std::size_t>(a), q = static_cast<std::size_t>(b);
       changed += propagate(mesh.nodes[p], mesh.nodes[q], M[p], M[q], opt.beta, opt.tol);
       changed += propagate(mesh.nodes[q], mesh.nodes[p], M[q], M[p], opt.beta, opt.tol);

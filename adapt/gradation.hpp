@@ -25,7 +25,8 @@ struct GradationResult {
   bool converged = false;
 };
 
-/// Iterates over the mesh edges (in id order, both directions) until no edge violates the
+/// Sweeps over the mesh edges (id order, alternately forward and backward; both directions
+/// of each edge) until no edge violates the
 /// gradation bound. β = 1 is accepted (propagates a constant metric, slowly). Throws
 /// AdaptError on beta < 1 ("options: gradation 0.9 < 1"), non-positive tol or sweeps, or a
 /// size mismatch. O(sweeps · edges).
