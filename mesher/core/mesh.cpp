@@ -80,7 +80,8 @@ Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<N
         throw std::invalid_argument(where + " refers to node " + std::to_string(f[i].idx) + ", mesh has " +
                                     std::to_string(nn) + " nodes");
       for (std::size_t j = 0; j < i; ++j)
-        if (f[i] == f[j]) throw std::invalid_argument(where + " uses node " + std::to_string(f[i].idx) + " twice");
+        if (f[i] == f[j])
+          throw std::invalid_argument(where + " uses node " + std::to_string(f[i].idx) + " twice");
     }
     std::array<HalfedgeH, 4> hs{};
     for (std::size_t i = 0; i < f.size(); ++i) {
@@ -91,8 +92,9 @@ Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<N
       if (it != he_of.end()) {
         h = it->second;
         if (m.he_face_[h.idx].is_valid())
-          throw std::invalid_argument(where + ": edge " + std::to_string(a.idx) + "-" + std::to_string(b.idx) +
-                                      " is used twice in the same direction (non-manifold or inconsistent orientation)");
+          throw std::invalid_argument(
+              where + ": edge " + std::to_string(a.idx) + "-" + std::to_string(b.idx) +
+              " is used twice in the same direction (non-manifold or inconsistent orientation)");
       } else {
         h = m.new_edge(a, b);
         he_of.emplace(key(a, b), h);
@@ -134,7 +136,8 @@ Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<N
     if (bnd_out[n].is_valid()) m.node_he_[n] = bnd_out[n];
     if (!m.node_he_[n].is_valid()) continue;
     if (static_cast<int>(m.outgoing(NodeH(n)).size()) != n_out[n])
-      throw std::invalid_argument("node " + std::to_string(n) + " is non-manifold (its faces form several fans)");
+      throw std::invalid_argument("node " + std::to_string(n) +
+                                  " is non-manifold (its faces form several fans)");
   }
   return m;
 }
@@ -170,7 +173,9 @@ std::vector<FaceH> Mesh::faces_around(NodeH n) const {
   return out;
 }
 
-int Mesh::valence(NodeH n) const { return static_cast<int>(outgoing(n).size()); }
+int Mesh::valence(NodeH n) const {
+  return static_cast<int>(outgoing(n).size());
+}
 
 std::array<NodeH, 4> Mesh::face_nodes(FaceH f) const {
   std::array<NodeH, 4> out{};
@@ -225,12 +230,14 @@ std::vector<FaceH> Mesh::replace_faces(std::span<const FaceH> old_faces,
     }
   }
   std::sort(local.begin(), local.end(), [](const LocalHe& x, const LocalHe& y) { return x.key < y.key; });
-  local.erase(std::unique(local.begin(), local.end(), [](const LocalHe& x, const LocalHe& y) { return x.key == y.key; }),
+  local.erase(std::unique(local.begin(), local.end(),
+                          [](const LocalHe& x, const LocalHe& y) { return x.key == y.key; }),
               local.end());
   const auto n_old = static_cast<std::ptrdiff_t>(local.size());
   auto find = [&](std::uint64_t k) -> HalfedgeH {
     const auto end = local.begin() + n_old;
-    const auto it = std::lower_bound(local.begin(), end, k, [](const LocalHe& x, std::uint64_t v) { return x.key < v; });
+    const auto it =
+        std::lower_bound(local.begin(), end, k, [](const LocalHe& x, std::uint64_t v) { return x.key < v; });
     if (it != end && it->key == k) return it->h;
     for (auto j = end; j != local.end(); ++j)
       if (j->key == k) return j->h;

@@ -11,20 +11,34 @@ namespace aniquad {
 
 const char* to_string(OpStatus s) {
   switch (s) {
-    case OpStatus::Ok: return "Ok";
-    case OpStatus::Deleted: return "Deleted";
-    case OpStatus::BoundaryEdge: return "BoundaryEdge";
-    case OpStatus::BoundaryNode: return "BoundaryNode";
-    case OpStatus::NotTriangles: return "NotTriangles";
-    case OpStatus::NotConvex: return "NotConvex";
-    case OpStatus::WouldInvert: return "WouldInvert";
-    case OpStatus::LinkCondition: return "LinkCondition";
-    case OpStatus::EdgeExists: return "EdgeExists";
-    case OpStatus::WrongValence: return "WrongValence";
-    case OpStatus::NotFound: return "NotFound";
-    case OpStatus::Locked: return "Locked";
-    case OpStatus::NoProgress: return "NoProgress";
-    case OpStatus::NotSimple: return "NotSimple";
+    case OpStatus::Ok:
+      return "Ok";
+    case OpStatus::Deleted:
+      return "Deleted";
+    case OpStatus::BoundaryEdge:
+      return "BoundaryEdge";
+    case OpStatus::BoundaryNode:
+      return "BoundaryNode";
+    case OpStatus::NotTriangles:
+      return "NotTriangles";
+    case OpStatus::NotConvex:
+      return "NotConvex";
+    case OpStatus::WouldInvert:
+      return "WouldInvert";
+    case OpStatus::LinkCondition:
+      return "LinkCondition";
+    case OpStatus::EdgeExists:
+      return "EdgeExists";
+    case OpStatus::WrongValence:
+      return "WrongValence";
+    case OpStatus::NotFound:
+      return "NotFound";
+    case OpStatus::Locked:
+      return "Locked";
+    case OpStatus::NoProgress:
+      return "NoProgress";
+    case OpStatus::NotSimple:
+      return "NotSimple";
   }
   return "Unknown";
 }
@@ -36,7 +50,8 @@ void refuse(const char* op, const std::string& what, OpStatus s) {
 
 void paranoid_check([[maybe_unused]] const Mesh& m, [[maybe_unused]] const char* op) {
 #ifdef ANIQUAD_PARANOID
-  const ValidationReport rep = validate(m, {.check_orientation = true, .check_classification = false, .strict_quads = false});
+  const ValidationReport rep =
+      validate(m, {.check_orientation = true, .check_classification = false, .strict_quads = false});
   if (!rep.ok()) throw std::logic_error(std::string(op) + " left an invalid mesh:\n" + rep.summary());
 #endif
 }

@@ -21,10 +21,10 @@ using ops_util::tri_ok;
 
 struct Ring {
   OpStatus status = OpStatus::Ok;
-  int k = 0;              ///< number of triangles around the node
-  NodeH p[4]{};           ///< neighbours, counter-clockwise
-  FaceH f[4]{};           ///< faces around the node
-  int diagonal = 0;       ///< 4-case: 0 = p0–p2, 1 = p1–p3
+  int k = 0;         ///< number of triangles around the node
+  NodeH p[4]{};      ///< neighbours, counter-clockwise
+  FaceH f[4]{};      ///< faces around the node
+  int diagonal = 0;  ///< 4-case: 0 = p0–p2, 1 = p1–p3
 };
 
 Ring fail(OpStatus s) {
@@ -81,7 +81,7 @@ Ring checked_ring(const Mesh& m, NodeH n) {
   }
   const OpStatus s_second = diagonal_status(m, r, 1 - first);
   r.diagonal = 1 - first;
-  r.status = s_second == OpStatus::Ok ? OpStatus::Ok
+  r.status = s_second == OpStatus::Ok                                                  ? OpStatus::Ok
              : (s_first == OpStatus::WouldInvert || s_second == OpStatus::WouldInvert) ? OpStatus::WouldInvert
                                                                                        : OpStatus::EdgeExists;
   return r;
@@ -89,11 +89,14 @@ Ring checked_ring(const Mesh& m, NodeH n) {
 
 }  // namespace
 
-OpStatus check_delete_node(const Mesh& m, NodeH n) { return checked_ring(m, n).status; }
+OpStatus check_delete_node(const Mesh& m, NodeH n) {
+  return checked_ring(m, n).status;
+}
 
 std::vector<FaceH> apply_delete_node(Mesh& m, NodeH n) {
   const Ring r = checked_ring(m, n);
-  if (r.status != OpStatus::Ok) ops_util::refuse("apply_delete_node", "node " + std::to_string(n.idx), r.status);
+  if (r.status != OpStatus::Ok)
+    ops_util::refuse("apply_delete_node", "node " + std::to_string(n.idx), r.status);
   std::vector<std::vector<NodeH>> nf;
   if (r.k == 3) {
     nf.push_back({r.p[0], r.p[1], r.p[2]});
@@ -102,7 +105,8 @@ std::vector<FaceH> apply_delete_node(Mesh& m, NodeH n) {
     nf.push_back({r.p[i], r.p[i + 1], r.p[(i + 2) % 4]});
     nf.push_back({r.p[i], r.p[(i + 2) % 4], r.p[(i + 3) % 4]});
   }
-  std::vector<FaceH> created = m.replace_faces(std::span<const FaceH>(r.f, static_cast<std::size_t>(r.k)), nf);
+  std::vector<FaceH> created =
+      m.replace_faces(std::span<const FaceH>(r.f, static_cast<std::size_t>(r.k)), nf);
   ops_util::paranoid_check(m, "apply_delete_node");
   return created;
 }

@@ -80,7 +80,8 @@ OpStatus check_region(const Mesh& m, const std::array<NodeH, 4>& loop, const std
     if (std::find(loop.begin(), loop.end(), n) != loop.end()) continue;
     if (ops_util::is_fixed(m, n)) return OpStatus::BoundaryNode;
   }
-  const long euler = static_cast<long>(nodes.size()) - static_cast<long>(edges.size()) + static_cast<long>(faces.size());
+  const long euler =
+      static_cast<long>(nodes.size()) - static_cast<long>(edges.size()) + static_cast<long>(faces.size());
   return euler == 1 ? OpStatus::Ok : OpStatus::NotSimple;
 }
 

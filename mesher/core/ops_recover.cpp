@@ -4,17 +4,20 @@
 //     a . . . . . b        the crossed edges x–y, in order from a to b, each a diagonal of
 //      \ |  /|\  /         the quad of its two triangles; a swap that still crosses a–b
 //       \| / | \/          goes back into the queue.
+#include "mesher/core/ops_recover.hpp"
+
 #include <deque>
 #include <string>
 
 #include "mesher/core/ops.hpp"
-#include "mesher/core/ops_recover.hpp"
 #include "mesher/core/ops_util.hpp"
 
 namespace aniquad {
 namespace {
 
-double orient(const Vec2& p, const Vec2& q, const Vec2& r) { return signed_area(p, q, r); }
+double orient(const Vec2& p, const Vec2& q, const Vec2& r) {
+  return signed_area(p, q, r);
+}
 
 /// True when segment c–d properly crosses segment a–b.
 bool crosses(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -63,7 +66,7 @@ Crossing crossed_edges(const Mesh& m, NodeH a, NodeH b) {
     if (z == b) return out;
     const double oz = orient(pa, pb, m.uv(z));
     if (oz == 0) return {OpStatus::NotFound, {}};  // a–b runs through z
-    g = oz > 0 ? m.next(o) : m.next(m.next(o));   // R→z (z left) or z→L (z right)
+    g = oz > 0 ? m.next(o) : m.next(m.next(o));    // R→z (z left) or z→L (z right)
   }
 }
 
@@ -73,7 +76,8 @@ void undo_swaps(Mesh& m, std::span<const SwapRecord> swapped) {
   for (auto it = swapped.rbegin(); it != swapped.rend(); ++it) {
     const HalfedgeH h = m.find_halfedge((*it)[0], (*it)[1]);
     if (!h.is_valid())
-      ops_util::refuse("undo_swaps", "edge " + std::to_string((*it)[0].idx) + "-" + std::to_string((*it)[1].idx),
+      ops_util::refuse("undo_swaps",
+                       "edge " + std::to_string((*it)[0].idx) + "-" + std::to_string((*it)[1].idx),
                        OpStatus::NotFound);
     apply_swap(m, Mesh::edge(h));
   }

@@ -51,7 +51,8 @@ OpStatus check_swap(const Mesh& m, EdgeH e) {
 }
 
 EdgeH apply_swap(Mesh& m, EdgeH e) {
-  if (const OpStatus s = check_swap(m, e); s != OpStatus::Ok) ops_util::refuse("apply_swap", "edge " + std::to_string(e.idx), s);
+  if (const OpStatus s = check_swap(m, e); s != OpStatus::Ok)
+    ops_util::refuse("apply_swap", "edge " + std::to_string(e.idx), s);
   const Diamond q = diamond(m, e);
   const FaceH old[2] = {q.f0, q.f1};
   const std::vector<std::vector<NodeH>> nf{{q.c, q.a, q.d}, {q.d, q.b, q.c}};
@@ -73,7 +74,8 @@ NodeH apply_split(Mesh& m, EdgeH e, const NodeData& d) {
   if (const OpStatus s = check_split(m, e, d.uv); s != OpStatus::Ok)
     ops_util::refuse("apply_split", "edge " + std::to_string(e.idx), s);
   if (d.cls.kind != NodeKind::Surface)
-    ops_util::refuse("apply_split", "a new node on an interior edge classified on a curve/vertex", OpStatus::BoundaryNode);
+    ops_util::refuse("apply_split", "a new node on an interior edge classified on a curve/vertex",
+                     OpStatus::BoundaryNode);
   const Diamond q = diamond(m, e);
   const NodeH p = m.add_node(d);
   const FaceH old[2] = {q.f0, q.f1};

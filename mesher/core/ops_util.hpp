@@ -34,7 +34,9 @@ namespace aniquad::ops_util {
 }
 
 /// A positive (CCW, non-degenerate) triangle.
-[[nodiscard]] inline bool tri_ok(const Vec2& a, const Vec2& b, const Vec2& c) { return area(a, b, c) > 0.0; }
+[[nodiscard]] inline bool tri_ok(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return area(a, b, c) > 0.0;
+}
 
 /// A strictly convex CCW quad: every corner turns left.
 [[nodiscard]] inline bool quad_convex(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3) {
@@ -45,7 +47,8 @@ namespace aniquad::ops_util {
 /// one: one of its diagonals cuts it into two positive triangles (which then lie on opposite
 /// sides of that diagonal), and no corner is degenerate (a zero Jacobian there).
 [[nodiscard]] inline bool quad_simple(const Vec2& p0, const Vec2& p1, const Vec2& p2, const Vec2& p3) {
-  if (area(p3, p0, p1) == 0.0 || area(p0, p1, p2) == 0.0 || area(p1, p2, p3) == 0.0 || area(p2, p3, p0) == 0.0)
+  if (area(p3, p0, p1) == 0.0 || area(p0, p1, p2) == 0.0 || area(p1, p2, p3) == 0.0 ||
+      area(p2, p3, p0) == 0.0)
     return false;
   return (tri_ok(p0, p1, p2) && tri_ok(p0, p2, p3)) || (tri_ok(p1, p2, p3) && tri_ok(p1, p3, p0));
 }

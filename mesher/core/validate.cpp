@@ -24,19 +24,29 @@ struct Checker {
   void add(Invariant what, std::string detail) {
     if (rep.violations.size() < kMaxViolations) rep.violations.push_back({what, std::move(detail)});
   }
-  [[nodiscard]] bool node_live(NodeH n) const { return n.idx >= 0 && n.idx < m.n_nodes_allocated() && !m.is_deleted(n); }
-  [[nodiscard]] bool he_live(HalfedgeH h) const { return h.idx >= 0 && h.idx < m.n_halfedges_allocated() && !m.is_deleted(h); }
-  [[nodiscard]] bool face_live(FaceH f) const { return f.idx >= 0 && f.idx < m.n_faces_allocated() && !m.is_deleted(f); }
+  [[nodiscard]] bool node_live(NodeH n) const {
+    return n.idx >= 0 && n.idx < m.n_nodes_allocated() && !m.is_deleted(n);
+  }
+  [[nodiscard]] bool he_live(HalfedgeH h) const {
+    return h.idx >= 0 && h.idx < m.n_halfedges_allocated() && !m.is_deleted(h);
+  }
+  [[nodiscard]] bool face_live(FaceH f) const {
+    return f.idx >= 0 && f.idx < m.n_faces_allocated() && !m.is_deleted(f);
+  }
   static std::string he_name(HalfedgeH h) { return "half-edge " + std::to_string(h.idx); }
 
   void counts() {
     int nn = 0, ne = 0, nf = 0, nt = 0;
     m.for_each_node([&](NodeH) { ++nn; });
     m.for_each_edge([&](EdgeH) { ++ne; });
-    m.for_each_face([&](FaceH f) { ++nf; nt += m.face_size(f) == 3 ? 1 : 0; });
+    m.for_each_face([&](FaceH f) {
+      ++nf;
+      nt += m.face_size(f) == 3 ? 1 : 0;
+    });
     auto cmp = [&](const char* what, int flagged, int counter) {
       if (flagged != counter)
-        add(Invariant::Counts, std::string(what) + ": counter says " + std::to_string(counter) + ", flags say " + std::to_string(flagged));
+        add(Invariant::Counts, std::string(what) + ": counter says " + std::to_string(counter) +
+                                   ", flags say " + std::to_string(flagged));
     };
     cmp("nodes", nn, m.n_nodes());
     cmp("edges", ne, m.n_edges());
@@ -54,7 +64,8 @@ struct Checker {
       const std::string name = he_name(h);
       bool good = true;
       auto dangle = [&](const char* what, int idx) {
-        add(Invariant::Dangling, name + ": " + what + " " + std::to_string(idx) + " is deleted or out of range");
+        add(Invariant::Dangling,
+            name + ": " + what + " " + std::to_string(idx) + " is deleted or out of range");
         good = false;
       };
       if (!node_live(m.to_node(h))) dangle("to-node", m.to_node(h).idx);
@@ -70,8 +81,8 @@ struct Checker {
       if (m.prev(m.next(h)) != h || m.next(m.prev(h)) != h)
         add(Invariant::Reciprocity, name + ": next/prev do not invert each other");
       if (m.to_node(h) != m.from_node(m.next(h)))
-        add(Invariant::Reciprocity, name + ": ends at node " + std::to_string(m.to_node(h).idx) + ", next starts at " +
-                                        std::to_string(m.from_node(m.next(h)).idx));
+        add(Invariant::Reciprocity, name + ": ends at node " + std::to_string(m.to_node(h).idx) +
+                                        ", next starts at " + std::to_string(m.from_node(m.next(h)).idx));
       if (m.face(m.next(h)) != m.face(h))
         add(Invariant::Reciprocity, name + ": face " + std::to_string(m.face(h).idx) + ", next's face " +
                                         std::to_string(m.face(m.next(h)).idx));
@@ -97,7 +108,8 @@ struct Checker {
       }
       const HalfedgeH h0 = m.halfedge(f);
       if (!he_live(h0)) {
-        add(Invariant::Dangling, name + ": half-edge " + std::to_string(h0.idx) + " is deleted or out of range");
+        add(Invariant::Dangling,
+            name + ": half-edge " + std::to_string(h0.idx) + " is deleted or out of range");
         return;
       }
       if (m.face(h0) != f) {
@@ -115,8 +127,9 @@ struct Checker {
         closed_early = h == h0 && i + 1 < k;
       }
       if (h != h0 || closed_early) {
-        add(Invariant::FaceSize, name + " has size " + std::to_string(k) + " but its half-edge loop does not close after " +
-                                     std::to_string(k) + " steps");
+        add(Invariant::FaceSize, name + " has size " + std::to_string(k) +
+                                     " but its half-edge loop does not close after " + std::to_string(k) +
+                                     " steps");
         return;
       }
       for (int i = 0; i < k; ++i)
@@ -134,11 +147,14 @@ struct Checker {
       const std::string name = "node " + std::to_string(n.idx);
       const HalfedgeH h0 = m.halfedge(n);
       if (!h0.is_valid()) {
-        if (n_out[n.idx] > 0) add(Invariant::Reciprocity, name + " has no half-edge but " + std::to_string(n_out[n.idx]) + " leave it");
+        if (n_out[n.idx] > 0)
+          add(Invariant::Reciprocity,
+              name + " has no half-edge but " + std::to_string(n_out[n.idx]) + " leave it");
         return;
       }
       if (!he_live(h0)) {
-        add(Invariant::Dangling, name + ": half-edge " + std::to_string(h0.idx) + " is deleted or out of range");
+        add(Invariant::Dangling,
+            name + ": half-edge " + std::to_string(h0.idx) + " is deleted or out of range");
         return;
       }
       if (m.from_node(h0) != n) {
@@ -149,7 +165,8 @@ struct Checker {
       if (n_bnd_out[n.idx] > 1)
         add(Invariant::Manifold, name + " has " + std::to_string(n_bnd_out[n.idx]) + " boundary fans");
       if (n_bnd_out[n.idx] > 0 && !m.is_boundary(h0))
-        add(Invariant::Reciprocity, name + " is on the boundary but its half-edge " + std::to_string(h0.idx) + " is not");
+        add(Invariant::Reciprocity,
+            name + " is on the boundary but its half-edge " + std::to_string(h0.idx) + " is not");
       // One fan: circulating covers every outgoing half-edge.
       int k = 0;
       HalfedgeH h = h0;
@@ -158,7 +175,8 @@ struct Checker {
         ++k;
         h = m.ccw_rotated(h);
         if (m.from_node(h) != n) {
-          add(Invariant::Reciprocity, name + ": circulation reaches a half-edge leaving node " + std::to_string(m.from_node(h).idx));
+          add(Invariant::Reciprocity,
+              name + ": circulation reaches a half-edge leaving node " + std::to_string(m.from_node(h).idx));
           return;
         }
       } while (h != h0 && k <= n_out[n.idx]);
@@ -179,8 +197,9 @@ struct Checker {
     std::sort(ends.begin(), ends.end());
     for (std::size_t i = 1; i < ends.size(); ++i)
       if (ends[i].first == ends[i - 1].first)
-        add(Invariant::Manifold, "edges " + std::to_string(ends[i - 1].second) + " and " + std::to_string(ends[i].second) +
-                                     " both join nodes " + std::to_string(ends[i].first.first) + " and " +
+        add(Invariant::Manifold, "edges " + std::to_string(ends[i - 1].second) + " and " +
+                                     std::to_string(ends[i].second) + " both join nodes " +
+                                     std::to_string(ends[i].first.first) + " and " +
                                      std::to_string(ends[i].first.second));
   }
 
@@ -190,10 +209,12 @@ struct Checker {
       const bool bnd = n_bnd_out[n.idx] > 0;
       const NodeKind kind = m.cls(n).kind;
       if (bnd && kind == NodeKind::Surface)
-        add(Invariant::Classification, "node " + std::to_string(n.idx) + " is on the boundary but classified Surface");
+        add(Invariant::Classification,
+            "node " + std::to_string(n.idx) + " is on the boundary but classified Surface");
       if (!bnd && kind != NodeKind::Surface)
         add(Invariant::Classification, "node " + std::to_string(n.idx) + " is interior but classified on " +
-                                           (kind == NodeKind::Curve ? "curve " : "vertex ") + std::to_string(m.cls(n).tag));
+                                           (kind == NodeKind::Curve ? "curve " : "vertex ") +
+                                           std::to_string(m.cls(n).tag));
     });
   }
 
@@ -225,13 +246,20 @@ struct Checker {
 
 const char* to_string(Invariant i) {
   switch (i) {
-    case Invariant::Reciprocity: return "Reciprocity";
-    case Invariant::FaceSize: return "FaceSize";
-    case Invariant::Manifold: return "Manifold";
-    case Invariant::Dangling: return "Dangling";
-    case Invariant::Classification: return "Classification";
-    case Invariant::Orientation: return "Orientation";
-    case Invariant::Counts: return "Counts";
+    case Invariant::Reciprocity:
+      return "Reciprocity";
+    case Invariant::FaceSize:
+      return "FaceSize";
+    case Invariant::Manifold:
+      return "Manifold";
+    case Invariant::Dangling:
+      return "Dangling";
+    case Invariant::Classification:
+      return "Classification";
+    case Invariant::Orientation:
+      return "Orientation";
+    case Invariant::Counts:
+      return "Counts";
   }
   return "Unknown";
 }

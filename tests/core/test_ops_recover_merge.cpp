@@ -142,7 +142,8 @@ TEST(OpsMerge, EnclosedNodesAreDeleted) {
   EXPECT_FALSE(m.find_halfedge(NodeH(0), NodeH(4)).is_valid());
   expect_valid(m);
 
-  Mesh d = make_mesh({{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {0.1, 0.1}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
+  Mesh d =
+      make_mesh({{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {0.1, 0.1}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
   const std::array<NodeH, 4> ring{NodeH(0), NodeH(1), NodeH(2), NodeH(3)};
   ASSERT_EQ(check_merge_quad(d, ring), OpStatus::Ok);
   apply_merge_quad(d, ring);
@@ -154,7 +155,8 @@ TEST(OpsMerge, EnclosedNodesAreDeleted) {
 
 TEST(OpsMerge, AllowsASimpleNonConvexQuad) {
   // Reflex at node 1: simple, positive area, so merging is allowed (quality is the caller's).
-  Mesh m = make_mesh({{1, 0}, {0, -0.1}, {-1, 0}, {0, -1}, {0, -0.3}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
+  Mesh m = make_mesh({{1, 0}, {0, -0.1}, {-1, 0}, {0, -1}, {0, -0.3}},
+                     {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
   const std::array<NodeH, 4> ring{NodeH(0), NodeH(1), NodeH(2), NodeH(3)};
   ASSERT_EQ(check_merge_quad(m, ring), OpStatus::Ok);
   apply_merge_quad(m, ring);
@@ -165,17 +167,20 @@ TEST(OpsMerge, AllowsASimpleNonConvexQuad) {
 TEST(OpsMerge, Refusals) {
   Mesh m = classified_grid(2, 2);
   EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(1), NodeH(2), NodeH(99)}), OpStatus::Deleted);
-  EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(1), NodeH(5), NodeH(3)}), OpStatus::NotFound);  // no edge 5-3
+  EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(1), NodeH(5), NodeH(3)}),
+            OpStatus::NotFound);  // no edge 5-3
   EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(1), NodeH(1), NodeH(3)}), OpStatus::NotFound);
   // Clockwise: the region on the left is the outside of the patch.
   EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(3), NodeH(4), NodeH(1)}), OpStatus::NotSimple);
   // A loop around a quad and a triangle.
   Mesh qt = make_mesh({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}}, {{0, 1, 4, 5}, {1, 2, 3}, {1, 3, 4}});
   EXPECT_EQ(check_merge_quad(qt, {NodeH(1), NodeH(2), NodeH(3), NodeH(4)}), OpStatus::Ok);
-  Mesh qt2 = make_mesh({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}}, {{0, 1, 4}, {0, 4, 5}, {1, 2, 3, 4}});
+  Mesh qt2 =
+      make_mesh({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}}, {{0, 1, 4}, {0, 4, 5}, {1, 2, 3, 4}});
   EXPECT_EQ(check_merge_quad(qt2, {NodeH(1), NodeH(2), NodeH(3), NodeH(4)}), OpStatus::NotSimple);
   // An enclosed node on a curve stays.
-  Mesh d = make_mesh({{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {0.1, 0.1}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
+  Mesh d =
+      make_mesh({{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {0.1, 0.1}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
   d.set_cls(NodeH(4), {NodeKind::Curve, 9, 0.5});
   EXPECT_EQ(check_merge_quad(d, {NodeH(0), NodeH(1), NodeH(2), NodeH(3)}), OpStatus::BoundaryNode);
   EXPECT_THROW(apply_merge_quad(d, {NodeH(0), NodeH(1), NodeH(2), NodeH(3)}), std::logic_error);

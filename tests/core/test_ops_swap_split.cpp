@@ -22,10 +22,14 @@ EdgeH edge_of(const Mesh& m, int a, int b) {
 // 3---2
 // | / |
 // 0---1
-Mesh square() { return make_mesh({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0, 1, 2}, {0, 2, 3}}); }
+Mesh square() {
+  return make_mesh({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0, 1, 2}, {0, 2, 3}});
+}
 
 // Outer triangle 0,1,2 with node 3 inside, joined to all three.
-Mesh valence3() { return make_mesh({{0, 0}, {1, 0}, {0, 1}, {0.3, 0.3}}, {{3, 0, 1}, {3, 1, 2}, {3, 2, 0}}); }
+Mesh valence3() {
+  return make_mesh({{0, 0}, {1, 0}, {0, 1}, {0.3, 0.3}}, {{3, 0, 1}, {3, 1, 2}, {3, 2, 0}});
+}
 
 // A quad 0,1,2,3 and a triangle 0,2... sharing edge 1-2: a triangle (1,4,2) beside a quad.
 Mesh quad_and_triangle() {
@@ -38,7 +42,8 @@ TEST(OpsSwap, SquareDiagonalFlips) {
   ASSERT_EQ(check_swap(m, e), OpStatus::Ok);
   const EdgeH ne = apply_swap(m, e);
   const HalfedgeH h = Mesh::halfedge(ne, 0);
-  const std::vector<int> ends{std::min(m.from_node(h).idx, m.to_node(h).idx), std::max(m.from_node(h).idx, m.to_node(h).idx)};
+  const std::vector<int> ends{std::min(m.from_node(h).idx, m.to_node(h).idx),
+                              std::max(m.from_node(h).idx, m.to_node(h).idx)};
   EXPECT_EQ(ends, (std::vector<int>{1, 3}));
   EXPECT_TRUE(m.is_deleted(e));
   EXPECT_FALSE(m.find_halfedge(NodeH(0), NodeH(2)).is_valid());

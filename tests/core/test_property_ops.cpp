@@ -16,8 +16,8 @@ namespace {
 using test::Rng;
 
 enum Op { Swap, Split, Collapse, DeleteNode, Recover, Merge, SwapBack, SplitBack, RecoverBack, n_ops };
-constexpr const char* kOpName[n_ops] = {"swap", "split", "collapse", "delete_node", "recover", "merge",
-                                        "swap+swap", "split+collapse", "recover+undo"};
+constexpr const char* kOpName[n_ops] = {"swap",  "split",     "collapse",       "delete_node", "recover",
+                                        "merge", "swap+swap", "split+collapse", "recover+undo"};
 
 struct Driver {
   Mesh& m;
@@ -94,7 +94,8 @@ struct Driver {
     const Mesh before = m;
     const RecoverResult r = recover_edge(m, a, b);
     if (r.status != OpStatus::Ok) {
-      EXPECT_EQ(test::mesh_difference(m, before), "") << "failed recovery " << a.idx << "-" << b.idx << " changed the mesh";
+      EXPECT_EQ(test::mesh_difference(m, before), "")
+          << "failed recovery " << a.idx << "-" << b.idx << " changed the mesh";
       return false;
     }
     EXPECT_TRUE(m.find_halfedge(a, b).is_valid());
@@ -102,12 +103,13 @@ struct Driver {
   }
   bool merge() {
     if (4 * m.n_quads() > m.n_faces()) return false;  // keep most faces triangles
-    if (rng.uniform() < 0.3) {  // a valence-4 node's ring: the node goes
+    if (rng.uniform() < 0.3) {                        // a valence-4 node's ring: the node goes
       const NodeH n = random_node();
       if (m.is_deleted(n) || m.is_boundary(n) || m.valence(n) != 4) return false;
       std::array<NodeH, 4> loop{};
       const auto out = m.outgoing(n);
-      for (int i = 0; i < 4; ++i) loop[static_cast<std::size_t>(i)] = m.to_node(out[static_cast<std::size_t>(i)]);
+      for (int i = 0; i < 4; ++i)
+        loop[static_cast<std::size_t>(i)] = m.to_node(out[static_cast<std::size_t>(i)]);
       if (check_merge_quad(m, loop) != OpStatus::Ok) return false;
       apply_merge_quad(m, loop);
       EXPECT_TRUE(m.is_deleted(n));
@@ -155,29 +157,40 @@ struct Driver {
     const RecoverResult r = recover_edge_logged(m, a, b, {}, &log);
     if (r.status != OpStatus::Ok || r.n_swaps == 0) return false;
     undo_swaps(m, log);
-    EXPECT_EQ(test::mesh_difference(m, before), "") << "recovering " << a.idx << "-" << b.idx << " and undoing";
+    EXPECT_EQ(test::mesh_difference(m, before), "")
+        << "recovering " << a.idx << "-" << b.idx << " and undoing";
     return true;
   }
 
   bool run(Op op) {
     switch (op) {
-      case Swap: return swap();
-      case Split: return split();
-      case Collapse: return collapse();
-      case DeleteNode: return delete_node();
-      case Recover: return recover();
-      case Merge: return merge();
-      case SwapBack: return swap_back();
-      case SplitBack: return split_back();
-      case RecoverBack: return recover_back();
-      default: return false;
+      case Swap:
+        return swap();
+      case Split:
+        return split();
+      case Collapse:
+        return collapse();
+      case DeleteNode:
+        return delete_node();
+      case Recover:
+        return recover();
+      case Merge:
+        return merge();
+      case SwapBack:
+        return swap_back();
+      case SplitBack:
+        return split_back();
+      case RecoverBack:
+        return recover_back();
+      default:
+        return false;
     }
   }
 
   /// Mostly swaps; divisions and removals steer the size back towards n0.
   Op pick() {
     const double r = rng.uniform();
-    const bool small = m.n_nodes() < 0.8 * n0, big = m.n_nodes() > 1.25 * n0;
+    const bool small = m.n_nodes()<0.8 * n0, big = m.n_nodes()> 1.25 * n0;
     if (small && r < 0.3) return Split;
     if (big && r < 0.3) return rng.uniform() < 0.7 ? Collapse : DeleteNode;
     return static_cast<Op>(rng.below(n_ops));
@@ -193,7 +206,8 @@ void expect_compacted(const Mesh& before, const Mesh& after, const CompactionMap
   before.for_each_face([&](FaceH f) {
     const auto n = before.face_nodes(f);
     std::vector<int> v;
-    for (int i = 0; i < before.face_size(f); ++i) v.push_back(maps.node_old2new[static_cast<std::size_t>(n[i].idx)]);
+    for (int i = 0; i < before.face_size(f); ++i)
+      v.push_back(maps.node_old2new[static_cast<std::size_t>(n[i].idx)]);
     const FaceH nf(maps.face_old2new[static_cast<std::size_t>(f.idx)]);
     EXPECT_EQ(after.face_nodes(nf)[0].idx, v[0]) << "face " << f.idx << " keeps its first node";
     std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());

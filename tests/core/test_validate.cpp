@@ -27,7 +27,8 @@ struct MeshCorruptor {
 namespace {
 
 bool only(const ValidationReport& r, Invariant what) {
-  return !r.ok() && std::all_of(r.violations.begin(), r.violations.end(), [&](const Violation& v) { return v.what == what; });
+  return !r.ok() && std::all_of(r.violations.begin(), r.violations.end(),
+                                [&](const Violation& v) { return v.what == what; });
 }
 
 Mesh grid() {
@@ -70,8 +71,9 @@ TEST(Validate, FaceSize) {
   Mesh t = grid();
   MeshCorruptor::set_face_size(t, FaceH(2), 4);  // a triangle claiming 4 sides: loop closes early
   const auto r4 = validate(t);
-  EXPECT_TRUE(std::any_of(r4.violations.begin(), r4.violations.end(), [](const Violation& v) { return v.what == Invariant::FaceSize; }))
-      << r4.summary();
+  EXPECT_TRUE(std::any_of(r4.violations.begin(), r4.violations.end(), [](const Violation& v) {
+    return v.what == Invariant::FaceSize;
+  })) << r4.summary();
 }
 
 TEST(Validate, Manifold) {
@@ -140,10 +142,15 @@ TEST(Validate, RandomCorruptionsAreCaughtWithoutCrashing) {
     // from_node(next(h)); out-of-range values are dangling.
     const int value = rng.below(3) == 0 ? 100000 : (rng.below(2) == 0 ? -5 : -1);
     if (seed % 2 == 0) {
-      const int n = seed % 6 == 0 ? value : (m.next(HalfedgeH(h)).idx + 1 + rng.below(m.n_halfedges_allocated() - 1)) % m.n_halfedges_allocated();
+      const int n = seed % 6 == 0
+                        ? value
+                        : (m.next(HalfedgeH(h)).idx + 1 + rng.below(m.n_halfedges_allocated() - 1)) %
+                              m.n_halfedges_allocated();
       MeshCorruptor::set_raw_next(m, h, n);
     } else {
-      const int n = seed % 6 == 1 ? value : (m.to_node(HalfedgeH(h)).idx + 1 + rng.below(m.n_nodes_allocated() - 1)) % m.n_nodes_allocated();
+      const int n = seed % 6 == 1 ? value
+                                  : (m.to_node(HalfedgeH(h)).idx + 1 + rng.below(m.n_nodes_allocated() - 1)) %
+                                        m.n_nodes_allocated();
       MeshCorruptor::set_raw_to(m, h, n);
     }
     EXPECT_FALSE(validate(m).ok());

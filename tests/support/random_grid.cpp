@@ -10,7 +10,9 @@
 namespace aniquad::test {
 namespace {
 
-bool left(const Vec2& a, const Vec2& b, const Vec2& c) { return signed_area(a, b, c) > 0.0; }
+bool left(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return signed_area(a, b, c) > 0.0;
+}
 
 Classification grid_cls(int i, int j, int nx, int ny, double u, double v) {
   const bool l = i == 0, r = i == nx, b = j == 0, t = j == ny;
@@ -101,7 +103,8 @@ Mesh random_grid(const RandomGridOptions& opt) {
 
 void classify_by_boundary(Mesh& m) {
   m.for_each_node([&](NodeH n) {
-    m.set_cls(n, m.is_boundary(n) ? Classification{NodeKind::Curve, 1, 0.0} : Classification{NodeKind::Surface, 1, 0.0});
+    m.set_cls(n, m.is_boundary(n) ? Classification{NodeKind::Curve, 1, 0.0}
+                                  : Classification{NodeKind::Surface, 1, 0.0});
   });
 }
 
@@ -168,7 +171,9 @@ std::string mesh_difference(const Mesh& a, const Mesh& b) {
   return {};
 }
 
-int euler_characteristic(const Mesh& m) { return m.n_nodes() - m.n_edges() + m.n_faces(); }
+int euler_characteristic(const Mesh& m) {
+  return m.n_nodes() - m.n_edges() + m.n_faces();
+}
 
 double total_area_uv(const Mesh& m) {
   double a = 0.0;
