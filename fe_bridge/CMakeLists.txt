@@ -1,1 +1,14 @@
 add_subdirectory(solver)  # the small reference FE solver (Q1 / P1) used by the adaptive loop
+
+# The public C++ API and the pipeline: everything the command line does, as library calls.
+file(GLOB fe_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+aniquad_library(NAME fe SOURCES ${fe_sources}
+  DEPS aniquad::core aniquad::background aniquad::smt aniquad::cases aniquad::gmsh aniquad::adapt
+       aniquad::io aniquad::fe_solver MPI::MPI_CXX
+  PRIVATE_DEPS fmt::fmt)
+
+# The `aniquad` command line (CLI11 kept in its own translation units).
+add_executable(aniquad cli/main.cpp cli/cli.cpp cli/cmd_mesh.cpp cli/cmd_convert.cpp cli/cmd_bench.cpp)
+target_link_libraries(aniquad PRIVATE aniquad::fe CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+aniquad_warnings(aniquad)
+install(TARGETS aniquad RUNTIME DESTINATION bin)

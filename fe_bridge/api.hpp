@@ -1,0 +1,141 @@
+#pragma once
+// aniquad's public C++ API: what the `aniquad` command line does, as library calls on
+// in-memory data, for an FE code that links aniquad instead of writing files.
+//
+//   CadModel + MetricField ──mesh_quads──► OutputMesh (global arrays) + MeshReport
+//   MeshJob (case or file, metric spec, options, output) ──run_mesh──► files + MeshReport
+//
+// Errors: std::invalid_argument / io::IoError / GmshError / adapt::AdaptError for bad
+// input (one line naming the thing and the value); a patch that cannot be finished gives
+// MeshStatus::Partial with the mesh still valid.
+#include <mpi.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mesher/background/background.hpp"
+#include "mesher/core/cad_model.hpp"
+#include "mesher/core/fe_mesh.hpp"
+#include "mesher/core/metric_field.hpp"
+#include "mesher/core/output_mesh.hpp"
+#include "mesher/core/quality.hpp"
+#include "mesher/smt/smt.hpp"
+
+namespace aniquad {
+
+/// Where the metric comes from.
+struct MetricSpec {
+  enum class Kind { Case, Isotropic, Constant, FromSolution };
+  Kind kind = Kind::Case;
+  double h = 0.1;                        ///< Isotropic: the size
+  std::array<double, 6> voigt{};         ///< Constant: M3D as xx yy zz xy yz xz
+  std::string solution;                  ///< FromSolution: prior solution file (.xdmf/.h5/.msh)
+  std::vector<std::string> fields;       ///< FromSolution: field names (metrics intersected)
+  double complexity = 1000.0;            ///< FromSolution: target complexity N
+  double p = 2.0;                        ///< FromSolution: Lp norm (1, 2 or inf)
+  double h_min = 0.0, h_max = 0.0;       ///< FromSolution: size bounds (0 = automatic)
+  double max_anisotropy = 1e3;
+  double gradation = 1.3;                ///< FromSolution: size gradation (≤ 0: none)
+};
+
+enum class Stage { Background, Quads };
+
+/// Options of the meshing pipeline itself (the same for the API and the command line).
+struct PipelineOptions {
+  BackgroundOptions background;
+  SmtOptions smt;
+  Stage stage = Stage::Quads;
+};
+
+/// One meshing job of the command line / batch runs.
+struct MeshJob {
+  std::string case_name;                  ///< built-in case, or
+  std::string geometry;                   ///< a geometry file (.step/.brep/.iges/.geo)
+  std::map<std::string, double> params;   ///< case parameter overrides
+  MetricSpec metric;
+  PipelineOptions pipeline;
+  std::string output;                     ///< OUT.h5 (also .msh); empty: nothing written
+  bool picture = false;                   ///< OUT.png (+ histograms) beside the output
+  std::string command_line;               ///< provenance
+};
+
+enum class MeshStatus { Done, Partial };
+
+struct PatchReport {
+  int patch = -1;
+  int rank = 0;             ///< rank that meshed it
+  double expected_quads = 0.0;
+  long n_background_triangles = 0;
+  long n_surface_nodes = 0;  ///< final nodes not on a curve or CAD point
+  SmtResult smt;            ///< default when stage == Background
+  double seconds_background = 0.0;
+  double seconds_quads = 0.0;
+  QualityReport quality;    ///< of the patch's final mesh
+};
+
+struct MeshReport {
+  MeshStatus status = MeshStatus::Done;
+  std::string message;                 ///< what is left when Partial
+  std::vector<PatchReport> patches;    ///< model order
+  QualityReport quality;               ///< all patches
+  std::vector<int> parity_added;       ///< curves that got one more segment
+  double seconds_model = 0.0, seconds_curves = 0.0, seconds_background = 0.0,
+         seconds_quads = 0.0, seconds_write = 0.0, seconds_total = 0.0;
+  int n_ranks = 1;
+  std::vector<std::string> files;      ///< written
+};
+
+/// A model with its metric field, ready to mesh.
+struct ModelAndMetric {
+  CadModel model;
+  MetricFieldPtr metric;
+  std::map<std::string, double> params;  ///< effective case parameters
+  std::string description;
+};
+
+/// The metric of MetricSpec::Kind::FromSolution on a prior mesh: recovered Hessian of every
+/// component of every field (quadratic fit), Lp-optimal metric with the target complexity,
+/// intersection, complexity restored, gradation; stored on the prior mesh
+/// (adapt::MeshMetricField). Throws adapt::AdaptError on bad fields or options.
+[[nodiscard]] MetricFieldPtr metric_from_solution(const FeMesh& mesh, const std::vector<NodalField>& fields,
+                                                  const MetricSpec& spec);
+
+/// The metric of a spec that is not Kind::Case (isotropic, constant, from a solution file).
+[[nodiscard]] MetricFieldPtr make_metric(const MetricSpec& spec);
+
+/// Builds the model (built-in case or geometry file) and the metric of a job.
+/// Needs Gmsh (holds its own session). Throws on bad input, naming it.
+[[nodiscard]] ModelAndMetric load_model(const MeshJob& job);
+
+/// The whole pipeline, serial and in memory: curves + parity, background triangles, SMT +
+/// post-processing of every patch; returns the global arrays (model-order numbering, shared
+/// curve nodes once) and the report. `progress` (optional) gets one line per stage and patch.
+struct QuadMesh {
+  OutputMesh mesh;
+  MeshReport report;
+};
+[[nodiscard]] QuadMesh mesh_quads(const CadModel& model, const MetricField& metric,
+                                  const PipelineOptions& opt = {},
+                                  const std::function<void(std::string_view)>& progress = {});
+
+/// Runs a job on every rank of `comm` (patches dealt to ranks by expected quad count, output
+/// written collectively); the same files whatever the number of ranks. Every rank must call
+/// it; every rank returns the same report, or every rank throws the same error.
+[[nodiscard]] MeshReport run_mesh(const MeshJob& job, MPI_Comm comm,
+                                  const std::function<void(std::string_view)>& progress = {});
+
+/// The same on a model already loaded (every rank holds the same mm). `decorate`, when given,
+/// is applied to each rank's rows before they are written (e.g. fields transferred from a
+/// prior mesh onto the new nodes).
+[[nodiscard]] MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
+                                  const std::function<void(std::string_view)>& progress = {},
+                                  const std::function<void(OutputMesh&)>& decorate = {});
+
+/// Program version string ("aniquad 0.1.0").
+[[nodiscard]] std::string version_string();
+
+}  // namespace aniquad

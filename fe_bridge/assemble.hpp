@@ -1,0 +1,79 @@
+#pragma once
+// Assembles the per-patch meshes into the solver's global arrays (OutputMesh).
+//
+// Global numbering, the same whatever the number of MPI ranks:
+//   [CAD vertices in model order] [curve-interior nodes, curve by curve in model order, along t]
+//   [surface nodes of patch 0] [surface nodes of patch 1] …   (patches in model order)
+// so a node shared by several patches (on a curve or a CAD vertex) appears once.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mesher/background/curves.hpp"
+#include "mesher/core/cad_model.hpp"
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/metric_field.hpp"
+#include "mesher/core/output_mesh.hpp"
+
+namespace aniquad {
+
+/// Global ids of the nodes that lie on CAD vertices and curves.
+class BoundaryNumbering {
+ public:
+  BoundaryNumbering(const CadModel& model, std::span<const CurveDiscretisation> curves);
+  /// Global id of a boundary node from its classification; throws std::logic_error naming the
+  /// curve and t when the node is not one of the discretised curve nodes.
+  [[nodiscard]] std::int64_t id(const Classification& c) const;
+  [[nodiscard]] std::int64_t size() const { return n_; }
+  /// Coordinates of every boundary node, in global order.
+  [[nodiscard]] std::vector<Vec3> coordinates(const CadModel& model) const;
+  /// Every segment of every non-degenerate curve, curve by curve along t.
+  struct CurveEdge {
+    std::int64_t a, b;
+    int curve;
+  };
+  [[nodiscard]] std::vector<CurveEdge> edges(const CadModel& model) const;
+
+ private:
+  struct Entry {
+    int curve;
+    std::int64_t first;  ///< global id of t[1]
+    std::vector<double> t;
+    int start_point, end_point;
+  };
+  [[nodiscard]] std::int64_t point_id(int tag) const;
+  [[nodiscard]] std::int64_t id_at(const Entry& e, std::size_t i) const;
+
+  std::vector<int> point_tags_;  ///< model order
+  std::vector<Entry> curves_;    ///< model order
+  std::int64_t n_ = 0;
+};
+
+/// One converted patch.
+struct PatchOutput {
+  int patch = -1;
+  int orientation = 1;  ///< PatchInfo::orientation: −1 reverses the quads so they face outward
+  const Mesh* mesh = nullptr;
+};
+
+struct AssembleOptions {
+  bool with_metric = true;   ///< per-node 3D metric (needs the field)
+  bool with_quality = true;  ///< per-quad scaled Jacobian in the metric
+};
+
+/// Builds the OutputMesh of the given patches (in model order). `surface_offset` is the
+/// global id of the first surface node of patches[0] (the boundary count plus the surface
+/// nodes of the patches before them). With include_boundary the boundary nodes and the curve
+/// edges are emitted first (the rank that writes global rows [0, boundary size) does this).
+/// The caller sets the row offsets (quad_offset, …) of an MPI run.
+OutputMesh assemble(std::span<const PatchOutput> patches, const BoundaryNumbering& numbering,
+                    const CadModel& model, const MetricField* metric, std::int64_t surface_offset,
+                    bool include_boundary, const AssembleOptions& opt = {});
+
+/// Counts what assemble() will emit for one patch: surface nodes, quads, triangles.
+struct PatchCounts {
+  std::int64_t surface_nodes = 0, quads = 0, triangles = 0;
+};
+[[nodiscard]] PatchCounts count_patch(const Mesh& m);
+
+}  // namespace aniquad

@@ -1,0 +1,210 @@
+#include "fe_bridge/cli/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "fe_bridge/api.hpp"
+#include "fe_bridge/cli/commands.hpp"
+#include "fe_bridge/errors.hpp"
+#include "fe_bridge/mpi_util.hpp"
+
+namespace aniquad::cli {
+namespace {
+
+std::map<std::string, double> parse_params(const std::vector<std::string>& kv) {
+  std::map<std::string, double> out;
+  for (const std::string& s : kv) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--param '" + s + "': expected NAME=VALUE");
+    const std::string value = s.substr(eq + 1);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != value.size() || value.empty())
+      throw std::invalid_argument("--param '" + s + "': '" + value + "' is not a number");
+    out[s.substr(0, eq)] = v;
+  }
+  return out;
+}
+
+/// Metric options shared by mesh, convert and adapt.
+struct MetricArgs {
+  double iso = 0.0;
+  std::vector<double> constant;
+  std::string from;
+  std::vector<std::string> fields;
+  double complexity = 1000.0;
+  std::string p = "2";
+  double h_min = 0.0, h_max = 0.0, max_aniso = 1e3, gradation = 1.3;
+
+  void add_to(CLI::App& app, bool with_from) {
+    app.add_option("--metric-iso", iso, "isotropic metric of size H")->check(CLI::PositiveNumber);
+    app.add_option("--metric-const", constant, "constant metric M3D: xx,yy,zz,xy,yz,xz")->expected(6)->delimiter(',');
+    if (with_from) app.add_option("--metric-from", from, "prior solution (.xdmf/.h5/.msh) for the error estimator");
+    app.add_option("--field", fields, "solution field(s) the metric is built from (intersected)");
+    app.add_option("--complexity", complexity, "target complexity N (about the number of quads)");
+    app.add_option("--p", p, "Lp norm of the error: 1, 2 or inf");
+    app.add_option("--hmin", h_min, "smallest size (0: automatic)");
+    app.add_option("--hmax", h_max, "largest size (0: automatic)");
+    app.add_option("--max-anisotropy", max_aniso, "largest size ratio at a node");
+    app.add_option("--gradation", gradation, "size gradation (0: none)");
+  }
+  MetricSpec spec() const {
+    MetricSpec m;
+    int given = (iso > 0) + !constant.empty() + !from.empty();
+    if (given > 1) throw std::invalid_argument("give one of --metric-iso, --metric-const, --metric-from");
+    if (iso > 0) {
+      m.kind = MetricSpec::Kind::Isotropic;
+      m.h = iso;
+    } else if (!constant.empty()) {
+      m.kind = MetricSpec::Kind::Constant;
+      for (int i = 0; i < 6; ++i) m.voigt[static_cast<std::size_t>(i)] = constant[static_cast<std::size_t>(i)];
+    } else if (!from.empty()) {
+      m.kind = MetricSpec::Kind::FromSolution;
+      m.solution = from;
+    }
+    m.fields = fields;
+    m.complexity = complexity;
+    if (p == "inf" || p == "infinity")
+      m.p = std::numeric_limits<double>::infinity();
+    else
+      m.p = std::stod(p);
+    m.h_min = h_min;
+    m.h_max = h_max;
+    m.max_anisotropy = max_aniso;
+    m.gradation = gradation;
+    return m;
+  }
+};
+
+}  // namespace
+
+int run(const std::vector<std::string>& args, MPI_Comm comm) {
+  std::vector<std::string> full{"aniquad"};
+  full.insert(full.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : full) argv.push_back(s.data());
+  return run(static_cast<int>(argv.size()), argv.data(), comm);
+}
+
+int run(int argc, char** argv, MPI_Comm comm) {
+  const bool root = mpi_rank(comm) == 0;
+  CLI::App app{"aniquad: full-quad anisotropic surface meshes for finite element solvers.\n"
+               "Examples:\n"
+               "  aniquad mesh --case plate --picture -o plate.h5\n"
+               "  aniquad mesh --case cylinder --param c=0.35 --level -o cyl.h5\n"
+               "  aniquad mesh part.step --metric-iso 0.5 -o part.h5\n"
+               "  aniquad adapt prior.xdmf --field u --complexity 2000 -o adapted.h5\n"
+               "  mpirun -np 2 aniquad mesh --case nozzle -o nozzle.h5",
+               "aniquad"};
+  app.set_version_flag("--version", version_string());
+  app.require_subcommand(1);
+  CommonArgs common;
+  app.add_flag("--quiet,-q", common.quiet, "no progress output");
+  app.add_flag("--json", common.json, "print a JSON summary on stdout");
+
+  // ---- mesh ----
+  MeshJob job;
+  std::string geometry, stage = "quads";
+  std::vector<std::string> params;
+  MetricArgs metric;
+  auto* mesh = app.add_subcommand("mesh", "geometry -> background triangles -> quads -> OUT.h5 + OUT.xdmf + report");
+  mesh->footer("Examples:\n  aniquad mesh --case plate --picture -o plate.h5\n"
+                 "  aniquad mesh --case wing --stage background -o wing_tri.msh\n"
+                 "  aniquad mesh model.brep --metric-const 100,400,1,0,0,0 -o model.h5");
+  mesh->add_option("geometry", geometry, "geometry file (.step/.stp/.brep/.iges/.igs/.geo)");
+  mesh->add_option("--case", job.case_name, "built-in case: cylinder, nozzle, plate, wing");
+  mesh->add_option("--param", params, "case parameter NAME=VALUE (repeatable)");
+  metric.add_to(*mesh, true);
+  mesh->add_option("--stage", stage, "stop after: background | quads")->check(CLI::IsMember({"background", "quads"}));
+  bool level = false;
+  mesh->add_flag("--level", level, "base segments by the level criterion (a boundary layer of quads first)");
+  mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
+  mesh->add_flag("--picture", job.picture, "also OUT.png and the histograms of Fig. 23");
+
+  // ---- convert ----
+  ConvertArgs conv;
+  MetricArgs conv_metric;
+  auto* convert = app.add_subcommand("convert", "convert a given background triangulation into quads, patch by patch");
+  convert->footer("Examples:\n  aniquad convert tri.msh --case plate -o quads.h5\n"
+                    "  aniquad convert tri.h5 --metric-iso 0.05 -o quads.h5");
+  convert->add_option("triangles", conv.input, "triangles (.msh, or .h5 written by aniquad)")->required();
+  convert->add_option("--case", conv.case_name, "use this built-in case's metric");
+  convert->add_option("--param", conv.params, "case parameter NAME=VALUE");
+  conv_metric.add_to(*convert, true);
+  convert->add_flag("--level", conv.level, "level criterion for base segments");
+  convert->add_option("-o,--output", conv.output, "output OUT.h5")->required();
+  convert->add_flag("--picture", conv.picture, "also OUT.png");
+
+  // ---- adapt ----
+  AdaptArgs ad;
+  MetricArgs ad_metric;
+  auto* adapt = app.add_subcommand("adapt", "one step of the adaptive loop: prior solution -> metric -> quads, fields transferred");
+  adapt->footer("Example:\n  aniquad adapt prior.xdmf --field u --complexity 2000 -o next.h5");
+  adapt->add_option("prior", ad.prior, "prior solution (.xdmf/.h5/.msh)")->required();
+  ad_metric.add_to(*adapt, false);
+  adapt->add_option("--geometry", ad.geometry, "geometry file (default: the prior mesh's own boundary, planar)");
+  adapt->add_flag("--level", ad.level, "level criterion for base segments");
+  adapt->add_option("-o,--output", ad.output, "output OUT.h5")->required();
+  adapt->add_flag("--picture", ad.picture, "also OUT.png");
+
+  // ---- quality ----
+  QualityArgs qa;
+  auto* quality = app.add_subcommand("quality", "quality report of a mesh file written by aniquad");
+  quality->footer("Example:\n  aniquad quality plate.h5 --picture");
+  quality->add_option("mesh", qa.mesh, "mesh (.h5 written by aniquad)")->required();
+  quality->add_flag("--picture", qa.picture, "also MESH.png");
+
+  // ---- bench ----
+  BenchArgs ba;
+  auto* bench = app.add_subcommand("bench", "benchmark table: cases, stages, quality, Gmsh's recombination on the same triangles");
+  bench->footer("Examples:\n  aniquad bench\n  aniquad bench --sweep 12 --case cylinder");
+  bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
+  bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
+  bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
+
+  try {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      const int rc = root ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
+      return rc == 0 ? Done : BadInput;
+    }
+    if (mesh->parsed()) {
+      job.geometry = geometry;
+      job.params = parse_params(params);
+      job.metric = metric.spec();
+      job.pipeline.stage = stage == "background" ? Stage::Background : Stage::Quads;
+      if (level) job.pipeline.smt.selection = BaseSelection::Level;
+      for (int i = 0; i < argc; ++i) job.command_line += (i ? " " : "") + std::string(argv[i]);
+      return run_mesh_command(job, common, comm);
+    }
+    if (convert->parsed()) {
+      conv.metric = conv_metric.spec();
+      conv.case_params = parse_params(conv.params);
+      return run_convert_command(conv, common, comm);
+    }
+    if (adapt->parsed()) {
+      ad.metric = ad_metric.spec();
+      return run_adapt_command(ad, common, comm);
+    }
+    if (quality->parsed()) return run_quality_command(qa, common, comm);
+    if (bench->parsed()) return run_bench_command(ba, common, comm);
+    return BadInput;
+  } catch (const InternalError& e) {
+    if (root) std::cerr << "error: internal error: " << e.what() << "\n";
+    return Bug;
+  } catch (const std::exception& e) {
+    if (root) std::cerr << "error: " << e.what() << "\n";
+    return BadInput;
+  }
+}
+
+}  // namespace aniquad::cli

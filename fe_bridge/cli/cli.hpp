@@ -1,0 +1,19 @@
+#pragma once
+// The command line as a function, so that tests can run it in process.
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+namespace aniquad::cli {
+
+enum ExitCode : int { Done = 0, BadInput = 1, Partial = 2, Bug = 3 };
+
+/// Parses argv and runs the subcommand on every rank of comm. Prints progress (rank 0) on
+/// stdout unless --quiet, a JSON summary with --json, `error: …` on stderr.
+int run(int argc, char** argv, MPI_Comm comm);
+
+/// Same with the arguments as strings (argv[0] not included).
+int run(const std::vector<std::string>& args, MPI_Comm comm);
+
+}  // namespace aniquad::cli

@@ -1,0 +1,115 @@
+// aniquad convert / aniquad adapt.
+#include <filesystem>
+#include <iostream>
+
+#include "fe_bridge/cli/cli.hpp"
+#include "fe_bridge/cli/commands.hpp"
+#include "fe_bridge/convert.hpp"
+#include "fe_bridge/mpi_util.hpp"
+#include "fe_bridge/prior_domain.hpp"
+#include "fe_bridge/solution_source.hpp"
+#include "fe_bridge/transfer.hpp"
+#include "io/pictures.hpp"
+#include "io/quality_report.hpp"
+#include "io/read_mesh.hpp"
+#include "io/write_h5.hpp"
+#include "mesher/cases/case.hpp"
+#include "mesher/gmsh/load_geometry.hpp"
+#include "mesher/gmsh/session.hpp"
+
+namespace aniquad::cli {
+namespace {
+
+std::string stem(const std::string& out) {
+  const std::filesystem::path p(out);
+  return (p.parent_path() / p.stem()).string();
+}
+
+/// Background triangles from a .msh (Gmsh) or an aniquad .h5 (its /Background triangles).
+FeMesh read_triangles(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".msh") return read_prior_solution(path).mesh;
+  if (ext != ".h5") throw std::invalid_argument(path + ": unknown triangle format '" + ext + "' (expected .msh or .h5)");
+  const OutputMesh m = io::read_h5_mesh(path);
+  if (m.triangles.empty()) throw std::invalid_argument(path + ": no triangles in /Background");
+  FeMesh fe;
+  fe.nodes = m.nodes;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    fe.add_cell({m.triangles[t][0], m.triangles[t][1], m.triangles[t][2]});
+    fe.cell_tags.push_back(m.triangle_patch.empty() ? 0 : m.triangle_patch[t]);
+  }
+  return fe;
+}
+
+}  // namespace
+
+int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_Comm comm) {
+  if (mpi_size(comm) > 1) throw std::invalid_argument("convert runs on one rank (use `aniquad mesh` under MPI)");
+  GmshSession session;
+  MetricFieldPtr metric;
+  if (args.metric.kind == MetricSpec::Kind::Case) {
+    if (args.case_name.empty())
+      throw std::invalid_argument("convert needs a metric: --case NAME, --metric-iso, --metric-const or --metric-from");
+    metric = make_case(args.case_name, args.case_params).metric;
+  } else {
+    metric = make_metric(args.metric);
+  }
+  const FeMesh tris = read_triangles(args.input);
+  SmtOptions opt;
+  if (args.level) opt.selection = BaseSelection::Level;
+  auto progress = [&](std::string_view line) {
+    if (!common.quiet && !common.json) std::cout << line << std::endl;
+  };
+  ConvertResult r = convert_triangles(tris, *metric, opt, progress);
+  r.mesh.attributes = {{"program", version_string()}, {"input", args.input}, {"metric", metric->describe()}};
+  io::write_h5(r.mesh, args.output);
+  std::vector<io::PatchQuality> pq;
+  for (const PatchReport& p : r.report.patches) pq.push_back({p.patch, p.quality});
+  io::write_quality_json(pq, stem(args.output) + ".quality.json");
+  r.report.files = {args.output, io::xdmf_path_for(args.output), stem(args.output) + ".quality.json"};
+  if (args.picture) {
+    io::draw_mesh_quality(r.mesh, {}, stem(args.output) + ".png");
+    r.report.files.push_back(stem(args.output) + ".png");
+  }
+  print_summary(r.report, common);
+  return r.report.status == MeshStatus::Done ? Done : Partial;
+}
+
+int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm comm) {
+  GmshSession session;
+  const PriorSolution prior = read_prior_solution(args.prior);
+  MetricSpec spec = args.metric;
+  spec.kind = MetricSpec::Kind::FromSolution;
+  spec.solution = args.prior;
+  if (spec.fields.empty()) throw std::invalid_argument(args.prior + ": give --field NAME (the field the metric follows)");
+  std::vector<NodalField> chosen;
+  for (const std::string& f : spec.fields) chosen.push_back(prior.field(f));
+  ModelAndMetric mm;
+  collective(comm, [&] {
+    mm.metric = metric_from_solution(prior.mesh, chosen, spec);
+    mm.model = args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry);
+    mm.description = args.geometry.empty() ? "domain of " + args.prior : "geometry " + args.geometry;
+  });
+  MeshJob job;
+  job.geometry = args.geometry.empty() ? args.prior : args.geometry;
+  job.metric = spec;
+  job.output = args.output;
+  job.picture = args.picture;
+  if (args.level) job.pipeline.smt.selection = BaseSelection::Level;
+  const FieldTransfer transfer(prior.mesh);
+  auto decorate = [&](OutputMesh& out) {
+    // Every prior field, interpolated at the new nodes (a warm start for the next solve).
+    std::vector<NodalField> user;
+    for (const NodalField& f : prior.fields)
+      if (f.name != "metric") user.push_back(f);
+    out.node_fields = transfer.transfer(user, out.nodes);
+  };
+  auto progress = [&](std::string_view line) {
+    if (!common.quiet && !common.json) std::cout << line << std::endl;
+  };
+  const MeshReport report = run_mesh(job, mm, comm, progress, decorate);
+  if (mpi_rank(comm) == 0) print_summary(report, common);
+  return report.status == MeshStatus::Done ? Done : Partial;
+}
+
+}  // namespace aniquad::cli

@@ -1,0 +1,52 @@
+#pragma once
+// The subcommands of the command line, each parsed into its arguments struct.
+#include <mpi.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fe_bridge/api.hpp"
+
+namespace aniquad::cli {
+
+struct CommonArgs {
+  bool quiet = false;
+  bool json = false;
+};
+
+struct ConvertArgs {
+  std::string input, output, case_name;
+  std::vector<std::string> params;
+  std::map<std::string, double> case_params;
+  MetricSpec metric;
+  bool level = false, picture = false;
+};
+
+struct AdaptArgs {
+  std::string prior, geometry, output;
+  MetricSpec metric;  ///< kind is set to FromSolution with prior as the solution
+  bool level = false, picture = false;
+};
+
+struct QualityArgs {
+  std::string mesh;
+  bool picture = false;
+};
+
+struct BenchArgs {
+  std::vector<std::string> cases;
+  int sweep = 0;
+  bool no_gmsh = false;
+};
+
+int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);
+int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_Comm comm);
+int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm comm);
+int run_quality_command(const QualityArgs& args, const CommonArgs& common, MPI_Comm comm);
+int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm comm);
+
+/// The summary every meshing command prints: the quality table, timings, files.
+void print_summary(const MeshReport& report, const CommonArgs& common);
+
+}  // namespace aniquad::cli

@@ -1,0 +1,13 @@
+// The `aniquad` command line: parses into the library's options structs, calls one function
+// per stage, catches at main and prints `error: …` on stderr.
+// Exit codes (STYLE.md): 0 done, 1 bad input, 2 partial result, 3 bug.
+#include <mpi.h>
+
+#include "fe_bridge/cli/cli.hpp"
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  const int code = aniquad::cli::run(argc, argv, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return code;
+}

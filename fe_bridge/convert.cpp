@@ -1,0 +1,132 @@
+// convert_triangles(): a given background triangulation (a user's own, or Gmsh's) into quads,
+// patch by patch, on planar patches.
+#include "fe_bridge/convert.hpp"
+
+#include <chrono>
+#include <map>
+#include <stdexcept>
+
+#include "fe_bridge/errors.hpp"
+#include "fe_bridge/planar.hpp"
+#include "fe_bridge/report_util.hpp"
+#include "mesher/core/metric.hpp"
+
+namespace aniquad {
+
+ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const SmtOptions& opt,
+                                const std::function<void(std::string_view)>& progress) {
+  ConvertResult out;
+  std::map<int, std::vector<std::vector<std::int64_t>>> by_patch;
+  for (std::size_t c = 0; c < in.n_cells(); ++c) {
+    const int tag = in.cell_tags.empty() ? 0 : in.cell_tags[c];
+    std::vector<std::int64_t> f(in.cell_nodes.begin() + in.cell_offsets[c], in.cell_nodes.begin() + in.cell_offsets[c + 1]);
+    for (std::int64_t g : f)
+      if (g < 0 || static_cast<std::size_t>(g) >= in.n_nodes())
+        throw std::invalid_argument("cell " + std::to_string(c) + " refers to node " + std::to_string(g) +
+                                    ", the mesh has " + std::to_string(in.n_nodes()) + " nodes");
+    by_patch[tag].push_back(std::move(f));
+  }
+  if (by_patch.empty()) throw std::invalid_argument("the input has no triangle");
+  // Boundary nodes of every patch keep one output id (shared between patches); surface nodes
+  // of each patch follow, patch by patch.
+  std::vector<ChartedPatch> charted;
+  std::vector<int> tags;
+  std::map<std::int64_t, std::int64_t> boundary_id;
+  for (auto& [tag, faces] : by_patch) {
+    std::vector<Vec3> pts;
+    for (const auto& f : faces)
+      for (std::int64_t g : f) pts.push_back(in.nodes[static_cast<std::size_t>(g)]);
+    const PlanarChart chart = fit_plane(pts);
+    if (!chart.is_planar(1e-6))
+      throw std::invalid_argument("patch " + std::to_string(tag) + " is not planar (off its best-fit plane by " +
+                                  std::to_string(chart.max_deviation) +
+                                  "); convert works on planar patches, use `aniquad mesh` for curved geometry");
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanarMetric pm(chart, metric);
+    ChartedPatch cp = chart_patch(tag, in.nodes, faces, chart, pm);
+    PatchReport rep;
+    rep.patch = tag;
+    rep.n_background_triangles = cp.mesh.n_triangles();
+    rep.smt = convert_to_quads(cp.mesh, opt, &pm);
+    if (rep.smt.status == SmtStatus::InvalidInput)
+      throw std::invalid_argument("patch " + std::to_string(tag) + ": " + rep.smt.message);
+    rep.seconds_quads = seconds_since(t0);
+    // Node ids of the boundary before compaction renumbers the mesh: boundary nodes never move
+    // and are never deleted, so their local2global entry stays valid.
+    std::vector<std::int64_t> old_global(static_cast<std::size_t>(cp.mesh.n_nodes_allocated()), -1);
+    for (std::size_t i = 0; i < cp.local2global.size(); ++i) old_global[i] = cp.local2global[i];
+    const CompactionMaps maps = cp.mesh.compact();
+    std::vector<std::int64_t> l2g(static_cast<std::size_t>(cp.mesh.n_nodes()), -1);
+    for (std::size_t i = 0; i < maps.node_old2new.size(); ++i)
+      if (maps.node_old2new[i] >= 0) l2g[static_cast<std::size_t>(maps.node_old2new[i])] = old_global[i];
+    cp.local2global = std::move(l2g);
+    cp.mesh.for_each_node([&](NodeH n) {
+      if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);
+    });
+    finish_patch_report(rep, cp.mesh);
+    if (progress) progress(patch_line(rep, Stage::Quads));
+    out.report.patches.push_back(rep);
+    tags.push_back(tag);
+    charted.push_back(std::move(cp));
+  }
+  OutputMesh& m = out.mesh;
+  for (auto& [g, id] : boundary_id) {
+    id = static_cast<std::int64_t>(m.nodes.size());
+    m.nodes.push_back(in.nodes[static_cast<std::size_t>(g)]);
+  }
+  for (std::size_t p = 0; p < charted.size(); ++p) {
+    const ChartedPatch& cp = charted[p];
+    std::vector<std::int64_t> id(static_cast<std::size_t>(cp.mesh.n_nodes()));
+    cp.mesh.for_each_node([&](NodeH n) {
+      if (cp.mesh.cls(n).kind != NodeKind::Surface) {
+        id[n.idx] = boundary_id.at(cp.local2global[n.idx]);
+      } else {
+        id[n.idx] = static_cast<std::int64_t>(m.nodes.size());
+        m.nodes.push_back(cp.mesh.xyz(n));
+      }
+    });
+    cp.mesh.for_each_face([&](FaceH f) {
+      const auto fn = cp.mesh.face_nodes(f);
+      if (cp.mesh.is_quad(f)) {
+        std::array<std::int64_t, 4> q{id[fn[0].idx], id[fn[1].idx], id[fn[2].idx], id[fn[3].idx]};
+        if (cp.flipped) std::swap(q[1], q[3]);
+        m.quads.push_back(q);
+        m.quad_patch.push_back(tags[p]);
+        m.quad_quality.push_back(scaled_jacobian(cp.mesh, f));
+      } else {
+        std::array<std::int64_t, 3> t{id[fn[0].idx], id[fn[1].idx], id[fn[2].idx]};
+        if (cp.flipped) std::swap(t[1], t[2]);
+        m.triangles.push_back(t);
+        m.triangle_patch.push_back(tags[p]);
+      }
+    });
+    // Patch boundary edges (an edge shared by two patches is listed once, by the first).
+    cp.mesh.for_each_edge([&](EdgeH e) {
+      if (!cp.mesh.is_boundary(e)) return;
+      const HalfedgeH h = Mesh::halfedge(e, 0);
+      std::array<std::int64_t, 2> ab{id[cp.mesh.from_node(h).idx], id[cp.mesh.to_node(h).idx]};
+      if (ab[0] > ab[1]) std::swap(ab[0], ab[1]);
+      m.boundary_edges.push_back(ab);
+      m.edge_curve.push_back(tags[p]);
+    });
+  }
+  std::vector<std::size_t> keep;
+  {
+    std::map<std::array<std::int64_t, 2>, std::size_t> seen;
+    for (std::size_t i = 0; i < m.boundary_edges.size(); ++i)
+      if (seen.emplace(m.boundary_edges[i], i).second) keep.push_back(i);
+    std::vector<std::array<std::int64_t, 2>> e;
+    std::vector<int> c;
+    for (std::size_t i : keep) {
+      e.push_back(m.boundary_edges[i]);
+      c.push_back(m.edge_curve[i]);
+    }
+    m.boundary_edges = std::move(e);
+    m.edge_curve = std::move(c);
+  }
+  for (const Vec3& x : m.nodes) m.node_metric.push_back(metric::to_voigt(metric.at(x)));
+  finish_report(out.report);
+  return out;
+}
+
+}  // namespace aniquad

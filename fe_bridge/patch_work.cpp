@@ -1,0 +1,103 @@
+#include "fe_bridge/patch_work.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "mesher/background/surface_metric.hpp"
+#include "mesher/core/metric.hpp"
+
+namespace aniquad {
+namespace {
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+const CurveDiscretisation& discretisation(const CurveSet& curves, int tag) {
+  for (const auto& c : curves.curves)
+    if (c.curve == tag) return c;
+  throw std::logic_error("curve " + std::to_string(tag) + " has no discretisation");
+}
+
+/// The patch boundary loops as (u,v) polygons through the curve nodes.
+std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const PatchInfo& p, const CurveSet& curves) {
+  std::vector<std::vector<Vec2>> loops;
+  for (const auto& loop : p.loops) {
+    std::vector<Vec2> poly;
+    for (const CurveUse& use : loop) {
+      const auto& t = discretisation(curves, use.curve).t;
+      const auto& geom = *model.curve(use.curve).geom;
+      for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+        const double tk = use.forward ? t[k] : t[t.size() - 1 - k];
+        poly.push_back(geom.uv_on(p.tag, tk, use.which));
+      }
+    }
+    loops.push_back(std::move(poly));
+  }
+  return loops;
+}
+
+bool inside(const std::vector<std::vector<Vec2>>& loops, const Vec2& q) {
+  bool in = false;  // even-odd rule over all loops
+  for (const auto& poly : loops)
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[j];
+      if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+        in = !in;
+    }
+  return in;
+}
+
+}  // namespace
+
+double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& metric) {
+  const PatchInfo& p = model.patch(patch_tag);
+  const auto loops = boundary_polygons(model, p, curves);
+  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const auto& poly : loops)
+    for (const Vec2& q : poly) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  constexpr int n = 24;
+  const Vec2 step = (hi - lo) / n;
+  std::vector<Vec2> uv;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Vec2 q = lo + Vec2((i + 0.5) * step.x(), (j + 0.5) * step.y());
+      if (inside(loops, q)) uv.push_back(q);
+    }
+  if (uv.empty()) return 1.0;
+  SurfaceMetric sm(*p.surface, metric);
+  std::vector<Vec3> xyz(uv.size());
+  std::vector<Mat2> M(uv.size());
+  sm.eval_batch(uv, xyz, M);
+  double c = 0.0;
+  for (const Mat2& Mk : M) c += std::sqrt(std::max(0.0, Mk(0, 0) * Mk(1, 1) - Mk(0, 1) * Mk(1, 0)));
+  // A unit quad has metric area 1: the complexity is the expected number of quads.
+  return std::max(1.0, c * step.x() * step.y());
+}
+
+PatchWork process_patch(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& metric,
+                        const PipelineOptions& opt) {
+  PatchWork w;
+  w.patch = patch_tag;
+  w.report.patch = patch_tag;
+  auto t0 = std::chrono::steady_clock::now();
+  w.mesh = mesh_patch(model, patch_tag, curves, metric, opt.background);
+  w.report.n_background_triangles = w.mesh.n_triangles();
+  w.report.seconds_background = since(t0);
+  if (opt.stage == Stage::Quads) {
+    t0 = std::chrono::steady_clock::now();
+    const PatchInfo& p = model.patch(patch_tag);
+    SurfaceMetric sm(*p.surface, metric);
+    w.report.smt = convert_to_quads(w.mesh, opt.smt, &sm);
+    w.report.seconds_quads = since(t0);
+  }
+  w.mesh.compact();
+  return w;
+}
+
+}  // namespace aniquad

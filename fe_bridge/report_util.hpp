@@ -1,0 +1,22 @@
+#pragma once
+// Small helpers shared by the serial and the MPI drivers.
+#include <chrono>
+#include <string>
+
+#include "fe_bridge/api.hpp"
+
+namespace aniquad {
+
+[[nodiscard]] inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Fills the patch's quality; throws std::logic_error when the SMT refused its input (the
+/// parity solve guarantees even boundaries, so that is a bug, exit code 3).
+void finish_patch_report(PatchReport& r, const Mesh& mesh);
+/// Totals the patches' quality and sets the status (Partial when any patch is) and message.
+void finish_report(MeshReport& report);
+/// One progress line for a finished patch.
+[[nodiscard]] std::string patch_line(const PatchReport& r, Stage stage);
+
+}  // namespace aniquad
