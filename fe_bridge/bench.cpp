@@ -1,40 +1,151 @@
+// run_bench(): every case through curves → background → SMT, and Gmsh's recombination
+// (algorithms 0–3) of the very same per-patch background triangles, measured the same way.
 #include "fe_bridge/bench.hpp"
 
 #include <fmt/format.h>
 
+#include <chrono>
+#include <exception>
+
 #include "fe_bridge/api.hpp"
+#include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/session.hpp"
 
 namespace aniquad {
+namespace {
+
+using bench_detail::CaseRun;
+using bench_detail::MethodFigures;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+QualityReport quality_of(const Mesh& m) {
+  QualityOptions qo;
+  qo.keep_values = false;
+  return measure_quality(m, qo);
+}
+
+/// The background triangles of one patch as Gmsh's input (live nodes densely numbered).
+void gmsh_input(const Mesh& bg, std::vector<Vec2>& pts, std::vector<std::array<int, 3>>& tris) {
+  pts.clear();
+  tris.clear();
+  std::vector<int> dense(bg.n_nodes_allocated(), -1);
+  bg.for_each_node([&](NodeH n) {
+    dense[n.idx] = static_cast<int>(pts.size());
+    pts.push_back(bg.uv(n));
+  });
+  bg.for_each_face([&](FaceH f) {
+    const auto v = bg.face_nodes(f);
+    tris.push_back({dense[v[0].idx], dense[v[1].idx], dense[v[2].idx]});
+  });
+}
+
+struct PatchBg {
+  int tag = -1;
+  Mesh mesh;  ///< compacted background triangles
+};
+
+/// Gmsh algorithm `alg` on every patch's background, the same measures as aniquad's.
+MethodFigures run_gmsh(const CadModel& model, const MetricField& metric, const std::vector<PatchBg>& bgs, int alg,
+                       int max_triangles) {
+  MethodFigures fig;
+  fig.method = "gmsh-" + std::to_string(alg);
+  const bool blossom = alg == 1 || alg == 3;
+  for (const PatchBg& b : bgs)
+    if (blossom && b.mesh.n_triangles() > max_triangles) {
+      fig.note = fmt::format("skipped: patch {} has {} > {} triangles (Blossom is super-linear)", b.tag,
+                             b.mesh.n_triangles(), max_triangles);
+      return fig;
+    }
+  std::vector<Vec2> pts;
+  std::vector<std::array<int, 3>> tris;
+  try {
+    for (const PatchBg& b : bgs) {
+      gmsh_input(b.mesh, pts, tris);
+      const GmshRecombineResult r = gmsh_recombine(pts, tris, alg);
+      fig.seconds += r.seconds;
+      const SurfaceMetric sm(*model.patch(b.tag).surface, metric);
+      combine(fig.quality, quality_of(bench_detail::mesh_from_gmsh(b.mesh, r, sm, b.tag)));
+    }
+  } catch (const std::exception& e) {
+    fig.note = std::string("failed: ") + e.what();
+    return fig;
+  }
+  fig.ran = true;
+  return fig;
+}
+
+CaseRun run_case(const std::string& label, const Case& c, const BenchOptions& opt, const SmtOptions& smt,
+                 const std::function<void(std::string_view)>& say) {
+  CaseRun run;
+  run.label = label;
+  run.aniquad.method = "aniquad";
+  const BackgroundOptions bopt;
+  auto t0 = Clock::now();
+  const CurveSet curves = discretise_curves(c.model, *c.metric, bopt);
+  run.s_curves = since(t0);
+  std::vector<PatchBg> bgs;
+  for (const PatchInfo& p : c.model.patches) {
+    t0 = Clock::now();
+    PatchBg b{p.tag, mesh_patch(c.model, p.tag, curves, *c.metric, bopt)};
+    b.mesh.compact();
+    run.s_background += since(t0);
+    run.nt += b.mesh.n_triangles();
+    Mesh q = b.mesh;
+    const SurfaceMetric sm(*p.surface, *c.metric);
+    t0 = Clock::now();
+    const SmtResult r = convert_to_quads(q, smt, &sm);
+    run.aniquad.seconds += since(t0);
+    run.s_front += r.seconds_front;
+    run.s_fallback += r.seconds_fallback;
+    run.s_post += r.seconds_post;
+    q.compact();
+    combine(run.aniquad.quality, quality_of(q));
+    if (opt.with_gmsh) bgs.push_back(std::move(b));
+  }
+  run.aniquad.ran = true;
+  if (say) say(fmt::format("bench: {}: NT {} NQ {} in {:.3f} s", label, run.nt, run.aniquad.quality.n_quads,
+                           run.aniquad.seconds));
+  if (opt.with_gmsh)
+    for (int alg = 0; alg <= 3; ++alg) {
+      run.gmsh.push_back(run_gmsh(c.model, *c.metric, bgs, alg, opt.gmsh_max_triangles));
+      if (say) say(fmt::format("bench: {}: gmsh-{} {:.3f} s {}", label, alg, run.gmsh.back().seconds,
+                               run.gmsh.back().note));
+    }
+  return run;
+}
+
+}  // namespace
 
 BenchResult run_bench(const BenchOptions& opt, const std::function<void(std::string_view)>& progress) {
   GmshSession session;
   BenchResult r;
-  r.table = fmt::format("{:<10} {:>9} {:>9} {:>6} {:>6} {:>8} {:>8} {:>10} {:>7} {:>7} {:>7} {:>6}\n", "case", "NT",
-                        "NQ", "tri", "inv", "bg s", "quad s", "quads/s", "len√2", "45-135", "minSJ", "irreg");
+  std::vector<CaseRun> runs;
   for (const std::string& name : opt.cases) {
     if (progress) progress("bench: " + name);
-    const Case c = make_case(name);
-    const QuadMesh q = mesh_quads(c.model, *c.metric);
-    long nt = 0;
-    for (const auto& p : q.report.patches) nt += p.n_background_triangles;
-    const QualityReport& Q = q.report.quality;
-    r.table += fmt::format("{:<10} {:>9} {:>9} {:>6} {:>6} {:>8.3f} {:>8.3f} {:>10.0f} {:>7.3f} {:>7.3f} {:>7.3f} {:>6}\n",
-                           name, nt, Q.n_quads, Q.n_triangles, Q.n_inverted, q.report.seconds_background,
-                           q.report.seconds_quads, Q.n_quads / std::max(q.report.seconds_quads, 1e-9),
-                           Q.fraction_length_in_sqrt2(), Q.fraction_quads_45_135(), Q.min_scaled_jacobian(),
-                           Q.n_irregular_interior);
-    r.json[name] = {{"NT", nt},
-                    {"NQ", Q.n_quads},
-                    {"triangles_left", Q.n_triangles},
-                    {"inverted", Q.n_inverted},
-                    {"seconds_background", q.report.seconds_background},
-                    {"seconds_quads", q.report.seconds_quads},
-                    {"fraction_length_sqrt2", Q.fraction_length_in_sqrt2()},
-                    {"fraction_quads_45_135", Q.fraction_quads_45_135()},
-                    {"min_scaled_jacobian", Q.min_scaled_jacobian()},
-                    {"irregular", Q.n_irregular_interior}};
+    std::map<std::string, double> params;
+    if (name == "cylinder") params["c"] = opt.cylinder_c;
+    const Case c = make_case(name, params);
+    SmtOptions smt;
+    if (name == "plate") {
+      runs.push_back(run_case("plate/HValue", c, opt, smt, progress));
+      smt.selection = BaseSelection::Level;
+      runs.push_back(run_case("plate/Level", c, opt, smt, progress));
+    } else {
+      runs.push_back(run_case(name == "cylinder" ? fmt::format("cyl c={}", opt.cylinder_c) : name, c, opt, smt,
+                              progress));
+    }
+  }
+  if (!runs.empty()) {
+    r.table = bench_detail::format_cases(runs);
+    r.json["cases"] = bench_detail::cases_json(runs);
+  }
+  if (opt.sweep_steps > 0) {
+    const auto rows = bench_detail::run_sweep(opt.sweep_steps, progress);
+    r.table += (r.table.empty() ? "" : "\n") + bench_detail::format_sweep(rows);
+    r.json["sweep"] = bench_detail::sweep_json(rows);
   }
   return r;
 }

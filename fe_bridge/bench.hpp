@@ -2,28 +2,94 @@
 // The benchmark behind `aniquad bench`: the built-in cases through the whole pipeline, with
 // seconds per stage and the quality measures, and Gmsh's own recombination (algorithms 0–3)
 // on the very same background triangles in the same process, so every comparison is a ratio
-// from one run; plus the cylinder sweep with the fitted exponent of time ∝ NQᵏ.
+// from one run; plus the cylinder sweep with the fitted exponent of time ∝ NQᵏ, and the MPI
+// speedup of a many-patch model.
+#include <mpi.h>
+
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/patch_metric.hpp"
+#include "mesher/core/quality.hpp"
+#include "mesher/gmsh/gmsh_recombine.hpp"
+
 namespace aniquad {
 
 struct BenchOptions {
+  /// Cases of the comparison table; "plate" runs twice (base segment HValue and Level).
   std::vector<std::string> cases{"plate", "wing", "nozzle", "cylinder"};
-  int sweep_steps = 0;     ///< cylinder sweep c = 2^(−k/2), k = 0 … sweep_steps−1 (0: none)
-  bool with_gmsh = true;   ///< also Gmsh's recombination on the same triangles
-  int gmsh_max_triangles = 25000;  ///< Blossom is super-linear: skip it above this per patch
+  double cylinder_c = 0.0884;  ///< the cylinder case of the comparison table
+  int sweep_steps = 0;         ///< cylinder sweep c = 2^(−k/2), k = 0 … sweep_steps−1 (0: none)
+  bool with_gmsh = true;       ///< also Gmsh's recombination on the same triangles
+  int gmsh_max_triangles = 25000;  ///< Blossom (1, 3) is super-linear: skipped above this per patch
 };
 
 struct BenchResult {
-  std::string table;     ///< for the terminal
-  nlohmann::json json;   ///< the same figures
+  std::string table;    ///< for the terminal
+  nlohmann::json json;  ///< the same figures
 };
 
+/// The comparison table and the sweep. Needs Gmsh (holds its own session). Serial.
 [[nodiscard]] BenchResult run_bench(const BenchOptions& opt,
                                     const std::function<void(std::string_view)>& progress = {});
 
+struct MpiBenchOptions {
+  int grid = 4;       ///< grid × grid unit squares (≥ 16 patches at 4)
+  double h = 0.006;   ///< isotropic size
+};
+
+/// The MPI speedup row: the grid model through run_mesh on a 1-rank sub-communicator of comm
+/// and on comm itself. Collective over comm; the result is complete on rank 0.
+[[nodiscard]] BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
+                                        const std::function<void(std::string_view)>& progress = {});
+
+namespace bench_detail {
+
+/// The figures of one method on one case.
+struct MethodFigures {
+  std::string method;   ///< "aniquad", "gmsh-0" … "gmsh-3"
+  bool ran = false;
+  std::string note;     ///< why it did not run
+  QualityReport quality;
+  double seconds = 0.0;  ///< conversion (aniquad: SMT + post; Gmsh: recombine (+ subdivide))
+};
+
+struct CaseRun {
+  std::string label;
+  long nt = 0;  ///< background triangles
+  double s_curves = 0.0, s_background = 0.0, s_front = 0.0, s_fallback = 0.0, s_post = 0.0;
+  MethodFigures aniquad;
+  std::vector<MethodFigures> gmsh;  ///< algorithms 0–3
+};
+
+/// Gmsh's recombination of the background mesh bg of patch `patch_tag` as an aniquad::Mesh:
+/// input nodes keep their data (where Gmsh left them in place), new nodes get xyz and M from
+/// `metric`, new boundary nodes are classified on the curve of their boundary neighbours.
+[[nodiscard]] Mesh mesh_from_gmsh(const Mesh& bg, const GmshRecombineResult& r, const PatchMetric& metric,
+                                  int patch_tag);
+
+/// The table of the comparison rows (winner of each figure marked) and its JSON.
+[[nodiscard]] std::string format_cases(const std::vector<CaseRun>& runs);
+[[nodiscard]] nlohmann::json cases_json(const std::vector<CaseRun>& runs);
+
+struct SweepRow {
+  int k = 0;
+  double c = 0.0;
+  long nt = 0, nq = 0, triangles_left = 0, inverted = 0;
+  double s_background = 0.0, s_conversion = 0.0;
+  long peak_rss_kb = 0;  ///< getrusage ru_maxrss after the row (monotone: a high-water mark)
+};
+
+/// The sweep rows, one case build + pipeline each; `progress` gets one line per row.
+[[nodiscard]] std::vector<SweepRow> run_sweep(int steps, const std::function<void(std::string_view)>& progress);
+/// Least-squares slope of log t against log NQ over the rows with NQ ≥ min_nq (NaN if < 2).
+[[nodiscard]] double fitted_exponent(const std::vector<SweepRow>& rows, bool conversion, long min_nq = 10000);
+[[nodiscard]] std::string format_sweep(const std::vector<SweepRow>& rows);
+[[nodiscard]] nlohmann::json sweep_json(const std::vector<SweepRow>& rows);
+
+}  // namespace bench_detail
 }  // namespace aniquad

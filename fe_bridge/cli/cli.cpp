@@ -169,6 +169,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
   bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
   bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
+  bench->add_flag("--mpi", ba.mpi, "only the MPI speedup model (4x4 squares) at P = 1 and P = size (mpirun -np 2 aniquad bench --mpi)");
 
   try {
     try {

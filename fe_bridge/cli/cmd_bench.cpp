@@ -1,4 +1,5 @@
-// aniquad bench: the cases through the whole pipeline, one table.
+// aniquad bench: the cases through the whole pipeline next to Gmsh's recombination of the same
+// triangles, the cylinder sweep (--sweep K), or the MPI speedup row (--mpi, every rank).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -11,14 +12,21 @@
 namespace aniquad::cli {
 
 int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm comm) {
-  if (mpi_rank(comm) != 0) return Done;
-  BenchOptions opt;
-  if (!args.cases.empty()) opt.cases = args.cases;
-  opt.sweep_steps = args.sweep;
-  opt.with_gmsh = !args.no_gmsh;
+  const bool root = mpi_rank(comm) == 0;
   auto progress = [&](std::string_view line) {
     if (!common.quiet) std::cerr << line << std::endl;
   };
+  if (args.mpi) {
+    const BenchResult r = run_bench_mpi(MpiBenchOptions{}, comm, progress);
+    if (root) std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
+    return Done;
+  }
+  if (!root) return Done;
+  BenchOptions opt;
+  if (!args.cases.empty()) opt.cases = args.cases;
+  if (opt.cases.size() == 1 && opt.cases[0] == "none") opt.cases.clear();  // the sweep alone
+  opt.sweep_steps = args.sweep;
+  opt.with_gmsh = !args.no_gmsh;
   const BenchResult r = run_bench(opt, progress);
   std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
   return Done;

@@ -38,6 +38,7 @@ struct BenchArgs {
   std::vector<std::string> cases;
   int sweep = 0;
   bool no_gmsh = false;
+  bool mpi = false;  ///< only the MPI speedup model (run under mpirun)
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

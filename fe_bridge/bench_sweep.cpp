@@ -1,0 +1,135 @@
+// The cylinder sweep of `aniquad bench --sweep K` (paper §4.4, Table 1): c = 2^(−k/2), the
+// triangle count doubling per step; NT, NQ, seconds per stage, quads/s, the paper's figures
+// beside the first rows, the fitted exponent of time ∝ NQᵏ and the peak RSS per quad.
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include "fe_bridge/api.hpp"
+#include "fe_bridge/bench.hpp"
+#include "mesher/background/surface_metric.hpp"
+#include "mesher/cases/case.hpp"
+#include "mesher/gmsh/session.hpp"
+
+namespace aniquad::bench_detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The paper's Table 1 (/work/shared/cases.md), CPU seconds on a Pentium III 500 MHz.
+constexpr std::array<long, 8> kPaperNT{188, 426, 816, 1684, 3380, 6496, 12354, 20654};
+constexpr std::array<long, 8> kPaperNQ{143, 248, 469, 867, 1708, 3196, 6086, 10249};
+constexpr std::array<double, 8> kPaperSeconds{0.16, 0.34, 0.65, 1.22, 2.53, 5.16, 10.16, 18.72};
+
+long peak_rss_kb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss;  // Linux: kilobytes
+}
+
+/// One row: the case built afresh, every patch meshed and converted, nothing kept.
+SweepRow sweep_row(int k) {
+  SweepRow row;
+  row.k = k;
+  row.c = std::pow(2.0, -0.5 * k);
+  const Case c = make_case("cylinder", {{"c", row.c}});
+  const BackgroundOptions bopt;
+  auto t0 = Clock::now();
+  const CurveSet curves = discretise_curves(c.model, *c.metric, bopt);
+  row.s_background += since(t0);
+  for (const PatchInfo& p : c.model.patches) {
+    t0 = Clock::now();
+    Mesh m = mesh_patch(c.model, p.tag, curves, *c.metric, bopt);
+    row.s_background += since(t0);
+    row.nt += m.n_triangles();
+    const SurfaceMetric sm(*p.surface, *c.metric);
+    t0 = Clock::now();
+    convert_to_quads(m, SmtOptions{}, &sm);
+    row.s_conversion += since(t0);
+    row.nq += m.n_quads();
+    row.triangles_left += m.n_triangles();
+    m.for_each_face([&](FaceH f) { row.inverted += !is_face_valid_uv(m, f); });
+  }
+  row.peak_rss_kb = peak_rss_kb();
+  return row;
+}
+
+}  // namespace
+
+std::vector<SweepRow> run_sweep(int steps, const std::function<void(std::string_view)>& progress) {
+  GmshSession session;
+  std::vector<SweepRow> rows;
+  for (int k = 0; k < steps; ++k) {
+    rows.push_back(sweep_row(k));
+    const SweepRow& r = rows.back();
+    if (progress)
+      progress(fmt::format("sweep k={} c={:.4f}: NT {} NQ {} background {:.3f} s conversion {:.3f} s", k, r.c, r.nt,
+                           r.nq, r.s_background, r.s_conversion));
+  }
+  return rows;
+}
+
+double fitted_exponent(const std::vector<SweepRow>& rows, bool conversion, long min_nq) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (const SweepRow& r : rows) {
+    const double t = conversion ? r.s_conversion : r.s_background;
+    if (r.nq < min_nq || t <= 0) continue;
+    const double x = std::log(double(r.nq)), y = std::log(t);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+  }
+  const double den = n * sxx - sx * sx;
+  if (n < 2 || den <= 0) return NAN;
+  return (n * sxy - sx * sy) / den;
+}
+
+std::string format_sweep(const std::vector<SweepRow>& rows) {
+  std::string out =
+      "cylinder sweep (c = 2^(-k/2)); paper = Table 1 (CPU s, Pentium III 500 MHz, background + conversion)\n";
+  out += fmt::format("{:>3} {:>8} {:>9} {:>9} {:>5} {:>4} {:>9} {:>9} {:>10} {:>9} | {:>7} {:>7} {:>7}\n", "k", "c",
+                     "NT", "NQ", "tri", "inv", "bg s", "conv s", "quads/s", "RSS B/q", "pap NT", "pap NQ", "pap s");
+  for (const SweepRow& r : rows) {
+    out += fmt::format("{:>3} {:>8.5f} {:>9} {:>9} {:>5} {:>4} {:>9.4f} {:>9.4f} {:>10.0f} {:>9.0f}", r.k, r.c, r.nt,
+                       r.nq, r.triangles_left, r.inverted, r.s_background, r.s_conversion,
+                       r.nq / std::max(r.s_conversion, 1e-12), 1024.0 * r.peak_rss_kb / std::max(r.nq, 1L));
+    if (r.k >= 0 && r.k < static_cast<int>(kPaperNT.size()))
+      out += fmt::format(" | {:>7} {:>7} {:>7.2f}", kPaperNT[r.k], kPaperNQ[r.k], kPaperSeconds[r.k]);
+    out += "\n";
+  }
+  out += fmt::format(
+      "fitted exponent of time ∝ NQ^k (least squares on log-log, rows with NQ ≥ 10000): conversion {:.3f}, "
+      "background {:.3f}\n"
+      "RSS B/q = getrusage peak RSS after the row / NQ (a high-water mark: monotone over the rows, so "
+      "only the largest row's value is its own)\n",
+      fitted_exponent(rows, true), fitted_exponent(rows, false));
+  return out;
+}
+
+nlohmann::json sweep_json(const std::vector<SweepRow>& rows) {
+  nlohmann::json j;
+  for (const SweepRow& r : rows) {
+    nlohmann::json row = {{"k", r.k},
+                          {"c", r.c},
+                          {"NT", r.nt},
+                          {"NQ", r.nq},
+                          {"triangles_left", r.triangles_left},
+                          {"inverted", r.inverted},
+                          {"seconds_background", r.s_background},
+                          {"seconds_conversion", r.s_conversion},
+                          {"quads_per_second", r.nq / std::max(r.s_conversion, 1e-12)},
+                          {"peak_rss_kb", r.peak_rss_kb}};
+    if (r.k < static_cast<int>(kPaperNT.size()))
+      row["paper"] = {{"NT", kPaperNT[r.k]}, {"NQ", kPaperNQ[r.k]}, {"cpu_seconds", kPaperSeconds[r.k]}};
+    j["rows"].push_back(row);
+  }
+  const double kc = fitted_exponent(rows, true), kb = fitted_exponent(rows, false);
+  j["exponent_conversion"] = std::isnan(kc) ? nlohmann::json(nullptr) : nlohmann::json(kc);
+  j["exponent_background"] = std::isnan(kb) ? nlohmann::json(nullptr) : nlohmann::json(kb);
+  return j;
+}
+
+}  // namespace aniquad::bench_detail
