@@ -56,6 +56,7 @@ struct HessianOptions {
 
 /// Gradient of the interpolant (P1 on triangles, Q1 at the centroid of quads), per cell,
 /// in the cell's plane. The "raw" gradient the ZZ estimator compares against.
+/// Precondition: a valid mesh (build_graph does not throw); checks the field only.
 [[nodiscard]] std::vector<Vec3> cell_gradients(const FeMesh& mesh, const NodalField& field,
                                                int component);
 
