@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
+#include <time.h>
+
+#include <algorithm>
 #include <exception>
 
 #include "fe_bridge/api.hpp"
@@ -17,9 +19,13 @@ namespace {
 
 using bench_detail::CaseRun;
 using bench_detail::MethodFigures;
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+/// CPU seconds of the calling thread: robust to a machine loaded by others (the stages are
+/// single-threaded, as BackgroundSeconds measures them).
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 QualityReport quality_of(const Mesh& m) {
   QualityOptions qo;
@@ -64,8 +70,11 @@ MethodFigures run_gmsh(const CadModel& model, const MetricField& metric, const s
   try {
     for (const PatchBg& b : bgs) {
       gmsh_input(b.mesh, pts, tris);
+      const double t0 = cpu_now();
       const GmshRecombineResult r = gmsh_recombine(pts, tris, alg);
-      fig.seconds += r.seconds;
+      // The smaller of Gmsh's own recombine() wall time and the CPU time of the whole call
+      // (scratch model included): the comparison never favours aniquad.
+      fig.seconds += std::min(r.seconds, cpu_now() - t0);
       const SurfaceMetric sm(*model.patch(b.tag).surface, metric);
       combine(fig.quality, quality_of(bench_detail::mesh_from_gmsh(b.mesh, r, sm, b.tag)));
     }
@@ -83,21 +92,21 @@ CaseRun run_case(const std::string& label, const Case& c, const BenchOptions& op
   run.label = label;
   run.aniquad.method = "aniquad";
   const BackgroundOptions bopt;
-  auto t0 = Clock::now();
+  double t0 = cpu_now();
   const CurveSet curves = discretise_curves(c.model, *c.metric, bopt);
-  run.s_curves = since(t0);
+  run.s_curves = cpu_now() - t0;
   std::vector<PatchBg> bgs;
   for (const PatchInfo& p : c.model.patches) {
-    t0 = Clock::now();
+    t0 = cpu_now();
     PatchBg b{p.tag, mesh_patch(c.model, p.tag, curves, *c.metric, bopt)};
     b.mesh.compact();
-    run.s_background += since(t0);
+    run.s_background += cpu_now() - t0;
     run.nt += b.mesh.n_triangles();
     Mesh q = b.mesh;
     const SurfaceMetric sm(*p.surface, *c.metric);
-    t0 = Clock::now();
+    t0 = cpu_now();
     const SmtResult r = convert_to_quads(q, smt, &sm);
-    run.aniquad.seconds += since(t0);
+    run.aniquad.seconds += cpu_now() - t0;
     run.s_front += r.seconds_front;
     run.s_fallback += r.seconds_fallback;
     run.s_post += r.seconds_post;

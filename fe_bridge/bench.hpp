@@ -23,7 +23,7 @@ struct BenchOptions {
   /// Cases of the comparison table; "plate" runs twice (base segment HValue and Level).
   std::vector<std::string> cases{"plate", "wing", "nozzle", "cylinder"};
   double cylinder_c = 0.0884;  ///< the cylinder case of the comparison table
-  int sweep_steps = 0;         ///< cylinder sweep c = 2^(−k/2), k = 0 … sweep_steps−1 (0: none)
+  int sweep_steps = 0;         ///< cylinder sweep rows k = 0 … sweep_steps−1, c = sweep_c(k) (0: none)
   bool with_gmsh = true;       ///< also Gmsh's recombination on the same triangles
   int gmsh_max_triangles = 25000;  ///< Blossom (1, 3) is super-linear: skipped above this per patch
 };
@@ -39,7 +39,7 @@ struct BenchResult {
 
 struct MpiBenchOptions {
   int grid = 4;       ///< grid × grid unit squares (≥ 16 patches at 4)
-  double h = 0.006;   ///< isotropic size
+  double h = 0.012;   ///< isotropic size
 };
 
 /// The MPI speedup row: the grid model through run_mesh on a 1-rank sub-communicator of comm
@@ -84,6 +84,8 @@ struct SweepRow {
   long peak_rss_kb = 0;  ///< getrusage ru_maxrss after the row (monotone: a high-water mark)
 };
 
+/// c of sweep row k: 2^(−k/2) for the paper's 8 rows (k ≤ 7), then 2^(−3.5 − 0.6 (k − 7)).
+[[nodiscard]] double sweep_c(int k);
 /// The sweep rows, one case build + pipeline each; `progress` gets one line per row.
 [[nodiscard]] std::vector<SweepRow> run_sweep(int steps, const std::function<void(std::string_view)>& progress);
 /// Least-squares slope of log t against log NQ over the rows with NQ ≥ min_nq (NaN if < 2).

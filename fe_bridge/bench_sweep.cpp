@@ -3,9 +3,9 @@
 // beside the first rows, the fitted exponent of time ∝ NQᵏ and the peak RSS per quad.
 #include <fmt/format.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <array>
-#include <chrono>
 #include <cmath>
 
 #include "fe_bridge/api.hpp"
@@ -17,8 +17,12 @@
 namespace aniquad::bench_detail {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+/// CPU seconds of the calling thread (robust to a loaded machine; the stages are serial).
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 // The paper's Table 1 (/work/shared/cases.md), CPU seconds on a Pentium III 500 MHz.
 constexpr std::array<long, 8> kPaperNT{188, 426, 816, 1684, 3380, 6496, 12354, 20654};
@@ -31,25 +35,37 @@ long peak_rss_kb() {
   return ru.ru_maxrss;  // Linux: kilobytes
 }
 
+}  // namespace
+
+double sweep_c(int k) {
+  // The paper's sizes first (c = 2^(−k/2): NT doubles per row); beyond them NQ grows by 2^1.2
+  // per row, so that 14 rows reach over a million quads (NQ ≈ 0.37 NT here).
+  constexpr int last_paper = static_cast<int>(kPaperNT.size()) - 1;
+  if (k <= last_paper) return std::pow(2.0, -0.5 * k);
+  return std::pow(2.0, -0.5 * last_paper - 0.6 * (k - last_paper));
+}
+
+namespace {
+
 /// One row: the case built afresh, every patch meshed and converted, nothing kept.
 SweepRow sweep_row(int k) {
   SweepRow row;
   row.k = k;
-  row.c = std::pow(2.0, -0.5 * k);
+  row.c = sweep_c(k);
   const Case c = make_case("cylinder", {{"c", row.c}});
   const BackgroundOptions bopt;
-  auto t0 = Clock::now();
+  double t0 = cpu_now();
   const CurveSet curves = discretise_curves(c.model, *c.metric, bopt);
-  row.s_background += since(t0);
+  row.s_background += cpu_now() - t0;
   for (const PatchInfo& p : c.model.patches) {
-    t0 = Clock::now();
+    t0 = cpu_now();
     Mesh m = mesh_patch(c.model, p.tag, curves, *c.metric, bopt);
-    row.s_background += since(t0);
+    row.s_background += cpu_now() - t0;
     row.nt += m.n_triangles();
     const SurfaceMetric sm(*p.surface, *c.metric);
-    t0 = Clock::now();
+    t0 = cpu_now();
     convert_to_quads(m, SmtOptions{}, &sm);
-    row.s_conversion += since(t0);
+    row.s_conversion += cpu_now() - t0;
     row.nq += m.n_quads();
     row.triangles_left += m.n_triangles();
     m.for_each_face([&](FaceH f) { row.inverted += !is_face_valid_uv(m, f); });
@@ -89,7 +105,7 @@ double fitted_exponent(const std::vector<SweepRow>& rows, bool conversion, long 
 
 std::string format_sweep(const std::vector<SweepRow>& rows) {
   std::string out =
-      "cylinder sweep (c = 2^(-k/2)); paper = Table 1 (CPU s, Pentium III 500 MHz, background + conversion)\n";
+      "cylinder sweep (c = 2^(-k/2) for k <= 7, then 2^(-3.5-0.6(k-7))); paper = Table 1 (CPU s, Pentium III 500 MHz, background + conversion)\n";
   out += fmt::format("{:>3} {:>8} {:>9} {:>9} {:>5} {:>4} {:>9} {:>9} {:>10} {:>9} | {:>7} {:>7} {:>7}\n", "k", "c",
                      "NT", "NQ", "tri", "inv", "bg s", "conv s", "quads/s", "RSS B/q", "pap NT", "pap NQ", "pap s");
   for (const SweepRow& r : rows) {

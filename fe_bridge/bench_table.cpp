@@ -75,7 +75,7 @@ std::string cell(const Figure& f, double v, bool win) {
 
 std::string block(const CaseRun& c, int& aq_wins, int& gmsh_wins) {
   std::string out = fmt::format(
-      "{}: NT {}, seconds: curves {:.4f}, background {:.4f}, SMT front {:.4f} fallback {:.4f} post {:.4f}\n",
+      "{}: NT {}, CPU seconds: curves {:.4f}, background {:.4f}, SMT front {:.4f} fallback {:.4f} post {:.4f}\n",
       c.label, c.nt, c.s_curves, c.s_background, c.s_front, c.s_fallback, c.s_post);
   std::vector<std::vector<bool>> win;
   for (const Figure& f : figures()) {
@@ -108,7 +108,8 @@ std::string format_cases(const std::vector<CaseRun>& runs) {
   for (const CaseRun& c : runs) out += block(c, aq, gm);
   out += fmt::format(
       "'*' = winner of the figure between aniquad and the best Gmsh algorithm for it: aniquad {} , Gmsh {}\n"
-      "sec: aniquad = convert_to_quads (front + fallback + post), gmsh-k = recombine (+ subdivision for 2, 3); "
+      "sec: aniquad = CPU s of convert_to_quads (front + fallback + post); gmsh-k = the smaller of recombine()'s "
+      "wall s (+ subdivision for 2, 3) and the CPU s of the whole gmsh_recombine call; "
       "t/t_aq = sec / aniquad's sec; L√2, L2 = fraction of metric edge lengths in [1/√2, √2], [0.5, 2]; "
       "45-135, 60-120 = fraction of quads with every metric angle in range; SJ = metric scaled Jacobian; "
       "irreg = interior vertices of valence ≠ 4 (irr% of interior vertices)\n",
