@@ -1,0 +1,94 @@
+#pragma once
+// The adaptive loop closed for real: solve → metric → quads → transfer → solve, on the model
+// problem −Δu = f, u = tanh((x + y − 1)/δ) on [0,1]², with the uniform-grid reference.
+//
+//   coarse uniform Q1 grid ── solve ──► u_h
+//   for each target complexity N (ascending), for each fixed-point cycle:
+//     metric_from_solution(mesh, u_h, N)          Hessian → Lp metric (∫√det M = N) → gradation
+//     mesh_quads(unit square, metric)             background triangles → SMT → post
+//     OutputMesh → FeMesh (quads, CCW)            to_fe_mesh
+//     FieldTransfer(old mesh) → u_h at new nodes  transfer error reported
+//     solve (Q1), errors vs the exact solution    L2, H1 seminorm
+// Each N continues from the last mesh of the previous N (a continuation in N: the first N
+// starts from the coarse grid, whose h ≫ δ barely sees the layer, and needs its cycles to
+// find it; later N start from a mesh that already resolves it).
+#include <vector>
+
+#include "fe_bridge/api.hpp"
+#include "mesher/core/fe_mesh.hpp"
+#include "mesher/core/output_mesh.hpp"
+
+namespace aniquad {
+
+struct AdaptiveLoopOptions {
+  double delta = 0.01;   ///< layer width of the tanh problem (> 0)
+  int coarse_n = 16;     ///< the starting mesh: coarse_n × coarse_n uniform quads
+  std::vector<double> complexities{250, 500, 1000, 2000, 4000, 8000};  ///< target N, ascending
+  int cycles = 3;        ///< fixed-point cycles per N (≥ 1)
+  double p = 2.0;        ///< Lp norm of the metric (1, 2 or inf)
+  double gradation = 1.3;        ///< metric gradation β (≤ 0: none)
+  double max_anisotropy = 1e3;
+  double h_min = 0.0;            ///< 0: automatic (adapt::MetricOptions)
+  PipelineOptions pipeline;      ///< background + SMT options of mesh_quads
+  /// Uniform reference grids n × n; empty: one per target N, with as many nodes as the
+  /// adapted mesh of its last cycle ((n+1)² ≈ nodes).
+  std::vector<int> uniform_n;
+};
+
+/// One fixed-point cycle on one target complexity.
+struct CycleRecord {
+  double target = 0.0;          ///< N
+  int cycle = 0;                ///< 0-based within N
+  double complexity = 0.0;      ///< ∫ √det M on the prior mesh after gradation
+  long n_nodes = 0, n_quads = 0, n_triangles = 0;  ///< of the new mesh (triangles: partial SMT)
+  double l2 = 0.0, h1 = 0.0;    ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
+  double transfer_l2 = 0.0;     ///< ‖u − T(u_h^prev)‖_L2: the transferred previous solution
+  double transfer_max_change = 0.0;  ///< max |T(u_h^prev) − u_h| over the new nodes
+  bool partial = false;         ///< mesh_quads returned MeshStatus::Partial
+  double seconds_mesh = 0.0, seconds_solve = 0.0;
+};
+
+/// A uniform n × n quad grid's errors.
+struct UniformRecord {
+  int n = 0;
+  long n_nodes = 0, n_quads = 0;
+  double l2 = 0.0, h1 = 0.0;
+};
+
+/// A least-squares fit log e = a + rate · log N_nodes.
+struct RateFit {
+  double l2_rate = 0.0;  ///< expected −1 for Q1 on an optimal mesh
+  double h1_rate = 0.0;  ///< expected −1/2
+};
+
+struct AdaptiveLoopResult {
+  UniformRecord coarse;                  ///< the starting grid
+  std::vector<CycleRecord> cycles;       ///< every cycle, in order
+  std::vector<UniformRecord> uniform;    ///< the reference grids, ascending n
+  FeMesh final_mesh;                     ///< the last adapted mesh
+  std::vector<double> final_u;           ///< its solution
+  /// The last cycle of each N (what tables and plots show), in the order of complexities.
+  [[nodiscard]] std::vector<CycleRecord> last_cycles() const;
+};
+
+/// Runs the loop. Needs Gmsh (OccBuilder; holds its own session). Throws
+/// std::invalid_argument on bad options ("adaptive loop: delta = 0 must be > 0",
+/// "adaptive loop: complexities must ascend (500 after 1000)"), and what the stages throw
+/// (adapt::AdaptError, fe::SolverError, GmshError). Deterministic.
+[[nodiscard]] AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& opt = {});
+
+/// The cells of an OutputMesh (quads, then triangles) as an FeMesh in the plane z = 0, each
+/// cell counter-clockwise in (x, y) (flipped when the surface's outward side is −z).
+/// Throws std::invalid_argument when a node is off z = 0 by more than 1e-9 or a cell has
+/// zero area ("quad 12 is degenerate"). O(cells).
+[[nodiscard]] FeMesh to_fe_mesh(const OutputMesh& mesh);
+
+/// The unit square [0,1]² as a one-patch CadModel (OccBuilder rectangle). Needs Gmsh.
+[[nodiscard]] CadModel unit_square_model();
+
+/// Least-squares slopes of log error against log nodes. Throws std::invalid_argument with
+/// fewer than two records or non-positive values.
+[[nodiscard]] RateFit fit_rates(const std::vector<long>& n_nodes, const std::vector<double>& l2,
+                                const std::vector<double>& h1);
+
+}  // namespace aniquad

@@ -1,0 +1,161 @@
+// The closed adaptive loop on the tanh layer problem: the metric's complexity, the number of
+// quads it produces, the error gain of one cycle over the uniform grid, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adapt/mesh_metric_field.hpp"
+#include "adapt/metric_build.hpp"
+#include "fe_bridge/adaptive_loop.hpp"
+#include "fe_bridge/solver/grid.hpp"
+#include "fe_bridge/solver/poisson.hpp"
+#include "fe_bridge/solver/test_problems.hpp"
+#include "mesher/gmsh/session.hpp"
+
+namespace aniquad {
+namespace {
+
+constexpr double kDelta = 0.01;
+
+/// The Q1 solution of the tanh problem on an n × n grid, as a field.
+struct Prior {
+  FeMesh mesh;
+  std::vector<NodalField> fields;
+};
+Prior prior_solution(int n) {
+  const auto prob = fe::tanh_problem(kDelta);
+  Prior p{fe::quad_grid(n, n), {}};
+  p.fields.push_back({"u", 1, fe::solve_poisson(p.mesh, prob.f, prob.u).u});
+  return p;
+}
+
+const adapt::MeshMetricField& as_mesh_field(const MetricFieldPtr& m) {
+  const auto* f = dynamic_cast<const adapt::MeshMetricField*>(m.get());
+  if (f == nullptr) throw std::logic_error("metric_from_solution did not return a MeshMetricField");
+  return *f;
+}
+
+MetricSpec spec(double n, double gradation) {
+  MetricSpec s;
+  s.kind = MetricSpec::Kind::FromSolution;
+  s.complexity = n;
+  s.gradation = gradation;
+  return s;
+}
+
+// metric_from_solution normalises ∫ √det M = N (lp_metric's bisection), then grades, which
+// only shrinks sizes: the ungraded complexity is N, the graded one larger.
+TEST(AdaptiveLoop, MetricComplexityIsTheTarget) {
+  const Prior p = prior_solution(32);
+  for (double n : {250.0, 1000.0, 4000.0}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const auto raw = metric_from_solution(p.mesh, p.fields, spec(n, 0.0));
+    const double c = adapt::complexity(as_mesh_field(raw).mesh(), as_mesh_field(raw).metrics());
+    EXPECT_NEAR(c, n, 0.05 * n);
+    const auto graded = metric_from_solution(p.mesh, p.fields, spec(n, 1.3));
+    const double cg = adapt::complexity(as_mesh_field(graded).mesh(), as_mesh_field(graded).metrics());
+    EXPECT_GE(cg, c * (1 - 1e-9));
+  }
+}
+
+// A quad of unit metric edges has unit metric area, so NQ ≈ ∫ √det M of the metric actually
+// meshed: the graded complexity C_g. (Unit equilateral triangles have area √3/4 and pair up
+// into quads, NQ ≈ (4/√3)/2 · C_g ≈ 1.15 C_g; the measured count lies between the two.)
+TEST(AdaptiveLoop, QuadCountFollowsTheGradedComplexity) {
+  const GmshSession gmsh;
+  const Prior p = prior_solution(32);
+  const CadModel square = unit_square_model();
+  for (double n : {250.0, 1000.0}) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const auto metric = metric_from_solution(p.mesh, p.fields, spec(n, 1.3));
+    const double cg = adapt::complexity(as_mesh_field(metric).mesh(), as_mesh_field(metric).metrics());
+    const QuadMesh q = mesh_quads(square, *metric);
+    EXPECT_EQ(q.report.status, MeshStatus::Done) << q.report.message;
+    EXPECT_TRUE(q.mesh.triangles.empty());
+    const double nq = static_cast<double>(q.mesh.quads.size());
+    EXPECT_NEAR(nq, cg, 0.25 * cg) << "NQ " << nq << ", graded complexity " << cg;
+    // Every quad is a valid Q1 cell, counter-clockwise once converted.
+    const FeMesh fe = to_fe_mesh(q.mesh);
+    ASSERT_EQ(fe.n_cells(), q.mesh.quads.size());
+  }
+}
+
+// One cycle from a coarse grid: the adapted mesh beats the uniform grid of as many nodes.
+TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
+  AdaptiveLoopOptions o;
+  o.coarse_n = 32;
+  o.complexities = {500};
+  o.cycles = 1;
+  const AdaptiveLoopResult r = run_adaptive_loop(o);
+  ASSERT_EQ(r.cycles.size(), 1U);
+  ASSERT_EQ(r.uniform.size(), 1U);
+  const CycleRecord& a = r.cycles[0];
+  const UniformRecord& u = r.uniform[0];
+  EXPECT_NEAR(static_cast<double>(u.n_nodes), static_cast<double>(a.n_nodes), 0.1 * a.n_nodes);
+  EXPECT_LT(a.l2, u.l2) << "adapted " << a.l2 << " (" << a.n_nodes << " nodes), uniform " << u.l2 << " ("
+                        << u.n_nodes << " nodes)";
+  EXPECT_LT(a.h1, u.h1);
+  EXPECT_LT(a.l2, r.coarse.l2);
+  // The transferred coarse solution is no better than the coarse solution itself.
+  EXPECT_GT(a.transfer_l2, a.l2);
+  EXPECT_EQ(r.final_u.size(), r.final_mesh.n_nodes());
+}
+
+TEST(AdaptiveLoop, IsDeterministic) {
+  AdaptiveLoopOptions o;
+  o.coarse_n = 16;
+  o.complexities = {300};
+  o.cycles = 2;
+  const AdaptiveLoopResult a = run_adaptive_loop(o), b = run_adaptive_loop(o);
+  ASSERT_EQ(a.final_mesh.nodes.size(), b.final_mesh.nodes.size());
+  for (std::size_t i = 0; i < a.final_mesh.nodes.size(); ++i) ASSERT_EQ(a.final_mesh.nodes[i], b.final_mesh.nodes[i]) << i;
+  EXPECT_EQ(a.final_mesh.cell_nodes, b.final_mesh.cell_nodes);
+  EXPECT_EQ(a.final_u, b.final_u);
+  ASSERT_EQ(a.cycles.size(), 2U);
+  for (std::size_t k = 0; k < a.cycles.size(); ++k) {
+    EXPECT_EQ(a.cycles[k].l2, b.cycles[k].l2);
+    EXPECT_EQ(a.cycles[k].n_quads, b.cycles[k].n_quads);
+  }
+}
+
+TEST(AdaptiveLoop, RejectsBadOptions) {
+  AdaptiveLoopOptions o;
+  o.delta = 0.0;
+  EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
+  o = {};
+  o.complexities = {1000, 500};
+  EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
+  o = {};
+  o.cycles = 0;
+  EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
+}
+
+// A clockwise quad (outward side −z) is reversed keeping its first node; a CCW one is kept.
+TEST(AdaptiveLoop, ToFeMeshMakesCellsCounterClockwise) {
+  OutputMesh m;
+  m.nodes = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(2, 0, 0), Vec3(2, 1, 0)};
+  m.quads = {{0, 1, 2, 3}, {1, 2, 5, 4}};  // the second is clockwise
+  const FeMesh fe = to_fe_mesh(m);
+  ASSERT_EQ(fe.n_cells(), 2U);
+  EXPECT_EQ(std::vector<std::int64_t>(fe.cell_nodes.begin(), fe.cell_nodes.end()),
+            (std::vector<std::int64_t>{0, 1, 2, 3, 1, 4, 5, 2}));
+  m.nodes[5].z() = 0.1;
+  EXPECT_THROW((void)to_fe_mesh(m), std::invalid_argument);
+  m.nodes[5].z() = 0.0;
+  m.quads[1] = {1, 1, 1, 1};
+  EXPECT_THROW((void)to_fe_mesh(m), std::invalid_argument);
+}
+
+TEST(AdaptiveLoop, FitRatesRecoversExactPowerLaws) {
+  const std::vector<long> n{100, 400, 1600, 6400};
+  std::vector<double> l2, h1;
+  for (long k : n) l2.push_back(3.0 / static_cast<double>(k)), h1.push_back(2.0 / std::sqrt(static_cast<double>(k)));
+  const RateFit f = fit_rates(n, l2, h1);
+  EXPECT_NEAR(f.l2_rate, -1.0, 1e-12);
+  EXPECT_NEAR(f.h1_rate, -0.5, 1e-12);
+  EXPECT_THROW((void)fit_rates({100}, {1.0}, {1.0}), std::invalid_argument);
+  EXPECT_THROW((void)fit_rates({100, 200}, {1.0, 0.0}, {1.0, 1.0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace aniquad
