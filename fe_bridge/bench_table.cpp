@@ -75,7 +75,7 @@ std::string cell(const Figure& f, double v, bool win) {
 
 std::string block(const CaseRun& c, int& aq_wins, int& gmsh_wins) {
   std::string out = fmt::format(
-      "{}: NT {}, CPU seconds: curves {:.4f}, background {:.4f}, SMT front {:.4f} fallback {:.4f} post {:.4f}\n",
+      "{}: NT {}, CPU s: curves {:.4f}, background {:.4f}; SMT wall s (its own split): front {:.4f} fallback {:.4f} post {:.4f}\n",
       c.label, c.nt, c.s_curves, c.s_background, c.s_front, c.s_fallback, c.s_post);
   std::vector<std::vector<bool>> win;
   for (const Figure& f : figures()) {
