@@ -56,11 +56,12 @@ void print_cycles(const AdaptiveLoopResult& r) {
   std::printf("coarse %dx%d grid: %ld nodes, L2 %.3e, H1 %.3e\n\n", r.coarse.n, r.coarse.n, r.coarse.n_nodes,
               r.coarse.l2, r.coarse.h1);
   std::printf("every cycle (transfer L2: the previous solution interpolated on the new nodes, vs u)\n");
-  std::printf("%8s %5s %10s %7s %7s %5s %10s %10s %11s %8s %8s\n", "N", "cycle", "C(graded)", "nodes", "quads",
-              "tris", "L2", "H1", "transfer L2", "mesh s", "solve s");
+  std::printf("%8s %5s %10s %7s %7s %5s %6s %10s %10s %10s %11s %8s %8s\n", "N", "cycle", "C(graded)", "nodes",
+              "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transfer L2", "mesh s", "solve s");
   for (const CycleRecord& c : r.cycles)
-    std::printf("%8.0f %5d %10.0f %7ld %7ld %5ld %10.3e %10.3e %11.3e %8.2f %8.2f%s\n", c.target, c.cycle,
-                c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.l2, c.h1, c.transfer_l2, c.seconds_mesh,
+    std::printf("%8.0f %5d %10.0f %7ld %7ld %5ld %6ld %10.3e %10.3e %10.3e %11.3e %8.2f %8.2f%s\n", c.target,
+                c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1, c.interp_l2,
+                c.transfer_l2, c.seconds_mesh,
                 c.seconds_solve, c.partial ? "  (partial)" : "");
 }
 

@@ -1,1 +1,23 @@
-# (module not built yet)
+# The numbered examples: every examples/NN_name.cpp is an executable linking aniquad::fe and a
+# CTest smoke test run with --small (a new numbered file is picked up without editing this).
+file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
+foreach(src ${example_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  set_target_properties(example_${name} PROPERTIES OUTPUT_NAME ${name})
+  target_link_libraries(example_${name} PRIVATE aniquad::fe)
+  aniquad_warnings(example_${name})
+  add_test(NAME example_${name} COMMAND example_${name} --small --out ${CMAKE_CURRENT_BINARY_DIR}/out_${name}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_${name} PROPERTIES TIMEOUT 120
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
+
+# The MPI batch example is a shell script around the `aniquad` command line.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh)
+  add_test(NAME example_06_mpi_batch
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh --small --out ${CMAKE_CURRENT_BINARY_DIR}/out_06_mpi_batch
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_06_mpi_batch PROPERTIES TIMEOUT 120 PROCESSORS 2
+                       ENVIRONMENT "ANIQUAD=$<TARGET_FILE:aniquad>;MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <string>
 
+#include "mesher/core/quality.hpp"
 #include "mesher/smt/fallback.hpp"
 #include "mesher/smt/former.hpp"
 #include "mesher/smt/front.hpp"
@@ -49,26 +50,11 @@ void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes)
   }
 }
 
-}  // namespace
-
-SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric* metric) {
-  SmtResult res;
+// One run of steps (ii)–(vi) with side-edge length weight slw (the boundary is even).
+void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetric* metric, SmtResult& res,
+                  bool snapshots) {
   const auto t0 = Clock::now();
-  {
-    std::vector<NodeH> first;
-    const std::vector<int> loops = boundary_loops(mesh, &first);
-    for (std::size_t i = 0; i < loops.size(); ++i)
-      if (loops[i] % 2 != 0) {
-        res.status = SmtStatus::InvalidInput;
-        res.message = "convert_to_quads: boundary loop " + std::to_string(i) + " (through node " +
-                      std::to_string(first[i].idx) + ") has " + std::to_string(loops[i]) +
-                      " segments; a full-quad conversion needs an even number";
-        res.n_quads = mesh.n_quads();
-        res.n_triangles_left = mesh.n_triangles();
-        return res;
-      }
-  }
-  smt::Ctx c{mesh, opt, metric, res.counts, {}, {}, {}};
+  smt::Ctx c{mesh, opt, metric, res.counts, {}, {}, {}, slw};
   smt::FrontQueue queue(mesh, opt);
   for (int i = 0; i < mesh.n_halfedges_allocated(); ++i) {
     const HalfedgeH h(i);
@@ -120,7 +106,7 @@ SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric*
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
     requeue_at(mesh, queue, touched);
-    if (opt.snapshot && snap < snaps.size() && mesh.n_quads() >= snaps[snap]) {
+    if (snapshots && opt.snapshot && snap < snaps.size() && mesh.n_quads() >= snaps[snap]) {
       opt.snapshot(mesh, mesh.n_quads());
       while (snap < snaps.size() && snaps[snap] <= mesh.n_quads()) ++snap;
     }
@@ -130,11 +116,60 @@ SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric*
   if (opt.fallback && mesh.n_triangles() > 0) smt::finish_leftovers(c);
   res.seconds_fallback = since(t1);
   if (opt.post) {
-    const PostResult pr = post_process(mesh, PostOptions{}, metric);
+    const PostResult pr = post_process(mesh, opt.post_options, metric);
     res.seconds_post = pr.seconds;
   }
   res.n_quads = mesh.n_quads();
   res.n_triangles_left = mesh.n_triangles();
+}
+
+// The quality score that picks among the runs (higher is better); a run leaving triangles
+// always loses to an all-quad one.
+double score(const Mesh& m) {
+  QualityOptions qo;
+  qo.keep_values = false;
+  const QualityReport q = measure_quality(m, qo);
+  const double f = q.n_quads > 0 ? q.fraction_length_in_sqrt2() + q.fraction_quads_45_135() + q.min_scaled_jacobian() : 0.0;
+  return f - 10.0 * static_cast<double>(m.n_triangles());
+}
+
+}  // namespace
+
+SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric* metric) {
+  SmtResult res;
+  {
+    std::vector<NodeH> first;
+    const std::vector<int> loops = boundary_loops(mesh, &first);
+    for (std::size_t i = 0; i < loops.size(); ++i)
+      if (loops[i] % 2 != 0) {
+        res.status = SmtStatus::InvalidInput;
+        res.message = "convert_to_quads: boundary loop " + std::to_string(i) + " (through node " +
+                      std::to_string(first[i].idx) + ") has " + std::to_string(loops[i]) +
+                      " segments; a full-quad conversion needs an even number";
+        res.n_quads = mesh.n_quads();
+        res.n_triangles_left = mesh.n_triangles();
+        return res;
+      }
+  }
+  std::vector<double> ws = opt.side_length_weights;
+  if (ws.empty()) ws.push_back(0.5);
+  if (opt.snapshot) ws.resize(1);  // the pictures follow one run
+  if (ws.size() == 1) {
+    convert_once(mesh, opt, ws[0], metric, res, true);
+  } else {
+    const Mesh input = mesh;
+    double best = -1e300;
+    double sf = 0.0, sb = 0.0, sp = 0.0;
+    for (std::size_t k = 0; k < ws.size(); ++k) {
+      Mesh m = input;
+      SmtResult r;
+      convert_once(m, opt, ws[k], metric, r, false);
+      sf += r.seconds_front, sb += r.seconds_fallback, sp += r.seconds_post;
+      const double sc = score(m);
+      if (sc > best) best = sc, res = r, mesh = std::move(m);
+    }
+    res.seconds_front = sf, res.seconds_fallback = sb, res.seconds_post = sp;
+  }
   if (res.n_triangles_left > 0) {
     res.status = SmtStatus::Partial;
     res.message = "convert_to_quads: " + std::to_string(res.n_triangles_left) + " triangles left, " +

@@ -107,13 +107,40 @@ FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward) {
   std::vector<NodeH> poly;
   union_polygon(m, hs, poly);
   const NodeH a = m.from_node(hn), b = m.to_node(hn);
-  Vec2 p;
-  if (!kernel_point(m, hs, poly, &p)) return {};
   // Rotate so that poly = [b, …, a]; with K between p and the midpoint of a–b, the triangle
   // (a, b, K) is positive and p stays in the kernel of the rest [b, …, a, K].
   const auto it = std::find(poly.begin(), poly.end(), b);
   std::rotate(poly.begin(), it, poly.end());
   if (poly.back() != a) return {};
+  // Without new nodes first: the pentagon [b, p1, p2, p3, a] is the triangle (a, b, p1) and the
+  // quad (p1, p2, p3, a), or the triangle (a, b, p3) and the quad (b, p1, p2, p3); the valid
+  // split with the larger smallest metric angle is kept (the ring below adds nodes).
+  if (poly.size() == 5) {
+    const std::array<std::array<NodeH, 3>, 2> tris{{{a, b, poly[1]}, {a, b, poly[3]}}};
+    const std::array<std::array<NodeH, 4>, 2> quads{{{poly[1], poly[2], poly[3], a}, {b, poly[1], poly[2], poly[3]}}};
+    int best = -1;
+    double ba = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const std::array<Vec2, 3> tp{m.uv(tris[i][0]), m.uv(tris[i][1]), m.uv(tris[i][2])};
+      std::array<Vec2, 4> qp;
+      for (int k2 = 0; k2 < 4; ++k2) qp[k2] = m.uv(quads[i][k2]);
+      if (!is_convex(tp.data(), 3) || !is_convex(qp.data(), 4)) continue;
+      double an = 10.0;
+      for (int k2 = 0; k2 < 4; ++k2)
+        an = std::min(an, mangle(m, quads[i][k2], quads[i][(k2 + 1) % 4], quads[i][(k2 + 3) % 4]));
+      if (an > ba) ba = an, best = i;
+    }
+    if (best >= 0) {
+      const std::array<FaceH, 2> old{t, q};
+      c.new_faces.assign(2, {});
+      c.new_faces[0].assign(quads[best].begin(), quads[best].end());
+      c.new_faces[1].assign(tris[best].begin(), tris[best].end());
+      m.replace_faces(old, c.new_faces);
+      return m.face(m.find_halfedge(a, b));
+    }
+  }
+  Vec2 p;
+  if (!kernel_point(m, hs, poly, &p)) return {};
   const Vec2 k = 0.5 * (p + 0.5 * (m.uv(a) + m.uv(b)));
   std::vector<NodeH> hex(poly);
   const std::array<NodeH, 3> par{a, b, m.from_node(hs)};

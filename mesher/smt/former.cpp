@@ -51,8 +51,8 @@ Fan fan_at(const Mesh& m, HalfedgeH h, bool at_b) {
   return f;
 }
 
-double side_score(const Mesh& m, NodeH o, NodeH x, double ang) {
-  return std::abs(ang - kHalfPi) + 0.5 * std::abs(std::log(mlen(m, o, x)));
+double side_score(const Mesh& m, NodeH o, NodeH x, double ang, double wl) {
+  return std::abs(ang - kHalfPi) + wl * std::abs(std::log(mlen(m, o, x)));
 }
 
 // Chooses (and if needed prepares) the side edge at one end of the base: the adjacent front
@@ -69,7 +69,7 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
   // Fan edges ending on the front would pinch it: they score a penalty, so that an interior
   // end is preferred and divisions stay rare.
   for (int i = 1; i < f.k - 1; ++i) {
-    const double s = side_score(m, o, f.node[i], f.ang[i]) + (is_front_node(m, f.node[i]) ? 0.6 : 0.0);
+    const double s = side_score(m, o, f.node[i], f.ang[i], c.side_length_weight) + (is_front_node(m, f.node[i]) ? 0.6 : 0.0);
     if (s < bs) bs = s, best = i;
   }
   NodeH x = f.node[best];
@@ -81,7 +81,7 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
       const HalfedgeH across = face_has(m, m.face(e), o) ? Mesh::opposite(e) : e;
       const NodeH z = m.to_node(m.next(across));
       const double az = at_b ? mangle(m, o, z, f.node[0]) : mangle(m, o, f.node[0], z);
-      if (side_score(m, o, z, az) < bs) {
+      if (side_score(m, o, z, az, c.side_length_weight) < bs) {
         do_swap(c, Mesh::edge(e));
         ++c.cnt.enhancement_swaps;
         x = z;

@@ -22,6 +22,7 @@ struct Ctx {
   std::vector<FaceH> faces;
   std::vector<std::vector<NodeH>> new_faces;
   std::vector<std::array<NodeH, 2>> pairs;
+  double side_length_weight = 0.5;  ///< the weight of this run (SmtOptions::side_length_weights)
 };
 
 [[nodiscard]] inline bool is_fixed(const Mesh& m, NodeH n) {

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "mesher/smt/local_ops.hpp"
+#include "mesher/smt/optimize.hpp"
 #include "mesher/smt/smoothing.hpp"
 #include "mesher/smt/smt.hpp"
 
@@ -103,7 +104,7 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
   PostResult res;
   SmtOptions so;
   SmtCounts cnt;
-  Ctx c{mesh, so, metric, cnt, {}, {}, {}};
+  Ctx c{mesh, so, metric, cnt, {}, {}, {}, 0.5};
   if (opt.remove_doublets) {
     // Removing a doublet can make a neighbour one: sweep until none is left.
     for (bool again = true; again;) {
@@ -122,6 +123,12 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
     for (int i = 0; i < mesh.n_nodes_allocated(); ++i) {
       const NodeH n(i);
       if (mesh.is_deleted(n) || mesh.is_isolated(n) || smt::is_fixed(mesh, n)) continue;
+      if (opt.optimize) {
+        const smt::OptimizeOptions oo{opt.w_len, opt.sine_floor};
+        if (smt::optimize_node(c, n, oo)) ++res.moves;
+        else ++res.rejected_moves;
+        continue;
+      }
       const Vec2 p = smt::area_target(mesh, n);
       if (p.allFinite() && smt::star_valid_with(mesh, n, p)) {
         smt::move_node(c, n, p);

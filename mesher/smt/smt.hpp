@@ -17,6 +17,17 @@ enum class BaseSelection : std::uint8_t {
   Level,   ///< smallest front level first (a boundary layer of quads first, Fig. 17), then as HValue
 };
 
+struct PostOptions {
+  bool remove_doublets = true;   ///< valence-2 interior nodes: their two quads become one
+  bool collapse_diamonds = true; ///< quads with two opposite valence-3 interior nodes
+  int smoothing_passes = 5;      ///< global metric-space smoothing, never inverting
+  /// The smoothing passes move each node to the best of a few targets by a metric energy
+  /// (optimize.hpp) instead of the plain area-weighted centroid.
+  bool optimize = true;
+  double w_len = 1.0;       ///< optimize: weight of the metric length term
+  double sine_floor = 0.5;  ///< optimize: a move may lower a star's min corner sine to this
+};
+
 struct SmtOptions {
   BaseSelection selection = BaseSelection::HValue;
   /// θrect: the ideal frontal angle of a base segment's ends (radians, §3.3).
@@ -29,6 +40,12 @@ struct SmtOptions {
   /// A side edge whose metric angle with the base deviates more than this from 90° is
   /// improved by one swap when the swap helps (radians).
   double side_swap_tol = 0.436;
+  /// Weight of |log l| (metric length) against the angle deviation from 90° (radians) in the
+  /// side-edge score. The conversion is run once per weight listed, on copies of the mesh, and
+  /// the result with the best quality score (metric lengths in [1/√2, √2] + quads with all
+  /// metric angles in [45°, 135°] + min scaled Jacobian; ties: the first) is kept: the front's
+  /// outcome is sensitive to this weight, and which one wins differs between meshes.
+  std::vector<double> side_length_weights{1.5, 0.5};
   /// A side edge ending on the front is divided (to keep the front's loops even) only when
   /// its metric length is at least this; shorter ones make the base try the adjacent segment.
   double min_divide_length = 1.3;
@@ -59,8 +76,9 @@ struct SmtOptions {
   int max_attempts = 2;
   /// Guaranteed fallback for the triangles the front leaves (see fallback.hpp).
   bool fallback = true;
-  /// Run post_process() with default options after the conversion.
+  /// Run post_process() with post_options after the conversion.
   bool post = true;
+  PostOptions post_options;
   /// Called with the mesh after the n-th quad for every n listed (Fig. 16 pictures).
   std::vector<int> snapshot_at;
   std::function<void(const Mesh&, int n_quads)> snapshot;
@@ -104,11 +122,6 @@ struct SmtResult {
 /// affine fit of the neighbourhood. Deterministic. O(NQ log NQ).
 SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt = {}, const PatchMetric* metric = nullptr);
 
-struct PostOptions {
-  bool remove_doublets = true;   ///< valence-2 interior nodes: their two quads become one
-  bool collapse_diamonds = true; ///< quads with two opposite valence-3 interior nodes
-  int smoothing_passes = 5;      ///< global metric-space smoothing, never inverting
-};
 
 struct PostResult {
   int doublets = 0;

@@ -1,0 +1,104 @@
+#include "mesher/smt/optimize.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mesher/smt/smoothing.hpp"
+
+namespace aniquad::smt {
+namespace {
+
+double quad_form(const Mat2& M, const Vec2& a, const Vec2& b) { return a.dot(M * b); }
+
+// Metric cosine and sine of the corner between a and b (vectors from the corner) in M.
+void corner(const Mat2& M, const Vec2& a, const Vec2& b, double* cs, double* sn) {
+  const double aa = quad_form(M, a, a), bb = quad_form(M, b, b);
+  const double den = std::sqrt(std::max(aa * bb, 1e-300));
+  const double det = std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0);
+  *cs = quad_form(M, a, b) / den;
+  *sn = (a.x() * b.y() - a.y() * b.x()) * std::sqrt(det) / den;
+}
+
+}  // namespace
+
+StarEval star_eval(const Mesh& m, NodeH n, const Vec2& p, double w_len) {
+  StarEval r;
+  const Mat2& Mn = m.metric(n);
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const NodeH o = m.to_node(h);
+    const double l = metric::length(p, m.uv(o), Mn, m.metric(o));
+    const double ll = std::log(std::max(l, 1e-300));
+    r.energy += w_len * ll * ll;
+    const FaceH f = m.face(h);
+    if (f.is_valid()) {
+      const auto ns = m.face_nodes(f);
+      const int k = m.face_size(f);
+      std::array<Vec2, 4> x;
+      for (int i = 0; i < k; ++i) x[i] = ns[i] == n ? p : m.uv(ns[i]);
+      const double target = k == 4 ? 0.0 : 0.5;
+      for (int i = 0; i < k; ++i) {
+        double cs = 0.0, sn = 0.0;
+        corner(m.metric(ns[i]), x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i], &cs, &sn);
+        r.energy += (cs - target) * (cs - target);
+        r.min_sine = std::min(r.min_sine, sn);
+      }
+    }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  return r;
+}
+
+bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
+  Mesh& m = c.m;
+  if (is_fixed(m, n) || m.is_isolated(n)) return false;
+  const Vec2 p0 = m.uv(n);
+  const Mat2& Mn = m.metric(n);
+  // Candidate targets.
+  std::array<Vec2, 8> cand;
+  int nc = 0;
+  cand[nc++] = area_target(m, n);
+  Vec2 spring = Vec2::Zero(), iso = Vec2::Zero();
+  int ne = 0, nq = 0;
+  bool all_quads = true;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const NodeH j = m.to_node(h);
+    const Vec2 pj = m.uv(j);
+    const double l = metric::length(p0, pj, Mn, m.metric(j));
+    spring += pj + (p0 - pj) / std::max(l, 1e-12);  // the point at unit metric length from j
+    ++ne;
+    const FaceH f = m.face(h);
+    if (f.is_valid() && m.is_quad(f)) {
+      // h = n→j is in f: the corners after j are k (opposite) and l.
+      const HalfedgeH hk = m.next(h);
+      const NodeH k = m.to_node(hk), l2 = m.to_node(m.next(hk));
+      iso += pj + m.uv(l2) - m.uv(k);
+      ++nq;
+    } else {
+      all_quads = false;
+    }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  if (ne > 0) cand[nc++] = spring / ne;
+  if (nq > 0 && all_quads) cand[nc++] = iso / nq;
+  const int nfull = nc;
+  for (int i = 0; i < nfull; ++i) cand[nc++] = 0.5 * (p0 + cand[i]);
+  const StarEval e0 = star_eval(m, n, p0, o.w_len);
+  const double floor = std::min(e0.min_sine, o.sine_floor);
+  double best = e0.energy * (1.0 - 1e-6);
+  int bi = -1;
+  for (int i = 0; i < nc; ++i) {
+    if (!cand[i].allFinite() || !star_valid_with(m, n, cand[i])) continue;
+    const StarEval e = star_eval(m, n, cand[i], o.w_len);
+    if (e.min_sine < floor || e.energy >= best) continue;
+    best = e.energy, bi = i;
+  }
+  if (bi < 0) return false;
+  move_node(c, n, cand[bi]);
+  return true;
+}
+
+}  // namespace aniquad::smt

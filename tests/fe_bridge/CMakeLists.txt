@@ -1,0 +1,22 @@
+# Tests of the public API, the `aniquad` command line (in process and as a subprocess), MPI
+# runs and the installed CMake package.
+set(cli_dir ${PROJECT_SOURCE_DIR}/fe_bridge/cli)
+aniquad_test(NAME fe_bridge_tests
+  SOURCES cli_errors_test.cpp cli_mesh_test.cpp adapt_transfer_test.cpp mpi_environment.cpp
+          ${cli_dir}/cli.cpp ${cli_dir}/cmd_mesh.cpp ${cli_dir}/cmd_convert.cpp ${cli_dir}/cmd_bench.cpp
+  DEPS aniquad::fe aniquad::fe_solver aniquad::io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:aniquad>")
+add_dependencies(fe_bridge_tests aniquad)
+
+# P = 1, 2, 4 give identical files; an error under MPI is reported once and nobody hangs.
+add_test(NAME fe_mpi_identical_np124
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_identical.sh $<TARGET_FILE:aniquad> ${MPIEXEC_EXECUTABLE}
+          ${CMAKE_CURRENT_BINARY_DIR}/mpi_identical)
+set_tests_properties(fe_mpi_identical_np124 PROPERTIES PROCESSORS 2 TIMEOUT 400 PASS_REGULAR_EXPRESSION "PASS")
+
+# find_package(aniquad) from an outside project, against `cmake --install` of this tree
+# (needs the whole project built, as `cmake --install` does).
+add_test(NAME fe_install_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer_work ${CMAKE_COMMAND})
+set_tests_properties(fe_install_consumer PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "PASS" RUN_SERIAL TRUE)

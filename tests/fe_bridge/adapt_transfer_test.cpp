@@ -1,0 +1,132 @@
+// `aniquad adapt` on a prior solution with a layer, and FieldTransfer's accuracy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "fe_bridge/solver/grid.hpp"
+#include "fe_bridge/transfer.hpp"
+#include "io/read_mesh.hpp"
+#include "io/write_h5.hpp"
+#include "tests/fe_bridge/cli_util.hpp"
+
+namespace aniquad::test {
+namespace {
+
+double layer(double x, double y) { return std::tanh((x + y - 1.0) / 0.05); }
+
+OutputMesh grid_with_field(int n, double (*f)(double, double)) {
+  const FeMesh g = fe::quad_grid(n, n);
+  OutputMesh m;
+  m.nodes = g.nodes;
+  for (std::size_t c = 0; c < g.n_cells(); ++c) {
+    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
+    m.quads.push_back({v[0], v[1], v[2], v[3]});
+    m.quad_patch.push_back(1);
+  }
+  NodalField u{"u", 1, {}};
+  for (const Vec3& p : g.nodes) u.values.push_back(f(p.x(), p.y()));
+  m.node_fields.push_back(u);
+  return m;
+}
+
+TEST(CliAdapt, LayerIsRefinedAndFieldTransferred) {
+  const auto dir = test_dir();
+  io::write_h5(grid_with_field(40, layer), (dir / "prior.h5").string());
+  const CliResult r = run_aniquad("-q adapt prior.h5 --field u --complexity 300 -o next.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "next.h5").string());
+  ASSERT_GT(m.quads.size(), 50u);
+  EXPECT_TRUE(m.triangles.empty());
+  const auto it = std::find_if(m.node_fields.begin(), m.node_fields.end(), [](const NodalField& f) { return f.name == "u"; });
+  ASSERT_NE(it, m.node_fields.end()) << "field u not transferred";
+  ASSERT_EQ(it->values.size(), m.nodes.size());
+  // Bilinear interpolation of the prior (h = 1/40) against the exact layer: the layer's
+  // width is 2 prior cells, so errors of a few per cent are the interpolation's own.
+  double max_err = 0.0;
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    const Vec3& p = m.nodes[i];
+    ASSERT_TRUE(p.x() > -1e-9 && p.x() < 1 + 1e-9 && p.y() > -1e-9 && p.y() < 1 + 1e-9) << "node " << i;
+    max_err = std::max(max_err, std::abs(it->values[i] - layer(p.x(), p.y())));
+  }
+  EXPECT_LT(max_err, 0.15);
+  // Quads are smaller near the layer x + y = 1 than far from it.
+  double near_sum = 0, far_sum = 0;
+  int n_near = 0, n_far = 0;
+  for (const auto& q : m.quads) {
+    Vec3 c = Vec3::Zero();
+    double a = 0;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3& p = m.nodes[static_cast<std::size_t>(q[static_cast<std::size_t>(i)])];
+      const Vec3& s = m.nodes[static_cast<std::size_t>(q[static_cast<std::size_t>((i + 1) % 4)])];
+      c += p / 4.0;
+      a += 0.5 * (p.x() * s.y() - s.x() * p.y());
+    }
+    ASSERT_GT(a, 0.0);
+    const double d = std::abs(c.x() + c.y() - 1.0) / std::sqrt(2.0);
+    if (d < 0.05) near_sum += a, ++n_near;
+    if (d > 0.3) far_sum += a, ++n_far;
+  }
+  ASSERT_GT(n_near, 0);
+  ASSERT_GT(n_far, 0);
+  EXPECT_LT(near_sum / n_near, 0.25 * far_sum / n_far);
+}
+
+FeMesh tri_mesh(int n) { return fe::tri_grid(n, n); }
+
+TEST(FieldTransfer, LinearFieldExactAtRandomPoints) {
+  for (const bool quads : {false, true}) {
+    const unsigned seed = 20261213u + quads;
+    SCOPED_TRACE("seed " + std::to_string(seed) + (quads ? " quads" : " triangles"));
+    const FeMesh prior = quads ? fe::quad_grid(7, 5) : tri_mesh(6);
+    NodalField f{"f", 2, {}};
+    for (const Vec3& p : prior.nodes) {
+      f.values.push_back(1.5 + 2.0 * p.x() - 3.0 * p.y());
+      f.values.push_back(-0.5 * p.x() + 0.25 * p.y());
+    }
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 500; ++i) pts.emplace_back(U(rng), U(rng), 0.0);
+    const FieldTransfer t(prior);
+    const std::vector<NodalField> out = t.transfer(std::span<const NodalField>(&f, 1), pts);
+    ASSERT_EQ(out.size(), 1u);
+    ASSERT_EQ(out[0].n_components, 2);
+    ASSERT_EQ(out[0].values.size(), 2 * pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_NEAR(out[0].at(i, 0), 1.5 + 2.0 * pts[i].x() - 3.0 * pts[i].y(), 1e-12) << "point " << i;
+      EXPECT_NEAR(out[0].at(i, 1), -0.5 * pts[i].x() + 0.25 * pts[i].y(), 1e-12) << "point " << i;
+    }
+  }
+}
+
+TEST(FieldTransfer, SmoothFieldErrorShrinksWithH) {
+  auto g = [](const Vec3& p) { return std::sin(3.0 * p.x()) * std::cos(2.0 * p.y()); };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 400; ++i) pts.emplace_back(U(rng), U(rng), 0.0);
+  std::vector<double> errs;
+  for (int n : {8, 16, 32}) {
+    const FeMesh prior = fe::quad_grid(n, n);
+    NodalField f{"g", 1, {}};
+    for (const Vec3& p : prior.nodes) f.values.push_back(g(p));
+    const auto out = FieldTransfer(prior).transfer(std::span<const NodalField>(&f, 1), pts);
+    double e = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) e = std::max(e, std::abs(out[0].values[i] - g(pts[i])));
+    errs.push_back(e);
+  }
+  // Second order: halving h divides the error by about 4.
+  EXPECT_LT(errs[1], errs[0] / 3.0) << errs[0] << " " << errs[1];
+  EXPECT_LT(errs[2], errs[1] / 3.0) << errs[1] << " " << errs[2];
+}
+
+TEST(FieldTransfer, WrongFieldSizeThrows) {
+  const FeMesh prior = fe::quad_grid(2, 2);
+  NodalField f{"short", 1, {1.0, 2.0}};
+  const std::vector<Vec3> pts{Vec3(0.5, 0.5, 0)};
+  EXPECT_THROW((void)FieldTransfer(prior).transfer(std::span<const NodalField>(&f, 1), pts), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace aniquad::test

@@ -1,0 +1,125 @@
+// The command line's contract for bad input: exit code 1, one line `error: …` on stderr
+// naming the thing and the value, and no output file left behind.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fe_bridge/solver/grid.hpp"
+#include "io/write_h5.hpp"
+#include "tests/fe_bridge/cli_util.hpp"
+
+namespace aniquad::test {
+namespace {
+
+/// Checks the error contract; `names` are substrings the message must contain.
+void expect_bad_input(const std::string& args, const std::vector<std::string>& names,
+                      const std::vector<std::string>& inputs = {}, const std::filesystem::path& given_dir = {}) {
+  SCOPED_TRACE("aniquad " + args);
+  const auto dir = given_dir.empty() ? test_dir() : given_dir;
+  std::vector<std::string> words;
+  std::istringstream in(args);
+  for (std::string w; in >> w;) words.push_back(w);
+  const CliResult r = run_in_process(words, dir);
+  EXPECT_EQ(r.rc, 1) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const std::string& n : names) EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in: " << r.err;
+  EXPECT_EQ(outputs_in(dir, inputs), std::vector<std::string>{});
+}
+
+OutputMesh grid_solution(int n, double (*f)(double, double)) {
+  const FeMesh g = fe::quad_grid(n, n);
+  OutputMesh m;
+  m.nodes = g.nodes;
+  for (std::size_t c = 0; c < g.n_cells(); ++c) {
+    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
+    m.quads.push_back({v[0], v[1], v[2], v[3]});
+    m.quad_patch.push_back(1);
+  }
+  NodalField u{"u", 1, {}};
+  for (const Vec3& p : g.nodes) u.values.push_back(f(p.x(), p.y()));
+  m.node_fields.push_back(u);
+  return m;
+}
+
+TEST(CliHelp, HelpAndVersionExitZero) {
+  const auto dir = test_dir();
+  for (const std::string args : {"--help", "--version", "mesh --help", "convert --help", "adapt --help",
+                                 "quality --help", "bench --help"}) {
+    SCOPED_TRACE(args);
+    std::vector<std::string> words;
+    std::istringstream in(args);
+    for (std::string w; in >> w;) words.push_back(w);
+    const CliResult r = run_in_process(words, dir);
+    EXPECT_EQ(r.rc, 0) << r.err;
+    EXPECT_FALSE(r.out.empty());
+  }
+  EXPECT_NE(run_in_process({"--version"}, dir).out.find("aniquad 0."), std::string::npos);
+  EXPECT_NE(run_in_process({"mesh", "--help"}, dir).out.find("--case"), std::string::npos);
+  // The installed binary agrees (one subprocess, for the exit code of main itself).
+  const CliResult exe = run_aniquad("--version", dir);
+  EXPECT_EQ(exe.rc, 0);
+  EXPECT_NE(exe.out.find("aniquad 0."), std::string::npos);
+}
+
+TEST(CliErrors, UnknownCase) { expect_bad_input("mesh --case teapot -o x.h5", {"teapot"}); }
+
+TEST(CliErrors, UnknownParam) { expect_bad_input("mesh --case plate --param wobble=2 -o x.h5", {"wobble"}); }
+
+TEST(CliErrors, ParamWithoutEquals) { expect_bad_input("mesh --case plate --param scale -o x.h5", {"scale"}); }
+
+TEST(CliErrors, ParamNotANumber) { expect_bad_input("mesh --case plate --param scale=abc -o x.h5", {"abc"}); }
+
+TEST(CliErrors, MissingGeometryFile) { expect_bad_input("mesh nowhere.step --metric-iso 0.1 -o x.h5", {"nowhere.step"}); }
+
+TEST(CliErrors, GeometryFileThatIsNotCad) {
+  const auto dir = test_dir();
+  std::ofstream(dir / "notes.step") << "this is not a STEP file\n";
+  expect_bad_input("mesh notes.step --metric-iso 0.1 -o x.h5", {"notes.step"}, {"notes.step"}, dir);
+}
+
+TEST(CliErrors, NonSpdConstantMetric) {
+  expect_bad_input("mesh --case plate --metric-const 100,-4,1,0,0,0 -o x.h5", {"-4"});
+}
+
+TEST(CliErrors, NanFieldInPriorSolution) {
+  const auto dir = test_dir();
+  const OutputMesh m = grid_solution(8, [](double x, double y) { return x + y; });
+  // io::write_h5 refuses NaN itself, so the NaN is put in afterwards with h5py, as another
+  // program's file would have it.
+  io::write_h5(m, (dir / "prior.h5").string());
+  const CliResult py = run_shell("/usr/bin/python3 -c \"import h5py; f = h5py.File('prior.h5', 'r+'); "
+                                 "f['/Fields/u'][17] = float('nan'); f.close()\"", dir);
+  ASSERT_EQ(py.rc, 0) << py.err;
+  expect_bad_input("adapt prior.h5 --field u --complexity 100 -o next.h5", {"prior.h5"},
+                   {"prior.h5", "prior.xdmf"}, dir);
+}
+
+TEST(CliErrors, FieldThatDoesNotExist) {
+  const auto dir = test_dir();
+  io::write_h5(grid_solution(8, [](double x, double y) { return x * y; }), (dir / "prior.h5").string());
+  expect_bad_input("adapt prior.h5 --field pressure --complexity 100 -o next.h5", {"pressure"},
+                   {"prior.h5", "prior.xdmf"}, dir);
+}
+
+TEST(CliErrors, ConvertOddBoundary) {
+  // A 2×2 triangulated square less one corner triangle: 9 boundary edges, an odd count that
+  // no all-quad mesh can have (every quad adds an even number of edge ends).
+  const auto dir = test_dir();
+  const FeMesh g = fe::tri_grid(2, 2);
+  OutputMesh m;
+  m.nodes = g.nodes;
+  for (std::size_t c = 1; c < g.n_cells(); ++c) {
+    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
+    m.triangles.push_back({v[0], v[1], v[2]});
+    m.triangle_patch.push_back(1);
+  }
+  io::write_h5(m, (dir / "tri.h5").string());
+  expect_bad_input("convert tri.h5 --metric-iso 0.2 -o quads.h5", {"9"}, {"tri.h5", "tri.xdmf"}, dir);
+}
+
+}  // namespace
+}  // namespace aniquad::test

@@ -1,0 +1,167 @@
+// `aniquad mesh` and `aniquad convert` end to end: files written, read back and checked.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <set>
+
+#include "io/read_mesh.hpp"
+#include "tests/fe_bridge/cli_util.hpp"
+
+namespace aniquad::test {
+namespace {
+
+double signed_area_xy(const OutputMesh& m, const std::array<std::int64_t, 4>& q) {
+  double a = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3& p = m.nodes[static_cast<std::size_t>(q[static_cast<std::size_t>(i)])];
+    const Vec3& r = m.nodes[static_cast<std::size_t>(q[static_cast<std::size_t>((i + 1) % 4)])];
+    a += p.x() * r.y() - r.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+/// The quad's vector area (half the cross product of its diagonals).
+Vec3 vector_area(const OutputMesh& m, const std::array<std::int64_t, 4>& q) {
+  auto P = [&](int i) { return m.nodes[static_cast<std::size_t>(q[static_cast<std::size_t>(i)])]; };
+  return 0.5 * (P(2) - P(0)).cross(P(3) - P(1));
+}
+
+void expect_valid_ids(const OutputMesh& m) {
+  const auto n = static_cast<std::int64_t>(m.nodes.size());
+  for (const auto& q : m.quads)
+    for (std::int64_t v : q) ASSERT_TRUE(v >= 0 && v < n);
+  for (const auto& e : m.boundary_edges)
+    for (std::int64_t v : e) ASSERT_TRUE(v >= 0 && v < n);
+}
+
+/// Number of distinct node coordinates (rounded to `tol`).
+std::size_t distinct_points(const std::vector<Vec3>& pts, double tol) {
+  std::set<std::array<long long, 3>> s;
+  for (const Vec3& p : pts)
+    s.insert({std::llround(p.x() / tol), std::llround(p.y() / tol), std::llround(p.z() / tol)});
+  return s.size();
+}
+
+TEST(CliMesh, PlateFilesAndReadBack) {
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("mesh --case plate --picture -o plate.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* f : {"plate.h5", "plate.xdmf", "plate.quality.json", "plate.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const OutputMesh m = io::read_h5_mesh((dir / "plate.h5").string());
+  ASSERT_GT(m.quads.size(), 50u);
+  EXPECT_TRUE(m.triangles.empty());
+  expect_valid_ids(m);
+  for (std::size_t q = 0; q < m.quads.size(); ++q) ASSERT_GT(signed_area_xy(m, m.quads[q]), 0.0) << "quad " << q;
+  // The boundary edges lie on the four sides of the unit square, one curve tag per side.
+  ASSERT_EQ(m.boundary_edges.size(), m.edge_curve.size());
+  std::map<int, std::set<int>> sides_of_curve;
+  double length = 0.0;
+  for (std::size_t e = 0; e < m.boundary_edges.size(); ++e) {
+    const Vec3& a = m.nodes[static_cast<std::size_t>(m.boundary_edges[e][0])];
+    const Vec3& b = m.nodes[static_cast<std::size_t>(m.boundary_edges[e][1])];
+    const Vec3 mid = 0.5 * (a + b);
+    int side = -1;
+    if (std::abs(mid.y()) < 1e-9) side = 0;
+    if (std::abs(mid.x() - 1) < 1e-9) side = 1;
+    if (std::abs(mid.y() - 1) < 1e-9) side = 2;
+    if (std::abs(mid.x()) < 1e-9) side = 3;
+    ASSERT_GE(side, 0) << "edge " << e << " off the boundary";
+    sides_of_curve[m.edge_curve[e]].insert(side);
+    length += (b - a).norm();
+  }
+  EXPECT_EQ(sides_of_curve.size(), 4u);
+  for (const auto& [curve, sides] : sides_of_curve) EXPECT_EQ(sides.size(), 1u) << "curve " << curve;
+  EXPECT_NEAR(length, 4.0, 1e-9);
+  // meshio reads the sidecar: same quad count.
+  const CliResult py = run_shell("/usr/bin/python3 -c \"import meshio; m = meshio.read('plate.xdmf'); "
+                                 "print(sum(len(c.data) for c in m.cells if c.type == 'quad'))\"",
+                                 dir);
+  ASSERT_EQ(py.rc, 0) << py.err;
+  EXPECT_EQ(std::stoul(py.out), m.quads.size());
+}
+
+TEST(CliMesh, NozzleOneConformingMesh) {
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("-q mesh --case nozzle -o nozzle.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "nozzle.h5").string());
+  expect_valid_ids(m);
+  EXPECT_TRUE(m.triangles.empty());
+  // Nodes on the shared circles appear once: no two nodes at the same place.
+  EXPECT_EQ(distinct_points(m.nodes, 1e-7), m.nodes.size());
+  std::size_t on_circles = 0;
+  for (const Vec3& p : m.nodes) on_circles += std::abs(p.z() - 30) < 1e-9 || std::abs(p.z() - 60) < 1e-9;
+  EXPECT_GT(on_circles, 8u);
+  std::set<int> patches(m.quad_patch.begin(), m.quad_patch.end());
+  EXPECT_EQ(patches.size(), 3u);
+  // Every quad has positive area and faces away from the axis (the outward side).
+  for (std::size_t q = 0; q < m.quads.size(); ++q) {
+    const Vec3 a = vector_area(m, m.quads[q]);
+    Vec3 c = Vec3::Zero();
+    for (std::int64_t v : m.quads[q]) c += m.nodes[static_cast<std::size_t>(v)] / 4.0;
+    ASSERT_GT(a.norm(), 0.0) << "quad " << q;
+    ASSERT_GT(a.dot(Vec3(c.x(), c.y(), 0.0)), 0.0) << "quad " << q << " faces the axis";
+  }
+  // Every interior edge is shared by exactly two quads (one conforming surface).
+  std::map<std::pair<std::int64_t, std::int64_t>, int> uses;
+  for (const auto& q : m.quads)
+    for (int i = 0; i < 4; ++i) {
+      auto a = q[static_cast<std::size_t>(i)], b = q[static_cast<std::size_t>((i + 1) % 4)];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::size_t open = 0;
+  for (const auto& [e, n] : uses) {
+    ASSERT_LE(n, 2);
+    open += n == 1;
+  }
+  // Open edges only on the two end circles (z = 0 and z = 100).
+  for (const auto& [e, n] : uses)
+    if (n == 1) {
+      const double z = m.nodes[static_cast<std::size_t>(e.first)].z();
+      EXPECT_TRUE(std::abs(z) < 1e-9 || std::abs(z - 100) < 1e-9) << "open edge at z=" << z;
+    }
+  EXPECT_GT(open, 0u);
+}
+
+TEST(CliMesh, BackgroundStageThenConvert) {
+  const auto dir = test_dir();
+  for (const char* out : {"tri.h5", "tri.msh"}) {
+    SCOPED_TRACE(out);
+    const CliResult r = run_aniquad(std::string("-q mesh --case plate --stage background -o ") + out, dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    ASSERT_TRUE(std::filesystem::exists(dir / out));
+  }
+  const OutputMesh tri = io::read_h5_mesh((dir / "tri.h5").string());
+  ASSERT_GT(tri.triangles.size(), 50u);
+  EXPECT_TRUE(tri.quads.empty());
+  const CliResult msh = run_shell("grep -c '\\$Elements' tri.msh", dir);
+  EXPECT_EQ(msh.out, "1\n");
+
+  // The boundary nodes of the triangles (on the square's sides).
+  auto boundary_points = [](const OutputMesh& m) {
+    std::set<std::array<long long, 2>> s;
+    for (const Vec3& p : m.nodes)
+      if (std::abs(p.x()) < 1e-12 || std::abs(p.y()) < 1e-12 || std::abs(p.x() - 1) < 1e-12 ||
+          std::abs(p.y() - 1) < 1e-12)
+        s.insert({std::llround(p.x() * 1e9), std::llround(p.y() * 1e9)});
+    return s;
+  };
+  const auto before = boundary_points(tri);
+  for (const char* in : {"tri.h5", "tri.msh"}) {
+    SCOPED_TRACE(in);
+    const CliResult r = run_aniquad(std::string("-q convert ") + in + " --case plate -o quads.h5", dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const OutputMesh q = io::read_h5_mesh((dir / "quads.h5").string());
+    ASSERT_GT(q.quads.size(), 10u);
+    EXPECT_TRUE(q.triangles.empty());
+    expect_valid_ids(q);
+    for (std::size_t i = 0; i < q.quads.size(); ++i) ASSERT_GT(signed_area_xy(q, q.quads[i]), 0.0) << "quad " << i;
+    EXPECT_EQ(boundary_points(q), before);
+  }
+}
+
+}  // namespace
+}  // namespace aniquad::test

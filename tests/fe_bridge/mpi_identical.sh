@@ -1,0 +1,44 @@
+#!/bin/bash
+# `aniquad mesh --case nozzle` under mpirun with P = 1, 2, 4 writes the same file: identical
+# /Mesh/geometry, /Mesh/topology, /Mesh/patch and /Boundary datasets. Then an error on the
+# ranks (a geometry file that does not exist) is reported once, exit 1, and no rank hangs.
+# Usage: mpi_identical.sh ANIQUAD_EXE MPIEXEC WORKDIR
+set -u
+exe=$1 mpiexec=$2 dir=$3
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || exit 1
+fail() { echo "FAIL: $*"; exit 1; }
+
+for p in 1 2 4; do
+  timeout 120 "$mpiexec" --oversubscribe -np $p "$exe" -q mesh --case nozzle -o nozzle_np$p.h5 \
+    > np$p.out 2> np$p.err || { cat np$p.err; fail "np=$p exited $?"; }
+  [ -f nozzle_np$p.h5 ] || fail "np=$p wrote no nozzle_np$p.h5"
+done
+
+/usr/bin/python3 - <<'PY' || fail "datasets differ"
+import h5py, numpy as np, sys
+names = ["/Mesh/geometry", "/Mesh/topology", "/Mesh/patch", "/Boundary/edges", "/Boundary/curve"]
+files = [h5py.File(f"nozzle_np{p}.h5", "r") for p in (1, 2, 4)]
+ok = True
+for n in names:
+    ref = files[0][n][()]
+    for p, f in zip((2, 4), files[1:]):
+        if n not in f:
+            print(f"np={p}: {n} missing"); ok = False; continue
+        a = f[n][()]
+        if a.shape != ref.shape or not np.array_equal(a, ref):
+            print(f"np={p}: {n} differs (shape {a.shape} vs {ref.shape})"); ok = False
+    print(f"{n}: shape {ref.shape}")
+sys.exit(0 if ok else 1)
+PY
+
+# An error on every rank: one message, exit 1, no hang (timeout gives 124).
+timeout 60 "$mpiexec" --oversubscribe -np 2 "$exe" mesh nowhere.step --metric-iso 1 -o bad.h5 > bad.out 2> bad.err
+rc=$?
+[ $rc -eq 124 ] && fail "np=2 error run hung"
+[ $rc -eq 1 ] || { cat bad.err; fail "np=2 error run exited $rc, expected 1"; }
+n=$(grep -c '^error: ' bad.err)
+[ "$n" -eq 1 ] || { cat bad.err; fail "expected one 'error:' line, got $n"; }
+grep -q 'nowhere.step' bad.err || fail "error does not name nowhere.step"
+[ -e bad.h5 ] && fail "bad.h5 written"
+echo "PASS"

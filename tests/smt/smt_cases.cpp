@@ -1,0 +1,96 @@
+// smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
+//   smt_cases [--level] [--verbose] [--repeat N] CASE[:k=v,...] ...     e.g. smt_cases plate nozzle cylinder:c=0.35 wing
+// Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
+// scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
+// the conversion rate (quads/s, best of N repeats on fresh copies of the background).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mesher/background/background.hpp"
+#include "mesher/background/surface_metric.hpp"
+#include "mesher/cases/case.hpp"
+#include "mesher/core/quality.hpp"
+#include "mesher/smt/smt.hpp"
+
+using namespace aniquad;
+
+namespace {
+
+void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool verbose) {
+  const std::size_t colon = spec.find(':');
+  const std::string name = spec.substr(0, colon);
+  std::map<std::string, double> par;
+  if (colon != std::string::npos) {
+    std::string rest = spec.substr(colon + 1);
+    for (std::size_t p = 0; p < rest.size();) {
+      const std::size_t comma = std::min(rest.find(',', p), rest.size());
+      const std::string kv = rest.substr(p, comma - p);
+      const std::size_t eq = kv.find('=');
+      par[kv.substr(0, eq)] = std::atof(kv.substr(eq + 1).c_str());
+      p = comma + 1;
+    }
+  }
+  const Case c = make_case(name, par);
+  const BackgroundResult bg = mesh_background(c.model, *c.metric);
+  QualityReport total;
+  QualityOptions qo;
+  qo.keep_values = false;
+  double seconds = 0.0;
+  long quads = 0, left = 0;
+  for (const PatchMesh& pm : bg.patches) {
+    const PatchInfo* info = nullptr;
+    for (const PatchInfo& p : c.model.patches)
+      if (p.tag == pm.patch) info = &p;
+    const SurfaceMetric sm(*info->surface, *c.metric);
+    double best = 1e300;
+    Mesh out;
+    SmtCounts k;
+    for (int r = 0; r < repeat; ++r) {
+      Mesh m = pm.mesh;
+      const auto t0 = std::chrono::steady_clock::now();
+      const SmtResult res = convert_to_quads(m, opt, &sm);
+      if (r == 0) k = res.counts;
+      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (r == 0) out = std::move(m);
+    }
+    seconds += best;
+    quads += out.n_quads();
+    left += out.n_triangles();
+    combine(total, measure_quality(out, qo));
+    if (verbose)
+      std::printf("  patch %d: tris %d, front %d closing %d pairing %d rings %d moves %d seams %d splits %d "
+                  "recoveries %d failed %d swaps %d\n",
+                  pm.patch, pm.mesh.n_triangles(), k.quads_front, k.quads_closing, k.quads_pairing,
+                  k.fallback_rings, k.fallback_moves, k.seams, k.splits, k.recoveries, k.failed_bases, k.swaps);
+  }
+  std::printf("%-16s quads %6ld  L[.71,1.41] %5.1f%%  ang[45,135] %5.1f%%  minSJ %6.3f  irregular %5lld (%4.1f%%)  "
+              "inverted %lld  tris %ld  %8.0f quads/s\n",
+              spec.c_str(), quads, 100.0 * total.fraction_length_in_sqrt2(), 100.0 * total.fraction_quads_45_135(),
+              total.min_scaled_jacobian(), static_cast<long long>(total.n_irregular_interior),
+              100.0 * total.fraction_irregular_interior(), static_cast<long long>(total.n_inverted), left,
+              quads / std::max(seconds, 1e-12));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SmtOptions opt;
+  int repeat = 1;
+  bool verbose = false;
+  std::vector<std::string> cases;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--level")) opt.selection = BaseSelection::Level;
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else cases.emplace_back(argv[i]);
+  }
+  if (cases.empty()) cases = {"plate", "nozzle", "cylinder:c=0.35", "wing"};
+  for (const std::string& s : cases) run_case(s, opt, repeat, verbose);
+  return 0;
+}
