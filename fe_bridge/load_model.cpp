@@ -2,10 +2,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "adapt/gradation.hpp"
-#include "adapt/hessian.hpp"
-#include "adapt/mesh_metric_field.hpp"
-#include "adapt/metric_build.hpp"
+#include "adapt/adapt.hpp"
 #include "fe_bridge/api.hpp"
 #include "fe_bridge/solution_source.hpp"
 #include "mesher/cases/basic_metrics.hpp"
@@ -17,32 +14,15 @@ namespace aniquad {
 
 MetricFieldPtr metric_from_solution(const FeMesh& mesh, const std::vector<NodalField>& fields,
                                     const MetricSpec& spec) {
-  if (fields.empty()) throw std::invalid_argument("metric from solution: no field given");
-  const adapt::MeshGraph graph = adapt::build_graph(mesh);
-  adapt::MetricOptions mo;
-  mo.target_complexity = spec.complexity;
-  mo.p = spec.p;
-  mo.h_min = spec.h_min;
-  mo.h_max = spec.h_max;
-  mo.max_anisotropy = spec.max_anisotropy;
-  adapt::check_options(mo);
-  std::vector<Mat3> M;
-  for (const NodalField& f : fields) {
-    for (int c = 0; c < f.n_components; ++c) {
-      const auto H = adapt::recover_hessian(mesh, graph, f, c);
-      auto part = adapt::lp_metric(mesh, graph, H, mo).M;
-      M = M.empty() ? std::move(part) : adapt::intersect(M, part);
-    }
-  }
-  // Intersection raises the complexity: bring it back to N, then grade (which raises it a
-  // little again, by design: sizes only shrink).
-  if (fields.size() > 1 || fields.front().n_components > 1) M = adapt::scale_to_complexity(mesh, graph, M, mo).M;
-  if (spec.gradation > 0.0) {
-    adapt::GradationOptions go;
-    go.beta = spec.gradation;
-    adapt::gradate(mesh, graph, M, go);
-  }
-  return std::make_shared<adapt::MeshMetricField>(mesh, std::move(M), "Lp metric from solution");
+  adapt::AdaptOptions opt;
+  opt.metric.target_complexity = spec.complexity;
+  opt.metric.p = spec.p;
+  opt.metric.h_min = spec.h_min;
+  opt.metric.h_max = spec.h_max;
+  opt.metric.max_anisotropy = spec.max_anisotropy;
+  opt.gradation_on = spec.gradation > 0.0;
+  if (opt.gradation_on) opt.gradation.beta = spec.gradation;
+  return adapt::build_metric(mesh, fields, opt).field;
 }
 
 MetricFieldPtr make_metric(const MetricSpec& spec) {
