@@ -21,7 +21,7 @@ struct StarEval {
 [[nodiscard]] StarEval star_eval(const Mesh& m, NodeH n, const Vec2& p, double w_len);
 
 struct OptimizeOptions {
-  double w_len = 1.0;          ///< weight of the length term of E
+  double w_len = 2.0;          ///< weight of the length term of E
   double sine_floor = 0.5;     ///< a move may lower the star's min sine to this, never below
 };
 

@@ -24,7 +24,7 @@ struct PostOptions {
   /// The smoothing passes move each node to the best of a few targets by a metric energy
   /// (optimize.hpp) instead of the plain area-weighted centroid.
   bool optimize = true;
-  double w_len = 1.0;       ///< optimize: weight of the metric length term
+  double w_len = 2.0;       ///< optimize: weight of the metric length term (plate: 1 → 83.0/87.2%, 2 → 86.0/85.7%)
   double sine_floor = 0.5;  ///< optimize: a move may lower a star's min corner sine to this
 };
 

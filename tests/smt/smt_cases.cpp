@@ -1,5 +1,6 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
-//   smt_cases [--level] [--verbose] [--repeat N] CASE[:k=v,...] ...     e.g. smt_cases plate nozzle cylinder:c=0.35 wing
+//   smt_cases [--level] [--verbose] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
+//             [--w-len W] [--floor S] [--no-optimize] CASE[:k=v,...] ...     e.g. smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
 // the conversion rate (quads/s, best of N repeats on fresh copies of the background).
@@ -88,6 +89,19 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--level")) opt.selection = BaseSelection::Level;
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+    else if (!std::strcmp(argv[i], "--post-passes") && i + 1 < argc) opt.post_options.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--w-len") && i + 1 < argc) opt.post_options.w_len = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--floor") && i + 1 < argc) opt.post_options.sine_floor = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-optimize")) opt.post_options.optimize = false;
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc) opt.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--slw") && i + 1 < argc) {  // comma-separated list
+      opt.side_length_weights.clear();
+      for (const char* q = argv[++i]; *q;) {
+        char* end = nullptr;
+        opt.side_length_weights.push_back(std::strtod(q, &end));
+        q = *end ? end + 1 : end;
+      }
+    }
     else cases.emplace_back(argv[i]);
   }
   if (cases.empty()) cases = {"plate", "nozzle", "cylinder:c=0.35", "wing"};
