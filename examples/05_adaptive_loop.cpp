@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
     opt.complexities = {250, 500, 1000};
     opt.cycles = 2;
   }
+  opt.on_cycle = [](const CycleRecord& c) {
+    std::printf("  N %.0f cycle %d: %ld nodes, L2 %.3e, H1 %.3e\n", c.target, c.cycle, c.n_nodes, c.l2, c.h1);
+    std::fflush(stdout);
+  };
   const AdaptiveLoopResult r = run_adaptive_loop(opt);
   print_cycles(r);
   const std::vector<CycleRecord> last = r.last_cycles();

@@ -51,6 +51,25 @@ double signed_area(const FeMesh& m, std::size_t c) {
   return 0.5 * a;
 }
 
+/// Quads whose bilinear map is not orientation preserving at some corner.
+long count_nonconvex(const FeMesh& m) {
+  long bad = 0;
+  for (std::size_t c = 0; c < m.n_cells(); ++c) {
+    if (m.cell_size(c) != 4) continue;
+    const auto b = static_cast<std::size_t>(m.cell_offsets[c]);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const Vec3& p = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + (i + 3) % 4])];
+      const Vec3& q = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + i])];
+      const Vec3& r = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + (i + 1) % 4])];
+      if ((r - q).x() * (p - q).y() - (r - q).y() * (p - q).x() <= 0.0) {
+        ++bad;
+        break;
+      }
+    }
+  }
+  return bad;
+}
+
 UniformRecord uniform_run(int n, const fe::AnalyticProblem& prob) {
   const FeMesh mesh = fe::quad_grid(n, n);
   const fe::SolveResult s = fe::solve_poisson(mesh, prob.f, prob.u);
@@ -97,6 +116,10 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   const FieldTransfer transfer(st.mesh);
   const std::vector<double> warm = transfer.transfer(fields, next.nodes).front().values;
   r.transfer_l2 = fe::errors(next, warm, prob.u, prob.grad).l2;
+  std::vector<double> exact(next.n_nodes());
+  for (std::size_t i = 0; i < exact.size(); ++i) exact[i] = prob.u(next.nodes[i]);
+  r.interp_l2 = fe::errors(next, exact, prob.u, prob.grad).l2;
+  r.n_nonconvex = count_nonconvex(next);
 
   t0 = Clock::now();
   const fe::SolveResult s = fe::solve_poisson(next, prob.f, prob.u);
@@ -188,6 +211,7 @@ AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& o) {
     for (int k = 0; k < o.cycles; ++k) {
       res.cycles.push_back(cycle(st, square, o, target, prob));
       res.cycles.back().cycle = k;
+      if (o.on_cycle) o.on_cycle(res.cycles.back());
     }
   std::vector<int> grids = o.uniform_n;
   if (grids.empty())

@@ -12,6 +12,7 @@
 // Each N continues from the last mesh of the previous N (a continuation in N: the first N
 // starts from the coarse grid, whose h ≫ δ barely sees the layer, and needs its cycles to
 // find it; later N start from a mesh that already resolves it).
+#include <functional>
 #include <vector>
 
 #include "fe_bridge/api.hpp"
@@ -19,6 +20,8 @@
 #include "mesher/core/output_mesh.hpp"
 
 namespace aniquad {
+
+struct CycleRecord;
 
 struct AdaptiveLoopOptions {
   double delta = 0.01;   ///< layer width of the tanh problem (> 0)
@@ -33,6 +36,8 @@ struct AdaptiveLoopOptions {
   /// Uniform reference grids n × n; empty: one per target N, with as many nodes as the
   /// adapted mesh of its last cycle ((n+1)² ≈ nodes).
   std::vector<int> uniform_n;
+  /// Called after every cycle (progress for long runs); optional.
+  std::function<void(const CycleRecord&)> on_cycle;
 };
 
 /// One fixed-point cycle on one target complexity.
@@ -44,6 +49,8 @@ struct CycleRecord {
   double l2 = 0.0, h1 = 0.0;    ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
   double transfer_l2 = 0.0;     ///< ‖u − T(u_h^prev)‖_L2: the transferred previous solution
   double transfer_max_change = 0.0;  ///< max |T(u_h^prev) − u_h| over the new nodes
+  double interp_l2 = 0.0;       ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh
+  long n_nonconvex = 0;         ///< quads with a corner cross product ≤ 0 (Q1 Jacobian not > 0)
   bool partial = false;         ///< mesh_quads returned MeshStatus::Partial
   double seconds_mesh = 0.0, seconds_solve = 0.0;
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "adapt/mesh_metric_field.hpp"
 #include "adapt/metric_build.hpp"
@@ -81,8 +82,12 @@ TEST(AdaptiveLoop, QuadCountFollowsTheGradedComplexity) {
 }
 
 // One cycle from a coarse grid: the adapted mesh beats the uniform grid of as many nodes.
+// δ = 0.05 so that the 32 × 32 grid (h = 0.031) already sees the layer: at δ = 0.01 one cycle
+// from it gives cells about as wide as the layer, aligned with it, and the 2 × 2 Gauss load
+// quadrature of the solver misses f = 4u(1 − u²)/δ² (the error is O(1) until h⊥ < δ).
 TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
   AdaptiveLoopOptions o;
+  o.delta = 0.05;
   o.coarse_n = 32;
   o.complexities = {500};
   o.cycles = 1;
@@ -92,9 +97,47 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
   const CycleRecord& a = r.cycles[0];
   const UniformRecord& u = r.uniform[0];
   EXPECT_NEAR(static_cast<double>(u.n_nodes), static_cast<double>(a.n_nodes), 0.1 * a.n_nodes);
-  EXPECT_LT(a.l2, u.l2) << "adapted " << a.l2 << " (" << a.n_nodes << " nodes), uniform " << u.l2 << " ("
+  EXPECT_LT(a.l2, u.l2) << a.n_nonconvex << " non-convex quads, interpolant L2 " << a.interp_l2 << "; adapted " << a.l2 << " (" << a.n_nodes << " nodes), uniform " << u.l2 << " ("
                         << u.n_nodes << " nodes)";
   EXPECT_LT(a.h1, u.h1);
+  {
+    const FeMesh& m = r.final_mesh;
+    std::vector<int> used(m.n_nodes(), 0);
+    for (auto id : m.cell_nodes) ++used[static_cast<std::size_t>(id)];
+    long orphan = 0;
+    for (int k : used) orphan += k == 0;
+    double area = 0, umax = 0;
+    for (std::size_t c = 0; c < m.n_cells(); ++c) {
+      const auto b = static_cast<std::size_t>(m.cell_offsets[c]);
+      const int k = m.cell_size(c);
+      for (int i = 0; i < k; ++i) {
+        const Vec3& p = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + i])];
+        const Vec3& q = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + (i + 1) % k])];
+        area += 0.5 * (p.x() * q.y() - p.y() * q.x());
+      }
+    }
+    for (double v : r.final_u) umax = std::max(umax, std::abs(v));
+    EXPECT_EQ(orphan, 0) << "area " << area << " boundary nodes " << fe::boundary_nodes(m).size() << " umax " << umax
+                         << " cells " << m.n_cells();
+    EXPECT_NEAR(area, 1.0, 1e-9);
+    long off = 0;
+    for (int n : fe::boundary_nodes(m)) {
+      const Vec3& x = m.nodes[static_cast<std::size_t>(n)];
+      off += std::min({x.x(), x.y(), 1 - x.x(), 1 - x.y()}) > 1e-9;
+    }
+    std::map<std::pair<long, long>, int> edges;
+    for (std::size_t c = 0; c < m.n_cells(); ++c) {
+      const auto b = static_cast<std::size_t>(m.cell_offsets[c]);
+      const int k = m.cell_size(c);
+      for (int i = 0; i < k; ++i) {
+        long p = m.cell_nodes[b + i], q = m.cell_nodes[b + (i + 1) % k];
+        ++edges[{std::min(p, q), std::max(p, q)}];
+      }
+    }
+    long triple = 0;
+    for (auto& [e, n] : edges) triple += n > 2;
+    EXPECT_EQ(off, 0) << "boundary nodes " << fe::boundary_nodes(m).size() << " umax " << umax << " edges>2 " << triple;
+  }
   EXPECT_LT(a.l2, r.coarse.l2);
   // The transferred coarse solution is no better than the coarse solution itself.
   EXPECT_GT(a.transfer_l2, a.l2);
