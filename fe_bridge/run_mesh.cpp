@@ -121,11 +121,15 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
         if (mm.model.patches[i].tag == r.patch) report.patches[i] = std::move(r);
     }
   }
+  // A stage takes as long as its slowest rank: the sum of that rank's patches.
+  std::vector<double> bg(static_cast<std::size_t>(size), 0.0), quads(static_cast<std::size_t>(size), 0.0);
   for (const auto& p : report.patches) {
-    report.seconds_background = std::max(report.seconds_background, p.seconds_background);
-    report.seconds_quads = std::max(report.seconds_quads, p.seconds_quads);
+    bg[static_cast<std::size_t>(p.rank)] += p.seconds_background;
+    quads[static_cast<std::size_t>(p.rank)] += p.seconds_quads;
     say(patch_line(p, job.pipeline.stage));
   }
+  report.seconds_background = *std::max_element(bg.begin(), bg.end());
+  report.seconds_quads = *std::max_element(quads.begin(), quads.end());
   finish_report(report);
 
   if (!job.output.empty()) {
