@@ -31,7 +31,6 @@ MetricFieldPtr make_metric(const MetricSpec& spec) {
       return std::make_shared<IsotropicMetric>(spec.h);
     case MetricSpec::Kind::Constant: {
       const Mat3 M = metric::from_voigt(spec.voigt);
-      if (!metric::is_spd(M)) throw std::invalid_argument("constant metric is not symmetric positive definite");
       return std::make_shared<ConstantMetric>(M);
     }
     case MetricSpec::Kind::FromSolution: {
