@@ -91,9 +91,10 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
   double best = e0.energy * (1.0 - 1e-6);
   int bi = -1;
   for (int i = 0; i < nc; ++i) {
-    if (!cand[i].allFinite() || !star_valid_with(m, n, cand[i])) continue;
+    if (!cand[i].allFinite()) continue;
     const StarEval e = star_eval(m, n, cand[i], o.w_len);
-    if (e.min_sine < floor || e.energy >= best) continue;
+    // The validity check (the costlier one) only for a candidate that would win.
+    if (e.min_sine < floor || e.energy >= best || !star_valid_with(m, n, cand[i])) continue;
     best = e.energy, bi = i;
   }
   if (bi < 0) return false;
