@@ -175,8 +175,12 @@ int run(int argc, char** argv, MPI_Comm comm) {
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      const int rc = root ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
-      return rc == 0 ? Done : BadInput;
+      if (e.get_exit_code() == 0) {  // --help, --version
+        if (root) app.exit(e);
+        return Done;
+      }
+      if (root) std::cerr << "error: " << e.what() << "\n";
+      return BadInput;
     }
     if (mesh->parsed()) {
       job.geometry = geometry;
