@@ -21,7 +21,9 @@ namespace aniquad {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 void check_options(const AdaptiveLoopOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("adaptive loop: " + what); };
@@ -45,7 +47,8 @@ double signed_area(const FeMesh& m, std::size_t c) {
   double a = 0.0;
   for (int i = 0; i < k; ++i) {
     const Vec3& p = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + static_cast<std::size_t>(i)])];
-    const Vec3& q = m.nodes[static_cast<std::size_t>(m.cell_nodes[b + static_cast<std::size_t>((i + 1) % k)])];
+    const Vec3& q =
+        m.nodes[static_cast<std::size_t>(m.cell_nodes[b + static_cast<std::size_t>((i + 1) % k)])];
     a += p.x() * q.y() - p.y() * q.x();
   }
   return 0.5 * a;
@@ -127,7 +130,8 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   r.seconds_solve = seconds_since(t0);
   r.l2 = e.l2;
   r.h1 = e.h1;
-  for (std::size_t i = 0; i < warm.size(); ++i) r.transfer_max_change = std::max(r.transfer_max_change, std::abs(warm[i] - s.u[i]));
+  for (std::size_t i = 0; i < warm.size(); ++i)
+    r.transfer_max_change = std::max(r.transfer_max_change, std::abs(warm[i] - s.u[i]));
   st.mesh = std::move(next);
   st.u = s.u;
   return r;
@@ -147,8 +151,8 @@ FeMesh to_fe_mesh(const OutputMesh& in) {
   m.nodes = in.nodes;
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
     if (std::abs(m.nodes[i].z()) > 1e-9)
-      throw std::invalid_argument("mesh: node " + std::to_string(i) + " has z = " + std::to_string(m.nodes[i].z()) +
-                                  ", the plane z = 0 is needed");
+      throw std::invalid_argument("mesh: node " + std::to_string(i) + " has z = " +
+                                  std::to_string(m.nodes[i].z()) + ", the plane z = 0 is needed");
     m.nodes[i].z() = 0.0;
   }
   for (const auto& q : in.quads) m.add_cell({q[0], q[1], q[2], q[3]});
@@ -158,7 +162,8 @@ FeMesh to_fe_mesh(const OutputMesh& in) {
     const bool quad = c < in.quads.size();
     const std::size_t id = quad ? c : c - in.quads.size();
     if (a == 0.0 || !std::isfinite(a))
-      throw std::invalid_argument(std::string(quad ? "quad " : "triangle ") + std::to_string(id) + " is degenerate");
+      throw std::invalid_argument(std::string(quad ? "quad " : "triangle ") + std::to_string(id) +
+                                  " is degenerate");
     if (a < 0.0) {  // the surface's outward side is −z: keep the first node, reverse the rest
       auto b = m.cell_nodes.begin() + m.cell_offsets[c];
       std::reverse(b + 1, m.cell_nodes.begin() + m.cell_offsets[c + 1]);
@@ -173,7 +178,8 @@ CadModel unit_square_model() {
   return occ.finish();
 }
 
-RateFit fit_rates(const std::vector<long>& n_nodes, const std::vector<double>& l2, const std::vector<double>& h1) {
+RateFit fit_rates(const std::vector<long>& n_nodes, const std::vector<double>& l2,
+                  const std::vector<double>& h1) {
   if (n_nodes.size() < 2 || l2.size() != n_nodes.size() || h1.size() != n_nodes.size())
     throw std::invalid_argument("rate fit: " + std::to_string(n_nodes.size()) + " node counts, " +
                                 std::to_string(l2.size()) + " and " + std::to_string(h1.size()) +
@@ -183,8 +189,9 @@ RateFit fit_rates(const std::vector<long>& n_nodes, const std::vector<double>& l
     const double n = static_cast<double>(e.size());
     for (std::size_t i = 0; i < e.size(); ++i) {
       if (n_nodes[i] <= 0 || !(e[i] > 0))
-        throw std::invalid_argument("rate fit: point " + std::to_string(i) + " is (" + std::to_string(n_nodes[i]) +
-                                    ", " + std::to_string(e[i]) + "), values must be > 0");
+        throw std::invalid_argument("rate fit: point " + std::to_string(i) + " is (" +
+                                    std::to_string(n_nodes[i]) + ", " + std::to_string(e[i]) +
+                                    "), values must be > 0");
       const double x = std::log(static_cast<double>(n_nodes[i])), y = std::log(e[i]);
       sx += x, sy += y, sxx += x * x, sxy += x * y;
     }
@@ -216,7 +223,8 @@ AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& o) {
   std::vector<int> grids = o.uniform_n;
   if (grids.empty())
     for (const CycleRecord& r : res.last_cycles())
-      grids.push_back(std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(r.n_nodes)))) - 1));
+      grids.push_back(
+          std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(r.n_nodes)))) - 1));
   std::sort(grids.begin(), grids.end());
   grids.erase(std::unique(grids.begin(), grids.end()), grids.end());
   for (int n : grids) res.uniform.push_back(uniform_run(n, prob));

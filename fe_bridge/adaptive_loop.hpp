@@ -24,15 +24,15 @@ namespace aniquad {
 struct CycleRecord;
 
 struct AdaptiveLoopOptions {
-  double delta = 0.01;   ///< layer width of the tanh problem (> 0)
-  int coarse_n = 16;     ///< the starting mesh: coarse_n × coarse_n uniform quads
+  double delta = 0.01;  ///< layer width of the tanh problem (> 0)
+  int coarse_n = 16;    ///< the starting mesh: coarse_n × coarse_n uniform quads
   std::vector<double> complexities{250, 500, 1000, 2000, 4000, 8000};  ///< target N, ascending
-  int cycles = 3;        ///< fixed-point cycles per N (≥ 1)
-  double p = 2.0;        ///< Lp norm of the metric (1, 2 or inf)
-  double gradation = 1.3;        ///< metric gradation β (≤ 0: none)
+  int cycles = 3;                                                      ///< fixed-point cycles per N (≥ 1)
+  double p = 2.0;          ///< Lp norm of the metric (1, 2 or inf)
+  double gradation = 1.3;  ///< metric gradation β (≤ 0: none)
   double max_anisotropy = 1e3;
-  double h_min = 0.0;            ///< 0: automatic (adapt::MetricOptions)
-  PipelineOptions pipeline;      ///< background + SMT options of mesh_quads
+  double h_min = 0.0;        ///< 0: automatic (adapt::MetricOptions)
+  PipelineOptions pipeline;  ///< background + SMT options of mesh_quads
   /// Uniform reference grids n × n; empty: one per target N, with as many nodes as the
   /// adapted mesh of its last cycle ((n+1)² ≈ nodes).
   std::vector<int> uniform_n;
@@ -42,16 +42,16 @@ struct AdaptiveLoopOptions {
 
 /// One fixed-point cycle on one target complexity.
 struct CycleRecord {
-  double target = 0.0;          ///< N
-  int cycle = 0;                ///< 0-based within N
-  double complexity = 0.0;      ///< ∫ √det M on the prior mesh after gradation
+  double target = 0.0;                             ///< N
+  int cycle = 0;                                   ///< 0-based within N
+  double complexity = 0.0;                         ///< ∫ √det M on the prior mesh after gradation
   long n_nodes = 0, n_quads = 0, n_triangles = 0;  ///< of the new mesh (triangles: partial SMT)
-  double l2 = 0.0, h1 = 0.0;    ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
-  double transfer_l2 = 0.0;     ///< ‖u − T(u_h^prev)‖_L2: the transferred previous solution
+  double l2 = 0.0, h1 = 0.0;                       ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
+  double transfer_l2 = 0.0;          ///< ‖u − T(u_h^prev)‖_L2: the transferred previous solution
   double transfer_max_change = 0.0;  ///< max |T(u_h^prev) − u_h| over the new nodes
-  double interp_l2 = 0.0;       ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh
-  long n_nonconvex = 0;         ///< quads with a corner cross product ≤ 0 (Q1 Jacobian not > 0)
-  bool partial = false;         ///< mesh_quads returned MeshStatus::Partial
+  double interp_l2 = 0.0;            ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh
+  long n_nonconvex = 0;              ///< quads with a corner cross product ≤ 0 (Q1 Jacobian not > 0)
+  bool partial = false;              ///< mesh_quads returned MeshStatus::Partial
   double seconds_mesh = 0.0, seconds_solve = 0.0;
 };
 
@@ -69,11 +69,11 @@ struct RateFit {
 };
 
 struct AdaptiveLoopResult {
-  UniformRecord coarse;                  ///< the starting grid
-  std::vector<CycleRecord> cycles;       ///< every cycle, in order
-  std::vector<UniformRecord> uniform;    ///< the reference grids, ascending n
-  FeMesh final_mesh;                     ///< the last adapted mesh
-  std::vector<double> final_u;           ///< its solution
+  UniformRecord coarse;                ///< the starting grid
+  std::vector<CycleRecord> cycles;     ///< every cycle, in order
+  std::vector<UniformRecord> uniform;  ///< the reference grids, ascending n
+  FeMesh final_mesh;                   ///< the last adapted mesh
+  std::vector<double> final_u;         ///< its solution
   /// The last cycle of each N (what tables and plots show), in the order of complexities.
   [[nodiscard]] std::vector<CycleRecord> last_cycles() const;
 };

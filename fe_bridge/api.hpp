@@ -31,15 +31,15 @@ namespace aniquad {
 struct MetricSpec {
   enum class Kind { Case, Isotropic, Constant, FromSolution };
   Kind kind = Kind::Case;
-  double h = 0.1;                        ///< Isotropic: the size
-  std::array<double, 6> voigt{};         ///< Constant: M3D as xx yy zz xy yz xz
-  std::string solution;                  ///< FromSolution: prior solution file (.xdmf/.h5/.msh)
-  std::vector<std::string> fields;       ///< FromSolution: field names (metrics intersected)
-  double complexity = 1000.0;            ///< FromSolution: target complexity N
-  double p = 2.0;                        ///< FromSolution: Lp norm (1, 2 or inf)
-  double h_min = 0.0, h_max = 0.0;       ///< FromSolution: size bounds (0 = automatic)
+  double h = 0.1;                   ///< Isotropic: the size
+  std::array<double, 6> voigt{};    ///< Constant: M3D as xx yy zz xy yz xz
+  std::string solution;             ///< FromSolution: prior solution file (.xdmf/.h5/.msh)
+  std::vector<std::string> fields;  ///< FromSolution: field names (metrics intersected)
+  double complexity = 1000.0;       ///< FromSolution: target complexity N
+  double p = 2.0;                   ///< FromSolution: Lp norm (1, 2 or inf)
+  double h_min = 0.0, h_max = 0.0;  ///< FromSolution: size bounds (0 = automatic)
   double max_anisotropy = 1e3;
-  double gradation = 1.3;                ///< FromSolution: size gradation (≤ 0: none)
+  double gradation = 1.3;  ///< FromSolution: size gradation (≤ 0: none)
 };
 
 enum class Stage { Background, Quads };
@@ -53,40 +53,40 @@ struct PipelineOptions {
 
 /// One meshing job of the command line / batch runs.
 struct MeshJob {
-  std::string case_name;                  ///< built-in case, or
-  std::string geometry;                   ///< a geometry file (.step/.brep/.iges/.geo)
-  std::map<std::string, double> params;   ///< case parameter overrides
+  std::string case_name;                 ///< built-in case, or
+  std::string geometry;                  ///< a geometry file (.step/.brep/.iges/.geo)
+  std::map<std::string, double> params;  ///< case parameter overrides
   MetricSpec metric;
   PipelineOptions pipeline;
-  std::string output;                     ///< OUT.h5 (also .msh); empty: nothing written
-  bool picture = false;                   ///< OUT.png (+ histograms) beside the output
-  std::string command_line;               ///< provenance
+  std::string output;        ///< OUT.h5 (also .msh); empty: nothing written
+  bool picture = false;      ///< OUT.png (+ histograms) beside the output
+  std::string command_line;  ///< provenance
 };
 
 enum class MeshStatus { Done, Partial };
 
 struct PatchReport {
   int patch = -1;
-  int rank = 0;             ///< rank that meshed it
+  int rank = 0;  ///< rank that meshed it
   double expected_quads = 0.0;
   long n_background_triangles = 0;
   long n_surface_nodes = 0;  ///< final nodes not on a curve or CAD point
-  SmtResult smt;            ///< default when stage == Background
+  SmtResult smt;             ///< default when stage == Background
   double seconds_background = 0.0;
   double seconds_quads = 0.0;
-  QualityReport quality;    ///< of the patch's final mesh
+  QualityReport quality;  ///< of the patch's final mesh
 };
 
 struct MeshReport {
   MeshStatus status = MeshStatus::Done;
-  std::string message;                 ///< what is left when Partial
-  std::vector<PatchReport> patches;    ///< model order
-  QualityReport quality;               ///< all patches
-  std::vector<int> parity_added;       ///< curves that got one more segment
-  double seconds_model = 0.0, seconds_curves = 0.0, seconds_background = 0.0,
-         seconds_quads = 0.0, seconds_write = 0.0, seconds_total = 0.0;
+  std::string message;               ///< what is left when Partial
+  std::vector<PatchReport> patches;  ///< model order
+  QualityReport quality;             ///< all patches
+  std::vector<int> parity_added;     ///< curves that got one more segment
+  double seconds_model = 0.0, seconds_curves = 0.0, seconds_background = 0.0, seconds_quads = 0.0,
+         seconds_write = 0.0, seconds_total = 0.0;
   int n_ranks = 1;
-  std::vector<std::string> files;      ///< written
+  std::vector<std::string> files;  ///< written
 };
 
 /// A model with its metric field, ready to mesh.

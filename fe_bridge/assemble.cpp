@@ -13,7 +13,8 @@ BoundaryNumbering::BoundaryNumbering(const CadModel& model, std::span<const Curv
   for (const auto& p : model.points) point_tags_.push_back(p.tag);
   n_ = static_cast<std::int64_t>(point_tags_.size());
   for (const auto& ci : model.curves) {
-    auto it = std::find_if(curves.begin(), curves.end(), [&](const CurveDiscretisation& c) { return c.curve == ci.tag; });
+    auto it = std::find_if(curves.begin(), curves.end(),
+                           [&](const CurveDiscretisation& c) { return c.curve == ci.tag; });
     if (it == curves.end())
       throw std::logic_error("curve " + std::to_string(ci.tag) + " has no discretisation");
     if (it->t.size() < 2)
@@ -121,7 +122,8 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const BoundaryNumberin
       if (c.kind == NodeKind::Surface) {
         gid[n.idx] = next_surface++;
         out.nodes.push_back(m.xyz(n));
-        if (opt.with_metric && metric != nullptr) out.node_metric.push_back(metric::to_voigt(metric->at(m.xyz(n))));
+        if (opt.with_metric && metric != nullptr)
+          out.node_metric.push_back(metric::to_voigt(metric->at(m.xyz(n))));
       } else {
         gid[n.idx] = numbering.id(c);
       }

@@ -3,7 +3,6 @@
 #include "fe_bridge/bench.hpp"
 
 #include <fmt/format.h>
-
 #include <time.h>
 
 #include <algorithm>
@@ -54,8 +53,8 @@ struct PatchBg {
 };
 
 /// Gmsh algorithm `alg` on every patch's background, the same measures as aniquad's.
-MethodFigures run_gmsh(const CadModel& model, const MetricField& metric, const std::vector<PatchBg>& bgs, int alg,
-                       int max_triangles) {
+MethodFigures run_gmsh(const CadModel& model, const MetricField& metric, const std::vector<PatchBg>& bgs,
+                       int alg, int max_triangles) {
   MethodFigures fig;
   fig.method = "gmsh-" + std::to_string(alg);
   const bool blossom = alg == 1 || alg == 3;
@@ -115,13 +114,15 @@ CaseRun run_case(const std::string& label, const Case& c, const BenchOptions& op
     if (opt.with_gmsh) bgs.push_back(std::move(b));
   }
   run.aniquad.ran = true;
-  if (say) say(fmt::format("bench: {}: NT {} NQ {} in {:.3f} s", label, run.nt, run.aniquad.quality.n_quads,
-                           run.aniquad.seconds));
+  if (say)
+    say(fmt::format("bench: {}: NT {} NQ {} in {:.3f} s", label, run.nt, run.aniquad.quality.n_quads,
+                    run.aniquad.seconds));
   if (opt.with_gmsh)
     for (int alg = 0; alg <= 3; ++alg) {
       run.gmsh.push_back(run_gmsh(c.model, *c.metric, bgs, alg, opt.gmsh_max_triangles));
-      if (say) say(fmt::format("bench: {}: gmsh-{} {:.3f} s {}", label, alg, run.gmsh.back().seconds,
-                               run.gmsh.back().note));
+      if (say)
+        say(fmt::format("bench: {}: gmsh-{} {:.3f} s {}", label, alg, run.gmsh.back().seconds,
+                        run.gmsh.back().note));
     }
   return run;
 }
@@ -143,8 +144,8 @@ BenchResult run_bench(const BenchOptions& opt, const std::function<void(std::str
       smt.selection = BaseSelection::Level;
       runs.push_back(run_case("plate/Level", c, opt, smt, progress));
     } else {
-      runs.push_back(run_case(name == "cylinder" ? fmt::format("cyl c={}", opt.cylinder_c) : name, c, opt, smt,
-                              progress));
+      runs.push_back(run_case(name == "cylinder" ? fmt::format("cyl c={}", opt.cylinder_c) : name, c, opt,
+                              smt, progress));
     }
   }
   if (!runs.empty()) {

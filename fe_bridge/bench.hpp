@@ -38,8 +38,8 @@ struct BenchResult {
                                     const std::function<void(std::string_view)>& progress = {});
 
 struct MpiBenchOptions {
-  int grid = 4;       ///< grid × grid unit squares (≥ 16 patches at 4)
-  double h = 0.012;   ///< isotropic size
+  int grid = 4;      ///< grid × grid unit squares (≥ 16 patches at 4)
+  double h = 0.012;  ///< isotropic size
 };
 
 /// The MPI speedup row: the grid model through run_mesh on a 1-rank sub-communicator of comm
@@ -51,9 +51,9 @@ namespace bench_detail {
 
 /// The figures of one method on one case.
 struct MethodFigures {
-  std::string method;   ///< "aniquad", "gmsh-0" … "gmsh-3"
+  std::string method;  ///< "aniquad", "gmsh-0" … "gmsh-3"
   bool ran = false;
-  std::string note;     ///< why it did not run
+  std::string note;  ///< why it did not run
   QualityReport quality;
   double seconds = 0.0;  ///< conversion (aniquad: SMT + post; Gmsh: recombine (+ subdivide))
 };
@@ -87,7 +87,8 @@ struct SweepRow {
 /// c of sweep row k: 2^(−k/2) for the paper's 8 rows (k ≤ 7), then 2^(−3.5 − 0.6 (k − 7)).
 [[nodiscard]] double sweep_c(int k);
 /// The sweep rows, one case build + pipeline each; `progress` gets one line per row.
-[[nodiscard]] std::vector<SweepRow> run_sweep(int steps, const std::function<void(std::string_view)>& progress);
+[[nodiscard]] std::vector<SweepRow> run_sweep(int steps,
+                                              const std::function<void(std::string_view)>& progress);
 /// Least-squares slope of log t against log NQ over the rows with NQ ≥ min_nq (NaN if < 2).
 [[nodiscard]] double fitted_exponent(const std::vector<SweepRow>& rows, bool conversion, long min_nq = 10000);
 [[nodiscard]] std::string format_sweep(const std::vector<SweepRow>& rows);

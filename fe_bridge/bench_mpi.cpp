@@ -83,16 +83,18 @@ BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
   BenchResult out;
   out.table = fmt::format("MPI speedup: {} ({} patches), run_mesh without output\n", mm.description,
                           mm.model.patches.size());
-  out.table += fmt::format("{:>3} {:>9} {:>5} {:>9} {:>9} {:>9} {:>9}\n", "P", "NQ", "tri", "curves s", "bg s",
-                           "conv s", "wall s");
+  out.table += fmt::format("{:>3} {:>9} {:>5} {:>9} {:>9} {:>9} {:>9}\n", "P", "NQ", "tri", "curves s",
+                           "bg s", "conv s", "wall s");
   for (const MpiRun& r : {serial, par})
     out.table += fmt::format("{:>3} {:>9} {:>5} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f}\n", r.ranks, r.nq,
                              r.triangles_left, r.curves, r.background, r.quads, r.wall);
   const double speedup = serial.quads / std::max(par.quads, 1e-12);
   out.table += fmt::format(
-      "speedup P={}: conversion {:.2f}, background {:.2f}, wall {:.2f} (stage s = the slowest rank's sum over "
+      "speedup P={}: conversion {:.2f}, background {:.2f}, wall {:.2f} (stage s = the slowest rank's sum "
+      "over "
       "its patches)\n",
-      size, speedup, serial.background / std::max(par.background, 1e-12), serial.wall / std::max(par.wall, 1e-12));
+      size, speedup, serial.background / std::max(par.background, 1e-12),
+      serial.wall / std::max(par.wall, 1e-12));
   for (const MpiRun& r : {serial, par})
     out.json["runs"].push_back({{"ranks", r.ranks},
                                 {"NQ", r.nq},

@@ -83,8 +83,8 @@ std::vector<SweepRow> run_sweep(int steps, const std::function<void(std::string_
     rows.push_back(sweep_row(k));
     const SweepRow& r = rows.back();
     if (progress)
-      progress(fmt::format("sweep k={} c={:.4f}: NT {} NQ {} background {:.3f} s conversion {:.3f} s", k, r.c, r.nt,
-                           r.nq, r.s_background, r.s_conversion));
+      progress(fmt::format("sweep k={} c={:.4f}: NT {} NQ {} background {:.3f} s conversion {:.3f} s", k, r.c,
+                           r.nt, r.nq, r.s_background, r.s_conversion));
   }
   return rows;
 }
@@ -105,12 +105,14 @@ double fitted_exponent(const std::vector<SweepRow>& rows, bool conversion, long 
 
 std::string format_sweep(const std::vector<SweepRow>& rows) {
   std::string out =
-      "cylinder sweep (c = 2^(-k/2) for k <= 7, then 2^(-3.5-0.6(k-7))); paper = Table 1 (CPU s, Pentium III 500 MHz, background + conversion)\n";
-  out += fmt::format("{:>3} {:>8} {:>9} {:>9} {:>5} {:>4} {:>9} {:>9} {:>10} {:>9} | {:>7} {:>7} {:>7}\n", "k", "c",
-                     "NT", "NQ", "tri", "inv", "bg s", "conv s", "quads/s", "RSS B/q", "pap NT", "pap NQ", "pap s");
+      "cylinder sweep (c = 2^(-k/2) for k <= 7, then 2^(-3.5-0.6(k-7))); paper = Table 1 (CPU s, Pentium III "
+      "500 MHz, background + conversion)\n";
+  out += fmt::format("{:>3} {:>8} {:>9} {:>9} {:>5} {:>4} {:>9} {:>9} {:>10} {:>9} | {:>7} {:>7} {:>7}\n",
+                     "k", "c", "NT", "NQ", "tri", "inv", "bg s", "conv s", "quads/s", "RSS B/q", "pap NT",
+                     "pap NQ", "pap s");
   for (const SweepRow& r : rows) {
-    out += fmt::format("{:>3} {:>8.5f} {:>9} {:>9} {:>5} {:>4} {:>9.4f} {:>9.4f} {:>10.0f} {:>9.0f}", r.k, r.c, r.nt,
-                       r.nq, r.triangles_left, r.inverted, r.s_background, r.s_conversion,
+    out += fmt::format("{:>3} {:>8.5f} {:>9} {:>9} {:>5} {:>4} {:>9.4f} {:>9.4f} {:>10.0f} {:>9.0f}", r.k,
+                       r.c, r.nt, r.nq, r.triangles_left, r.inverted, r.s_background, r.s_conversion,
                        r.nq / std::max(r.s_conversion, 1e-12), 1024.0 * r.peak_rss_kb / std::max(r.nq, 1L));
     if (r.k >= 0 && r.k < static_cast<int>(kPaperNT.size()))
       out += fmt::format(" | {:>7} {:>7} {:>7.2f}", kPaperNT[r.k], kPaperNQ[r.k], kPaperSeconds[r.k]);

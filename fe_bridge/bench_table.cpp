@@ -14,12 +14,14 @@ namespace {
 struct Figure {
   const char* name;
   int width;
-  int precision;      ///< digits after the point; 0 for integers
-  int better;         ///< +1 higher wins, −1 lower wins, 0 no winner
+  int precision;  ///< digits after the point; 0 for integers
+  int better;     ///< +1 higher wins, −1 lower wins, 0 no winner
   std::function<double(const MethodFigures&, const CaseRun&)> value;
 };
 
-double rate(const MethodFigures& m) { return m.seconds > 0 ? m.quality.n_quads / m.seconds : NAN; }
+double rate(const MethodFigures& m) {
+  return m.seconds > 0 ? m.quality.n_quads / m.seconds : NAN;
+}
 
 const std::vector<Figure>& figures() {
   static const std::vector<Figure> f = {
@@ -29,16 +31,27 @@ const std::vector<Figure>& figures() {
       {"sec", 8, 4, -1, [](const MethodFigures& m, const CaseRun&) { return m.seconds; }},
       {"quads/s", 9, 0, +1, [](const MethodFigures& m, const CaseRun&) { return rate(m); }},
       {"t/t_aq", 7, 2, 0,
-       [](const MethodFigures& m, const CaseRun& c) { return m.seconds / std::max(c.aniquad.seconds, 1e-12); }},
-      {"L√2", 6, 3, +1, [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_length_in_sqrt2(); }},
-      {"L2", 6, 3, +1, [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_length_in_2(); }},
-      {"45-135", 6, 3, +1, [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_quads_45_135(); }},
-      {"60-120", 6, 3, +1, [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_quads_60_120(); }},
-      {"minSJ", 6, 3, +1, [](const MethodFigures& m, const CaseRun&) { return m.quality.min_scaled_jacobian(); }},
-      {"meanSJ", 6, 3, +1, [](const MethodFigures& m, const CaseRun&) { return m.quality.mean_scaled_jacobian(); }},
-      {"irreg", 6, 0, -1, [](const MethodFigures& m, const CaseRun&) { return double(m.quality.n_irregular_interior); }},
+       [](const MethodFigures& m, const CaseRun& c) {
+         return m.seconds / std::max(c.aniquad.seconds, 1e-12);
+       }},
+      {"L√2", 6, 3, +1,
+       [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_length_in_sqrt2(); }},
+      {"L2", 6, 3, +1,
+       [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_length_in_2(); }},
+      {"45-135", 6, 3, +1,
+       [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_quads_45_135(); }},
+      {"60-120", 6, 3, +1,
+       [](const MethodFigures& m, const CaseRun&) { return m.quality.fraction_quads_60_120(); }},
+      {"minSJ", 6, 3, +1,
+       [](const MethodFigures& m, const CaseRun&) { return m.quality.min_scaled_jacobian(); }},
+      {"meanSJ", 6, 3, +1,
+       [](const MethodFigures& m, const CaseRun&) { return m.quality.mean_scaled_jacobian(); }},
+      {"irreg", 6, 0, -1,
+       [](const MethodFigures& m, const CaseRun&) { return double(m.quality.n_irregular_interior); }},
       {"irr%", 6, 1, -1,
-       [](const MethodFigures& m, const CaseRun&) { return 100.0 * m.quality.fraction_irregular_interior(); }},
+       [](const MethodFigures& m, const CaseRun&) {
+         return 100.0 * m.quality.fraction_irregular_interior();
+       }},
   };
   return f;
 }
@@ -62,8 +75,7 @@ std::vector<bool> winners(const Figure& f, const CaseRun& c) {
     win[0] = !std::isnan(a);
     return win;
   }
-  for (std::size_t i = 0; i < c.gmsh.size(); ++i)
-    win[i + 1] = c.gmsh[i].ran && f.value(c.gmsh[i], c) == best;
+  for (std::size_t i = 0; i < c.gmsh.size(); ++i) win[i + 1] = c.gmsh[i].ran && f.value(c.gmsh[i], c) == best;
   return win;
 }
 
@@ -75,7 +87,8 @@ std::string cell(const Figure& f, double v, bool win) {
 
 std::string block(const CaseRun& c, int& aq_wins, int& gmsh_wins) {
   std::string out = fmt::format(
-      "{}: NT {}, CPU s: curves {:.4f}, background {:.4f}; SMT wall s (its own split): front {:.4f} fallback {:.4f} post {:.4f}\n",
+      "{}: NT {}, CPU s: curves {:.4f}, background {:.4f}; SMT wall s (its own split): front {:.4f} fallback "
+      "{:.4f} post {:.4f}\n",
       c.label, c.nt, c.s_curves, c.s_background, c.s_front, c.s_fallback, c.s_post);
   std::vector<std::vector<bool>> win;
   for (const Figure& f : figures()) {
@@ -108,7 +121,8 @@ std::string format_cases(const std::vector<CaseRun>& runs) {
   for (const CaseRun& c : runs) out += block(c, aq, gm);
   out += fmt::format(
       "'*' = winner of the figure between aniquad and the best Gmsh algorithm for it: aniquad {} , Gmsh {}\n"
-      "sec: aniquad = CPU s of convert_to_quads (front + fallback + post); gmsh-k = the smaller of recombine()'s "
+      "sec: aniquad = CPU s of convert_to_quads (front + fallback + post); gmsh-k = the smaller of "
+      "recombine()'s "
       "wall s (+ subdivision for 2, 3) and the CPU s of the whole gmsh_recombine call; "
       "t/t_aq = sec / aniquad's sec; L√2, L2 = fraction of metric edge lengths in [1/√2, √2], [0.5, 2]; "
       "45-135, 60-120 = fraction of quads with every metric angle in range; SJ = metric scaled Jacobian; "
@@ -122,11 +136,12 @@ nlohmann::json cases_json(const std::vector<CaseRun>& runs) {
   for (const CaseRun& c : runs) {
     nlohmann::json j = {{"case", c.label},
                         {"NT", c.nt},
-                        {"seconds", {{"curves", c.s_curves},
-                                     {"background", c.s_background},
-                                     {"smt_front", c.s_front},
-                                     {"smt_fallback", c.s_fallback},
-                                     {"smt_post", c.s_post}}}};
+                        {"seconds",
+                         {{"curves", c.s_curves},
+                          {"background", c.s_background},
+                          {"smt_front", c.s_front},
+                          {"smt_fallback", c.s_fallback},
+                          {"smt_post", c.s_post}}}};
     auto method = [&](const MethodFigures& m) {
       nlohmann::json mj = {{"method", m.method}, {"ran", m.ran}};
       if (!m.ran) {

@@ -19,7 +19,8 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
   std::map<int, std::vector<std::vector<std::int64_t>>> by_patch;
   for (std::size_t c = 0; c < in.n_cells(); ++c) {
     const int tag = in.cell_tags.empty() ? 0 : in.cell_tags[c];
-    std::vector<std::int64_t> f(in.cell_nodes.begin() + in.cell_offsets[c], in.cell_nodes.begin() + in.cell_offsets[c + 1]);
+    std::vector<std::int64_t> f(in.cell_nodes.begin() + in.cell_offsets[c],
+                                in.cell_nodes.begin() + in.cell_offsets[c + 1]);
     for (std::int64_t g : f)
       if (g < 0 || static_cast<std::size_t>(g) >= in.n_nodes())
         throw std::invalid_argument("cell " + std::to_string(c) + " refers to node " + std::to_string(g) +
@@ -38,9 +39,10 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
       for (std::int64_t g : f) pts.push_back(in.nodes[static_cast<std::size_t>(g)]);
     const PlanarChart chart = fit_plane(pts);
     if (!chart.is_planar(1e-6))
-      throw std::invalid_argument("patch " + std::to_string(tag) + " is not planar (off its best-fit plane by " +
-                                  std::to_string(chart.max_deviation) +
-                                  "); convert works on planar patches, use `aniquad mesh` for curved geometry");
+      throw std::invalid_argument(
+          "patch " + std::to_string(tag) + " is not planar (off its best-fit plane by " +
+          std::to_string(chart.max_deviation) +
+          "); convert works on planar patches, use `aniquad mesh` for curved geometry");
     const auto t0 = std::chrono::steady_clock::now();
     PlanarMetric pm(chart, metric);
     ChartedPatch cp = chart_patch(tag, in.nodes, faces, chart, pm);

@@ -9,7 +9,7 @@
 namespace aniquad {
 
 struct ConvertResult {
-  OutputMesh mesh;     ///< boundary nodes first (input order), then each patch's surface nodes
+  OutputMesh mesh;  ///< boundary nodes first (input order), then each patch's surface nodes
   MeshReport report;
 };
 
@@ -18,7 +18,8 @@ struct ConvertResult {
 /// patch boundaries are kept (and shared between patches). Boundary edges are listed once,
 /// tagged with the first patch they bound. Throws std::invalid_argument naming the patch for a
 /// curved patch, an odd boundary or a non-manifold patch.
-[[nodiscard]] ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const SmtOptions& opt = {},
+[[nodiscard]] ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric,
+                                              const SmtOptions& opt = {},
                                               const std::function<void(std::string_view)>& progress = {});
 
 }  // namespace aniquad

@@ -49,8 +49,8 @@ MetricFieldPtr make_metric(const MetricSpec& spec) {
 ModelAndMetric load_model(const MeshJob& job) {
   ModelAndMetric out;
   if (!job.case_name.empty() && !job.geometry.empty())
-    throw std::invalid_argument("give either a case (" + job.case_name + ") or a geometry file (" + job.geometry +
-                                "), not both");
+    throw std::invalid_argument("give either a case (" + job.case_name + ") or a geometry file (" +
+                                job.geometry + "), not both");
   if (!job.case_name.empty()) {
     Case c = make_case(job.case_name, job.params);
     out.model = std::move(c.model);
@@ -60,8 +60,8 @@ ModelAndMetric load_model(const MeshJob& job) {
   } else if (!job.geometry.empty()) {
     if (!job.params.empty()) throw std::invalid_argument("--param applies to built-in cases only");
     if (job.metric.kind == MetricSpec::Kind::Case)
-      throw std::invalid_argument(job.geometry +
-                                  ": a geometry file needs a metric (--metric-iso, --metric-const or --metric-from)");
+      throw std::invalid_argument(
+          job.geometry + ": a geometry file needs a metric (--metric-iso, --metric-const or --metric-from)");
     out.model = load_geometry(job.geometry);
     out.description = "geometry " + std::filesystem::path(job.geometry).filename().string();
   } else {

@@ -10,7 +10,9 @@
 
 namespace aniquad {
 
-std::string version_string() { return "aniquad 0.1.0"; }
+std::string version_string() {
+  return "aniquad 0.1.0";
+}
 
 void finish_patch_report(PatchReport& r, const Mesh& mesh) {
   QualityOptions qo;
@@ -27,7 +29,8 @@ void finish_report(MeshReport& report) {
   for (const PatchReport& p : report.patches) {
     combine(report.quality, p.quality);
     if (p.smt.status == SmtStatus::Partial)
-      left += (left.empty() ? "" : "; ") + std::string("patch ") + std::to_string(p.patch) + ": " + p.smt.message;
+      left +=
+          (left.empty() ? "" : "; ") + std::string("patch ") + std::to_string(p.patch) + ": " + p.smt.message;
   }
   report.status = left.empty() ? MeshStatus::Done : MeshStatus::Partial;
   report.message = left;

@@ -93,7 +93,8 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.smt.seconds_post);
   pk.put(r.seconds_background);
   pk.put(r.seconds_quads);
-  visit_quality(r.quality, [&](const auto& v) { pk.put(v); }, [&](const Histogram& h) { put_hist(pk, h); });
+  visit_quality(
+      r.quality, [&](const auto& v) { pk.put(v); }, [&](const Histogram& h) { put_hist(pk, h); });
 }
 
 PatchReport unpack_report(Unpacker& up) {

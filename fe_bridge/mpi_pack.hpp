@@ -1,12 +1,11 @@
 #pragma once
 // Byte packing of what the MPI driver moves between ranks: patch meshes and patch reports.
+#include <Eigen/Core>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "fe_bridge/api.hpp"
 #include "mesher/core/mesh.hpp"

@@ -57,12 +57,13 @@ std::vector<std::vector<char>> allgather_bytes(MPI_Comm comm, const std::vector<
   std::vector<char> all(static_cast<std::size_t>(displs[size - 1] + counts[size - 1]));
   MPI_Allgatherv(mine.data(), n, MPI_CHAR, all.data(), counts.data(), displs.data(), MPI_CHAR, comm);
   std::vector<std::vector<char>> out;
-  for (int r = 0; r < size; ++r) out.emplace_back(all.begin() + displs[r], all.begin() + displs[r] + counts[r]);
+  for (int r = 0; r < size; ++r)
+    out.emplace_back(all.begin() + displs[r], all.begin() + displs[r] + counts[r]);
   return out;
 }
 
-void exchange_bytes(MPI_Comm comm, const std::vector<std::vector<char>>& outgoing, const std::vector<int>& dest,
-                    const std::vector<int>& source,
+void exchange_bytes(MPI_Comm comm, const std::vector<std::vector<char>>& outgoing,
+                    const std::vector<int>& dest, const std::vector<int>& source,
                     const std::function<void(std::size_t, const std::vector<char>&)>& on_receive) {
   std::vector<MPI_Request> reqs;
   std::vector<unsigned long long> sizes(outgoing.size());

@@ -21,8 +21,8 @@ void collective(MPI_Comm comm, const std::function<void()>& f);
 /// Point-to-point exchange of numbered messages: message i goes from this rank to dest[i]
 /// (−1: not sent from here) and is expected from source[i] (−1: not received here); each
 /// received one is handed to on_receive(i, bytes).
-void exchange_bytes(MPI_Comm comm, const std::vector<std::vector<char>>& outgoing, const std::vector<int>& dest,
-                    const std::vector<int>& source,
+void exchange_bytes(MPI_Comm comm, const std::vector<std::vector<char>>& outgoing,
+                    const std::vector<int>& dest, const std::vector<int>& source,
                     const std::function<void(std::size_t, const std::vector<char>&)>& on_receive);
 
 /// Concatenation of every rank's values on rank 0 (rank order); empty elsewhere.

@@ -1,8 +1,9 @@
 #include "fe_bridge/outputs.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 
 #include "fe_bridge/assemble.hpp"
 #include "fe_bridge/errors.hpp"
@@ -21,7 +22,9 @@ std::string stem_of(const std::string& out) {
   return (p.parent_path() / p.stem()).string();
 }
 
-bool is_msh(const std::string& out) { return std::filesystem::path(out).extension() == ".msh"; }
+bool is_msh(const std::string& out) {
+  return std::filesystem::path(out).extension() == ".msh";
+}
 
 std::map<std::string, std::string> provenance(const MeshJob& job, const ModelAndMetric& mm) {
   std::map<std::string, std::string> a;
@@ -75,8 +78,9 @@ std::vector<std::string> output_files(const MeshJob& job) {
   return f;
 }
 
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet& curves, const MeshReport& report,
-                   const std::vector<Mesh>& to_write, const std::vector<int>& writer, MPI_Comm comm,
+void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet& curves,
+                   const MeshReport& report, const std::vector<Mesh>& to_write,
+                   const std::vector<int>& writer, MPI_Comm comm,
                    const std::function<void(OutputMesh&)>& decorate) {
   const int rank = mpi_rank(comm);
   const int size = mpi_size(comm);
@@ -129,7 +133,8 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet&
   min_angles = gather_doubles(comm, min_angles);
   max_angles = gather_doubles(comm, max_angles);
   collective(comm, [&] {
-    if (rank == 0) write_report_and_pictures(job, report, std::move(local), lengths, min_angles, max_angles, size);
+    if (rank == 0)
+      write_report_and_pictures(job, report, std::move(local), lengths, min_angles, max_angles, size);
   });
 }
 

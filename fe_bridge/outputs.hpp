@@ -16,8 +16,9 @@ namespace aniquad {
 
 /// to_write[i] holds patch i's mesh on the rank writer[i] (empty elsewhere); every rank of
 /// comm calls it. Throws on failure (the caller agrees on it collectively).
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet& curves, const MeshReport& report,
-                   const std::vector<Mesh>& to_write, const std::vector<int>& writer, MPI_Comm comm,
+void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet& curves,
+                   const MeshReport& report, const std::vector<Mesh>& to_write,
+                   const std::vector<int>& writer, MPI_Comm comm,
                    const std::function<void(OutputMesh&)>& decorate = {});
 
 }  // namespace aniquad

@@ -21,7 +21,8 @@ const CurveDiscretisation& discretisation(const CurveSet& curves, int tag) {
 }
 
 /// The patch boundary loops as (u,v) polygons through the curve nodes.
-std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const PatchInfo& p, const CurveSet& curves) {
+std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const PatchInfo& p,
+                                                 const CurveSet& curves) {
   std::vector<std::vector<Vec2>> loops;
   for (const auto& loop : p.loops) {
     std::vector<Vec2> poly;
@@ -44,7 +45,8 @@ bool inside(const std::vector<std::vector<Vec2>>& loops, const Vec2& q) {
     for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
       const Vec2& a = poly[i];
       const Vec2& b = poly[j];
-      if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+      if ((a.y() > q.y()) != (b.y() > q.y()) &&
+          q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
         in = !in;
     }
   return in;
@@ -52,7 +54,8 @@ bool inside(const std::vector<std::vector<Vec2>>& loops, const Vec2& q) {
 
 }  // namespace
 
-double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& metric) {
+double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves,
+                      const MetricField& metric) {
   const PatchInfo& p = model.patch(patch_tag);
   const auto loops = boundary_polygons(model, p, curves);
   Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
@@ -80,8 +83,8 @@ double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curv
   return std::max(1.0, c * step.x() * step.y());
 }
 
-PatchWork process_patch(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& metric,
-                        const PipelineOptions& opt) {
+PatchWork process_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
+                        const MetricField& metric, const PipelineOptions& opt) {
   PatchWork w;
   w.patch = patch_tag;
   w.report.patch = patch_tag;

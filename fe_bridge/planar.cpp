@@ -39,8 +39,9 @@ void PlanarMetric::eval(const Vec2& uv, Vec3* xyz, Mat2* M) const {
   if (M != nullptr) *M = metric::surface_metric(field_.at(x), chart_.e1, chart_.e2);
 }
 
-ChartedPatch chart_patch(int patch, std::span<const Vec3> nodes, std::span<const std::vector<std::int64_t>> faces,
-                         const PlanarChart& chart, const PatchMetric& metric) {
+ChartedPatch chart_patch(int patch, std::span<const Vec3> nodes,
+                         std::span<const std::vector<std::int64_t>> faces, const PlanarChart& chart,
+                         const PatchMetric& metric) {
   ChartedPatch out;
   std::map<std::int64_t, int> g2l;
   for (const auto& f : faces)
@@ -88,7 +89,9 @@ class NodeMetricLookup final : public MetricField {
   explicit NodeMetricLookup(const OutputMesh& m) : m_(m) {}
   [[nodiscard]] Mat3 at(const Vec3&) const override { return current_; }
   [[nodiscard]] std::string describe() const override { return "stored node metric"; }
-  void select(std::int64_t node) { current_ = metric::from_voigt(m_.node_metric[static_cast<std::size_t>(node)]); }
+  void select(std::int64_t node) {
+    current_ = metric::from_voigt(m_.node_metric[static_cast<std::size_t>(node)]);
+  }
 
  private:
   const OutputMesh& m_;
@@ -98,7 +101,8 @@ class NodeMetricLookup final : public MetricField {
 }  // namespace
 
 QualityReport quality_of_output(const OutputMesh& m) {
-  if (m.node_metric.size() != m.nodes.size()) throw std::invalid_argument("the mesh file has no per-node metric");
+  if (m.node_metric.size() != m.nodes.size())
+    throw std::invalid_argument("the mesh file has no per-node metric");
   std::map<int, std::vector<std::vector<std::int64_t>>> by_patch;
   for (std::size_t q = 0; q < m.quads.size(); ++q)
     by_patch[m.quad_patch.empty() ? 0 : m.quad_patch[q]].push_back({m.quads[q].begin(), m.quads[q].end()});

@@ -19,7 +19,9 @@ struct PlanarChart {
   double extent = 0.0;         ///< largest distance of a fitted point from the origin
   [[nodiscard]] Vec2 to_uv(const Vec3& x) const { return {(x - origin).dot(e1), (x - origin).dot(e2)}; }
   [[nodiscard]] Vec3 to_xyz(const Vec2& uv) const { return origin + uv.x() * e1 + uv.y() * e2; }
-  [[nodiscard]] bool is_planar(double rel_tol = 1e-6) const { return max_deviation <= rel_tol * std::max(extent, 1e-300); }
+  [[nodiscard]] bool is_planar(double rel_tol = 1e-6) const {
+    return max_deviation <= rel_tol * std::max(extent, 1e-300);
+  }
 };
 
 /// Least-squares plane through the points (principal axes); e1 × e2 = normal. When
@@ -47,8 +49,8 @@ struct ChartedPatch {
   bool flipped = false;  ///< faces were reversed to be CCW in (u,v)
 };
 [[nodiscard]] ChartedPatch chart_patch(int patch, std::span<const Vec3> nodes,
-                                       std::span<const std::vector<std::int64_t>> faces, const PlanarChart& chart,
-                                       const PatchMetric& metric);
+                                       std::span<const std::vector<std::int64_t>> faces,
+                                       const PlanarChart& chart, const PatchMetric& metric);
 
 /// Quality of an output mesh in its stored metric, patch by patch (planar patches only).
 /// Throws std::invalid_argument naming a patch that is not planar or a file without metric.

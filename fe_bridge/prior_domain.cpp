@@ -20,15 +20,18 @@ std::vector<std::vector<std::int64_t>> boundary_loops(const FeMesh& m) {
     const auto b = static_cast<std::size_t>(m.cell_offsets[c]);
     const int k = m.cell_size(c);
     for (int i = 0; i < k; ++i)
-      ++directed[{m.cell_nodes[b + static_cast<std::size_t>(i)], m.cell_nodes[b + static_cast<std::size_t>((i + 1) % k)]}];
+      ++directed[{m.cell_nodes[b + static_cast<std::size_t>(i)],
+                  m.cell_nodes[b + static_cast<std::size_t>((i + 1) % k)]}];
   }
   std::map<std::int64_t, std::int64_t> next;
   for (const auto& [e, n] : directed) {
-    if (n > 1) throw std::invalid_argument("prior mesh: edge " + std::to_string(e.first) + "-" + std::to_string(e.second) +
-                                           " is used twice in the same direction");
+    if (n > 1)
+      throw std::invalid_argument("prior mesh: edge " + std::to_string(e.first) + "-" +
+                                  std::to_string(e.second) + " is used twice in the same direction");
     if (directed.count({e.second, e.first}) != 0) continue;
     if (!next.emplace(e.first, e.second).second)
-      throw std::invalid_argument("prior mesh: node " + std::to_string(e.first) + " is non-manifold on the boundary");
+      throw std::invalid_argument("prior mesh: node " + std::to_string(e.first) +
+                                  " is non-manifold on the boundary");
   }
   if (next.empty()) throw std::invalid_argument("prior mesh has no boundary");
   std::vector<std::vector<std::int64_t>> loops;
@@ -40,7 +43,8 @@ std::vector<std::vector<std::int64_t>> boundary_loops(const FeMesh& m) {
     for (std::int64_t n = start; !used[n]; n = next.at(n)) {
       used[n] = true;
       loop.push_back(n);
-      if (next.count(n) == 0) throw std::invalid_argument("prior mesh: open boundary at node " + std::to_string(n));
+      if (next.count(n) == 0)
+        throw std::invalid_argument("prior mesh: open boundary at node " + std::to_string(n));
     }
     loops.push_back(std::move(loop));
   }
@@ -61,8 +65,8 @@ double loop_area(const std::vector<Vec2>& p) {
 CadModel prior_domain(const FeMesh& prior, const PriorDomainOptions& opt) {
   const PlanarChart chart = fit_plane(prior.nodes);
   if (!chart.is_planar(1e-6))
-    throw std::invalid_argument("prior mesh is not planar (off its plane by " + std::to_string(chart.max_deviation) +
-                                "): give --geometry");
+    throw std::invalid_argument("prior mesh is not planar (off its plane by " +
+                                std::to_string(chart.max_deviation) + "): give --geometry");
   const auto loops = boundary_loops(prior);
   OccBuilder occ("prior mesh boundary");
   std::map<std::int64_t, int> point_of;
@@ -106,7 +110,8 @@ CadModel prior_domain(const FeMesh& prior, const PriorDomainOptions& opt) {
     }
     loop_tags.emplace_back(std::abs(loop_area(uv)), occ.curve_loop(curves));
   }
-  std::stable_sort(loop_tags.begin(), loop_tags.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::stable_sort(loop_tags.begin(), loop_tags.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<int> tags;
   for (const auto& [a, t] : loop_tags) tags.push_back(t);
   occ.plane_surface(tags);

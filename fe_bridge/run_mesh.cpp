@@ -51,7 +51,8 @@ std::vector<int> writer_of(const std::vector<PatchReport>& reports, int n_ranks)
 
 }  // namespace
 
-MeshReport run_mesh(const MeshJob& job, MPI_Comm comm, const std::function<void(std::string_view)>& progress) {
+MeshReport run_mesh(const MeshJob& job, MPI_Comm comm,
+                    const std::function<void(std::string_view)>& progress) {
   GmshSession session;
   const auto t0 = std::chrono::steady_clock::now();
   ModelAndMetric mm;

@@ -15,7 +15,8 @@ const NodalField& PriorSolution::field(const std::string& name) const {
     if (f.name == name) return f;
     names += (names.empty() ? "" : ", ") + f.name;
   }
-  throw std::invalid_argument(path + ": no field '" + name + "' (fields: " + (names.empty() ? "none" : names) + ")");
+  throw std::invalid_argument(path + ": no field '" + name +
+                              "' (fields: " + (names.empty() ? "none" : names) + ")");
 }
 
 PriorSolution read_prior_solution(const std::string& path) {
@@ -32,7 +33,8 @@ PriorSolution read_prior_solution(const std::string& path) {
     out.mesh = std::move(s.mesh);
     out.fields = std::move(s.fields);
   } else {
-    throw std::invalid_argument(path + ": unknown solution format '" + ext + "' (expected .msh, .xdmf or .h5)");
+    throw std::invalid_argument(path + ": unknown solution format '" + ext +
+                                "' (expected .msh, .xdmf or .h5)");
   }
   return out;
 }

@@ -1,8 +1,8 @@
 #include "fe_bridge/cli/cli.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "fe_bridge/api.hpp"
@@ -46,8 +46,11 @@ struct MetricArgs {
 
   void add_to(CLI::App& app, bool with_from) {
     app.add_option("--metric-iso", iso, "isotropic metric of size H")->check(CLI::PositiveNumber);
-    app.add_option("--metric-const", constant, "constant metric M3D: xx,yy,zz,xy,yz,xz")->expected(6)->delimiter(',');
-    if (with_from) app.add_option("--metric-from", from, "prior solution (.xdmf/.h5/.msh) for the error estimator");
+    app.add_option("--metric-const", constant, "constant metric M3D: xx,yy,zz,xy,yz,xz")
+        ->expected(6)
+        ->delimiter(',');
+    if (with_from)
+      app.add_option("--metric-from", from, "prior solution (.xdmf/.h5/.msh) for the error estimator");
     app.add_option("--field", fields, "solution field(s) the metric is built from (intersected)");
     app.add_option("--complexity", complexity, "target complexity N (about the number of quads)");
     app.add_option("--p", p, "Lp norm of the error: 1, 2 or inf");
@@ -65,7 +68,8 @@ struct MetricArgs {
       m.h = iso;
     } else if (!constant.empty()) {
       m.kind = MetricSpec::Kind::Constant;
-      for (int i = 0; i < 6; ++i) m.voigt[static_cast<std::size_t>(i)] = constant[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 6; ++i)
+        m.voigt[static_cast<std::size_t>(i)] = constant[static_cast<std::size_t>(i)];
     } else if (!from.empty()) {
       m.kind = MetricSpec::Kind::FromSolution;
       m.solution = from;
@@ -96,14 +100,15 @@ int run(const std::vector<std::string>& args, MPI_Comm comm) {
 
 int run(int argc, char** argv, MPI_Comm comm) {
   const bool root = mpi_rank(comm) == 0;
-  CLI::App app{"aniquad: full-quad anisotropic surface meshes for finite element solvers.\n"
-               "Examples:\n"
-               "  aniquad mesh --case plate --picture -o plate.h5\n"
-               "  aniquad mesh --case cylinder --param c=0.35 --level -o cyl.h5\n"
-               "  aniquad mesh part.step --metric-iso 0.5 -o part.h5\n"
-               "  aniquad adapt prior.xdmf --field u --complexity 2000 -o adapted.h5\n"
-               "  mpirun -np 2 aniquad mesh --case nozzle -o nozzle.h5",
-               "aniquad"};
+  CLI::App app{
+      "aniquad: full-quad anisotropic surface meshes for finite element solvers.\n"
+      "Examples:\n"
+      "  aniquad mesh --case plate --picture -o plate.h5\n"
+      "  aniquad mesh --case cylinder --param c=0.35 --level -o cyl.h5\n"
+      "  aniquad mesh part.step --metric-iso 0.5 -o part.h5\n"
+      "  aniquad adapt prior.xdmf --field u --complexity 2000 -o adapted.h5\n"
+      "  mpirun -np 2 aniquad mesh --case nozzle -o nozzle.h5",
+      "aniquad"};
   app.set_version_flag("--version", version_string());
   app.require_subcommand(1);
   CommonArgs common;
@@ -115,15 +120,18 @@ int run(int argc, char** argv, MPI_Comm comm) {
   std::string geometry, stage = "quads";
   std::vector<std::string> params;
   MetricArgs metric;
-  auto* mesh = app.add_subcommand("mesh", "geometry -> background triangles -> quads -> OUT.h5 + OUT.xdmf + report");
-  mesh->footer("Examples:\n  aniquad mesh --case plate --picture -o plate.h5\n"
-                 "  aniquad mesh --case wing --stage background -o wing_tri.msh\n"
-                 "  aniquad mesh model.brep --metric-const 100,400,1,0,0,0 -o model.h5");
+  auto* mesh =
+      app.add_subcommand("mesh", "geometry -> background triangles -> quads -> OUT.h5 + OUT.xdmf + report");
+  mesh->footer(
+      "Examples:\n  aniquad mesh --case plate --picture -o plate.h5\n"
+      "  aniquad mesh --case wing --stage background -o wing_tri.msh\n"
+      "  aniquad mesh model.brep --metric-const 100,400,1,0,0,0 -o model.h5");
   mesh->add_option("geometry", geometry, "geometry file (.step/.stp/.brep/.iges/.igs/.geo)");
   mesh->add_option("--case", job.case_name, "built-in case: cylinder, nozzle, plate, wing");
   mesh->add_option("--param", params, "case parameter NAME=VALUE (repeatable)");
   metric.add_to(*mesh, true);
-  mesh->add_option("--stage", stage, "stop after: background | quads")->check(CLI::IsMember({"background", "quads"}));
+  mesh->add_option("--stage", stage, "stop after: background | quads")
+      ->check(CLI::IsMember({"background", "quads"}));
   bool level = false;
   mesh->add_flag("--level", level, "base segments by the level criterion (a boundary layer of quads first)");
   mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
@@ -132,9 +140,11 @@ int run(int argc, char** argv, MPI_Comm comm) {
   // ---- convert ----
   ConvertArgs conv;
   MetricArgs conv_metric;
-  auto* convert = app.add_subcommand("convert", "convert a given background triangulation into quads, patch by patch");
-  convert->footer("Examples:\n  aniquad convert tri.msh --case plate -o quads.h5\n"
-                    "  aniquad convert tri.h5 --metric-iso 0.05 -o quads.h5");
+  auto* convert =
+      app.add_subcommand("convert", "convert a given background triangulation into quads, patch by patch");
+  convert->footer(
+      "Examples:\n  aniquad convert tri.msh --case plate -o quads.h5\n"
+      "  aniquad convert tri.h5 --metric-iso 0.05 -o quads.h5");
   convert->add_option("triangles", conv.input, "triangles (.msh, or .h5 written by aniquad)")->required();
   convert->add_option("--case", conv.case_name, "use this built-in case's metric");
   convert->add_option("--param", conv.params, "case parameter NAME=VALUE");
@@ -146,11 +156,13 @@ int run(int argc, char** argv, MPI_Comm comm) {
   // ---- adapt ----
   AdaptArgs ad;
   MetricArgs ad_metric;
-  auto* adapt = app.add_subcommand("adapt", "one step of the adaptive loop: prior solution -> metric -> quads, fields transferred");
+  auto* adapt = app.add_subcommand(
+      "adapt", "one step of the adaptive loop: prior solution -> metric -> quads, fields transferred");
   adapt->footer("Example:\n  aniquad adapt prior.xdmf --field u --complexity 2000 -o next.h5");
   adapt->add_option("prior", ad.prior, "prior solution (.xdmf/.h5/.msh)")->required();
   ad_metric.add_to(*adapt, false);
-  adapt->add_option("--geometry", ad.geometry, "geometry file (default: the prior mesh's own boundary, planar)");
+  adapt->add_option("--geometry", ad.geometry,
+                    "geometry file (default: the prior mesh's own boundary, planar)");
   adapt->add_flag("--level", ad.level, "level criterion for base segments");
   adapt->add_option("-o,--output", ad.output, "output OUT.h5")->required();
   adapt->add_flag("--picture", ad.picture, "also OUT.png");
@@ -164,12 +176,15 @@ int run(int argc, char** argv, MPI_Comm comm) {
 
   // ---- bench ----
   BenchArgs ba;
-  auto* bench = app.add_subcommand("bench", "benchmark table: cases, stages, quality, Gmsh's recombination on the same triangles");
+  auto* bench = app.add_subcommand(
+      "bench", "benchmark table: cases, stages, quality, Gmsh's recombination on the same triangles");
   bench->footer("Examples:\n  aniquad bench\n  aniquad bench --sweep 12 --case cylinder");
   bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
   bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
   bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
-  bench->add_flag("--mpi", ba.mpi, "only the MPI speedup model (4x4 squares) at P = 1 and P = size (mpirun -np 2 aniquad bench --mpi)");
+  bench->add_flag(
+      "--mpi", ba.mpi,
+      "only the MPI speedup model (4x4 squares) at P = 1 and P = size (mpirun -np 2 aniquad bench --mpi)");
 
   try {
     try {

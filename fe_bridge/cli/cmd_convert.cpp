@@ -29,7 +29,8 @@ std::string stem(const std::string& out) {
 FeMesh read_triangles(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".msh") return read_prior_solution(path).mesh;
-  if (ext != ".h5") throw std::invalid_argument(path + ": unknown triangle format '" + ext + "' (expected .msh or .h5)");
+  if (ext != ".h5")
+    throw std::invalid_argument(path + ": unknown triangle format '" + ext + "' (expected .msh or .h5)");
   const OutputMesh m = io::read_h5_mesh(path);
   if (m.triangles.empty()) throw std::invalid_argument(path + ": no triangles in /Background");
   FeMesh fe;
@@ -44,12 +45,14 @@ FeMesh read_triangles(const std::string& path) {
 }  // namespace
 
 int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_Comm comm) {
-  if (mpi_size(comm) > 1) throw std::invalid_argument("convert runs on one rank (use `aniquad mesh` under MPI)");
+  if (mpi_size(comm) > 1)
+    throw std::invalid_argument("convert runs on one rank (use `aniquad mesh` under MPI)");
   GmshSession session;
   MetricFieldPtr metric;
   if (args.metric.kind == MetricSpec::Kind::Case) {
     if (args.case_name.empty())
-      throw std::invalid_argument("convert needs a metric: --case NAME, --metric-iso, --metric-const or --metric-from");
+      throw std::invalid_argument(
+          "convert needs a metric: --case NAME, --metric-iso, --metric-const or --metric-from");
     metric = make_case(args.case_name, args.case_params).metric;
   } else {
     metric = make_metric(args.metric);
@@ -81,7 +84,8 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   MetricSpec spec = args.metric;
   spec.kind = MetricSpec::Kind::FromSolution;
   spec.solution = args.prior;
-  if (spec.fields.empty()) throw std::invalid_argument(args.prior + ": give --field NAME (the field the metric follows)");
+  if (spec.fields.empty())
+    throw std::invalid_argument(args.prior + ": give --field NAME (the field the metric follows)");
   std::vector<NodalField> chosen;
   for (const std::string& f : spec.fields) chosen.push_back(prior.field(f));
   ModelAndMetric mm;

@@ -23,9 +23,9 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
     j["message"] = report.message;
     j["ranks"] = report.n_ranks;
     j["quality"] = io::quality_json(pq);
-    j["seconds"] = {{"model", report.seconds_model},     {"curves", report.seconds_curves},
+    j["seconds"] = {{"model", report.seconds_model},           {"curves", report.seconds_curves},
                     {"background", report.seconds_background}, {"quads", report.seconds_quads},
-                    {"write", report.seconds_write},     {"total", report.seconds_total}};
+                    {"write", report.seconds_write},           {"total", report.seconds_total}};
     j["parity_added"] = report.parity_added;
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
@@ -34,7 +34,8 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
   if (common.quiet) return;
   std::cout << io::quality_table(pq);
   std::cout << fmt::format(
-      "seconds: model {:.2f}, curves+parity {:.2f}, background {:.2f}, quads {:.2f}, write {:.2f}, total {:.2f} "
+      "seconds: model {:.2f}, curves+parity {:.2f}, background {:.2f}, quads {:.2f}, write {:.2f}, total "
+      "{:.2f} "
       "({} rank{})\n",
       report.seconds_model, report.seconds_curves, report.seconds_background, report.seconds_quads,
       report.seconds_write, report.seconds_total, report.n_ranks, report.n_ranks > 1 ? "s" : "");

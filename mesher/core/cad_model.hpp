@@ -33,9 +33,9 @@ struct PointInfo {
 struct CurveInfo {
   int tag = -1;
   std::shared_ptr<const CurveGeometry> geom;
-  int start_point = -1;  ///< point tag at t_min (-1 for a closed curve without a point)
-  int end_point = -1;    ///< point tag at t_max
-  std::vector<int> patches;  ///< surfaces using the curve, ascending tags
+  int start_point = -1;        ///< point tag at t_min (-1 for a closed curve without a point)
+  int end_point = -1;          ///< point tag at t_max
+  std::vector<int> patches;    ///< surfaces using the curve, ascending tags
   bool is_degenerate = false;  ///< collapses to a point in 3D (cone apex, sphere pole)
 };
 

@@ -12,10 +12,10 @@ namespace aniquad {
 enum class CellType : std::uint8_t { Triangle = 3, Quad = 4 };
 
 struct FeMesh {
-  std::vector<Vec3> nodes;              ///< coordinates (z = 0 for planar meshes)
-  std::vector<std::int64_t> cell_nodes; ///< connectivity, concatenated, CCW
+  std::vector<Vec3> nodes;                    ///< coordinates (z = 0 for planar meshes)
+  std::vector<std::int64_t> cell_nodes;       ///< connectivity, concatenated, CCW
   std::vector<std::int64_t> cell_offsets{0};  ///< cell i is [offsets[i], offsets[i+1])
-  std::vector<int> cell_tags;           ///< optional, per cell (patch tag); empty if none
+  std::vector<int> cell_tags;                 ///< optional, per cell (patch tag); empty if none
 
   [[nodiscard]] std::size_t n_nodes() const { return nodes.size(); }
   [[nodiscard]] std::size_t n_cells() const { return cell_offsets.size() - 1; }

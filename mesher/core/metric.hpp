@@ -34,7 +34,7 @@ struct Eig3 {
 [[nodiscard]] Mat2 sqrt(const Mat2& M);      ///< M^(1/2)  (eq. 7)
 [[nodiscard]] Mat2 inv_sqrt(const Mat2& M);  ///< M^(-1/2) (eq. 8b)
 [[nodiscard]] Mat2 log(const Mat2& M);
-[[nodiscard]] Mat2 exp(const Mat2& S);       ///< S symmetric
+[[nodiscard]] Mat2 exp(const Mat2& S);  ///< S symmetric
 [[nodiscard]] Mat3 sqrt(const Mat3& M);
 [[nodiscard]] Mat3 inv_sqrt(const Mat3& M);
 [[nodiscard]] Mat3 log(const Mat3& M);

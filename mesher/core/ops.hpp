@@ -13,19 +13,19 @@ namespace aniquad {
 
 enum class OpStatus : std::uint8_t {
   Ok,
-  Deleted,          ///< a handle refers to a deleted entity
-  BoundaryEdge,     ///< the edge lies on the patch boundary
-  BoundaryNode,     ///< the node lies on the patch boundary (or on a curve / CAD vertex)
-  NotTriangles,     ///< a face involved is not a triangle
-  NotConvex,        ///< swap: the two triangles do not form a strictly convex quad (eq. of §2.2 (1))
-  WouldInvert,      ///< the result would have a face with non-positive (u,v) area / fold
-  LinkCondition,    ///< collapse: the end nodes share more neighbours than the two opposite ones
-  EdgeExists,       ///< swap / recovery: the new edge is already in the mesh
-  WrongValence,     ///< node deletion: the node is not surrounded by 3 or 4 triangles
-  NotFound,         ///< the edges asked for do not exist or do not form a closed loop
-  Locked,           ///< recovery: a crossed edge is locked by the caller
-  NoProgress,       ///< recovery: the swap sequence did not converge
-  NotSimple,        ///< merge: the loop does not enclose a simply connected set of triangles
+  Deleted,        ///< a handle refers to a deleted entity
+  BoundaryEdge,   ///< the edge lies on the patch boundary
+  BoundaryNode,   ///< the node lies on the patch boundary (or on a curve / CAD vertex)
+  NotTriangles,   ///< a face involved is not a triangle
+  NotConvex,      ///< swap: the two triangles do not form a strictly convex quad (eq. of §2.2 (1))
+  WouldInvert,    ///< the result would have a face with non-positive (u,v) area / fold
+  LinkCondition,  ///< collapse: the end nodes share more neighbours than the two opposite ones
+  EdgeExists,     ///< swap / recovery: the new edge is already in the mesh
+  WrongValence,   ///< node deletion: the node is not surrounded by 3 or 4 triangles
+  NotFound,       ///< the edges asked for do not exist or do not form a closed loop
+  Locked,         ///< recovery: a crossed edge is locked by the caller
+  NoProgress,     ///< recovery: the swap sequence did not converge
+  NotSimple,      ///< merge: the loop does not enclose a simply connected set of triangles
 };
 
 [[nodiscard]] const char* to_string(OpStatus s);
@@ -71,8 +71,7 @@ struct RecoverResult {
   EdgeH edge;
   int n_swaps = 0;
 };
-RecoverResult recover_edge(Mesh& m, NodeH a, NodeH b,
-                           const std::function<bool(EdgeH)>& is_locked = {});
+RecoverResult recover_edge(Mesh& m, NodeH a, NodeH b, const std::function<bool(EdgeH)>& is_locked = {});
 
 /// Merging (Fig. 7d): the four half-edges n0→n1→n2→n3→n0 (all existing, CCW around the
 /// region on their left) enclose only triangles; they are replaced by the quad (n0,n1,n2,n3)

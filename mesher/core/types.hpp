@@ -31,5 +31,7 @@ using FaceH = Handle<struct FaceTag>;
 
 template <class Tag>
 struct std::hash<aniquad::Handle<Tag>> {
-  std::size_t operator()(const aniquad::Handle<Tag>& h) const noexcept { return std::hash<std::int32_t>{}(h.idx); }
+  std::size_t operator()(const aniquad::Handle<Tag>& h) const noexcept {
+    return std::hash<std::int32_t>{}(h.idx);
+  }
 };
