@@ -15,21 +15,6 @@ namespace {
 
 double layer(double x, double y) { return std::tanh((x + y - 1.0) / 0.05); }
 
-OutputMesh grid_with_field(int n, double (*f)(double, double)) {
-  const FeMesh g = fe::quad_grid(n, n);
-  OutputMesh m;
-  m.nodes = g.nodes;
-  for (std::size_t c = 0; c < g.n_cells(); ++c) {
-    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
-    m.quads.push_back({v[0], v[1], v[2], v[3]});
-    m.quad_patch.push_back(1);
-  }
-  NodalField u{"u", 1, {}};
-  for (const Vec3& p : g.nodes) u.values.push_back(f(p.x(), p.y()));
-  m.node_fields.push_back(u);
-  return m;
-}
-
 TEST(CliAdapt, LayerIsRefinedAndFieldTransferred) {
   const auto dir = test_dir();
   io::write_h5(grid_with_field(40, layer), (dir / "prior.h5").string());

@@ -30,21 +30,6 @@ void expect_bad_input(const std::string& args, const std::vector<std::string>& n
   EXPECT_EQ(outputs_in(dir, inputs), std::vector<std::string>{});
 }
 
-OutputMesh grid_solution(int n, double (*f)(double, double)) {
-  const FeMesh g = fe::quad_grid(n, n);
-  OutputMesh m;
-  m.nodes = g.nodes;
-  for (std::size_t c = 0; c < g.n_cells(); ++c) {
-    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
-    m.quads.push_back({v[0], v[1], v[2], v[3]});
-    m.quad_patch.push_back(1);
-  }
-  NodalField u{"u", 1, {}};
-  for (const Vec3& p : g.nodes) u.values.push_back(f(p.x(), p.y()));
-  m.node_fields.push_back(u);
-  return m;
-}
-
 TEST(CliHelp, HelpAndVersionExitZero) {
   const auto dir = test_dir();
   for (const std::string args : {"--help", "--version", "mesh --help", "convert --help", "adapt --help",
@@ -87,7 +72,7 @@ TEST(CliErrors, NonSpdConstantMetric) {
 
 TEST(CliErrors, NanFieldInPriorSolution) {
   const auto dir = test_dir();
-  const OutputMesh m = grid_solution(8, [](double x, double y) { return x + y; });
+  const OutputMesh m = grid_with_field(8, [](double x, double y) { return x + y; });
   // io::write_h5 refuses NaN itself, so the NaN is put in afterwards with h5py, as another
   // program's file would have it.
   io::write_h5(m, (dir / "prior.h5").string());
@@ -100,7 +85,7 @@ TEST(CliErrors, NanFieldInPriorSolution) {
 
 TEST(CliErrors, FieldThatDoesNotExist) {
   const auto dir = test_dir();
-  io::write_h5(grid_solution(8, [](double x, double y) { return x * y; }), (dir / "prior.h5").string());
+  io::write_h5(grid_with_field(8, [](double x, double y) { return x * y; }), (dir / "prior.h5").string());
   expect_bad_input("adapt prior.h5 --field pressure --complexity 100 -o next.h5", {"pressure"},
                    {"prior.h5", "prior.xdmf"}, dir);
 }

@@ -11,6 +11,8 @@
 #include <mpi.h>
 
 #include "fe_bridge/cli/cli.hpp"
+#include "fe_bridge/solver/grid.hpp"
+#include "mesher/core/output_mesh.hpp"
 
 namespace aniquad::test {
 
@@ -80,6 +82,23 @@ inline CliResult run_in_process(const std::vector<std::string>& args, const std:
   r.err = ::testing::internal::GetCapturedStderr();
   std::filesystem::current_path(here);
   return r;
+}
+
+/// A uniform n × n quad grid of [0,1]² with the nodal field u = f(x, y), as an aniquad output
+/// (a prior solution for the adapt command).
+inline OutputMesh grid_with_field(int n, double (*f)(double, double)) {
+  const FeMesh g = fe::quad_grid(n, n);
+  OutputMesh m;
+  m.nodes = g.nodes;
+  for (std::size_t c = 0; c < g.n_cells(); ++c) {
+    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
+    m.quads.push_back({v[0], v[1], v[2], v[3]});
+    m.quad_patch.push_back(1);
+  }
+  NodalField u{"u", 1, {}};
+  for (const Vec3& p : g.nodes) u.values.push_back(f(p.x(), p.y()));
+  m.node_fields.push_back(u);
+  return m;
 }
 
 }  // namespace aniquad::test
