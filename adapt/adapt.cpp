@@ -18,9 +18,10 @@ AdaptResult build_metric(const FeMesh& mesh, std::span<const NodalField> fields,
   for (const NodalField& f : fields)
     for (int c = 0; c < f.n_components; ++c) {
       check_field(mesh, f, c);
-      const MetricResult one = opt.estimator == Estimator::Hessian
-                                   ? lp_metric(mesh, g, recover_hessian(mesh, g, f, c, opt.hessian), opt.metric)
-                                   : zz_indicator(mesh, g, f, c, opt.metric, opt.hessian).metric;
+      const MetricResult one =
+          opt.estimator == Estimator::Hessian
+              ? lp_metric(mesh, g, recover_hessian(mesh, g, f, c, opt.hessian), opt.metric)
+              : zz_indicator(mesh, g, f, c, opt.metric, opt.hessian).metric;
       for (const std::string& w : one.warnings)
         r.warnings.push_back("field '" + f.name + "' component " + std::to_string(c) + ": " + w);
       M = n_metrics++ == 0 ? one.M : intersect(M, one.M);

@@ -45,12 +45,12 @@ struct AdaptOptions {
 };
 
 struct AdaptResult {
-  std::vector<Mat3> M;                    ///< per prior-mesh node
+  std::vector<Mat3> M;                       ///< per prior-mesh node
   double complexity_before_gradation = 0.0;  ///< = N unless bounds made it unreachable
-  double complexity = 0.0;                ///< after gradation (grows with 1/β)
+  double complexity = 0.0;                   ///< after gradation (grows with 1/β)
   GradationResult gradation;
-  std::vector<std::string> warnings;      ///< prefixed by the field name and component
-  MetricFieldPtr field;                   ///< a MeshMetricField over a copy of the mesh
+  std::vector<std::string> warnings;  ///< prefixed by the field name and component
+  MetricFieldPtr field;               ///< a MeshMetricField over a copy of the mesh
 };
 
 /// Builds the metric of all components of all `fields` on `mesh` (their intersection,

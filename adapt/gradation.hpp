@@ -20,8 +20,8 @@ struct GradationOptions {
 };
 
 struct GradationResult {
-  int sweeps = 0;       ///< sweeps over the edges done
-  int n_updates = 0;    ///< metric updates (intersections) made
+  int sweeps = 0;     ///< sweeps over the edges done
+  int n_updates = 0;  ///< metric updates (intersections) made
   bool converged = false;
 };
 
@@ -35,7 +35,7 @@ GradationResult gradate(const FeMesh& mesh, const MeshGraph& graph, std::vector<
 
 /// The gradation ratio of the directed edge p→q: the smallest μ with M_q ⪰ μ η² M_p
 /// (μ ≥ 1 − tol after gradate). For tests and reports.
-[[nodiscard]] double gradation_ratio(const Vec3& xp, const Vec3& xq, const Mat3& Mp,
-                                     const Mat3& Mq, double beta);
+[[nodiscard]] double gradation_ratio(const Vec3& xp, const Vec3& xq, const Mat3& Mp, const Mat3& Mq,
+                                     double beta);
 
 }  // namespace aniquad::adapt

@@ -13,8 +13,8 @@ namespace {
 using MatX = Eigen::MatrixXd;
 
 struct PatchFit {
-  MatX coef;          ///< polynomial coefficients (rows) × right-hand sides (columns)
-  Mat2 A;             ///< whitening map w = A ξ from tangent coordinates
+  MatX coef;  ///< polynomial coefficients (rows) × right-hand sides (columns)
+  Mat2 A;     ///< whitening map w = A ξ from tangent coordinates
   double rcond = 0.0;
   bool ok = false;
 };
@@ -23,8 +23,7 @@ struct PatchFit {
 // principal axes of the patch and scaling each by its extent makes the conditioning
 // independent of the size and the stretching of the prior cells (adapted meshes are
 // anisotropic), while an affine change of variables keeps quadratics quadratic.
-PatchFit fit(const std::vector<Vec2>& xi, const MatX& rhs, int degree, int min_points,
-             double min_rcond) {
+PatchFit fit(const std::vector<Vec2>& xi, const MatX& rhs, int degree, int min_points, double min_rcond) {
   PatchFit f;
   const auto n = static_cast<Eigen::Index>(xi.size());
   const Eigen::Index m = degree == 1 ? 3 : 6;
@@ -34,8 +33,7 @@ PatchFit fit(const std::vector<Vec2>& xi, const MatX& rhs, int degree, int min_p
   Eigen::SelfAdjointEigenSolver<Mat2> es(C / static_cast<double>(n));
   const Vec2 s2 = es.eigenvalues();
   if (!(s2[0] > 1e-24 * s2[1]) || !(s2[1] > 0.0)) return f;
-  f.A = Vec2(1.0 / std::sqrt(s2[0]), 1.0 / std::sqrt(s2[1])).asDiagonal() *
-        es.eigenvectors().transpose();
+  f.A = Vec2(1.0 / std::sqrt(s2[0]), 1.0 / std::sqrt(s2[1])).asDiagonal() * es.eigenvectors().transpose();
   MatX V(n, m);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec2 w = f.A * xi[static_cast<std::size_t>(i)];
@@ -53,8 +51,8 @@ PatchFit fit(const std::vector<Vec2>& xi, const MatX& rhs, int degree, int min_p
 // Enlarges the patch ring by ring until the fit is well posed; past max_rings, accepts the
 // largest patch if it is at least numerically full rank.
 template <class Sampler>
-PatchFit fit_growing(const MeshGraph& g, int node, int degree, int min_points,
-                     const HessianOptions& opt, Sampler&& sample) {
+PatchFit fit_growing(const MeshGraph& g, int node, int degree, int min_points, const HessianOptions& opt,
+                     Sampler&& sample) {
   const int r0 = 1 + (g.is_boundary[static_cast<std::size_t>(node)] ? opt.boundary_extra_rings : 0);
   PatchFit last;
   std::size_t n_last = 0;
@@ -69,9 +67,8 @@ PatchFit fit_growing(const MeshGraph& g, int node, int degree, int min_points,
   }
   if (last.rcond > 1e-10) return last;
   throw AdaptError("node " + std::to_string(node) + ": no well-posed " +
-                   (degree == 2 ? std::string("quadratic") : std::string("linear")) +
-                   " patch within " + std::to_string(opt.max_rings) + " rings (" +
-                   std::to_string(n_last) + " points)");
+                   (degree == 2 ? std::string("quadratic") : std::string("linear")) + " patch within " +
+                   std::to_string(opt.max_rings) + " rings (" + std::to_string(n_last) + " points)");
 }
 
 std::vector<double> component_values(const FeMesh& m, const NodalField& f, int comp) {
@@ -104,8 +101,8 @@ std::vector<Vec3> gradients_of(const FeMesh& m, const std::vector<double>& u) {
 }
 
 // u ≈ a + bξ + cη + dξ² + eξη + fη² over the node patch of node i (whitened coordinates).
-PatchFit nodal_quadratic(const FeMesh& m, const MeshGraph& g, const std::vector<double>& u,
-                         std::size_t i, const HessianOptions& opt) {
+PatchFit nodal_quadratic(const FeMesh& m, const MeshGraph& g, const std::vector<double>& u, std::size_t i,
+                         const HessianOptions& opt) {
   const auto T = g.frame[i].T();
   auto sample = [&](int rings, std::vector<Vec2>& xi, MatX& rhs) {
     const std::vector<int> nodes = node_patch(m, g, static_cast<int>(i), rings);
@@ -157,8 +154,8 @@ std::vector<Mat3> quadratic_fit(const FeMesh& m, const MeshGraph& g, const std::
     PatchFit f = nodal_quadratic(m, g, u, i, opt);
     // Quadratic coefficients at round-off level of the data are noise (a linear field must
     // give H = 0, not an arbitrary anisotropic tensor once normalised by lp_metric).
-    const double noise = 1e2 * std::numeric_limits<double>::epsilon() / f.rcond *
-                         f.coef.col(0).head<3>().cwiseAbs().sum();
+    const double noise =
+        1e2 * std::numeric_limits<double>::epsilon() / f.rcond * f.coef.col(0).head<3>().cwiseAbs().sum();
     if (f.coef.col(0).tail<3>().cwiseAbs().maxCoeff() <= noise) f.coef.col(0).tail<3>().setZero();
     Mat2 Hw;
     Hw << 2.0 * f.coef(3, 0), f.coef(4, 0), f.coef(4, 0), 2.0 * f.coef(5, 0);
@@ -169,8 +166,7 @@ std::vector<Mat3> quadratic_fit(const FeMesh& m, const MeshGraph& g, const std::
   return H;
 }
 
-std::vector<Mat3> gradient_recovery_hessian(const FeMesh& m, const MeshGraph& g,
-                                            const std::vector<double>& u,
+std::vector<Mat3> gradient_recovery_hessian(const FeMesh& m, const MeshGraph& g, const std::vector<double>& u,
                                             const HessianOptions& opt) {
   const std::vector<Vec3> grad = spr_gradient(m, g, u, opt);
   std::vector<Mat3> H(m.n_nodes(), Mat3::Zero());
@@ -190,9 +186,8 @@ std::vector<Mat3> gradient_recovery_hessian(const FeMesh& m, const MeshGraph& g,
 
 }  // namespace
 
-std::vector<Mat3> recover_hessian(const FeMesh& mesh, const MeshGraph& graph,
-                                  const NodalField& field, int component,
-                                  const HessianOptions& opt) {
+std::vector<Mat3> recover_hessian(const FeMesh& mesh, const MeshGraph& graph, const NodalField& field,
+                                  int component, const HessianOptions& opt) {
   const std::vector<double> u = component_values(mesh, field, component);
   if (opt.method == HessianMethod::QuadraticFit) return quadratic_fit(mesh, graph, u, opt);
   return gradient_recovery_hessian(mesh, graph, u, opt);
@@ -203,9 +198,8 @@ std::vector<Mat3> recover_hessian(const FeMesh& mesh, const NodalField& field, i
   return recover_hessian(mesh, build_graph(mesh), field, component, opt);
 }
 
-std::vector<Vec3> recover_gradient(const FeMesh& mesh, const MeshGraph& graph,
-                                   const NodalField& field, int component,
-                                   const HessianOptions& opt) {
+std::vector<Vec3> recover_gradient(const FeMesh& mesh, const MeshGraph& graph, const NodalField& field,
+                                   int component, const HessianOptions& opt) {
   return spr_gradient(mesh, graph, component_values(mesh, field, component), opt);
 }
 

@@ -39,8 +39,8 @@ struct HessianOptions {
 /// Throws AdaptError on an invalid mesh or field (see build_graph, check_field) or when no
 /// well-posed patch exists within max_rings (e.g. a mesh of fewer than 6 nodes).
 /// O(n_nodes · patch²).
-[[nodiscard]] std::vector<Mat3> recover_hessian(const FeMesh& mesh, const NodalField& field,
-                                                int component, const HessianOptions& opt = {});
+[[nodiscard]] std::vector<Mat3> recover_hessian(const FeMesh& mesh, const NodalField& field, int component,
+                                                const HessianOptions& opt = {});
 [[nodiscard]] std::vector<Mat3> recover_hessian(const FeMesh& mesh, const MeshGraph& graph,
                                                 const NodalField& field, int component,
                                                 const HessianOptions& opt = {});
@@ -48,8 +48,8 @@ struct HessianOptions {
 /// The ZZ / SPR recovered gradient at every node: the cell gradients of the interpolant,
 /// sampled at the cell centroids (superconvergent for Q1 on parallelograms), fitted by a
 /// linear polynomial over the node's cell patch and evaluated at the node. Tangential.
-[[nodiscard]] std::vector<Vec3> recover_gradient(const FeMesh& mesh, const NodalField& field,
-                                                 int component, const HessianOptions& opt = {});
+[[nodiscard]] std::vector<Vec3> recover_gradient(const FeMesh& mesh, const NodalField& field, int component,
+                                                 const HessianOptions& opt = {});
 [[nodiscard]] std::vector<Vec3> recover_gradient(const FeMesh& mesh, const MeshGraph& graph,
                                                  const NodalField& field, int component,
                                                  const HessianOptions& opt = {});
@@ -57,7 +57,6 @@ struct HessianOptions {
 /// Gradient of the interpolant (P1 on triangles, Q1 at the centroid of quads), per cell,
 /// in the cell's plane. The "raw" gradient the ZZ estimator compares against.
 /// Precondition: a valid mesh (build_graph does not throw); checks the field only.
-[[nodiscard]] std::vector<Vec3> cell_gradients(const FeMesh& mesh, const NodalField& field,
-                                               int component);
+[[nodiscard]] std::vector<Vec3> cell_gradients(const FeMesh& mesh, const NodalField& field, int component);
 
 }  // namespace aniquad::adapt

@@ -17,13 +17,15 @@ std::string fmt_double(double v) {
   return os.str();
 }
 
-int node_at(const FeMesh& m, std::size_t c, int k) { return cell_node(m, c, k); }
+int node_at(const FeMesh& m, std::size_t c, int k) {
+  return cell_node(m, c, k);
+}
 
 void check_cells(const FeMesh& m) {
   if (m.cell_offsets.empty() || m.cell_offsets.front() != 0 ||
       m.cell_offsets.back() != static_cast<std::int64_t>(m.cell_nodes.size()))
-    throw AdaptError("mesh: cell_offsets do not match cell_nodes (" +
-                     std::to_string(m.cell_nodes.size()) + " connectivity entries)");
+    throw AdaptError("mesh: cell_offsets do not match cell_nodes (" + std::to_string(m.cell_nodes.size()) +
+                     " connectivity entries)");
   if (m.n_cells() == 0) throw AdaptError("mesh: has no cells");
   for (std::size_t i = 0; i < m.n_nodes(); ++i)
     if (!m.nodes[i].allFinite())
@@ -36,9 +38,8 @@ void check_cells(const FeMesh& m) {
     for (int k = 0; k < s; ++k) {
       const auto id = m.cell_nodes[static_cast<std::size_t>(m.cell_offsets[c] + k)];
       if (id < 0 || id >= static_cast<std::int64_t>(m.n_nodes()))
-        throw AdaptError("mesh: cell " + std::to_string(c) + " refers to node " +
-                         std::to_string(id) + ", mesh has " + std::to_string(m.n_nodes()) +
-                         " nodes");
+        throw AdaptError("mesh: cell " + std::to_string(c) + " refers to node " + std::to_string(id) +
+                         ", mesh has " + std::to_string(m.n_nodes()) + " nodes");
     }
   }
 }
@@ -94,8 +95,7 @@ MeshGraph build_graph(const FeMesh& m) {
     g.cell_normal[c] = area_vector(m, c);
     const double area = g.cell_normal[c].norm();
     if (!(area > 1e-12 * max_edge2(m, c)))
-      throw AdaptError("mesh: cell " + std::to_string(c) + " is degenerate (area " +
-                       fmt_double(area) + ")");
+      throw AdaptError("mesh: cell " + std::to_string(c) + " is degenerate (area " + fmt_double(area) + ")");
     Vec3 centroid = Vec3::Zero();
     for (int k = 0; k < s; ++k) {
       const int a = node_at(m, c, k);
@@ -111,8 +111,9 @@ MeshGraph build_graph(const FeMesh& m) {
     g.edges.push_back(e);
     g.node2nodes[static_cast<std::size_t>(e.first)].push_back(e.second);
     g.node2nodes[static_cast<std::size_t>(e.second)].push_back(e.first);
-    if (uses == 1) g.is_boundary[static_cast<std::size_t>(e.first)] =
-                       g.is_boundary[static_cast<std::size_t>(e.second)] = true;
+    if (uses == 1)
+      g.is_boundary[static_cast<std::size_t>(e.first)] = g.is_boundary[static_cast<std::size_t>(e.second)] =
+          true;
   }
   g.frame.resize(nn);
   for (std::size_t i = 0; i < nn; ++i) {
@@ -134,8 +135,7 @@ MeshGraph build_graph(const FeMesh& m) {
 
 void check_field(const FeMesh& m, const NodalField& f, int component) {
   const std::string name = "field '" + f.name + "'";
-  if (f.n_components < 1)
-    throw AdaptError(name + " has " + std::to_string(f.n_components) + " components");
+  if (f.n_components < 1) throw AdaptError(name + " has " + std::to_string(f.n_components) + " components");
   const std::size_t want = m.n_nodes() * static_cast<std::size_t>(f.n_components);
   if (f.values.size() != want) {
     std::string msg = name + " has " + std::to_string(f.values.size()) + " values, mesh has " +
@@ -144,8 +144,8 @@ void check_field(const FeMesh& m, const NodalField& f, int component) {
     throw AdaptError(msg);
   }
   if (component < 0 || component >= f.n_components)
-    throw AdaptError(name + " has " + std::to_string(f.n_components) +
-                     " components, asked for component " + std::to_string(component));
+    throw AdaptError(name + " has " + std::to_string(f.n_components) + " components, asked for component " +
+                     std::to_string(component));
   for (std::size_t i = 0; i < m.n_nodes(); ++i)
     if (!std::isfinite(f.at(i, component)))
       throw AdaptError(name + " is not finite at node " + std::to_string(i) + " (" +

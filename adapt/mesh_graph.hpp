@@ -53,10 +53,8 @@ void check_field(const FeMesh& mesh, const NodalField& field, int component);
 [[nodiscard]] Frame frame_from_normal(const Vec3& n);
 
 /// Nodes within `rings` cell-rings of `node` (the node itself included), ascending.
-[[nodiscard]] std::vector<int> node_patch(const FeMesh& mesh, const MeshGraph& g, int node,
-                                          int rings);
+[[nodiscard]] std::vector<int> node_patch(const FeMesh& mesh, const MeshGraph& g, int node, int rings);
 /// Cells touching the node patch of `rings - 1` rings (rings = 1: the cells around the node).
-[[nodiscard]] std::vector<int> cell_patch(const FeMesh& mesh, const MeshGraph& g, int node,
-                                          int rings);
+[[nodiscard]] std::vector<int> cell_patch(const FeMesh& mesh, const MeshGraph& g, int node, int rings);
 
 }  // namespace aniquad::adapt

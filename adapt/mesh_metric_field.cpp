@@ -15,13 +15,17 @@ namespace {
 struct Cloud {
   const std::vector<Vec3>* pts;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<Eigen::Index>(d)]; }
+  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return (*pts)[i][static_cast<Eigen::Index>(d)];
+  }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
-                                                   Cloud, 3, std::size_t>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::size_t>;
 
 // Weights on the edge a→b (cell positions ka, kb) at the point closest to x; its distance.
 double closest_on_edge(const Vec3& x, const Vec3& a, const Vec3& b, double& t) {
@@ -88,7 +92,8 @@ struct MeshMetricField::Impl {
       for (int it = 0; it < 30 && !converged; ++it) {
         const double a = st.x(), b = st.y();
         const Vec2 r = 0.25 * ((1 - a) * (1 - b) * p[0] + (1 + a) * (1 - b) * p[1] +
-                               (1 + a) * (1 + b) * p[2] + (1 - a) * (1 + b) * p[3]) - q;
+                               (1 + a) * (1 + b) * p[2] + (1 - a) * (1 + b) * p[3]) -
+                       q;
         Mat2 J;
         J << 0.25 * ((1 - b) * (p[1] - p[0]) + (1 + b) * (p[2] - p[3])),
             0.25 * ((1 - a) * (p[3] - p[0]) + (1 + a) * (p[2] - p[1]));
@@ -148,7 +153,8 @@ struct MeshMetricField::Impl {
       for (const int c : cells) {
         Location l;
         l.cell = c;
-        if (weights_inside(static_cast<std::size_t>(c), x, l) && better(l, best)) best = l, best.inside = true;
+        if (weights_inside(static_cast<std::size_t>(c), x, l) && better(l, best))
+          best = l, best.inside = true;
       }
       if (best.cell >= 0 || k >= n) {
         if (best.cell >= 0) return best;
@@ -189,7 +195,9 @@ MeshMetricField::MeshMetricField(FeMesh mesh, std::vector<Mat3> metrics, std::st
 
 MeshMetricField::~MeshMetricField() = default;
 
-MeshMetricField::Location MeshMetricField::locate(const Vec3& x) const { return impl_->locate(x); }
+MeshMetricField::Location MeshMetricField::locate(const Vec3& x) const {
+  return impl_->locate(x);
+}
 
 Mat3 MeshMetricField::at(const Vec3& x) const {
   const Location l = impl_->locate(x);
@@ -207,11 +215,15 @@ Mat3 MeshMetricField::at(const Vec3& x) const {
 }
 
 std::string MeshMetricField::describe() const {
-  return "MeshMetricField '" + impl_->name + "': " + std::to_string(impl_->mesh.n_nodes()) +
-         " nodes, " + std::to_string(impl_->mesh.n_cells()) + " cells, log-Euclidean";
+  return "MeshMetricField '" + impl_->name + "': " + std::to_string(impl_->mesh.n_nodes()) + " nodes, " +
+         std::to_string(impl_->mesh.n_cells()) + " cells, log-Euclidean";
 }
 
-const FeMesh& MeshMetricField::mesh() const { return impl_->mesh; }
-const std::vector<Mat3>& MeshMetricField::metrics() const { return impl_->M; }
+const FeMesh& MeshMetricField::mesh() const {
+  return impl_->mesh;
+}
+const std::vector<Mat3>& MeshMetricField::metrics() const {
+  return impl_->M;
+}
 
 }  // namespace aniquad::adapt

@@ -36,7 +36,7 @@ Clip clip(const Vec2& lam, const Bounds& b) {
   Clip c;
   for (int k = 0; k < 2; ++k) {
     c.lam[k] = std::clamp(lam[k], b.lmin, b.lmax);
-    c.hit_max |= lam[k] < b.lmin;   // small eigenvalue ↔ large size
+    c.hit_max |= lam[k] < b.lmin;  // small eigenvalue ↔ large size
     c.hit_min |= lam[k] > b.lmax;
   }
   const int big = c.lam[1] >= c.lam[0] ? 1 : 0;
@@ -47,8 +47,7 @@ Clip clip(const Vec2& lam, const Bounds& b) {
   return c;
 }
 
-double complexity_at(double D, const std::vector<Local>& loc, const std::vector<double>& w,
-                     const Bounds& b) {
+double complexity_at(double D, const std::vector<Local>& loc, const std::vector<double>& w, const Bounds& b) {
   double sum = 0.0;
   for (std::size_t i = 0; i < loc.size(); ++i) sum += w[i] * std::sqrt(clip(D * loc[i].mu, b).lam.prod());
   return sum;
@@ -60,14 +59,13 @@ Bounds resolve_bounds(const FeMesh& mesh, const MetricOptions& opt, MetricResult
   const double diag = (hi - lo).norm();
   r.h_max = opt.h_max > 0.0 ? opt.h_max : std::max(diag, opt.h_min);
   r.h_min = opt.h_min > 0.0 ? opt.h_min : 1e-6 * r.h_max;
-  return {1.0 / (r.h_max * r.h_max), 1.0 / (r.h_min * r.h_min),
-          opt.max_anisotropy * opt.max_anisotropy};
+  return {1.0 / (r.h_max * r.h_max), 1.0 / (r.h_min * r.h_min), opt.max_anisotropy * opt.max_anisotropy};
 }
 
 void check_sizes(const FeMesh& mesh, const std::vector<Mat3>& M, const char* what) {
   if (M.size() != mesh.n_nodes())
-    throw AdaptError(std::string(what) + " has " + std::to_string(M.size()) +
-                     " values, mesh has " + std::to_string(mesh.n_nodes()) + " nodes");
+    throw AdaptError(std::string(what) + " has " + std::to_string(M.size()) + " values, mesh has " +
+                     std::to_string(mesh.n_nodes()) + " nodes");
   for (std::size_t i = 0; i < M.size(); ++i)
     if (!M[i].allFinite())
       throw AdaptError(std::string(what) + " is not finite at node " + std::to_string(i));
@@ -108,8 +106,8 @@ MetricResult normalise(const FeMesh& mesh, const MeshGraph& g, const std::vector
   }
   r.complexity = complexity(mesh, g, r.M);
   if (std::abs(r.complexity - N) > 1e-3 * N)
-    r.warnings.push_back("target complexity " + num(N) + " is not reachable within h_min " +
-                         num(r.h_min) + ", h_max " + num(r.h_max) + ": got " + num(r.complexity));
+    r.warnings.push_back("target complexity " + num(N) + " is not reachable within h_min " + num(r.h_min) +
+                         ", h_max " + num(r.h_max) + ": got " + num(r.complexity));
   return r;
 }
 

@@ -29,14 +29,14 @@ struct MetricOptions {
 };
 
 struct MetricResult {
-  std::vector<Mat3> M;       ///< one SPD metric per node
-  double complexity = 0.0;   ///< ∫ √det M over the prior mesh, tangent plane
-  double scale = 0.0;        ///< the factor D of the normalisation
-  double h_min = 0.0;        ///< bounds actually used (after "automatic")
+  std::vector<Mat3> M;      ///< one SPD metric per node
+  double complexity = 0.0;  ///< ∫ √det M over the prior mesh, tangent plane
+  double scale = 0.0;       ///< the factor D of the normalisation
+  double h_min = 0.0;       ///< bounds actually used (after "automatic")
   double h_max = 0.0;
-  int n_clipped_h_min = 0;   ///< nodes where a size hit h_min
-  int n_clipped_h_max = 0;   ///< nodes where a size hit h_max
-  int n_clipped_aniso = 0;   ///< nodes where the anisotropy was limited
+  int n_clipped_h_min = 0;            ///< nodes where a size hit h_min
+  int n_clipped_h_max = 0;            ///< nodes where a size hit h_max
+  int n_clipped_aniso = 0;            ///< nodes where the anisotropy was limited
   std::vector<std::string> warnings;  ///< e.g. N unreachable within the bounds
 };
 
@@ -52,8 +52,8 @@ void check_options(const MetricOptions& opt);
 /// reached within the bounds the nearest feasible D is used and a warning says so.
 /// Throws AdaptError on invalid options, a mesh/Hessian size mismatch, or non-finite H
 /// (naming the node). O(n_nodes · 60).
-[[nodiscard]] MetricResult lp_metric(const FeMesh& mesh, const MeshGraph& graph,
-                                     const std::vector<Mat3>& H, const MetricOptions& opt);
+[[nodiscard]] MetricResult lp_metric(const FeMesh& mesh, const MeshGraph& graph, const std::vector<Mat3>& H,
+                                     const MetricOptions& opt);
 [[nodiscard]] MetricResult lp_metric(const FeMesh& mesh, const std::vector<Mat3>& H,
                                      const MetricOptions& opt);
 
@@ -61,15 +61,13 @@ void check_options(const MetricOptions& opt);
 /// as lp_metric: what the intersection of several fields' metrics needs afterwards, and
 /// what the ZZ indicator uses. opt.p is not used.
 [[nodiscard]] MetricResult scale_to_complexity(const FeMesh& mesh, const MeshGraph& graph,
-                                               const std::vector<Mat3>& M,
-                                               const MetricOptions& opt);
+                                               const std::vector<Mat3>& M, const MetricOptions& opt);
 
 /// ∫ √det M over the cells of the mesh, M restricted to each node's tangent plane, with
 /// √det M interpolated linearly (triangles) or bilinearly (quads) and integrated exactly
 /// (2×2 Gauss on quads). Throws AdaptError on a size mismatch.
 [[nodiscard]] double complexity(const FeMesh& mesh, const std::vector<Mat3>& M);
-[[nodiscard]] double complexity(const FeMesh& mesh, const MeshGraph& graph,
-                                const std::vector<Mat3>& M);
+[[nodiscard]] double complexity(const FeMesh& mesh, const MeshGraph& graph, const std::vector<Mat3>& M);
 
 /// Per-node intersection (metric::intersect, simultaneous reduction): the result dominates
 /// both. Throws AdaptError if the sizes differ.

@@ -40,8 +40,8 @@ double cell_eta2(const FeMesh& m, const MeshGraph& g, std::size_t c, const std::
 
 }  // namespace
 
-ZzResult zz_indicator(const FeMesh& mesh, const MeshGraph& g, const NodalField& field,
-                      int component, const MetricOptions& opt, const HessianOptions& hopt) {
+ZzResult zz_indicator(const FeMesh& mesh, const MeshGraph& g, const NodalField& field, int component,
+                      const MetricOptions& opt, const HessianOptions& hopt) {
   check_options(opt);
   const std::vector<Vec3> G = recover_gradient(mesh, g, field, component, hopt);
   const std::vector<Vec3> raw = cell_gradients(mesh, field, component);

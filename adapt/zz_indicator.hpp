@@ -20,8 +20,7 @@ struct ZzResult {
 
 /// Throws AdaptError on an invalid mesh, field or options. opt.p and max_anisotropy are
 /// not used (the metric is isotropic). O(n_nodes · patch).
-[[nodiscard]] ZzResult zz_indicator(const FeMesh& mesh, const MeshGraph& graph,
-                                    const NodalField& field, int component,
-                                    const MetricOptions& opt, const HessianOptions& hopt = {});
+[[nodiscard]] ZzResult zz_indicator(const FeMesh& mesh, const MeshGraph& graph, const NodalField& field,
+                                    int component, const MetricOptions& opt, const HessianOptions& hopt = {});
 
 }  // namespace aniquad::adapt

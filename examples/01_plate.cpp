@@ -65,10 +65,11 @@ int main(int argc, char** argv) {
 
   // Step 4: the final mesh (after the post-processing of §3.6), coloured by quality.
   const QualityReport& q = quads.report.quality;
-  std::printf("final (h-value): %zu quads, %zu triangles, metric lengths in [1/sqrt2, sqrt2]: %.1f%%, "
-              "angles in [45,135]: %.1f%%, mean scaled Jacobian %.3f\n",
-              quads.mesh.quads.size(), quads.mesh.triangles.size(), 100 * q.fraction_length_in_sqrt2(),
-              100 * q.fraction_quads_45_135(), q.mean_scaled_jacobian());
+  std::printf(
+      "final (h-value): %zu quads, %zu triangles, metric lengths in [1/sqrt2, sqrt2]: %.1f%%, "
+      "angles in [45,135]: %.1f%%, mean scaled Jacobian %.3f\n",
+      quads.mesh.quads.size(), quads.mesh.triangles.size(), 100 * q.fraction_length_in_sqrt2(),
+      100 * q.fraction_quads_45_135(), q.mean_scaled_jacobian());
   pic.title = "final mesh, h-value base selection";
   io::draw_mesh_quality(quads.mesh, {}, args.out + "/plate_final.png", pic);
 

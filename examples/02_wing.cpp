@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
               100 * q.fraction_length_in_sqrt2(), 100 * q.fraction_length_in_2());
   std::printf("  quads with all angles in [45,135]: %.1f%%, mean / min scaled Jacobian: %.3f / %.3f\n",
               100 * q.fraction_quads_45_135(), q.mean_scaled_jacobian(), q.min_scaled_jacobian());
-  std::printf("  seconds: background %.2f, quads %.2f\n", r.report.seconds_background, r.report.seconds_quads);
+  std::printf("  seconds: background %.2f, quads %.2f\n", r.report.seconds_background,
+              r.report.seconds_quads);
 
   // Step 4: files for the solver and a picture for us.
   io::write_h5(r.mesh, args.out + "/wing.h5");

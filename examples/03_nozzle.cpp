@@ -61,7 +61,9 @@ int main(int argc, char** argv) {
       const std::int64_t b = r.mesh.quads[i][static_cast<std::size_t>((k + 1) % 4)];
       edge_patches[{std::min(a, b), std::max(a, b)}].push_back(r.mesh.quad_patch[i]);
     }
-  auto on_circle = [&](std::int64_t n, double z) { return std::abs(r.mesh.nodes[static_cast<std::size_t>(n)].z() - z) < 1e-9; };
+  auto on_circle = [&](std::int64_t n, double z) {
+    return std::abs(r.mesh.nodes[static_cast<std::size_t>(n)].z() - z) < 1e-9;
+  };
   int shared_edges = 0, bad_edges = 0;
   for (const auto& [e, ps] : edge_patches)
     for (const double z : {30.0, 60.0})
@@ -69,8 +71,10 @@ int main(int argc, char** argv) {
         ++shared_edges;
         if (ps.size() != 2 || ps[0] == ps[1]) ++bad_edges;
       }
-  std::printf("conformity: %zu duplicate nodes, %d edges on the shared circles, %d not shared by two patches -> %s\n",
-              duplicates, shared_edges, bad_edges, duplicates == 0 && bad_edges == 0 && shared_edges > 0 ? "OK" : "FAILED");
+  std::printf(
+      "conformity: %zu duplicate nodes, %d edges on the shared circles, %d not shared by two patches -> %s\n",
+      duplicates, shared_edges, bad_edges,
+      duplicates == 0 && bad_edges == 0 && shared_edges > 0 ? "OK" : "FAILED");
 
   // Step 4: files and an oblique picture of the surface.
   io::write_h5(r.mesh, args.out + "/nozzle.h5");

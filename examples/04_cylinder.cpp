@@ -35,8 +35,9 @@ struct PaperRow {
   double seconds;
 };
 // Table 1 of the paper (the third value of c reads 0.55 in the scan; the sweep is c = 2^(-k/2)).
-constexpr PaperRow kPaper[] = {{1.00, 188, 143, 0.16},   {0.70, 426, 248, 0.34},   {0.50, 816, 469, 0.65},
-                               {0.35, 1684, 867, 1.22},  {0.25, 3380, 1708, 2.53}, {0.18, 6496, 3196, 5.16},
+constexpr PaperRow kPaper[] = {{1.00, 188, 143, 0.16},     {0.70, 426, 248, 0.34},
+                               {0.50, 816, 469, 0.65},     {0.35, 1684, 867, 1.22},
+                               {0.25, 3380, 1708, 2.53},   {0.18, 6496, 3196, 5.16},
                                {0.13, 12354, 6086, 10.16}, {0.10, 20654, 10249, 18.72}};
 
 }  // namespace
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
   {
     const GmshSession gmsh;
     // Step 1: the sweep, in memory.
-    std::printf("%6s | %8s %8s %9s | %8s %8s %9s\n", "c", "NT", "NQ", "seconds", "paper NT", "paper NQ", "paper s");
+    std::printf("%6s | %8s %8s %9s | %8s %8s %9s\n", "c", "NT", "NQ", "seconds", "paper NT", "paper NQ",
+                "paper s");
     const std::size_t rows = args.small ? 2 : std::size(kPaper);
     for (std::size_t i = 0; i < rows; ++i) {
       const PaperRow& p = kPaper[i];
@@ -56,8 +58,8 @@ int main(int argc, char** argv) {
       const QuadMesh r = mesh_quads(cyl.model, *cyl.metric);
       long nt = 0;
       for (const PatchReport& pr : r.report.patches) nt += pr.n_background_triangles;
-      std::printf("%6.2f | %8ld %8zu %9.3f | %8d %8d %9.2f\n", p.c, nt, r.mesh.quads.size(), r.report.seconds_quads,
-                  p.nt, p.nq, p.seconds);
+      std::printf("%6.2f | %8ld %8zu %9.3f | %8d %8d %9.2f\n", p.c, nt, r.mesh.quads.size(),
+                  r.report.seconds_quads, p.nt, p.nq, p.seconds);
       if (r.mesh.quads.empty() || !r.mesh.triangles.empty()) status = 1;
     }
 

@@ -56,13 +56,12 @@ void print_cycles(const AdaptiveLoopResult& r) {
   std::printf("coarse %dx%d grid: %ld nodes, L2 %.3e, H1 %.3e\n\n", r.coarse.n, r.coarse.n, r.coarse.n_nodes,
               r.coarse.l2, r.coarse.h1);
   std::printf("every cycle (transfer L2: the previous solution interpolated on the new nodes, vs u)\n");
-  std::printf("%8s %5s %10s %7s %7s %5s %6s %10s %10s %10s %11s %8s %8s\n", "N", "cycle", "C(graded)", "nodes",
-              "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transfer L2", "mesh s", "solve s");
+  std::printf("%8s %5s %10s %7s %7s %5s %6s %10s %10s %10s %11s %8s %8s\n", "N", "cycle", "C(graded)",
+              "nodes", "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transfer L2", "mesh s", "solve s");
   for (const CycleRecord& c : r.cycles)
     std::printf("%8.0f %5d %10.0f %7ld %7ld %5ld %6ld %10.3e %10.3e %10.3e %11.3e %8.2f %8.2f%s\n", c.target,
-                c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1, c.interp_l2,
-                c.transfer_l2, c.seconds_mesh,
-                c.seconds_solve, c.partial ? "  (partial)" : "");
+                c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1,
+                c.interp_l2, c.transfer_l2, c.seconds_mesh, c.seconds_solve, c.partial ? "  (partial)" : "");
 }
 
 void print_table(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni) {
@@ -74,13 +73,13 @@ void print_table(const std::vector<CycleRecord>& last, const std::vector<Uniform
     const UniformRecord* u = nullptr;  // the grid closest in node count
     for (const UniformRecord& g : uni)
       if (u == nullptr || std::abs(g.n_nodes - a.n_nodes) < std::abs(u->n_nodes - a.n_nodes)) u = &g;
-    std::printf("%8.0f | %7ld %7ld %10.3e %10.3e | %5d %7ld %10.3e %10.3e | %8.1f\n", a.target, a.n_nodes, a.n_quads,
-                a.l2, a.h1, u->n, u->n_nodes, u->l2, u->h1, u->l2 / a.l2);
+    std::printf("%8.0f | %7ld %7ld %10.3e %10.3e | %5d %7ld %10.3e %10.3e | %8.1f\n", a.target, a.n_nodes,
+                a.n_quads, a.l2, a.h1, u->n, u->n_nodes, u->l2, u->h1, u->l2 / a.l2);
   }
 }
 
-void plot(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni, const std::string& path,
-          double delta) {
+void plot(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni,
+          const std::string& path, double delta) {
   io::PlotSeries al{"adapted L2", {}, {}, true, false, 0}, ah{"adapted H1 seminorm", {}, {}, true, false, 2};
   io::PlotSeries ul{"uniform L2", {}, {}, true, false, 1}, uh{"uniform H1 seminorm", {}, {}, true, false, 3};
   for (const CycleRecord& c : last) {
@@ -127,8 +126,8 @@ int main(int argc, char** argv) {
   for (const UniformRecord& u : r.uniform) un.push_back(u.n_nodes), ul.push_back(u.l2), uh.push_back(u.h1);
   const RateFit fa = fit_rates(an, al, ah), fu = fit_rates(un, ul, uh);
   std::printf("\nfitted rates (least squares, log error vs log nodes; optimal Q1: L2 -1, H1 -0.5)\n");
-  std::printf("  adapted: L2 %.2f  H1 %.2f\n  uniform: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate, fu.l2_rate,
-              fu.h1_rate);
+  std::printf("  adapted: L2 %.2f  H1 %.2f\n  uniform: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate,
+              fu.l2_rate, fu.h1_rate);
   const std::string png = args.out + "/convergence.png";
   plot(last, r.uniform, png, opt.delta);
   std::printf("\nplot: %s\n", png.c_str());

@@ -13,8 +13,8 @@
 namespace aniquad::examples {
 
 struct Args {
-  bool small = false;          ///< --small: the CTest smoke size
-  std::string out = "out";     ///< --out DIR: where the files go
+  bool small = false;       ///< --small: the CTest smoke size
+  std::string out = "out";  ///< --out DIR: where the files go
 };
 
 inline Args parse_args(int argc, char** argv) {

@@ -14,7 +14,7 @@ namespace aniquad::io {
 namespace {
 
 struct Frame {
-  double x0, y0, x1, y1;  // plot box in pixels
+  double x0, y0, x1, y1;   // plot box in pixels
   int ex0, ex1, ey0, ey1;  // decade exponents spanned
   [[nodiscard]] double px(double x) const { return x0 + (std::log10(x) - ex0) / (ex1 - ex0) * (x1 - x0); }
   [[nodiscard]] double py(double y) const { return y1 - (std::log10(y) - ey0) / (ey1 - ey0) * (y1 - y0); }
@@ -35,11 +35,12 @@ void check(const std::vector<PlotSeries>& series, const std::string& path) {
   for (const PlotSeries& s : series) {
     if (s.x.empty()) throw IoError(fmt::format("{}: series '{}' has no points", path, s.label));
     if (s.x.size() != s.y.size())
-      throw IoError(fmt::format("{}: series '{}' has {} x and {} y values", path, s.label, s.x.size(), s.y.size()));
+      throw IoError(
+          fmt::format("{}: series '{}' has {} x and {} y values", path, s.label, s.x.size(), s.y.size()));
     for (std::size_t i = 0; i < s.x.size(); ++i)
       if (!(std::isfinite(s.x[i]) && s.x[i] > 0 && std::isfinite(s.y[i]) && s.y[i] > 0))
-        throw IoError(fmt::format("{}: series '{}' point {} is ({}, {}), log axes need finite values > 0", path,
-                                  s.label, i, s.x[i], s.y[i]));
+        throw IoError(fmt::format("{}: series '{}' point {} is ({}, {}), log axes need finite values > 0",
+                                  path, s.label, i, s.x[i], s.y[i]));
   }
 }
 
@@ -114,8 +115,10 @@ void curves(cairo_t* cr, const Frame& f, const std::vector<PlotSeries>& series) 
     const PlotSeries& s = series[i];
     set_style(cr, s, colour_of(s, i));
     for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (k == 0) cairo_move_to(cr, f.px(s.x[k]), f.py(s.y[k]));
-      else cairo_line_to(cr, f.px(s.x[k]), f.py(s.y[k]));
+      if (k == 0)
+        cairo_move_to(cr, f.px(s.x[k]), f.py(s.y[k]));
+      else
+        cairo_line_to(cr, f.px(s.x[k]), f.py(s.y[k]));
     }
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0.0);
@@ -174,7 +177,8 @@ void draw_loglog(const std::vector<PlotSeries>& series, const std::string& path,
   canvas.finish();
 }
 
-PlotSeries slope_line(const std::string& label, double slope, double x0, double y0, double x_lo, double x_hi) {
+PlotSeries slope_line(const std::string& label, double slope, double x0, double y0, double x_lo,
+                      double x_hi) {
   PlotSeries s;
   s.label = label;
   s.markers = false;

@@ -29,7 +29,8 @@ struct LogLogOptions {
 /// lines, and a legend (top right). Writes `<path>.tmp` and renames. Throws IoError on no
 /// series, a series with no points, x/y of different sizes, a value that is not finite and
 /// > 0 (naming the series and the point), a bad extension or a cairo failure.
-void draw_loglog(const std::vector<PlotSeries>& series, const std::string& path, const LogLogOptions& opts = {});
+void draw_loglog(const std::vector<PlotSeries>& series, const std::string& path,
+                 const LogLogOptions& opts = {});
 
 /// A reference line y = y0 · (x / x0)^slope over [x_lo, x_hi], dashed, no markers.
 [[nodiscard]] PlotSeries slope_line(const std::string& label, double slope, double x0, double y0, double x_lo,

@@ -22,18 +22,25 @@ struct QPoint {
 };
 
 std::vector<QPoint> tri_rule(int degree) {
-  if (degree <= 2) return {{1.0 / 6, 1.0 / 6, 1.0 / 6}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}};
+  if (degree <= 2)
+    return {{1.0 / 6, 1.0 / 6, 1.0 / 6}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}};
   // 7-point rule of degree 5 (Radon), weights for the reference triangle of area ½.
   const double a1 = 0.059715871789770, b1 = 0.470142064105115, w1 = 0.132394152788506 / 2;
   const double a2 = 0.797426985353087, b2 = 0.101286507323456, w2 = 0.125939180544827 / 2;
-  return {{1.0 / 3, 1.0 / 3, 0.225 / 2}, {b1, b1, w1}, {a1, b1, w1}, {b1, a1, w1},
-          {b2, b2, w2}, {a2, b2, w2}, {b2, a2, w2}};
+  return {{1.0 / 3, 1.0 / 3, 0.225 / 2},
+          {b1, b1, w1},
+          {a1, b1, w1},
+          {b1, a1, w1},
+          {b2, b2, w2},
+          {a2, b2, w2},
+          {b2, a2, w2}};
 }
 
 std::vector<QPoint> quad_rule(int n) {
   const std::vector<std::pair<double, double>> g =
       n == 2 ? std::vector<std::pair<double, double>>{{-1 / std::sqrt(3.0), 1.0}, {1 / std::sqrt(3.0), 1.0}}
-             : std::vector<std::pair<double, double>>{{-std::sqrt(0.6), 5.0 / 9}, {0.0, 8.0 / 9}, {std::sqrt(0.6), 5.0 / 9}};
+             : std::vector<std::pair<double, double>>{
+                   {-std::sqrt(0.6), 5.0 / 9}, {0.0, 8.0 / 9}, {std::sqrt(0.6), 5.0 / 9}};
   std::vector<QPoint> r;
   for (const auto& [x, wx] : g)
     for (const auto& [y, wy] : g) r.push_back({x, y, wx * wy});
@@ -64,7 +71,8 @@ Eval evaluate(const FeMesh& m, std::size_t c, double a, double b) {
   Mat2 J = Mat2::Zero();
   e.x = Vec2::Zero();
   for (int k = 0; k < e.s; ++k) {
-    const Vec3& p = m.nodes[static_cast<std::size_t>(m.cell_nodes[static_cast<std::size_t>(m.cell_offsets[c] + k)])];
+    const Vec3& p =
+        m.nodes[static_cast<std::size_t>(m.cell_nodes[static_cast<std::size_t>(m.cell_offsets[c] + k)])];
     J += p.head<2>() * dN[static_cast<std::size_t>(k)].transpose();
     e.x += e.N[static_cast<std::size_t>(k)] * p.head<2>();
   }
@@ -97,12 +105,13 @@ void check_mesh(const FeMesh& m) {
       throw SolverError("mesh: cell " + std::to_string(c) + " has " + std::to_string(s) + " nodes");
     for (int k = 0; k < s; ++k)
       if (node_of(m, c, k) < 0 || node_of(m, c, k) >= static_cast<int>(m.n_nodes()))
-        throw SolverError("mesh: cell " + std::to_string(c) + " refers to node " + std::to_string(node_of(m, c, k)));
+        throw SolverError("mesh: cell " + std::to_string(c) + " refers to node " +
+                          std::to_string(node_of(m, c, k)));
     for (const QPoint& q : rule(m, c, false)) {
       const double d = evaluate(m, c, q.a, q.b).detJ;
       if (!(d > 0.0))
-        throw SolverError("mesh: cell " + std::to_string(c) + " has non-positive area (" + num(s == 3 ? d / 2 : d * 4) +
-                          "), cells must be counter-clockwise");
+        throw SolverError("mesh: cell " + std::to_string(c) + " has non-positive area (" +
+                          num(s == 3 ? d / 2 : d * 4) + "), cells must be counter-clockwise");
     }
   }
 }
@@ -148,7 +157,8 @@ SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g)
       const double fx = f(Vec3(e.x.x(), e.x.y(), 0.0));
       for (int i = 0; i < s; ++i) {
         F[i] += wdet * fx * e.N[static_cast<std::size_t>(i)];
-        for (int j = 0; j < s; ++j) K(i, j) += wdet * e.grad[static_cast<std::size_t>(i)].dot(e.grad[static_cast<std::size_t>(j)]);
+        for (int j = 0; j < s; ++j)
+          K(i, j) += wdet * e.grad[static_cast<std::size_t>(i)].dot(e.grad[static_cast<std::size_t>(j)]);
       }
     }
     for (int i = 0; i < s; ++i) {
@@ -157,8 +167,10 @@ SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g)
       rhs[di] += F[i];
       for (int j = 0; j < s; ++j) {
         const auto nj = static_cast<std::size_t>(node_of(m, c, j));
-        if (dof[nj] >= 0) trip.emplace_back(di, dof[nj], K(i, j));
-        else rhs[di] -= K(i, j) * r.u[nj];  // eliminated Dirichlet value
+        if (dof[nj] >= 0)
+          trip.emplace_back(di, dof[nj], K(i, j));
+        else
+          rhs[di] -= K(i, j) * r.u[nj];  // eliminated Dirichlet value
       }
     }
   }

@@ -52,8 +52,8 @@ struct ErrorNorms {
 /// L2 and H1-seminorm errors of the FE function uh against the exact solution, by Gauss
 /// quadrature (3×3 on quads, 7 points degree 5 on triangles). Throws SolverError on an
 /// invalid mesh or "solution has 3 values, mesh has 4 nodes".
-[[nodiscard]] ErrorNorms errors(const FeMesh& mesh, const std::vector<double>& uh,
-                                const ScalarFn& u, const GradFn& grad_u);
+[[nodiscard]] ErrorNorms errors(const FeMesh& mesh, const std::vector<double>& uh, const ScalarFn& u,
+                                const GradFn& grad_u);
 
 /// Nodes on the boundary (an edge used by exactly one cell), ascending.
 [[nodiscard]] std::vector<int> boundary_nodes(const FeMesh& mesh);

@@ -9,9 +9,9 @@
 namespace aniquad::fe {
 
 struct AnalyticProblem {
-  ScalarFn u;     ///< exact solution (also the Dirichlet data)
-  GradFn grad;    ///< its gradient
-  ScalarFn f;     ///< −Δu
+  ScalarFn u;   ///< exact solution (also the Dirichlet data)
+  GradFn grad;  ///< its gradient
+  ScalarFn f;   ///< −Δu
 };
 
 /// u = tanh((x + y − 1)/δ) on [0,1]²: a layer of width δ along the anti-diagonal.
@@ -34,8 +34,7 @@ struct AnalyticProblem {
   constexpr double pi = std::numbers::pi;
   return {[](const Vec3& x) { return std::exp(x.x()) * std::sin(pi * x.y()); },
           [](const Vec3& x) {
-            return Vec2(std::exp(x.x()) * std::sin(pi * x.y()),
-                        pi * std::exp(x.x()) * std::cos(pi * x.y()));
+            return Vec2(std::exp(x.x()) * std::sin(pi * x.y()), pi * std::exp(x.x()) * std::cos(pi * x.y()));
           },
           [](const Vec3& x) { return (pi * pi - 1.0) * std::exp(x.x()) * std::sin(pi * x.y()); }};
 }

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <stdexcept>
 
@@ -22,7 +22,9 @@ struct Clock {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
   }
 };
-double since(double t0) { return Clock::now() - t0; }
+double since(double t0) {
+  return Clock::now() - t0;
+}
 
 /// Cost of one more segment on a degenerate curve: two nodes at one 3D point, avoid it.
 constexpr double kDegenerateCost = 1e3;
@@ -64,7 +66,8 @@ void check_closed(const CadModel& model, const PatchInfo& patch, const std::vect
     if (patch.periodic_v && period.y() > 0) gap.y() -= period.y() * std::round(gap.y() / period.y());
     if (gap.norm() > tol)
       throw std::runtime_error(what + ": loop not closed in (u,v) between curve " + std::to_string(a.curve) +
-                               " and curve " + std::to_string(b.curve) + " (gap " + std::to_string(gap.norm()) + ")");
+                               " and curve " + std::to_string(b.curve) + " (gap " +
+                               std::to_string(gap.norm()) + ")");
   }
 }
 
@@ -98,8 +101,8 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
       for (const CurveUse& u : loop) {
         auto it = col_of.find(u.curve);
         if (it == col_of.end())
-          throw std::runtime_error("patch " + std::to_string(p.tag) + " uses curve " + std::to_string(u.curve) +
-                                   " which is not in the model");
+          throw std::runtime_error("patch " + std::to_string(p.tag) + " uses curve " +
+                                   std::to_string(u.curve) + " which is not in the model");
         ++uses[it->second];
         segs += n[it->second];
       }
@@ -137,7 +140,8 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
       if (segs < 3 && longest >= 0) {
         n[longest] += 2;
         out.warnings.push_back("patch " + std::to_string(p.tag) + ": a loop of " + std::to_string(segs) +
-                               " segments; curve " + std::to_string(model.curves[longest].tag) + " gets 2 more");
+                               " segments; curve " + std::to_string(model.curves[longest].tag) +
+                               " gets 2 more");
       }
     }
   for (std::size_t c = 0; c < C; ++c)
@@ -213,7 +217,8 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
   return m;
 }
 
-BackgroundResult mesh_background(const CadModel& model, const MetricField& field, const BackgroundOptions& opt) {
+BackgroundResult mesh_background(const CadModel& model, const MetricField& field,
+                                 const BackgroundOptions& opt) {
   BackgroundResult res;
   const auto t_all = Clock::now();
   const auto w_all = std::chrono::steady_clock::now();

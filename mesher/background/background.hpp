@@ -29,14 +29,14 @@ struct PatchMesh {
 
 /// CPU seconds of the calling thread per stage (robust to a loaded machine), and the wall time.
 struct BackgroundSeconds {
-  double curves = 0.0;   ///< metric lengths and node placement (parity excluded)
+  double curves = 0.0;  ///< metric lengths and node placement (parity excluded)
   double parity = 0.0;
   double initial = 0.0;  ///< boundary-only triangulations
   double refine = 0.0;   ///< remesher: split phase
   double improve = 0.0;  ///< remesher: collapse / swap / smooth phase
   double to_mesh = 0.0;  ///< conversion to aniquad::Mesh
-  double total = 0.0;     ///< CPU, all stages
-  double wall = 0.0;      ///< wall-clock seconds of mesh_background
+  double total = 0.0;    ///< CPU, all stages
+  double wall = 0.0;     ///< wall-clock seconds of mesh_background
 };
 
 struct CurveSet {
@@ -51,7 +51,7 @@ struct BackgroundResult {
   std::vector<PatchMesh> patches;  ///< in the model's patch order
   CurveSet curves;
   long n_triangles = 0;
-  long n_nodes = 0;  ///< summed over patches (shared curve nodes counted per patch)
+  long n_nodes = 0;        ///< summed over patches (shared curve nodes counted per patch)
   bg::RemeshStats remesh;  ///< summed over patches
   BackgroundSeconds seconds;
   std::vector<std::string> warnings;
@@ -61,7 +61,8 @@ struct BackgroundResult {
 /// Throws std::runtime_error naming the patch when one cannot be made even.
 /// `seconds` (optional) receives the curve and parity times.
 [[nodiscard]] CurveSet discretise_curves(const CadModel& model, const MetricField& field,
-                                         const BackgroundOptions& opt = {}, BackgroundSeconds* seconds = nullptr);
+                                         const BackgroundOptions& opt = {},
+                                         BackgroundSeconds* seconds = nullptr);
 
 /// The metric-conforming triangulation of one patch whose curves are discretised in `curves`.
 /// Boundary nodes: NodeKind::Vertex (point tag) at curve ends, NodeKind::Curve (tag, t)

@@ -9,11 +9,13 @@ namespace aniquad {
 namespace {
 
 /// f(t) = sqrt(r'(t)ᵀ M3D(r(t)) r'(t)) at every t.
-void integrand(const CurveInfo& c, const MetricField& field, std::span<const double> t, std::vector<double>& f) {
+void integrand(const CurveInfo& c, const MetricField& field, std::span<const double> t,
+               std::vector<double>& f) {
   std::vector<Vec3> x(t.size()), dx(t.size());
   c.geom->evaluate(t, x, dx);
   f.resize(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) f[i] = std::sqrt(std::max(0.0, dx[i].dot(field.at(x[i]) * dx[i])));
+  for (std::size_t i = 0; i < t.size(); ++i)
+    f[i] = std::sqrt(std::max(0.0, dx[i].dot(field.at(x[i]) * dx[i])));
 }
 
 }  // namespace
@@ -22,8 +24,8 @@ CurveLengthTable curve_length_table(const CurveInfo& c, const MetricField& field
   if (!c.geom) throw std::invalid_argument("curve " + std::to_string(c.tag) + " has no geometry");
   const auto [t0, t1] = c.geom->range();
   if (!(t1 > t0))
-    throw std::invalid_argument("curve " + std::to_string(c.tag) + " has an empty range [" + std::to_string(t0) +
-                                ", " + std::to_string(t1) + "]");
+    throw std::invalid_argument("curve " + std::to_string(c.tag) + " has an empty range [" +
+                                std::to_string(t0) + ", " + std::to_string(t1) + "]");
   if (c.is_degenerate) return {{t0, t1}, {0.0, 0.0}};
   // Knots t_k with values f_k, and per interval the midpoint value fm_k: Simpson vs composite
   // trapezoid on each interval decides whether it is halved.
@@ -42,7 +44,8 @@ CurveLengthTable curve_length_table(const CurveInfo& c, const MetricField& field
       const double h = kt[k + 1] - kt[k];
       const double simpson = (kf[k] + 4.0 * mf[k] + kf[k + 1]) * h / 6.0;
       const double trap = (kf[k] + 2.0 * mf[k] + kf[k + 1]) * h / 4.0;
-      if (simpson > opt.max_sample_length || std::abs(simpson - trap) > opt.rel_tol * std::max(simpson, 1e-12)) {
+      if (simpson > opt.max_sample_length ||
+          std::abs(simpson - trap) > opt.rel_tol * std::max(simpson, 1e-12)) {
         refine[k] = 1;
         q.push_back(0.5 * (kt[k] + mt[k]));
         q.push_back(0.5 * (mt[k] + kt[k + 1]));
@@ -50,23 +53,33 @@ CurveLengthTable curve_length_table(const CurveInfo& c, const MetricField& field
     }
     if (q.empty()) break;
     integrand(c, field, q, qf);
-    nt.clear(); nf.clear(); nmt.clear(); nmf.clear();
+    nt.clear();
+    nf.clear();
+    nmt.clear();
+    nmf.clear();
     std::size_t iq = 0;
     for (std::size_t k = 0; k < mt.size(); ++k) {
       nt.push_back(kt[k]);
       nf.push_back(kf[k]);
       if (refine[k]) {
-        nmt.push_back(q[iq]); nmf.push_back(qf[iq]);
-        nt.push_back(mt[k]); nf.push_back(mf[k]);
-        nmt.push_back(q[iq + 1]); nmf.push_back(qf[iq + 1]);
+        nmt.push_back(q[iq]);
+        nmf.push_back(qf[iq]);
+        nt.push_back(mt[k]);
+        nf.push_back(mf[k]);
+        nmt.push_back(q[iq + 1]);
+        nmf.push_back(qf[iq + 1]);
         iq += 2;
       } else {
-        nmt.push_back(mt[k]); nmf.push_back(mf[k]);
+        nmt.push_back(mt[k]);
+        nmf.push_back(mf[k]);
       }
     }
     nt.push_back(kt.back());
     nf.push_back(kf.back());
-    std::swap(kt, nt); std::swap(kf, nf); std::swap(mt, nmt); std::swap(mf, nmf);
+    std::swap(kt, nt);
+    std::swap(kf, nf);
+    std::swap(mt, nmt);
+    std::swap(mf, nmf);
   }
   // Table over knots and midpoints; Simpson per interval, split at the midpoint by the
   // trapezoid rule of each half (scaled so the halves add up to Simpson's value).
@@ -91,7 +104,8 @@ CurveLengthTable curve_length_table(const CurveInfo& c, const MetricField& field
 }
 
 std::vector<double> equal_length_params(const CurveLengthTable& table, int n) {
-  if (n < 1) throw std::invalid_argument("equal_length_params: n = " + std::to_string(n) + " (>= 1 expected)");
+  if (n < 1)
+    throw std::invalid_argument("equal_length_params: n = " + std::to_string(n) + " (>= 1 expected)");
   std::vector<double> t(static_cast<std::size_t>(n) + 1);
   t.front() = table.t.front();
   t.back() = table.t.back();

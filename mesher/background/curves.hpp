@@ -9,8 +9,8 @@
 namespace aniquad {
 
 struct CurveDiscretisation {
-  int curve = -1;          ///< CAD tag
-  std::vector<double> t;   ///< node parameters, t.front() = t_min, t.back() = t_max, increasing
+  int curve = -1;              ///< CAD tag
+  std::vector<double> t;       ///< node parameters, t.front() = t_min, t.back() = t_max, increasing
   double metric_length = 0.0;  ///< ∫ sqrt(r'ᵀ M3D r') dt
   [[nodiscard]] int n_segments() const { return static_cast<int>(t.size()) - 1; }
 };

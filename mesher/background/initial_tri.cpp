@@ -13,7 +13,8 @@ double incircle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double adx = a.x() - d.x(), ady = a.y() - d.y();
   const double bdx = b.x() - d.x(), bdy = b.y() - d.y();
   const double cdx = c.x() - d.x(), cdy = c.y() - d.y();
-  return (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy) - (bdx * bdx + bdy * bdy) * (adx * cdy - cdx * ady) +
+  return (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy) -
+         (bdx * bdx + bdy * bdy) * (adx * cdy - cdx * ady) +
          (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
 }
 
@@ -71,8 +72,9 @@ struct Builder {
     const auto v = s.tv[t];
     for (int a : v)
       if ((s.p[a] - q).squaredNorm() == 0.0)
-        throw std::runtime_error(what + ": boundary nodes " + std::to_string(a) + " and " + std::to_string(m) +
-                                 " coincide in (u,v) at (" + std::to_string(q.x()) + ", " + std::to_string(q.y()) + ")");
+        throw std::runtime_error(what + ": boundary nodes " + std::to_string(a) + " and " +
+                                 std::to_string(m) + " coincide in (u,v) at (" + std::to_string(q.x()) +
+                                 ", " + std::to_string(q.y()) + ")");
     const double area = orient(s.p[v[0]], s.p[v[1]], s.p[v[2]]);
     for (int k = 0; k < 3; ++k) {
       if (orient(s.p[v[nx3(k)]], s.p[v[pv3(k)]], q) > 1e-12 * area) continue;
@@ -114,10 +116,18 @@ struct Builder {
     for (int e : s.ball_buf) {
       const int T = e / 3, li = e % 3;
       const int u = s.tv[T][nx3(li)], w = s.tv[T][pv3(li)];
-      if (side(u) == 0.0 && (s.p[u] - A).dot(B - A) > 0.0) throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) + " passes through node " + std::to_string(u));
-      if (side(u) < 0.0 && side(w) > 0.0) { t = T; k = li; break; }
+      if (side(u) == 0.0 && (s.p[u] - A).dot(B - A) > 0.0)
+        throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) +
+                                 " passes through node " + std::to_string(u));
+      if (side(u) < 0.0 && side(w) > 0.0) {
+        t = T;
+        k = li;
+        break;
+      }
     }
-    if (t < 0) throw std::runtime_error(what + ": cannot start recovering boundary segment " + std::to_string(a) + "-" + std::to_string(b));
+    if (t < 0)
+      throw std::runtime_error(what + ": cannot start recovering boundary segment " + std::to_string(a) +
+                               "-" + std::to_string(b));
     int r = s.tv[t][nx3(k)], l = s.tv[t][pv3(k)];
     for (;;) {
       crossing.emplace_back(r, l);
@@ -126,8 +136,13 @@ struct Builder {
       const int v = s.tv[t][nb % 3];
       if (v == b) break;
       const double sv = side(v);
-      if (sv == 0.0) throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) + " passes through node " + std::to_string(v));
-      if (sv > 0.0) l = v; else r = v;
+      if (sv == 0.0)
+        throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) +
+                                 " passes through node " + std::to_string(v));
+      if (sv > 0.0)
+        l = v;
+      else
+        r = v;
       // The exit edge (r, l) is the one opposite the third vertex of t.
       for (int q = 0; q < 3; ++q)
         if (s.tv[t][q] != r && s.tv[t][q] != l) k = q;
@@ -135,18 +150,24 @@ struct Builder {
     long guard = 0;
     const long max_steps = 1000L * static_cast<long>(crossing.size()) + 1000;
     while (!crossing.empty()) {
-      if (++guard > max_steps) throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) + " could not be recovered");
+      if (++guard > max_steps)
+        throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) +
+                                 " could not be recovered");
       const auto [u, w] = crossing.front();
       crossing.pop_front();
       const int h = s.find_edge(u, w);
       if (h < 0) continue;  // already swapped away
       const int T = h / 3, q = h % 3;
-      if (!s.can_swap(T, q)) { crossing.emplace_back(u, w); continue; }
+      if (!s.can_swap(T, q)) {
+        crossing.emplace_back(u, w);
+        continue;
+      }
       s.swap(T, q);
       const int x = s.tv[T][0], y = s.tv[T][2];  // the new edge x–y (edge 1 of T)
       const double sx = side(x), sy = side(y);
       const bool crosses = (sx < 0.0 && sy > 0.0) || (sx > 0.0 && sy < 0.0);
-      if (crosses && x != a && x != b && y != a && y != b) crossing.emplace_back(sx < 0.0 ? x : y, sx < 0.0 ? y : x);
+      if (crosses && x != a && x != b && y != a && y != b)
+        crossing.emplace_back(sx < 0.0 ? x : y, sx < 0.0 ? y : x);
     }
   }
 };
@@ -157,7 +178,10 @@ void triangulate_loops(TriStore& s, const std::vector<std::vector<int>>& loops, 
   const int nb = static_cast<int>(s.p.size());
   if (nb < 3) throw std::runtime_error(what + ": " + std::to_string(nb) + " boundary nodes (3 at least)");
   Vec2 lo = s.p[0], hi = s.p[0];
-  for (const Vec2& q : s.p) { lo = lo.cwiseMin(q); hi = hi.cwiseMax(q); }
+  for (const Vec2& q : s.p) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
   const Vec2 c = 0.5 * (lo + hi);
   const double r = std::max(1e-300, (hi - lo).maxCoeff());
   const Classification none{};
@@ -176,15 +200,22 @@ void triangulate_loops(TriStore& s, const std::vector<std::vector<int>>& loops, 
       constrained.push_back(key(a, bb));
     }
   std::sort(constrained.begin(), constrained.end());
-  auto is_constrained = [&](int u, int w) { return std::binary_search(constrained.begin(), constrained.end(), key(u, w)); };
+  auto is_constrained = [&](int u, int w) {
+    return std::binary_search(constrained.begin(), constrained.end(), key(u, w));
+  };
   // Flood from the triangle on the left of every boundary segment, never across one.
   std::vector<std::uint8_t> inside(s.tv.size(), 0);
   std::vector<int> todo;
   for (const auto& loop : loops)
     for (std::size_t k = 0; k < loop.size(); ++k) {
       const int h = s.find_edge(loop[k], loop[(k + 1) % loop.size()]);
-      if (h < 0) throw std::runtime_error(what + ": boundary segment " + std::to_string(loop[k]) + " was not recovered");
-      if (!inside[h / 3]) { inside[h / 3] = 1; todo.push_back(h / 3); }
+      if (h < 0)
+        throw std::runtime_error(what + ": boundary segment " + std::to_string(loop[k]) +
+                                 " was not recovered");
+      if (!inside[h / 3]) {
+        inside[h / 3] = 1;
+        todo.push_back(h / 3);
+      }
     }
   while (!todo.empty()) {
     const int t = todo.back();
@@ -198,9 +229,14 @@ void triangulate_loops(TriStore& s, const std::vector<std::vector<int>>& loops, 
   }
   for (int t = 0; t < static_cast<int>(s.tv.size()); ++t) {
     if (s.tdead[t]) continue;
-    if (!inside[t]) { s.kill_tri(t); continue; }
+    if (!inside[t]) {
+      s.kill_tri(t);
+      continue;
+    }
     for (int v : s.tv[t])
-      if (v >= nb) throw std::runtime_error(what + ": the boundary loops do not enclose a region (outer loop not counter-clockwise?)");
+      if (v >= nb)
+        throw std::runtime_error(
+            what + ": the boundary loops do not enclose a region (outer loop not counter-clockwise?)");
   }
   for (int t = 0; t < static_cast<int>(s.tv.size()); ++t) {
     if (s.tdead[t]) continue;

@@ -14,7 +14,9 @@ using Bits = std::vector<std::uint64_t>;
 
 struct BitOps {
   std::size_t n_words;
-  [[nodiscard]] static bool get(const Bits& b, int i) { return (b[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U; }
+  [[nodiscard]] static bool get(const Bits& b, int i) {
+    return (b[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U;
+  }
   static void flip(Bits& b, int i) { b[static_cast<std::size_t>(i) >> 6] ^= std::uint64_t{1} << (i & 63); }
   static void xor_into(Bits& a, const Bits& b) {
     for (std::size_t w = 0; w < a.size(); ++w) a[w] ^= b[w];
@@ -94,8 +96,9 @@ ParityResult solve_parity(const ParityProblem& pb, const ParityOptions& opt) {
   }
   std::vector<int> col_order(static_cast<std::size_t>(C));
   std::iota(col_order.begin(), col_order.end(), 0);
-  std::sort(col_order.begin(), col_order.end(),
-            [&](int a, int b) { return pb.curve_tags[a] < pb.curve_tags[b] || (pb.curve_tags[a] == pb.curve_tags[b] && a < b); });
+  std::sort(col_order.begin(), col_order.end(), [&](int a, int b) {
+    return pb.curve_tags[a] < pb.curve_tags[b] || (pb.curve_tags[a] == pb.curve_tags[b] && a < b);
+  });
   res.null_dim = static_cast<int>(basis.size());
   Bits best = x;
   double best_cost = cost_of(x, pb.cost);

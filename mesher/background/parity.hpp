@@ -10,23 +10,23 @@
 namespace aniquad {
 
 struct ParityProblem {
-  std::vector<int> curve_tags;    ///< per curve (column), for tie-breaking and messages
-  std::vector<double> cost;       ///< per curve: how much one more segment hurts (>= 0)
-  std::vector<int> patch_tags;    ///< per patch (row)
+  std::vector<int> curve_tags;  ///< per curve (column), for tie-breaking and messages
+  std::vector<double> cost;     ///< per curve: how much one more segment hurts (>= 0)
+  std::vector<int> patch_tags;  ///< per patch (row)
   /// Per patch: the curve columns used an odd number of times in its loops.
   std::vector<std::vector<int>> patch_curves;
-  std::vector<bool> patch_odd;    ///< per patch: its boundary has an odd number of segments
+  std::vector<bool> patch_odd;  ///< per patch: its boundary has an odd number of segments
 };
 
 struct ParityResult {
-  std::vector<int> add;           ///< curve columns that get one more segment, ascending
+  std::vector<int> add;  ///< curve columns that get one more segment, ascending
   double cost = 0.0;
-  bool exact = true;              ///< false when the null space was too big to enumerate
-  int null_dim = 0;               ///< dimension of the solution space's null space
+  bool exact = true;  ///< false when the null space was too big to enumerate
+  int null_dim = 0;   ///< dimension of the solution space's null space
 };
 
 struct ParityOptions {
-  int max_enumerated_dim = 20;    ///< enumerate 2^dim solutions up to this, greedy above
+  int max_enumerated_dim = 20;  ///< enumerate 2^dim solutions up to this, greedy above
 };
 
 /// Solves the parity system. Exact minimum when null_dim <= max_enumerated_dim (Gaussian

@@ -45,7 +45,10 @@ struct Remesher {
       for (int k = 0; k < 3; ++k) {
         if (s.tn[t][k] < 0) continue;
         const double l = s.edge_len(t, k);
-        if (l > lbest) { lbest = l; best = k; }
+        if (l > lbest) {
+          lbest = l;
+          best = k;
+        }
       }
       if (best < 0 || s.stamp[s.tn[t][best] / 3] == s.pass) continue;
       const int a = s.tv[t][nx3(best)], b = s.tv[t][pv3(best)];
@@ -83,7 +86,8 @@ struct Remesher {
       const auto& P = s.p;
       const auto& M = s.M;
       const double q_old = std::min(s.quality(t), s.quality(t2));
-      const double q_new = std::min(mquality(P[a], P[b], P[d], M[a], M[b], M[d]), mquality(P[d], P[c], P[a], M[d], M[c], M[a]));
+      const double q_new = std::min(mquality(P[a], P[b], P[d], M[a], M[b], M[d]),
+                                    mquality(P[d], P[c], P[a], M[d], M[c], M[a]));
       if (!(q_new > q_old * opt.swap_gain + 1e-12) || !s.can_swap(t, k)) continue;
       s.swap(t, k);
       ++n;
@@ -144,7 +148,10 @@ struct Remesher {
         bool ok = true;
         for (int e : s.ball_buf) {
           const double q = s.quality(e / 3);
-          if (!(q > 0.0) || q < q_old) { ok = false; break; }
+          if (!(q > 0.0) || q < q_old) {
+            ok = false;
+            break;
+          }
         }
         if (ok) break;
         s.p[v] = p0;
@@ -167,7 +174,9 @@ double cpu_now() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
-double seconds_since(double t0) { return cpu_now() - t0; }
+double seconds_since(double t0) {
+  return cpu_now() - t0;
+}
 
 }  // namespace
 

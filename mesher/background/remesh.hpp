@@ -17,10 +17,10 @@ struct RemeshOptions {
   /// Split above 1.5 rather than √2: splitting at √2 leaves halves at 0.71 and biases the
   /// mean edge length down to 0.95 (≈ 10 % more triangles); at 1.5 the mean is ≈ 1.0 and the
   /// fraction in [1/√2, √2] is higher (≈ 99 % on the reference cases).
-  double lmax = 1.5;                 ///< split above (metric length)
-  double lmin = 0.8;                 ///< collapse below
-  double collapse_lmax = 1.4;        ///< a collapse may not create an edge longer than this
-  double swap_gain = 1.01;           ///< swap when the pair's min quality grows by this factor
+  double lmax = 1.5;           ///< split above (metric length)
+  double lmin = 0.8;           ///< collapse below
+  double collapse_lmax = 1.4;  ///< a collapse may not create an edge longer than this
+  double swap_gain = 1.01;     ///< swap when the pair's min quality grows by this factor
   int max_refine_passes = 80;
   int improve_cycles = 3;
   int smooth_sweeps = 2;

@@ -5,7 +5,8 @@
 
 namespace aniquad::bg {
 
-int TriStore::add_vertex(const Vec2& uv, const Mat2& m, const Vec3& xyz, const Classification& c, bool is_fixed) {
+int TriStore::add_vertex(const Vec2& uv, const Mat2& m, const Vec3& xyz, const Classification& c,
+                         bool is_fixed) {
   p.push_back(uv);
   M.push_back(m);
   x.push_back(xyz);
@@ -126,7 +127,8 @@ bool TriStore::can_swap(int t, int i) const {
   const int a = tv[t][i], b = tv[t][nx3(i)], c = tv[t][pv3(i)];
   const int d = tv[h2 / 3][h2 % 3];
   // The new triangles (a,b,d) and (d,c,a) must both be positive (strictly convex quad).
-  const double ref = 1e-14 * ((p[b] - p[a]).squaredNorm() + (p[c] - p[a]).squaredNorm() + (p[d] - p[a]).squaredNorm());
+  const double ref =
+      1e-14 * ((p[b] - p[a]).squaredNorm() + (p[c] - p[a]).squaredNorm() + (p[d] - p[a]).squaredNorm());
   return orient(p[a], p[b], p[d]) > ref && orient(p[d], p[c], p[a]) > ref;
 }
 
@@ -240,7 +242,10 @@ void TriStore::renumber() {
   const int nv = static_cast<int>(p.size()), nt = static_cast<int>(tv.size());
   Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
   for (int v = 0; v < nv; ++v)
-    if (!vdead[v]) { lo = lo.cwiseMin(p[v]); hi = hi.cwiseMax(p[v]); }
+    if (!vdead[v]) {
+      lo = lo.cwiseMin(p[v]);
+      hi = hi.cwiseMax(p[v]);
+    }
   const Vec2 ext = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
   auto code = [&](const Vec2& q) {
     const Vec2 r = (q - lo).cwiseQuotient(ext) * 65535.0;
@@ -250,7 +255,8 @@ void TriStore::renumber() {
   std::vector<std::uint64_t> vkey;
   vkey.reserve(static_cast<std::size_t>(nv));
   for (int v = 0; v < nv; ++v)
-    if (!vdead[v]) vkey.push_back((static_cast<std::uint64_t>(code(p[v])) << 32) | static_cast<std::uint32_t>(v));
+    if (!vdead[v])
+      vkey.push_back((static_cast<std::uint64_t>(code(p[v])) << 32) | static_cast<std::uint32_t>(v));
   std::sort(vkey.begin(), vkey.end());
   std::vector<int> v_new2old(vkey.size()), v_old2new(static_cast<std::size_t>(nv), -1);
   for (std::size_t k = 0; k < vkey.size(); ++k) {
@@ -260,8 +266,10 @@ void TriStore::renumber() {
   std::vector<std::uint64_t> tkey;
   tkey.reserve(static_cast<std::size_t>(n_live_tris));
   for (int t = 0; t < nt; ++t)
-    if (!tdead[t]) tkey.push_back((static_cast<std::uint64_t>(code((p[tv[t][0]] + p[tv[t][1]] + p[tv[t][2]]) / 3.0)) << 32) |
-                                  static_cast<std::uint32_t>(t));
+    if (!tdead[t])
+      tkey.push_back(
+          (static_cast<std::uint64_t>(code((p[tv[t][0]] + p[tv[t][1]] + p[tv[t][2]]) / 3.0)) << 32) |
+          static_cast<std::uint32_t>(t));
   std::sort(tkey.begin(), tkey.end());
   std::vector<int> t_new2old(tkey.size()), t_old2new(static_cast<std::size_t>(nt), -1);
   for (std::size_t k = 0; k < tkey.size(); ++k) {

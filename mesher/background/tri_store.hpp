@@ -16,8 +16,12 @@
 
 namespace aniquad::bg {
 
-inline int nx3(int i) { return i == 2 ? 0 : i + 1; }
-inline int pv3(int i) { return i == 0 ? 2 : i - 1; }
+inline int nx3(int i) {
+  return i == 2 ? 0 : i + 1;
+}
+inline int pv3(int i) {
+  return i == 0 ? 2 : i - 1;
+}
 
 /// Twice the signed area of (a,b,c).
 inline double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -32,7 +36,8 @@ inline double mlen(const Vec2& a, const Vec2& b, const Mat2& Ma, const Mat2& Mb)
 
 /// Metric quality 4√3·area_M / Σ l_M² ∈ (−1, 1] in the mean of the corner metrics (1: an
 /// equilateral triangle in the metric; ≤ 0: inverted in (u,v)).
-inline double mquality(const Vec2& a, const Vec2& b, const Vec2& c, const Mat2& Ma, const Mat2& Mb, const Mat2& Mc) {
+inline double mquality(const Vec2& a, const Vec2& b, const Vec2& c, const Mat2& Ma, const Mat2& Mb,
+                       const Mat2& Mc) {
   const Mat2 M = (Ma + Mb + Mc) / 3.0;
   const Vec2 e0 = b - a, e1 = c - b, e2 = a - c;
   const double s = e0.dot(M * e0) + e1.dot(M * e1) + e2.dot(M * e2);
@@ -48,7 +53,7 @@ struct TriStore {
   std::vector<Classification> cls;
   std::vector<std::uint8_t> fixed;  ///< boundary vertex: never moved or removed
   std::vector<std::uint8_t> vdead;
-  std::vector<int> vtri;            ///< a live triangle using the vertex
+  std::vector<int> vtri;  ///< a live triangle using the vertex
   // triangles
   std::vector<std::array<int, 3>> tv;
   std::vector<std::array<int, 3>> tn;

@@ -12,8 +12,14 @@ const T& find_tag(const std::vector<T>& v, int tag, const char* what) {
 }
 }  // namespace
 
-const CurveInfo& CadModel::curve(int tag) const { return find_tag(curves, tag, "curve"); }
-const PatchInfo& CadModel::patch(int tag) const { return find_tag(patches, tag, "surface"); }
-const PointInfo& CadModel::point(int tag) const { return find_tag(points, tag, "point"); }
+const CurveInfo& CadModel::curve(int tag) const {
+  return find_tag(curves, tag, "curve");
+}
+const PatchInfo& CadModel::patch(int tag) const {
+  return find_tag(patches, tag, "surface");
+}
+const PointInfo& CadModel::point(int tag) const {
+  return find_tag(points, tag, "point");
+}
 
 }  // namespace aniquad

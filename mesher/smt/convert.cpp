@@ -14,7 +14,9 @@ namespace aniquad {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// Lengths of the boundary loops (the patch's outer boundary and holes).
 std::vector<int> boundary_loops(const Mesh& m, std::vector<NodeH>* first_nodes) {
@@ -79,8 +81,10 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
       ++res.counts.failed_bases;
       continue;
     }
-    if (kind == smt::FormKind::Closing) ++res.counts.quads_closing;
-    else ++res.counts.quads_front;
+    if (kind == smt::FormKind::Closing)
+      ++res.counts.quads_closing;
+    else
+      ++res.counts.quads_front;
     touched.clear();
     const auto qn = mesh.face_nodes(q);
     touched.assign(qn.begin(), qn.end());
@@ -98,8 +102,8 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
         }
     FaceH qs = q;  // a seam re-creates the faces around it: find the quad again
     if (mesh.is_deleted(qs)) {
-      const HalfedgeH e = mesh.is_deleted(qn[0]) || mesh.is_deleted(qn[1]) ? HalfedgeH()
-                                                                          : mesh.find_halfedge(qn[0], qn[1]);
+      const HalfedgeH e =
+          mesh.is_deleted(qn[0]) || mesh.is_deleted(qn[1]) ? HalfedgeH() : mesh.find_halfedge(qn[0], qn[1]);
       qs = e.is_valid() && mesh.face(e).is_valid() && mesh.is_quad(mesh.face(e)) ? mesh.face(e) : FaceH();
     }
     if (opt.smoothing_passes > 0 && qs.is_valid()) smt::local_smoothing(c, qs, touched);
@@ -129,7 +133,9 @@ double score(const Mesh& m) {
   QualityOptions qo;
   qo.keep_values = false;
   const QualityReport q = measure_quality(m, qo);
-  const double f = q.n_quads > 0 ? q.fraction_length_in_sqrt2() + q.fraction_quads_45_135() + q.min_scaled_jacobian() : 0.0;
+  const double f = q.n_quads > 0
+                       ? q.fraction_length_in_sqrt2() + q.fraction_quads_45_135() + q.min_scaled_jacobian()
+                       : 0.0;
   return f - 10.0 * static_cast<double>(m.n_triangles());
 }
 

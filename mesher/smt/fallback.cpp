@@ -7,7 +7,9 @@
 namespace aniquad::smt {
 namespace {
 
-bool is_tri(const Mesh& m, FaceH f) { return f.is_valid() && !m.is_deleted(f) && m.is_triangle(f); }
+bool is_tri(const Mesh& m, FaceH f) {
+  return f.is_valid() && !m.is_deleted(f) && m.is_triangle(f);
+}
 
 // Boundary of f ∪ g (sharing the edge of hf ∈ f): CCW node list.
 void union_polygon(const Mesh& m, HalfedgeH hf, std::vector<NodeH>& poly) {
@@ -117,7 +119,8 @@ FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward) {
   // split with the larger smallest metric angle is kept (the ring below adds nodes).
   if (poly.size() == 5) {
     const std::array<std::array<NodeH, 3>, 2> tris{{{a, b, poly[1]}, {a, b, poly[3]}}};
-    const std::array<std::array<NodeH, 4>, 2> quads{{{poly[1], poly[2], poly[3], a}, {b, poly[1], poly[2], poly[3]}}};
+    const std::array<std::array<NodeH, 4>, 2> quads{
+        {{poly[1], poly[2], poly[3], a}, {b, poly[1], poly[2], poly[3]}}};
     int best = -1;
     double ba = 0.0;
     for (int i = 0; i < 2; ++i) {
@@ -186,7 +189,8 @@ bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const Node
       const int j = (i + 1) % n;
       c.new_faces.push_back({poly[i], poly[j], inner[j], inner[i]});
     }
-    for (int i = 1; i + 2 < n; i += 2) c.new_faces.push_back({inner[0], inner[i], inner[i + 1], inner[i + 2]});
+    for (int i = 1; i + 2 < n; i += 2)
+      c.new_faces.push_back({inner[0], inner[i], inner[i + 1], inner[i + 2]});
     if (extra_tri) c.new_faces.push_back({(*extra_tri)[0], (*extra_tri)[1], (*extra_tri)[2]});
     m.replace_faces(old, c.new_faces);
     ++c.cnt.fallback_rings;

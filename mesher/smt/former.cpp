@@ -9,7 +9,9 @@ namespace {
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 
-bool is_tri(const Mesh& m, FaceH f) { return f.is_valid() && m.is_triangle(f); }
+bool is_tri(const Mesh& m, FaceH f) {
+  return f.is_valid() && m.is_triangle(f);
+}
 
 bool face_has(const Mesh& m, FaceH f, NodeH n) {
   if (!f.is_valid()) return false;
@@ -69,7 +71,8 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
   // Fan edges ending on the front would pinch it: they score a penalty, so that an interior
   // end is preferred and divisions stay rare.
   for (int i = 1; i < f.k - 1; ++i) {
-    const double s = side_score(m, o, f.node[i], f.ang[i], c.side_length_weight) + (is_front_node(m, f.node[i]) ? 0.6 : 0.0);
+    const double s = side_score(m, o, f.node[i], f.ang[i], c.side_length_weight) +
+                     (is_front_node(m, f.node[i]) ? 0.6 : 0.0);
     if (s < bs) bs = s, best = i;
   }
   NodeH x = f.node[best];
@@ -232,7 +235,8 @@ NodeH seam_at(Ctx& c, NodeH n) {
   const NodeH x = m.from_node(in), y = m.to_node(out);
   if (x == y || frontal_angle_end(m, in) > c.opt.seam_angle) return {};
   const double lx = mlen(m, x, n), ly = mlen(m, n, y);
-  if (std::max(lx, ly) > c.opt.seam_length_ratio * std::min(lx, ly)) return {};  // would need a transition seam
+  if (std::max(lx, ly) > c.opt.seam_length_ratio * std::min(lx, ly))
+    return {};  // would need a transition seam
   const bool fx = is_fixed(m, x), fy = is_fixed(m, y);
   if (fx && fy) return {};
   int ns = 0;
@@ -288,8 +292,10 @@ void enhance_around(Ctx& c, FaceH quad) {
     const EdgeH ne = do_swap(c, Mesh::edge(e));
     const HalfedgeH nh = Mesh::halfedge(ne, 0);
     const double after = std::min(min_angle(m, m.face(nh)), min_angle(m, m.face(Mesh::opposite(nh))));
-    if (after <= before) do_swap(c, ne);  // no gain: undo (the swap is its own inverse)
-    else ++c.cnt.enhancement_swaps;
+    if (after <= before)
+      do_swap(c, ne);  // no gain: undo (the swap is its own inverse)
+    else
+      ++c.cnt.enhancement_swaps;
   }
 }
 

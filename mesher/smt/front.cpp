@@ -9,7 +9,9 @@
 namespace aniquad::smt {
 namespace {
 
-bool is_tri(const Mesh& m, FaceH f) { return f.is_valid() && m.is_triangle(f); }
+bool is_tri(const Mesh& m, FaceH f) {
+  return f.is_valid() && m.is_triangle(f);
+}
 
 }  // namespace
 

@@ -6,7 +6,9 @@
 namespace aniquad::smt {
 namespace {
 
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) { return signed_area(a, b, c); }
+double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return signed_area(a, b, c);
+}
 
 void set_faces(Ctx& c, std::initializer_list<std::initializer_list<NodeH>> fs) {
   c.new_faces.resize(fs.size());
@@ -83,9 +85,8 @@ void move_node(Ctx& c, NodeH n, const Vec2& p) {
 NodeH new_node(Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k) {
   NodeData d;
   d.uv = p;
-  d.cls = Classification{NodeKind::Surface, c.m.cls(parents[0]).kind == NodeKind::Surface
-                                                ? c.m.cls(parents[0]).tag
-                                                : -1, 0.0};
+  d.cls = Classification{NodeKind::Surface,
+                         c.m.cls(parents[0]).kind == NodeKind::Surface ? c.m.cls(parents[0]).tag : -1, 0.0};
   if (c.pm) {
     c.pm->eval(p, &d.xyz, &d.M);
   } else {

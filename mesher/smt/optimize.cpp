@@ -8,7 +8,9 @@
 namespace aniquad::smt {
 namespace {
 
-double quad_form(const Mat2& M, const Vec2& a, const Vec2& b) { return a.dot(M * b); }
+double quad_form(const Mat2& M, const Vec2& a, const Vec2& b) {
+  return a.dot(M * b);
+}
 
 // Metric cosine and sine of the corner between a and b (vectors from the corner) in M.
 void corner(const Mat2& M, const Vec2& a, const Vec2& b, double* cs, double* sn) {

@@ -21,8 +21,8 @@ struct StarEval {
 [[nodiscard]] StarEval star_eval(const Mesh& m, NodeH n, const Vec2& p, double w_len);
 
 struct OptimizeOptions {
-  double w_len = 2.0;          ///< weight of the length term of E
-  double sine_floor = 0.5;     ///< a move may lower the star's min sine to this, never below
+  double w_len = 2.0;       ///< weight of the length term of E
+  double sine_floor = 0.5;  ///< a move may lower the star's min sine to this, never below
 };
 
 /// Moves n to the best candidate when it lowers E under the guard. True when it moved.

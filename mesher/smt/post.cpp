@@ -117,7 +117,8 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
   if (opt.collapse_diamonds) {
     const int nf = mesh.n_faces_allocated();  // faces created by a collapse are not revisited
     for (int i = 0; i < nf; ++i)
-      if (!mesh.is_deleted(FaceH(i)) && mesh.is_quad(FaceH(i)) && collapse_diamond(c, FaceH(i))) ++res.diamonds;
+      if (!mesh.is_deleted(FaceH(i)) && mesh.is_quad(FaceH(i)) && collapse_diamond(c, FaceH(i)))
+        ++res.diamonds;
   }
   for (int pass = 0; pass < opt.smoothing_passes; ++pass)
     for (int i = 0; i < mesh.n_nodes_allocated(); ++i) {
@@ -125,8 +126,10 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
       if (mesh.is_deleted(n) || mesh.is_isolated(n) || smt::is_fixed(mesh, n)) continue;
       if (opt.optimize) {
         const smt::OptimizeOptions oo{opt.w_len, opt.sine_floor};
-        if (smt::optimize_node(c, n, oo)) ++res.moves;
-        else ++res.rejected_moves;
+        if (smt::optimize_node(c, n, oo))
+          ++res.moves;
+        else
+          ++res.rejected_moves;
         continue;
       }
       const Vec2 p = smt::area_target(mesh, n);

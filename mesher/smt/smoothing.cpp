@@ -9,7 +9,9 @@ namespace {
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// Angle from a counter-clockwise to b in [0, 2π) (vectors already in metric space).
 double ccw_angle(const Vec2& a, const Vec2& b) {
@@ -84,7 +86,7 @@ Vec2 row_target(const Mesh& m, NodeH ni, NodeH nj, FaceH q1, FaceH q2) {
     const double t = cross(ta, e) / den;  // Q = t·b2 on the line NI-1 NI+1
     if (t > 0.0) {
       const double lq = t;
-      const double len = lq < 1.0 ? 0.5 * (lq + 1.0) : 1.0;  // eq. 8a
+      const double len = lq < 1.0 ? 0.5 * (lq + 1.0) : 1.0;               // eq. 8a
       const Vec2 pb2 = pj + metric::inv_sqrt(m.metric(ni)) * (len * b2);  // eq. 8b
       dc = pb2 - pi;                                                      // eq. 8c
     }
@@ -109,7 +111,8 @@ Vec2 area_target(const Mesh& m, NodeH n) {
         M += m.metric(ns[i]);
       }
       cen /= k;
-      const double a = std::abs(face_area_uv(m, f)) * std::sqrt(std::max((M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) / (k * k), 0.0));
+      const double a = std::abs(face_area_uv(m, f)) *
+                       std::sqrt(std::max((M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) / (k * k), 0.0));
       s += a * cen;
       sa += a;
     }
@@ -137,9 +140,12 @@ RoleInfo node_role(const Mesh& m, NodeH n) {
     }
     h = m.ccw_rotated(h);
   } while (h != h0);
-  if (nq == 1) r.role = NodeRole::Floating;
-  else if (nq == 2 && r.j.is_valid()) r.role = NodeRole::Row;
-  else r.role = NodeRole::Other;
+  if (nq == 1)
+    r.role = NodeRole::Floating;
+  else if (nq == 2 && r.j.is_valid())
+    r.role = NodeRole::Row;
+  else
+    r.role = NodeRole::Other;
   return r;
 }
 
@@ -197,9 +203,12 @@ bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
     return false;
   }
   move_node(c, n, p);
-  if (as == NodeRole::Floating) ++c.cnt.smooth_floating;
-  else if (as == NodeRole::Row) ++c.cnt.smooth_row;
-  else ++c.cnt.smooth_area;
+  if (as == NodeRole::Floating)
+    ++c.cnt.smooth_floating;
+  else if (as == NodeRole::Row)
+    ++c.cnt.smooth_row;
+  else
+    ++c.cnt.smooth_area;
   return true;
 }
 
@@ -213,8 +222,8 @@ void local_smoothing(Ctx& c, FaceH quad, std::vector<NodeH>& moved) {
     HalfedgeH h = h0;
     do {
       const NodeH o = m.to_node(h);
-      if (std::find(qn.begin(), qn.end(), o) == qn.end() && std::find(nb.begin(), nb.begin() + k, o) == nb.begin() + k &&
-          k < 48)
+      if (std::find(qn.begin(), qn.end(), o) == qn.end() &&
+          std::find(nb.begin(), nb.begin() + k, o) == nb.begin() + k && k < 48)
         nb[k++] = o;
       h = m.ccw_rotated(h);
     } while (h != h0);

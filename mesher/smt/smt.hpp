@@ -18,13 +18,13 @@ enum class BaseSelection : std::uint8_t {
 };
 
 struct PostOptions {
-  bool remove_doublets = true;   ///< valence-2 interior nodes: their two quads become one
-  bool collapse_diamonds = true; ///< quads with two opposite valence-3 interior nodes
-  int smoothing_passes = 5;      ///< global metric-space smoothing, never inverting
+  bool remove_doublets = true;    ///< valence-2 interior nodes: their two quads become one
+  bool collapse_diamonds = true;  ///< quads with two opposite valence-3 interior nodes
+  int smoothing_passes = 5;       ///< global metric-space smoothing, never inverting
   /// The smoothing passes move each node to the best of a few targets by a metric energy
   /// (optimize.hpp) instead of the plain area-weighted centroid.
   bool optimize = true;
-  double w_len = 2.0;       ///< optimize: weight of the metric length term (plate: 1 → 83.0/87.2%, 2 → 86.0/85.7%)
+  double w_len = 2.0;  ///< optimize: weight of the metric length term (plate: 1 → 83.0/87.2%, 2 → 86.0/85.7%)
   double sine_floor = 0.5;  ///< optimize: a move may lower a star's min corner sine to this
 };
 
@@ -88,18 +88,18 @@ enum class SmtStatus : std::uint8_t { Done, Partial, InvalidInput };
 
 /// Counts of every operation done (for reports and tests).
 struct SmtCounts {
-  int quads_front = 0;      ///< quads formed by the merging front (§3.4)
-  int quads_closing = 0;    ///< quads formed by the 4/6-segment closing rules
-  int quads_pairing = 0;    ///< quads from adjacent leftover triangle pairs (fallback)
-  int fallback_rings = 0;   ///< star-polygon ring quadrangulations (fallback)
-  int fallback_moves = 0;   ///< triangle moves along dual paths (fallback)
+  int quads_front = 0;     ///< quads formed by the merging front (§3.4)
+  int quads_closing = 0;   ///< quads formed by the 4/6-segment closing rules
+  int quads_pairing = 0;   ///< quads from adjacent leftover triangle pairs (fallback)
+  int fallback_rings = 0;  ///< star-polygon ring quadrangulations (fallback)
+  int fallback_moves = 0;  ///< triangle moves along dual paths (fallback)
   int swaps = 0;
-  int splits = 0;           ///< side-edge divisions (even-front condition)
-  int recoveries = 0;       ///< top edges recovered by swaps
+  int splits = 0;      ///< side-edge divisions (even-front condition)
+  int recoveries = 0;  ///< top edges recovered by swaps
   int seams = 0;
   int node_deletions = 0;
   int enhancement_swaps = 0;
-  int failed_bases = 0;     ///< base segment attempts that formed no quad
+  int failed_bases = 0;  ///< base segment attempts that formed no quad
   int smooth_floating = 0, smooth_row = 0, smooth_area = 0, smooth_rejected = 0;
 };
 
@@ -109,9 +109,9 @@ struct SmtResult {
   int n_quads = 0;
   int n_triangles_left = 0;
   SmtCounts counts;
-  double seconds_front = 0.0;     ///< steps (ii)–(v)
+  double seconds_front = 0.0;  ///< steps (ii)–(v)
   double seconds_fallback = 0.0;
-  double seconds_post = 0.0;      ///< step (vi)
+  double seconds_post = 0.0;  ///< step (vi)
 };
 
 /// Converts every triangle of the mesh into quads. The patch boundary (nodes and edges) is
@@ -121,7 +121,6 @@ struct SmtResult {
 /// log-Euclidean mean of their parents' metrics and moved nodes keep theirs, xyz follows an
 /// affine fit of the neighbourhood. Deterministic. O(NQ log NQ).
 SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt = {}, const PatchMetric* metric = nullptr);
-
 
 struct PostResult {
   int doublets = 0;

@@ -24,9 +24,12 @@ FeMesh random_mixed_mesh(int nx, int ny, std::uint32_t seed, double jitter, doub
       const std::int64_t a = j * w + i, b = a + 1, c = (j + 1) * w + i + 1, d = (j + 1) * w + i;
       const bool split = P(rng) < tri_fraction;
       const bool diag02 = P(rng) < 0.5;
-      if (!split) m.add_cell({a, b, c, d});
-      else if (diag02) m.add_cell({a, b, c}), m.add_cell({a, c, d});
-      else m.add_cell({a, b, d}), m.add_cell({b, c, d});
+      if (!split)
+        m.add_cell({a, b, c, d});
+      else if (diag02)
+        m.add_cell({a, b, c}), m.add_cell({a, c, d});
+      else
+        m.add_cell({a, b, d}), m.add_cell({b, c, d});
     }
   return m;
 }

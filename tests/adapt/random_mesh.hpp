@@ -10,8 +10,7 @@ namespace aniquad::test {
 /// An nx × ny grid on [0,1]², interior nodes moved by up to `jitter` · h in each direction,
 /// each cell split into two triangles (random diagonal) with probability `tri_fraction`.
 /// Irregular and mixed; counter-clockwise; deterministic in `seed`.
-FeMesh random_mixed_mesh(int nx, int ny, std::uint32_t seed, double jitter = 0.3,
-                         double tri_fraction = 0.5);
+FeMesh random_mixed_mesh(int nx, int ny, std::uint32_t seed, double jitter = 0.3, double tri_fraction = 0.5);
 
 /// The mesh mapped by x ↦ R x + t (a tilted plane in 3D when R is a rotation).
 FeMesh transformed(const FeMesh& m, const Mat3& R, const Vec3& t);

@@ -39,7 +39,8 @@ TEST(BuildMetric, FromAPoissonSolutionToAGradedMetricField) {
 TEST(BuildMetric, SeveralFieldsAreIntersectedAndRenormalised) {
   const FeMesh m = test::random_mixed_mesh(20, 20, 3);
   NodalField v{"v", 2, {}};
-  for (const Vec3& x : m.nodes) v.values.insert(v.values.end(), {std::tanh((x.x() - 0.5) / 0.05), std::tanh((x.y() - 0.5) / 0.05)});
+  for (const Vec3& x : m.nodes)
+    v.values.insert(v.values.end(), {std::tanh((x.x() - 0.5) / 0.05), std::tanh((x.y() - 0.5) / 0.05)});
   AdaptOptions opt;
   opt.metric = {.target_complexity = 800, .h_min = 1e-3, .h_max = 0.3};
   opt.gradation_on = false;

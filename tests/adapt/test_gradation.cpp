@@ -7,8 +7,8 @@
 #include "adapt/hessian.hpp"
 #include "adapt/metric_build.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
-#include "tests/adapt/random_mesh.hpp"
 #include "mesher/core/metric.hpp"
+#include "tests/adapt/random_mesh.hpp"
 
 namespace aniquad::adapt {
 namespace {
@@ -26,7 +26,9 @@ double min_edge_ratio(const FeMesh& m, const MeshGraph& g, const std::vector<Mat
 std::vector<Mat3> layer_metric(const FeMesh& m, const MeshGraph& g, double delta) {
   NodalField u{"u", 1, {}};
   for (const Vec3& x : m.nodes) u.values.push_back(fe::tanh_problem(delta).u(x));
-  return lp_metric(m, g, recover_hessian(m, g, u, 0), {.target_complexity = 2000, .h_min = 1e-4, .h_max = 0.5}).M;
+  return lp_metric(m, g, recover_hessian(m, g, u, 0),
+                   {.target_complexity = 2000, .h_min = 1e-4, .h_max = 0.5})
+      .M;
 }
 
 TEST(Gradation, BoundHoldsAlongEveryEdge) {
@@ -56,7 +58,8 @@ TEST(Gradation, KeepsAnisotropyWhereItCan) {
   const MeshGraph g = build_graph(m);
   // in-plane sizes 0.01 and 0.05 at 23°: sizes grow ~ h₀ + d ln β, so a spot of 0.002
   // reaches 0.05 within d ≈ 0.2 and cannot change anything beyond.
-  const Mat3 A = metric::from_sizes(Eigen::AngleAxisd(0.4, Vec3::UnitZ()).toRotationMatrix(), Vec3(0.01, 0.05, 1.0));
+  const Mat3 A =
+      metric::from_sizes(Eigen::AngleAxisd(0.4, Vec3::UnitZ()).toRotationMatrix(), Vec3(0.01, 0.05, 1.0));
   std::vector<Mat3> M(m.n_nodes(), A);
   const GradationResult r = gradate(m, g, M, {.beta = 1.1});
   EXPECT_EQ(r.n_updates, 0);

@@ -10,7 +10,8 @@
 namespace aniquad::adapt {
 namespace {
 
-NodalField sample(const FeMesh& m, const std::function<double(const Vec3&)>& f, const std::string& name = "u") {
+NodalField sample(const FeMesh& m, const std::function<double(const Vec3&)>& f,
+                  const std::string& name = "u") {
   NodalField u{name, 1, {}};
   for (const Vec3& x : m.nodes) u.values.push_back(f(x));
   return u;
@@ -32,7 +33,8 @@ TEST(HessianQuadraticFit, ExactForQuadraticsOnRandomMixedMeshes) {
     ASSERT_GT(count_cells(m, 4), 10);
     const double c[6] = {U(rng), U(rng), U(rng), U(rng), U(rng), U(rng)};
     const NodalField u = sample(m, [&](const Vec3& x) {
-      return c[0] + c[1] * x.x() + c[2] * x.y() + c[3] * x.x() * x.x() + c[4] * x.x() * x.y() + c[5] * x.y() * x.y();
+      return c[0] + c[1] * x.x() + c[2] * x.y() + c[3] * x.x() * x.x() + c[4] * x.x() * x.y() +
+             c[5] * x.y() * x.y();
     });
     Mat3 exact = Mat3::Zero();
     exact.topLeftCorner<2, 2>() << 2 * c[3], c[4], c[4], 2 * c[5];
@@ -42,7 +44,8 @@ TEST(HessianQuadraticFit, ExactForQuadraticsOnRandomMixedMeshes) {
     int n_boundary = 0;
     for (std::size_t i = 0; i < H.size(); ++i) {
       n_boundary += g.is_boundary[i];
-      EXPECT_LT((H[i] - exact).norm(), 1e-9 * exact.norm()) << "node " << i << (g.is_boundary[i] ? " (boundary)" : "");
+      EXPECT_LT((H[i] - exact).norm(), 1e-9 * exact.norm())
+          << "node " << i << (g.is_boundary[i] ? " (boundary)" : "");
     }
     EXPECT_EQ(n_boundary, 2 * (6 + static_cast<int>(seed) + 9));  // boundary nodes were checked too
   }
@@ -114,7 +117,8 @@ TEST(HessianMethods, BothConvergeOnSmoothFieldOnRegularMeshes) {
         double e = 0.0, eb = 0.0;
         const MeshGraph g = build_graph(m);
         for (std::size_t i = 0; i < H.size(); ++i)
-          (g.is_boundary[i] ? eb : e) = std::max(g.is_boundary[i] ? eb : e, (H[i] - exact(m.nodes[i])).norm());
+          (g.is_boundary[i] ? eb : e) =
+              std::max(g.is_boundary[i] ? eb : e, (H[i] - exact(m.nodes[i])).norm());
         err.push_back(e);
         std::cout << (quads ? "quads" : "tris") << " method " << static_cast<int>(method) << " n " << n
                   << " interior " << e << " boundary " << eb << "\n";
@@ -130,14 +134,16 @@ TEST(GradientRecovery, ExactForLinearFieldsOnRandomMixedMeshes) {
     const FeMesh m = test::random_mixed_mesh(7, 9, seed, 0.4);
     const NodalField u = sample(m, [](const Vec3& x) { return 1.0 - 2.0 * x.x() + 0.5 * x.y(); });
     const auto G = recover_gradient(m, u, 0);
-    for (std::size_t i = 0; i < G.size(); ++i) EXPECT_LT((G[i] - Vec3(-2.0, 0.5, 0.0)).norm(), 1e-11) << "node " << i;
+    for (std::size_t i = 0; i < G.size(); ++i)
+      EXPECT_LT((G[i] - Vec3(-2.0, 0.5, 0.0)).norm(), 1e-11) << "node " << i;
   }
 }
 
 TEST(GradientRecovery, SuperconvergentForQuadraticsOnUniformQuads) {
   // Q1 centroid gradients are exact for quadratics on rectangles, so SPR recovers ∇u exactly.
   const FeMesh m = fe::quad_grid(7, 5);
-  const NodalField u = sample(m, [](const Vec3& x) { return x.x() * x.x() - 3 * x.x() * x.y() + 2 * x.y() * x.y(); });
+  const NodalField u =
+      sample(m, [](const Vec3& x) { return x.x() * x.x() - 3 * x.x() * x.y() + 2 * x.y() * x.y(); });
   const auto G = recover_gradient(m, u, 0);
   for (std::size_t i = 0; i < G.size(); ++i) {
     const Vec3& x = m.nodes[i];

@@ -17,14 +17,16 @@ std::vector<Mat3> random_metrics(std::size_t n, std::uint32_t seed) {
   std::uniform_real_distribution<double> h(0.01, 0.5);
   std::vector<Mat3> M;
   for (std::size_t i = 0; i < n; ++i)
-    M.push_back(metric::from_sizes(test::random_rotation(seed * 1000 + static_cast<std::uint32_t>(i)), Vec3(h(rng), h(rng), h(rng))));
+    M.push_back(metric::from_sizes(test::random_rotation(seed * 1000 + static_cast<std::uint32_t>(i)),
+                                   Vec3(h(rng), h(rng), h(rng))));
   return M;
 }
 
 // The point of cell c at reference weights w, and the node metrics of c.
 Vec3 point_at(const FeMesh& m, std::size_t c, const std::array<double, 4>& w) {
   Vec3 x = Vec3::Zero();
-  for (int k = 0; k < m.cell_size(c); ++k) x += w[static_cast<std::size_t>(k)] * m.nodes[static_cast<std::size_t>(cell_node(m, c, k))];
+  for (int k = 0; k < m.cell_size(c); ++k)
+    x += w[static_cast<std::size_t>(k)] * m.nodes[static_cast<std::size_t>(cell_node(m, c, k))];
   return x;
 }
 
@@ -62,7 +64,8 @@ TEST(MeshMetricField, InterpolatesLogEuclideanInsideCells) {
       Ms.push_back(M[static_cast<std::size_t>(cell_node(m, c, k))]);
       EXPECT_NEAR(loc.w[static_cast<std::size_t>(k)], w[static_cast<std::size_t>(k)], 1e-10) << "cell " << c;
     }
-    const Mat3 expect = metric::interpolate(Ms, std::span<const double>(w.data(), static_cast<std::size_t>(s)));
+    const Mat3 expect =
+        metric::interpolate(Ms, std::span<const double>(w.data(), static_cast<std::size_t>(s)));
     EXPECT_LT((field.at(x) - expect).norm(), 1e-9 * expect.norm()) << "cell " << c;
   }
 }
@@ -74,11 +77,13 @@ TEST(MeshMetricField, OutsideTakesTheNearestCell) {
   const auto loc = field.locate(Vec3(1.5, 0.37, 0.0));
   EXPECT_FALSE(loc.inside);
   EXPECT_NEAR(loc.distance, 0.5, 1e-12);
-  EXPECT_LT((field.at(Vec3(1.5, 0.37, 0.0)) - field.at(Vec3(1.0, 0.37, 0.0))).norm(), 1e-9 * field.at(Vec3(1, 0.37, 0)).norm());
+  EXPECT_LT((field.at(Vec3(1.5, 0.37, 0.0)) - field.at(Vec3(1.0, 0.37, 0.0))).norm(),
+            1e-9 * field.at(Vec3(1, 0.37, 0)).norm());
   // beyond a corner: the corner node's metric, exactly
   EXPECT_EQ(field.at(Vec3(-0.3, -0.2, 0.0)), M[0]);
   // off the plane: the projection's metric
-  EXPECT_LT((field.at(Vec3(0.33, 0.61, 0.2)) - field.at(Vec3(0.33, 0.61, 0.0))).norm(), 1e-9 * field.at(Vec3(0.33, 0.61, 0)).norm());
+  EXPECT_LT((field.at(Vec3(0.33, 0.61, 0.2)) - field.at(Vec3(0.33, 0.61, 0.0))).norm(),
+            1e-9 * field.at(Vec3(0.33, 0.61, 0)).norm());
 }
 
 TEST(MeshMetricField, ConcurrentQueriesAgreeWithSequentialOnes) {

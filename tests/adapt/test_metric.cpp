@@ -14,7 +14,8 @@
 namespace aniquad::adapt {
 namespace {
 
-NodalField sample(const FeMesh& m, const std::function<double(const Vec3&)>& f, const std::string& name = "u") {
+NodalField sample(const FeMesh& m, const std::function<double(const Vec3&)>& f,
+                  const std::string& name = "u") {
   NodalField u{name, 1, {}};
   for (const Vec3& x : m.nodes) u.values.push_back(f(x));
   return u;
@@ -40,7 +41,8 @@ TEST(LpMetric, ComplexityMatchesTargetForEveryNorm) {
   for (const double p : {1.0, 2.0, std::numeric_limits<double>::infinity()})
     for (const double N : {300.0, 3000.0}) {
       SCOPED_TRACE("p " + std::to_string(p) + " N " + std::to_string(N));
-      const MetricResult r = lp_metric(m, g, H, {.target_complexity = N, .p = p, .h_min = 1e-4, .h_max = 0.5});
+      const MetricResult r =
+          lp_metric(m, g, H, {.target_complexity = N, .p = p, .h_min = 1e-4, .h_max = 0.5});
       EXPECT_NEAR(r.complexity, N, 0.05 * N);
       EXPECT_NEAR(complexity(m, r.M), N, 1e-3 * N);  // the free function agrees with the result
       EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
@@ -51,7 +53,8 @@ TEST(LpMetric, ComplexityMatchesTargetForEveryNorm) {
 TEST(LpMetric, ConstantHessianGivesTheAnalyticMetric) {
   // u = x² + 100 y²: |H| = diag(2, 200) everywhere, so M = c·diag(1, 100) with c·10·area = N.
   const FeMesh m = test::random_mixed_mesh(8, 8, 3);
-  const auto H = recover_hessian(m, sample(m, [](const Vec3& x) { return x.x() * x.x() + 100 * x.y() * x.y(); }), 0);
+  const auto H =
+      recover_hessian(m, sample(m, [](const Vec3& x) { return x.x() * x.x() + 100 * x.y() * x.y(); }), 0);
   const double N = 400.0;
   const MetricResult r = lp_metric(m, H, {.target_complexity = N, .p = 2.0});
   const double c = N / 10.0;
@@ -68,11 +71,14 @@ TEST(LpMetric, NormsDistributeTheDensityAsPredicted) {
   // (0.8,0.8) and (0.2,0.2) the density ratio is e^{2.4 p/(2p+2)}: e^0.6, e^0.8, e^1.2.
   const FeMesh m = fe::quad_grid(20, 20);
   const MeshGraph g = build_graph(m);
-  const auto H = recover_hessian(m, g, sample(m, [](const Vec3& x) { return std::exp(2 * x.x()) + std::exp(2 * x.y()); }), 0);
+  const auto H = recover_hessian(
+      m, g, sample(m, [](const Vec3& x) { return std::exp(2 * x.x()) + std::exp(2 * x.y()); }), 0);
   const std::size_t lo = 4 * 21 + 4, hi = 16 * 21 + 16;
-  for (const auto& [p, expo] : {std::pair{1.0, 0.6}, std::pair{2.0, 0.8}, std::pair{std::numeric_limits<double>::infinity(), 1.2}}) {
+  for (const auto& [p, expo] :
+       {std::pair{1.0, 0.6}, std::pair{2.0, 0.8}, std::pair{std::numeric_limits<double>::infinity(), 1.2}}) {
     const auto r = lp_metric(m, g, H, {.target_complexity = 1000, .p = p});
-    const double ratio = std::sqrt(r.M[hi].topLeftCorner<2, 2>().determinant() / r.M[lo].topLeftCorner<2, 2>().determinant());
+    const double ratio =
+        std::sqrt(r.M[hi].topLeftCorner<2, 2>().determinant() / r.M[lo].topLeftCorner<2, 2>().determinant());
     EXPECT_NEAR(ratio, std::exp(expo), 0.01 * std::exp(expo)) << "p " << p;
   }
 }
@@ -81,7 +87,8 @@ TEST(LpMetric, BoundsAndAnisotropyAreEnforced) {
   const FeMesh m = test::random_mixed_mesh(16, 16, 9);
   const MeshGraph g = build_graph(m);
   const auto H = recover_hessian(m, g, sample(m, fe::tanh_problem(0.01).u), 0);
-  const MetricOptions opt{.target_complexity = 2000, .p = 2, .h_min = 0.005, .h_max = 0.1, .max_anisotropy = 8};
+  const MetricOptions opt{
+      .target_complexity = 2000, .p = 2, .h_min = 0.005, .h_max = 0.1, .max_anisotropy = 8};
   const MetricResult r = lp_metric(m, g, H, opt);
   EXPECT_GT(r.n_clipped_h_max + r.n_clipped_h_min, 0);
   EXPECT_GT(r.n_clipped_aniso, 0);
@@ -130,7 +137,10 @@ TEST(Intersection, DominatesBothFieldsMetrics) {
   const FeMesh m = test::random_mixed_mesh(14, 12, 4);
   const MeshGraph g = build_graph(m);
   const auto Ha = recover_hessian(m, g, sample(m, fe::tanh_problem(0.05).u, "a"), 0);
-  const auto Hb = recover_hessian(m, g, sample(m, [](const Vec3& x) { return std::tanh((x.x() - x.y()) / 0.1); }, "b"), 0);
+  const auto Hb = recover_hessian(m, g,
+                                  sample(
+                                      m, [](const Vec3& x) { return std::tanh((x.x() - x.y()) / 0.1); }, "b"),
+                                  0);
   const MetricOptions opt{.target_complexity = 800, .h_min = 1e-3, .h_max = 0.3};
   const auto A = lp_metric(m, g, Ha, opt).M;
   const auto B = lp_metric(m, g, Hb, opt).M;
@@ -153,7 +163,8 @@ TEST(ZzIndicator, IsotropicMetricWithTargetComplexity) {
   for (const int n : {10, 20, 40}) {
     const FeMesh m = test::random_mixed_mesh(n, n, 12, 0.2);
     const MeshGraph g = build_graph(m);
-    const ZzResult r = zz_indicator(m, g, sample(m, prob.u), 0, {.target_complexity = 500, .h_min = 1e-3, .h_max = 0.5});
+    const ZzResult r =
+        zz_indicator(m, g, sample(m, prob.u), 0, {.target_complexity = 500, .h_min = 1e-3, .h_max = 0.5});
     eta.push_back(r.eta_global);
     EXPECT_NEAR(r.metric.complexity, 500, 0.05 * 500);
     for (std::size_t i = 0; i < r.metric.M.size(); ++i) {
@@ -172,7 +183,8 @@ TEST(ZzIndicator, IsotropicMetricWithTargetComplexity) {
 
 TEST(ZzIndicator, VanishesForLinearFields) {
   const FeMesh m = test::random_mixed_mesh(6, 6, 2);
-  const ZzResult r = zz_indicator(m, build_graph(m), sample(m, [](const Vec3& x) { return 3 * x.x() + x.y(); }), 0, {});
+  const ZzResult r =
+      zz_indicator(m, build_graph(m), sample(m, [](const Vec3& x) { return 3 * x.x() + x.y(); }), 0, {});
   EXPECT_LT(r.eta_global, 1e-12);
 }
 

@@ -20,11 +20,13 @@ TEST(Grid, ConnectivityIsCounterClockwiseRowByRow) {
   const FeMesh q = quad_grid(3, 2);
   ASSERT_EQ(q.n_nodes(), 12u);
   ASSERT_EQ(q.n_cells(), 6u);
-  EXPECT_EQ(std::vector<std::int64_t>(q.cell_nodes.begin(), q.cell_nodes.begin() + 4), (std::vector<std::int64_t>{0, 1, 5, 4}));
+  EXPECT_EQ(std::vector<std::int64_t>(q.cell_nodes.begin(), q.cell_nodes.begin() + 4),
+            (std::vector<std::int64_t>{0, 1, 5, 4}));
   EXPECT_EQ(q.nodes[5], Vec3(1.0 / 3, 0.5, 0.0));
   const FeMesh t = tri_grid(3, 2);
   ASSERT_EQ(t.n_cells(), 12u);
-  EXPECT_EQ(std::vector<std::int64_t>(t.cell_nodes.begin(), t.cell_nodes.begin() + 6), (std::vector<std::int64_t>{0, 1, 5, 0, 5, 4}));
+  EXPECT_EQ(std::vector<std::int64_t>(t.cell_nodes.begin(), t.cell_nodes.begin() + 6),
+            (std::vector<std::int64_t>{0, 1, 5, 0, 5, 4}));
   EXPECT_EQ(boundary_nodes(q), (std::vector<int>{0, 1, 2, 3, 4, 7, 8, 9, 10, 11}));
 }
 
@@ -35,7 +37,8 @@ TEST(Poisson, PatchTestLinearIsExactOnDistortedMixedMeshes) {
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const FeMesh m = test::random_mixed_mesh(9, 7, seed, 0.25);
-    const SolveResult r = solve_poisson(m, [](const Vec3&) { return 0.0; }, u);
+    const SolveResult r = solve_poisson(
+        m, [](const Vec3&) { return 0.0; }, u);
     EXPECT_EQ(r.n_unknowns + r.n_dirichlet, static_cast<int>(m.n_nodes()));
     EXPECT_EQ(r.n_dirichlet, 2 * (9 + 7));
     EXPECT_LT(max_nodal_error(m, r.u, u), 1e-12);
@@ -50,7 +53,8 @@ TEST(Poisson, P1ReproducesLinearWithSource) {
   // not in P1 — so check the linear one on triangles only here.
   auto u = [](const Vec3& x) { return 0.5 - x.x() + 4.0 * x.y(); };
   const FeMesh m = test::random_mixed_mesh(8, 8, 5, 0.3, 1.0);
-  const SolveResult r = solve_poisson(m, [](const Vec3&) { return 0.0; }, u);
+  const SolveResult r = solve_poisson(
+      m, [](const Vec3&) { return 0.0; }, u);
   EXPECT_LT(max_nodal_error(m, r.u, u), 1e-12);
 }
 
@@ -59,9 +63,11 @@ TEST(Poisson, Q1ReproducesBilinearOnRectangles) {
   auto u = [](const Vec3& x) { return 1.0 + x.x() + 2.0 * x.y() + 3.0 * x.x() * x.y(); };
   FeMesh m = quad_grid(6, 5, Vec2(-1, 0), Vec2(2, 1));
   for (Vec3& x : m.nodes) x.x() = x.x() * std::abs(x.x()), x.y() = x.y() * x.y();  // graded, still rectangles
-  const SolveResult r = solve_poisson(m, [](const Vec3&) { return 0.0; }, u);
+  const SolveResult r = solve_poisson(
+      m, [](const Vec3&) { return 0.0; }, u);
   EXPECT_LT(max_nodal_error(m, r.u, u), 1e-12);
-  const ErrorNorms e = errors(m, r.u, u, [](const Vec3& x) { return Vec2(1.0 + 3.0 * x.y(), 2.0 + 3.0 * x.x()); });
+  const ErrorNorms e =
+      errors(m, r.u, u, [](const Vec3& x) { return Vec2(1.0 + 3.0 * x.y(), 2.0 + 3.0 * x.x()); });
   EXPECT_LT(e.l2, 1e-12);
   EXPECT_LT(e.h1, 1e-11);
 }
@@ -77,7 +83,8 @@ TEST(Poisson, ConvergenceRatesOnUniformMeshes) {
     }
     for (std::size_t k = 1; k < e.size(); ++k) {
       const double rl2 = std::log2(e[k - 1].l2 / e[k].l2), rh1 = std::log2(e[k - 1].h1 / e[k].h1);
-      std::cout << (quads ? "Q1" : "P1") << " rates L2 " << rl2 << " H1 " << rh1 << " (L2 " << e[k].l2 << ", H1 " << e[k].h1 << ")\n";
+      std::cout << (quads ? "Q1" : "P1") << " rates L2 " << rl2 << " H1 " << rh1 << " (L2 " << e[k].l2
+                << ", H1 " << e[k].h1 << ")\n";
       EXPECT_NEAR(rl2, 2.0, 0.1) << (quads ? "Q1" : "P1");
       EXPECT_NEAR(rh1, 1.0, 0.1) << (quads ? "Q1" : "P1");
     }
@@ -111,13 +118,16 @@ TEST(Poisson, ErrorsByMessage) {
   auto zero = [](const Vec3&) { return 0.0; };
   FeMesh m = quad_grid(2, 2);
   m.nodes[4].z() = 0.3;
-  EXPECT_EQ(message_of([&] { (void)solve_poisson(m, zero, zero); }), "mesh: node 4 has z = 0.3, the solver needs z = 0");
+  EXPECT_EQ(message_of([&] { (void)solve_poisson(m, zero, zero); }),
+            "mesh: node 4 has z = 0.3, the solver needs z = 0");
   FeMesh cw = quad_grid(2, 2);
   std::swap(cw.cell_nodes[1], cw.cell_nodes[3]);  // cell 0 clockwise
   EXPECT_EQ(message_of([&] { (void)solve_poisson(cw, zero, zero); }),
             "mesh: cell 0 has non-positive area (-0.25), cells must be counter-clockwise");
   const FeMesh ok = quad_grid(2, 2);
-  EXPECT_EQ(message_of([&] { (void)errors(ok, std::vector<double>(3), zero, [](const Vec3&) { return Vec2(0, 0); }); }),
+  EXPECT_EQ(message_of([&] {
+              (void)errors(ok, std::vector<double>(3), zero, [](const Vec3&) { return Vec2(0, 0); });
+            }),
             "solution has 3 values, mesh has 9 nodes");
   EXPECT_EQ(message_of([] { (void)quad_grid(0, 3); }), "grid: 0 x 3 cells, need >= 1 x 1");
 }

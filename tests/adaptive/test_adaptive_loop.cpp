@@ -97,7 +97,8 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
   const CycleRecord& a = r.cycles[0];
   const UniformRecord& u = r.uniform[0];
   EXPECT_NEAR(static_cast<double>(u.n_nodes), static_cast<double>(a.n_nodes), 0.1 * a.n_nodes);
-  EXPECT_LT(a.l2, u.l2) << a.n_nonconvex << " non-convex quads, interpolant L2 " << a.interp_l2 << "; adapted " << a.l2 << " (" << a.n_nodes << " nodes), uniform " << u.l2 << " ("
+  EXPECT_LT(a.l2, u.l2) << a.n_nonconvex << " non-convex quads, interpolant L2 " << a.interp_l2
+                        << "; adapted " << a.l2 << " (" << a.n_nodes << " nodes), uniform " << u.l2 << " ("
                         << u.n_nodes << " nodes)";
   EXPECT_LT(a.h1, u.h1);
   {
@@ -117,8 +118,8 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
       }
     }
     for (double v : r.final_u) umax = std::max(umax, std::abs(v));
-    EXPECT_EQ(orphan, 0) << "area " << area << " boundary nodes " << fe::boundary_nodes(m).size() << " umax " << umax
-                         << " cells " << m.n_cells();
+    EXPECT_EQ(orphan, 0) << "area " << area << " boundary nodes " << fe::boundary_nodes(m).size() << " umax "
+                         << umax << " cells " << m.n_cells();
     EXPECT_NEAR(area, 1.0, 1e-9);
     long off = 0;
     for (int n : fe::boundary_nodes(m)) {
@@ -136,7 +137,8 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
     }
     long triple = 0;
     for (auto& [e, n] : edges) triple += n > 2;
-    EXPECT_EQ(off, 0) << "boundary nodes " << fe::boundary_nodes(m).size() << " umax " << umax << " edges>2 " << triple;
+    EXPECT_EQ(off, 0) << "boundary nodes " << fe::boundary_nodes(m).size() << " umax " << umax << " edges>2 "
+                      << triple;
   }
   EXPECT_LT(a.l2, r.coarse.l2);
   // The transferred coarse solution is no better than the coarse solution itself.
@@ -151,7 +153,8 @@ TEST(AdaptiveLoop, IsDeterministic) {
   o.cycles = 2;
   const AdaptiveLoopResult a = run_adaptive_loop(o), b = run_adaptive_loop(o);
   ASSERT_EQ(a.final_mesh.nodes.size(), b.final_mesh.nodes.size());
-  for (std::size_t i = 0; i < a.final_mesh.nodes.size(); ++i) ASSERT_EQ(a.final_mesh.nodes[i], b.final_mesh.nodes[i]) << i;
+  for (std::size_t i = 0; i < a.final_mesh.nodes.size(); ++i)
+    ASSERT_EQ(a.final_mesh.nodes[i], b.final_mesh.nodes[i]) << i;
   EXPECT_EQ(a.final_mesh.cell_nodes, b.final_mesh.cell_nodes);
   EXPECT_EQ(a.final_u, b.final_u);
   ASSERT_EQ(a.cycles.size(), 2U);
@@ -192,7 +195,8 @@ TEST(AdaptiveLoop, ToFeMeshMakesCellsCounterClockwise) {
 TEST(AdaptiveLoop, FitRatesRecoversExactPowerLaws) {
   const std::vector<long> n{100, 400, 1600, 6400};
   std::vector<double> l2, h1;
-  for (long k : n) l2.push_back(3.0 / static_cast<double>(k)), h1.push_back(2.0 / std::sqrt(static_cast<double>(k)));
+  for (long k : n)
+    l2.push_back(3.0 / static_cast<double>(k)), h1.push_back(2.0 / std::sqrt(static_cast<double>(k)));
   const RateFit f = fit_rates(n, l2, h1);
   EXPECT_NEAR(f.l2_rate, -1.0, 1e-12);
   EXPECT_NEAR(f.h1_rate, -0.5, 1e-12);

@@ -3,6 +3,7 @@
 //   background_bench [k_max=14] [k_min=0]   (k_min > 0: only the sweep k_min..k_max)
 #include <sys/resource.h>
 
+#include <Eigen/LU>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,8 +11,6 @@
 #include <ctime>
 #include <string>
 #include <vector>
-
-#include <Eigen/LU>
 
 #include "mesher/background/background.hpp"
 #include "mesher/cases/case.hpp"
@@ -91,14 +90,18 @@ Row run(const std::string& name, const Case& c) {
 }
 
 void print_header() {
-  std::printf("%-14s %9s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %4s %5s %8s %7s %7s\n", "case", "NT", "curves", "parity", "init",
-              "refine", "improve", "to_mesh", "wall", "cpu", "NT_unit", "mean_l", "in√2", "inv", "valid", "cpu/MT", "asp@0", "M@0");
+  std::printf("%-14s %9s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %4s %5s %8s %7s %7s\n", "case", "NT",
+              "curves", "parity", "init", "refine", "improve", "to_mesh", "wall", "cpu", "NT_unit", "mean_l",
+              "in√2", "inv", "valid", "cpu/MT", "asp@0", "M@0");
 }
 
 void print(const Row& r) {
-  std::printf("%-14s %9ld %7.3f %7.4f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.0f %6.3f %6.3f %4ld %5s %8.2f %7.2f %7.2f\n", r.name.c_str(),
-              r.nt, r.s_curves, r.s_parity, r.s_initial, r.s_refine, r.s_improve, r.s_mesh, r.s_total, r.cpu, r.nt_unit, r.mean_len, r.frac_in,
-              r.n_inverted, r.valid ? "yes" : "NO", r.cpu / (static_cast<double>(r.nt) * 1e-6), r.aspect0, r.aniso0);
+  std::printf(
+      "%-14s %9ld %7.3f %7.4f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.0f %6.3f %6.3f %4ld %5s %8.2f %7.2f "
+      "%7.2f\n",
+      r.name.c_str(), r.nt, r.s_curves, r.s_parity, r.s_initial, r.s_refine, r.s_improve, r.s_mesh, r.s_total,
+      r.cpu, r.nt_unit, r.mean_len, r.frac_in, r.n_inverted, r.valid ? "yes" : "NO",
+      r.cpu / (static_cast<double>(r.nt) * 1e-6), r.aspect0, r.aniso0);
   std::fflush(stdout);
 }
 
@@ -120,17 +123,25 @@ int main(int argc, char** argv) {
         lx.push_back(std::log(static_cast<double>(r.nt)));
         ly.push_back(std::log(r.cpu));
       }
-      if (k == k_max) std::printf("peak RSS %.0f MB, %.0f bytes per triangle of the largest case\n",
-                                  peak_rss_bytes() / 1e6, peak_rss_bytes() / static_cast<double>(r.nt));
+      if (k == k_max)
+        std::printf("peak RSS %.0f MB, %.0f bytes per triangle of the largest case\n", peak_rss_bytes() / 1e6,
+                    peak_rss_bytes() / static_cast<double>(r.nt));
     }
     if (lx.size() >= 2) {
       double mx = 0, my = 0;
-      for (std::size_t i = 0; i < lx.size(); ++i) { mx += lx[i]; my += ly[i]; }
+      for (std::size_t i = 0; i < lx.size(); ++i) {
+        mx += lx[i];
+        my += ly[i];
+      }
       mx /= static_cast<double>(lx.size());
       my /= static_cast<double>(lx.size());
       double sxy = 0, sxx = 0;
-      for (std::size_t i = 0; i < lx.size(); ++i) { sxy += (lx[i] - mx) * (ly[i] - my); sxx += (lx[i] - mx) * (lx[i] - mx); }
-      std::printf("fitted exponent k (cpu time ∝ NT^k, NT >= 20000, %zu sizes): %.3f\n", lx.size(), sxy / sxx);
+      for (std::size_t i = 0; i < lx.size(); ++i) {
+        sxy += (lx[i] - mx) * (ly[i] - my);
+        sxx += (lx[i] - mx) * (lx[i] - mx);
+      }
+      std::printf("fitted exponent k (cpu time ∝ NT^k, NT >= 20000, %zu sizes): %.3f\n", lx.size(),
+                  sxy / sxx);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -50,8 +50,9 @@ TEST(Parity, SingleOddLoopGetsExactlyOneSegment) {
 TEST(Parity, ChainsRingsHolesAndThreePatchCurvesEndEven) {
   const auto field = graded(0.07, 1.3);
   long total_odd = 0;
-  for (const CadModel& model : {test::square_chain(3, false), test::square_chain(5, true), test::two_squares(),
-                                test::rectangle(1.0, 0.7, true), test::three_patch_book()}) {
+  for (const CadModel& model :
+       {test::square_chain(3, false), test::square_chain(5, true), test::two_squares(),
+        test::rectangle(1.0, 0.7, true), test::three_patch_book()}) {
     SCOPED_TRACE(model.source);
     BackgroundOptions no_parity;
     no_parity.solve_parity = false;
@@ -97,7 +98,10 @@ TEST(Parity, MinimalAgainstBruteForce) {
       pb.patch_tags.push_back(p + 1);
       std::vector<int> cs;
       for (int c = 0; c < C; ++c)
-        if (rng() % 3 == 0) { cs.push_back(c); rows[p] |= 1U << c; }
+        if (rng() % 3 == 0) {
+          cs.push_back(c);
+          rows[p] |= 1U << c;
+        }
       pb.patch_curves.push_back(cs);
       pb.patch_odd.push_back(rng() % 2 == 1 && !cs.empty());
     }
@@ -119,7 +123,8 @@ TEST(Parity, MinimalAgainstBruteForce) {
     EXPECT_NEAR(r.cost, best, 1e-9);
     std::uint32_t x = 0;
     for (int c : r.add) x |= 1U << c;
-    for (int p = 0; p < P; ++p) EXPECT_EQ(std::popcount(rows[p] & x) % 2 == 1, pb.patch_odd[p]) << "patch " << p;
+    for (int p = 0; p < P; ++p)
+      EXPECT_EQ(std::popcount(rows[p] & x) % 2 == 1, pb.patch_odd[p]) << "patch " << p;
   }
 }
 

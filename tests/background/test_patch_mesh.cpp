@@ -108,7 +108,8 @@ TEST(BackgroundPatch, RotatingField) {
       [](const Vec3& x) -> Mat3 {
         const double a = 0.5 * std::numbers::pi * x.x();
         const Vec3 e1(std::cos(a), std::sin(a), 0.0), e2(-std::sin(a), std::cos(a), 0.0);
-        return e1 * e1.transpose() / 0.01 + e2 * e2.transpose() / 1e-4 + Vec3::UnitZ() * Vec3::UnitZ().transpose();
+        return e1 * e1.transpose() / 0.01 + e2 * e2.transpose() / 1e-4 +
+               Vec3::UnitZ() * Vec3::UnitZ().transpose();
       },
       "rotating");
   const BackgroundResult r = mesh_background(model, *field);

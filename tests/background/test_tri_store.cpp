@@ -51,7 +51,8 @@ TEST(TriStore, RandomEditsKeepTheTriangulationValid) {
     for (int side = 0; side < 4; ++side)
       for (int k = 0; k < 8; ++k) {
         const Vec2 p = corners[side] + (corners[(side + 1) % 4] - corners[side]) * (k / 8.0);
-        loop.push_back(s.add_vertex(p, Mat2::Identity() * 100.0, Vec3::Zero(), {NodeKind::Curve, 1, 0.0}, true));
+        loop.push_back(
+            s.add_vertex(p, Mat2::Identity() * 100.0, Vec3::Zero(), {NodeKind::Curve, 1, 0.0}, true));
       }
     triangulate_loops(s, {loop}, "test square");
     expect_consistent(s);
@@ -101,7 +102,8 @@ TEST(TriStore, BoundaryRecoveryOnAThinConcavePolygon) {
   }
   pts.push_back({0, 1});
   std::vector<int> loop;
-  for (const Vec2& p : pts) loop.push_back(s.add_vertex(p, Mat2::Identity(), Vec3::Zero(), {NodeKind::Curve, 1, 0.0}, true));
+  for (const Vec2& p : pts)
+    loop.push_back(s.add_vertex(p, Mat2::Identity(), Vec3::Zero(), {NodeKind::Curve, 1, 0.0}, true));
   triangulate_loops(s, {loop}, "comb");
   expect_consistent(s);
   EXPECT_NEAR(total_area(s), 10.0 - 9 * 0.2 * 0.95, 1e-9);

@@ -13,7 +13,9 @@
 namespace aniquad::test {
 namespace {
 
-double layer(double x, double y) { return std::tanh((x + y - 1.0) / 0.05); }
+double layer(double x, double y) {
+  return std::tanh((x + y - 1.0) / 0.05);
+}
 
 TEST(CliAdapt, LayerIsRefinedAndFieldTransferred) {
   const auto dir = test_dir();
@@ -23,7 +25,8 @@ TEST(CliAdapt, LayerIsRefinedAndFieldTransferred) {
   const OutputMesh m = io::read_h5_mesh((dir / "next.h5").string());
   ASSERT_GT(m.quads.size(), 50u);
   EXPECT_TRUE(m.triangles.empty());
-  const auto it = std::find_if(m.node_fields.begin(), m.node_fields.end(), [](const NodalField& f) { return f.name == "u"; });
+  const auto it = std::find_if(m.node_fields.begin(), m.node_fields.end(),
+                               [](const NodalField& f) { return f.name == "u"; });
   ASSERT_NE(it, m.node_fields.end()) << "field u not transferred";
   ASSERT_EQ(it->values.size(), m.nodes.size());
   // Bilinear interpolation of the prior (h = 1/40) against the exact layer: the layer's
@@ -57,7 +60,9 @@ TEST(CliAdapt, LayerIsRefinedAndFieldTransferred) {
   EXPECT_LT(near_sum / n_near, 0.25 * far_sum / n_far);
 }
 
-FeMesh tri_mesh(int n) { return fe::tri_grid(n, n); }
+FeMesh tri_mesh(int n) {
+  return fe::tri_grid(n, n);
+}
 
 TEST(FieldTransfer, LinearFieldExactAtRandomPoints) {
   for (const bool quads : {false, true}) {
@@ -110,7 +115,8 @@ TEST(FieldTransfer, WrongFieldSizeThrows) {
   const FeMesh prior = fe::quad_grid(2, 2);
   NodalField f{"short", 1, {1.0, 2.0}};
   const std::vector<Vec3> pts{Vec3(0.5, 0.5, 0)};
-  EXPECT_THROW((void)FieldTransfer(prior).transfer(std::span<const NodalField>(&f, 1), pts), std::invalid_argument);
+  EXPECT_THROW((void)FieldTransfer(prior).transfer(std::span<const NodalField>(&f, 1), pts),
+               std::invalid_argument);
 }
 
 }  // namespace

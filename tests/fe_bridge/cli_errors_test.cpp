@@ -15,7 +15,8 @@ namespace {
 
 /// Checks the error contract; `names` are substrings the message must contain.
 void expect_bad_input(const std::string& args, const std::vector<std::string>& names,
-                      const std::vector<std::string>& inputs = {}, const std::filesystem::path& given_dir = {}) {
+                      const std::vector<std::string>& inputs = {},
+                      const std::filesystem::path& given_dir = {}) {
   SCOPED_TRACE("aniquad " + args);
   const auto dir = given_dir.empty() ? test_dir() : given_dir;
   std::vector<std::string> words;
@@ -26,7 +27,8 @@ void expect_bad_input(const std::string& args, const std::vector<std::string>& n
   ASSERT_FALSE(r.err.empty());
   EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const std::string& n : names) EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in: " << r.err;
+  for (const std::string& n : names)
+    EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in: " << r.err;
   EXPECT_EQ(outputs_in(dir, inputs), std::vector<std::string>{});
 }
 
@@ -50,15 +52,25 @@ TEST(CliHelp, HelpAndVersionExitZero) {
   EXPECT_NE(exe.out.find("aniquad 0."), std::string::npos);
 }
 
-TEST(CliErrors, UnknownCase) { expect_bad_input("mesh --case teapot -o x.h5", {"teapot"}); }
+TEST(CliErrors, UnknownCase) {
+  expect_bad_input("mesh --case teapot -o x.h5", {"teapot"});
+}
 
-TEST(CliErrors, UnknownParam) { expect_bad_input("mesh --case plate --param wobble=2 -o x.h5", {"wobble"}); }
+TEST(CliErrors, UnknownParam) {
+  expect_bad_input("mesh --case plate --param wobble=2 -o x.h5", {"wobble"});
+}
 
-TEST(CliErrors, ParamWithoutEquals) { expect_bad_input("mesh --case plate --param scale -o x.h5", {"scale"}); }
+TEST(CliErrors, ParamWithoutEquals) {
+  expect_bad_input("mesh --case plate --param scale -o x.h5", {"scale"});
+}
 
-TEST(CliErrors, ParamNotANumber) { expect_bad_input("mesh --case plate --param scale=abc -o x.h5", {"abc"}); }
+TEST(CliErrors, ParamNotANumber) {
+  expect_bad_input("mesh --case plate --param scale=abc -o x.h5", {"abc"});
+}
 
-TEST(CliErrors, MissingGeometryFile) { expect_bad_input("mesh nowhere.step --metric-iso 0.1 -o x.h5", {"nowhere.step"}); }
+TEST(CliErrors, MissingGeometryFile) {
+  expect_bad_input("mesh nowhere.step --metric-iso 0.1 -o x.h5", {"nowhere.step"});
+}
 
 TEST(CliErrors, GeometryFileThatIsNotCad) {
   const auto dir = test_dir();
@@ -76,8 +88,10 @@ TEST(CliErrors, NanFieldInPriorSolution) {
   // io::write_h5 refuses NaN itself, so the NaN is put in afterwards with h5py, as another
   // program's file would have it.
   io::write_h5(m, (dir / "prior.h5").string());
-  const CliResult py = run_shell("/usr/bin/python3 -c \"import h5py; f = h5py.File('prior.h5', 'r+'); "
-                                 "f['/Fields/u'][17] = float('nan'); f.close()\"", dir);
+  const CliResult py = run_shell(
+      "/usr/bin/python3 -c \"import h5py; f = h5py.File('prior.h5', 'r+'); "
+      "f['/Fields/u'][17] = float('nan'); f.close()\"",
+      dir);
   ASSERT_EQ(py.rc, 0) << py.err;
   expect_bad_input("adapt prior.h5 --field u --complexity 100 -o next.h5", {"prior.h5"},
                    {"prior.h5", "prior.xdmf"}, dir);

@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <set>
 
@@ -54,7 +53,8 @@ TEST(CliMesh, PlateFilesAndReadBack) {
   ASSERT_GT(m.quads.size(), 50u);
   EXPECT_TRUE(m.triangles.empty());
   expect_valid_ids(m);
-  for (std::size_t q = 0; q < m.quads.size(); ++q) ASSERT_GT(signed_area_xy(m, m.quads[q]), 0.0) << "quad " << q;
+  for (std::size_t q = 0; q < m.quads.size(); ++q)
+    ASSERT_GT(signed_area_xy(m, m.quads[q]), 0.0) << "quad " << q;
   // The boundary edges lie on the four sides of the unit square, one curve tag per side.
   ASSERT_EQ(m.boundary_edges.size(), m.edge_curve.size());
   std::map<int, std::set<int>> sides_of_curve;
@@ -76,9 +76,10 @@ TEST(CliMesh, PlateFilesAndReadBack) {
   for (const auto& [curve, sides] : sides_of_curve) EXPECT_EQ(sides.size(), 1u) << "curve " << curve;
   EXPECT_NEAR(length, 4.0, 1e-9);
   // meshio reads the sidecar: same quad count.
-  const CliResult py = run_shell("/usr/bin/python3 -c \"import meshio; m = meshio.read('plate.xdmf'); "
-                                 "print(sum(len(c.data) for c in m.cells if c.type == 'quad'))\"",
-                                 dir);
+  const CliResult py = run_shell(
+      "/usr/bin/python3 -c \"import meshio; m = meshio.read('plate.xdmf'); "
+      "print(sum(len(c.data) for c in m.cells if c.type == 'quad'))\"",
+      dir);
   ASSERT_EQ(py.rc, 0) << py.err;
   EXPECT_EQ(std::stoul(py.out), m.quads.size());
 }
@@ -158,7 +159,8 @@ TEST(CliMesh, BackgroundStageThenConvert) {
     ASSERT_GT(q.quads.size(), 10u);
     EXPECT_TRUE(q.triangles.empty());
     expect_valid_ids(q);
-    for (std::size_t i = 0; i < q.quads.size(); ++i) ASSERT_GT(signed_area_xy(q, q.quads[i]), 0.0) << "quad " << i;
+    for (std::size_t i = 0; i < q.quads.size(); ++i)
+      ASSERT_GT(signed_area_xy(q, q.quads[i]), 0.0) << "quad " << i;
     EXPECT_EQ(boundary_points(q), before);
   }
 }

@@ -1,14 +1,14 @@
 #pragma once
 // Helpers for the command-line tests: run the built `aniquad` binary in a fresh temporary
 // folder and capture its exit code, stdout and stderr.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <mpi.h>
 
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/solver/grid.hpp"
@@ -40,8 +40,9 @@ inline std::filesystem::path test_dir() {
 
 /// Runs `prefix aniquad args` through the shell in `dir` (args are shell words).
 inline CliResult run_shell(const std::string& command, const std::filesystem::path& dir) {
-  const std::string cmd = "cd '" + dir.string() + "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
-                          command + " > cli.out 2> cli.err";
+  const std::string cmd = "cd '" + dir.string() +
+                          "' && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + command +
+                          " > cli.out 2> cli.err";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -55,7 +56,8 @@ inline CliResult run_aniquad(const std::string& args, const std::filesystem::pat
 }
 
 /// Files in `dir` other than the captured cli.out / cli.err and inputs listed in `keep`.
-inline std::vector<std::string> outputs_in(const std::filesystem::path& dir, const std::vector<std::string>& keep = {}) {
+inline std::vector<std::string> outputs_in(const std::filesystem::path& dir,
+                                           const std::vector<std::string>& keep = {}) {
   std::vector<std::string> out;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     const std::string n = e.path().filename().string();

@@ -34,13 +34,14 @@ void print_quality(const Mesh& m) {
   QualityOptions qo;
   qo.keep_values = false;
   const QualityReport q = measure_quality(m, qo);
-  std::printf("    quality: inverted %lld, lengths in [1/√2,√2] %.1f%%, in [0.5,2] %.1f%%, angles min/mean/max "
-              "%.1f/%.1f/%.1f°, quads all angles in [45,135] %.1f%%, [60,120] %.1f%%, irregular interior %.1f%%\n",
-              static_cast<long long>(q.n_inverted), 100.0 * q.n_length_in_sqrt2 / std::max<double>(1, q.n_edges),
-              100.0 * q.n_length_in_2 / std::max<double>(1, q.n_edges), q.angle.min, q.angle.mean(), q.angle.max,
-              100.0 * q.n_quads_45_135 / std::max<double>(1, q.n_quads),
-              100.0 * q.n_quads_60_120 / std::max<double>(1, q.n_quads),
-              100.0 * q.n_irregular_interior / std::max<double>(1, q.n_interior_nodes));
+  std::printf(
+      "    quality: inverted %lld, lengths in [1/√2,√2] %.1f%%, in [0.5,2] %.1f%%, angles min/mean/max "
+      "%.1f/%.1f/%.1f°, quads all angles in [45,135] %.1f%%, [60,120] %.1f%%, irregular interior %.1f%%\n",
+      static_cast<long long>(q.n_inverted), 100.0 * q.n_length_in_sqrt2 / std::max<double>(1, q.n_edges),
+      100.0 * q.n_length_in_2 / std::max<double>(1, q.n_edges), q.angle.min, q.angle.mean(), q.angle.max,
+      100.0 * q.n_quads_45_135 / std::max<double>(1, q.n_quads),
+      100.0 * q.n_quads_60_120 / std::max<double>(1, q.n_quads),
+      100.0 * q.n_irregular_interior / std::max<double>(1, q.n_interior_nodes));
 }
 
 }  // namespace
@@ -52,14 +53,22 @@ int main(int argc, char** argv) {
   SmtOptions opt;
   std::vector<std::string> pos;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--level")) opt.selection = BaseSelection::Level;
-    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
-    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc) opt.smoothing_passes = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--nopost")) opt.post = false;
-    else if (!std::strcmp(argv[i], "--unguarded")) opt.guarded_smoothing = false;
-    else if (!std::strcmp(argv[i], "--no-neighbours")) opt.smooth_neighbours = false;
-    else if (!std::strcmp(argv[i], "--no-enhance")) opt.structural_enhancement = false, opt.seaming = false;
-    else pos.emplace_back(argv[i]);
+    if (!std::strcmp(argv[i], "--level"))
+      opt.selection = BaseSelection::Level;
+    else if (!std::strcmp(argv[i], "--verbose"))
+      verbose = true;
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
+      opt.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--nopost"))
+      opt.post = false;
+    else if (!std::strcmp(argv[i], "--unguarded"))
+      opt.guarded_smoothing = false;
+    else if (!std::strcmp(argv[i], "--no-neighbours"))
+      opt.smooth_neighbours = false;
+    else if (!std::strcmp(argv[i], "--no-enhance"))
+      opt.structural_enhancement = false, opt.seaming = false;
+    else
+      pos.emplace_back(argv[i]);
   }
   if (!pos.empty()) n_random = std::atoi(pos[0].c_str());
   if (pos.size() > 1) max_quads = std::atoi(pos[1].c_str());
@@ -68,7 +77,8 @@ int main(int argc, char** argv) {
   long total_quads = 0;
   SmtCounts sum;
   for (int s = 1; s <= n_random; ++s) {
-    Mesh m = test::random_trimesh(static_cast<std::uint64_t>(s), test::random_tri_family(static_cast<std::uint64_t>(s)));
+    Mesh m = test::random_trimesh(static_cast<std::uint64_t>(s),
+                                  test::random_tri_family(static_cast<std::uint64_t>(s)));
     const SmtResult r = convert_to_quads(m, opt);
     int inv = 0;
     m.for_each_face([&](FaceH f) { inv += is_face_valid_uv(m, f) ? 0 : 1; });
@@ -77,8 +87,10 @@ int main(int argc, char** argv) {
     inverted += inv;
     invalid += ok_valid ? 0 : 1;
     total_quads += m.n_quads();
-    if (r.status == SmtStatus::Done && m.n_triangles() == 0) ++all_quad;
-    else ++failures;
+    if (r.status == SmtStatus::Done && m.n_triangles() == 0)
+      ++all_quad;
+    else
+      ++failures;
     sum.quads_front += r.counts.quads_front;
     sum.quads_closing += r.counts.quads_closing;
     sum.quads_pairing += r.counts.quads_pairing;
@@ -90,16 +102,18 @@ int main(int argc, char** argv) {
       std::printf("  seed %d: %s, inverted %d, valid %d %s\n", s, r.message.c_str(), inv, ok_valid ? 1 : 0,
                   vr.summary().substr(0, 300).c_str());
   }
-  std::printf("random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, failures %d, quads %ld\n", n_random,
-              100.0 * all_quad / std::max(1, n_random), inverted, invalid, failures, total_quads);
-  std::printf("  quads by front %d, closing %d, pairing %d; fallback rings %d (in %.2f%% of quads), moves %d; "
-              "seams %d, divisions %d\n",
-              sum.quads_front, sum.quads_closing, sum.quads_pairing, sum.fallback_rings,
-              100.0 * sum.fallback_rings / std::max<double>(1, static_cast<double>(total_quads)), sum.fallback_moves,
-              sum.seams, sum.splits);
+  std::printf("random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, failures %d, quads %ld\n",
+              n_random, 100.0 * all_quad / std::max(1, n_random), inverted, invalid, failures, total_quads);
+  std::printf(
+      "  quads by front %d, closing %d, pairing %d; fallback rings %d (in %.2f%% of quads), moves %d; "
+      "seams %d, divisions %d\n",
+      sum.quads_front, sum.quads_closing, sum.quads_pairing, sum.fallback_rings,
+      100.0 * sum.fallback_rings / std::max<double>(1, static_cast<double>(total_quads)), sum.fallback_moves,
+      sum.seams, sum.splits);
 
   std::printf("size sweep (graded anisotropic triangulations, local smoothing on):\n");
-  std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback", "peakRSS B/q");
+  std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback",
+              "peakRSS B/q");
   std::vector<double> lx, ly;
   for (int target = 1000; target <= max_quads; target *= 4) {
     Mesh m = test::graded_trimesh(1, target);
@@ -108,8 +122,8 @@ int main(int argc, char** argv) {
     const SmtResult r = convert_to_quads(m, opt);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const long rss1 = peak_rss_kb();
-    std::printf("  %10d %10d %10.3f %12.0f %10d %12.0f  (front %.3f s, fallback %.3f s, post %.3f s) %s\n", nt,
-                r.n_quads, sec, r.n_quads / sec, r.counts.fallback_rings,
+    std::printf("  %10d %10d %10.3f %12.0f %10d %12.0f  (front %.3f s, fallback %.3f s, post %.3f s) %s\n",
+                nt, r.n_quads, sec, r.n_quads / sec, r.counts.fallback_rings,
                 1024.0 * static_cast<double>(rss1) / std::max(1, r.n_quads), r.seconds_front,
                 r.seconds_fallback, r.seconds_post, r.status == SmtStatus::Done ? "" : r.message.c_str());
     lx.push_back(std::log(r.n_quads));
@@ -121,7 +135,8 @@ int main(int argc, char** argv) {
     double mx = 0, my = 0;
     for (std::size_t i = 0; i < n; ++i) mx += lx[i] / n, my += ly[i] / n;
     double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < n; ++i) sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+    for (std::size_t i = 0; i < n; ++i)
+      sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
     std::printf("  fitted exponent k (t ∝ NQ^k): %.3f\n", sxy / sxx);
   }
   return failures == 0 && inverted == 0 && invalid == 0 ? 0 : 1;

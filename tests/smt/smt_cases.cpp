@@ -1,6 +1,7 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
-//             [--w-len W] [--floor S] [--no-optimize] CASE[:k=v,...] ...     e.g. smt_cases plate nozzle cylinder:c=0.35 wing
+//             [--w-len W] [--floor S] [--no-optimize] CASE[:k=v,...] ...     e.g. smt_cases plate nozzle
+//             cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
 // the conversion rate (quads/s, best of N repeats on fresh copies of the background).
@@ -65,17 +66,19 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
     left += out.n_triangles();
     combine(total, measure_quality(out, qo));
     if (verbose)
-      std::printf("  patch %d: tris %d, front %d closing %d pairing %d rings %d moves %d seams %d splits %d "
-                  "recoveries %d failed %d swaps %d\n",
-                  pm.patch, pm.mesh.n_triangles(), k.quads_front, k.quads_closing, k.quads_pairing,
-                  k.fallback_rings, k.fallback_moves, k.seams, k.splits, k.recoveries, k.failed_bases, k.swaps);
+      std::printf(
+          "  patch %d: tris %d, front %d closing %d pairing %d rings %d moves %d seams %d splits %d "
+          "recoveries %d failed %d swaps %d\n",
+          pm.patch, pm.mesh.n_triangles(), k.quads_front, k.quads_closing, k.quads_pairing, k.fallback_rings,
+          k.fallback_moves, k.seams, k.splits, k.recoveries, k.failed_bases, k.swaps);
   }
-  std::printf("%-16s quads %6ld  L[.71,1.41] %5.1f%%  ang[45,135] %5.1f%%  minSJ %6.3f  irregular %5lld (%4.1f%%)  "
-              "inverted %lld  tris %ld  %8.0f quads/s\n",
-              spec.c_str(), quads, 100.0 * total.fraction_length_in_sqrt2(), 100.0 * total.fraction_quads_45_135(),
-              total.min_scaled_jacobian(), static_cast<long long>(total.n_irregular_interior),
-              100.0 * total.fraction_irregular_interior(), static_cast<long long>(total.n_inverted), left,
-              quads / std::max(seconds, 1e-12));
+  std::printf(
+      "%-16s quads %6ld  L[.71,1.41] %5.1f%%  ang[45,135] %5.1f%%  minSJ %6.3f  irregular %5lld (%4.1f%%)  "
+      "inverted %lld  tris %ld  %8.0f quads/s\n",
+      spec.c_str(), quads, 100.0 * total.fraction_length_in_sqrt2(), 100.0 * total.fraction_quads_45_135(),
+      total.min_scaled_jacobian(), static_cast<long long>(total.n_irregular_interior),
+      100.0 * total.fraction_irregular_interior(), static_cast<long long>(total.n_inverted), left,
+      quads / std::max(seconds, 1e-12));
 }
 
 }  // namespace
@@ -86,14 +89,22 @@ int main(int argc, char** argv) {
   bool verbose = false;
   std::vector<std::string> cases;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--level")) opt.selection = BaseSelection::Level;
-    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--verbose")) verbose = true;
-    else if (!std::strcmp(argv[i], "--post-passes") && i + 1 < argc) opt.post_options.smoothing_passes = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--w-len") && i + 1 < argc) opt.post_options.w_len = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--floor") && i + 1 < argc) opt.post_options.sine_floor = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--no-optimize")) opt.post_options.optimize = false;
-    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc) opt.smoothing_passes = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--level"))
+      opt.selection = BaseSelection::Level;
+    else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+      repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--verbose"))
+      verbose = true;
+    else if (!std::strcmp(argv[i], "--post-passes") && i + 1 < argc)
+      opt.post_options.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--w-len") && i + 1 < argc)
+      opt.post_options.w_len = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--floor") && i + 1 < argc)
+      opt.post_options.sine_floor = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-optimize"))
+      opt.post_options.optimize = false;
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
+      opt.smoothing_passes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--slw") && i + 1 < argc) {  // comma-separated list
       opt.side_length_weights.clear();
       for (const char* q = argv[++i]; *q;) {
@@ -101,8 +112,8 @@ int main(int argc, char** argv) {
         opt.side_length_weights.push_back(std::strtod(q, &end));
         q = *end ? end + 1 : end;
       }
-    }
-    else cases.emplace_back(argv[i]);
+    } else
+      cases.emplace_back(argv[i]);
   }
   if (cases.empty()) cases = {"plate", "nozzle", "cylinder:c=0.35", "wing"};
   for (const std::string& s : cases) run_case(s, opt, repeat, verbose);

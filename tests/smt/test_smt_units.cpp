@@ -15,8 +15,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // Nodes on the convex hull of the points are boundary (Curve), the others Surface.
-Mesh build(const std::vector<Vec2>& p, const std::vector<std::vector<int>>& f, const std::vector<int>& interior,
-           const Mat2& M = Mat2::Identity()) {
+Mesh build(const std::vector<Vec2>& p, const std::vector<std::vector<int>>& f,
+           const std::vector<int>& interior, const Mat2& M = Mat2::Identity()) {
   std::vector<NodeData> nd(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     nd[i].uv = p[i];
@@ -133,7 +133,8 @@ TEST(SmtPost, DoubletRemoved) {
   //   y=3 --- b=2        quads (n, a, x, b) and (n, b, y, a)
   //   |   n   |
   //   a=0 --- x=1
-  Mesh m = build({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2), Vec2(0.8, 1.2)}, {{4, 0, 1, 2}, {4, 2, 3, 0}}, {4});
+  Mesh m = build({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2), Vec2(0.8, 1.2)},
+                 {{4, 0, 1, 2}, {4, 2, 3, 0}}, {4});
   const PostResult r = post_process(m, {}, nullptr);
   EXPECT_EQ(r.doublets, 1);
   EXPECT_EQ(m.n_quads(), 1);
@@ -143,11 +144,12 @@ TEST(SmtPost, DoubletRemoved) {
 
 TEST(SmtPost, DiamondCollapsed) {
   // Centre quad (p, r, s, t) with p and s interior of valence 3.
-  const std::vector<Vec2> pos{Vec2(3, 0),  Vec2(1, 2),  Vec2(-1, 2), Vec2(-3, 0), Vec2(-1, -2),
-                              Vec2(1, -2), Vec2(1, 0),  Vec2(0, 1),  Vec2(-1, 0), Vec2(0, -1)};
+  const std::vector<Vec2> pos{Vec2(3, 0),  Vec2(1, 2), Vec2(-1, 2), Vec2(-3, 0), Vec2(-1, -2),
+                              Vec2(1, -2), Vec2(1, 0), Vec2(0, 1),  Vec2(-1, 0), Vec2(0, -1)};
   enum { A, B, C, D, E, F, P, R, S, T };
-  Mesh m = build(pos, {{P, R, S, T}, {A, B, R, P}, {P, T, F, A}, {R, C, D, S}, {S, D, E, T}, {B, C, R}, {E, F, T}},
-                 {P, R, S, T});
+  Mesh m =
+      build(pos, {{P, R, S, T}, {A, B, R, P}, {P, T, F, A}, {R, C, D, S}, {S, D, E, T}, {B, C, R}, {E, F, T}},
+            {P, R, S, T});
   const int nf = m.n_faces();
   PostOptions po;
   po.smoothing_passes = 0;

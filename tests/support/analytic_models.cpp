@@ -139,7 +139,9 @@ CadModel rectangle(double w, double h, bool with_hole) {
   return b.done(with_hole ? "rectangle with hole" : "rectangle");
 }
 
-CadModel unit_square() { return rectangle(1.0, 1.0, false); }
+CadModel unit_square() {
+  return rectangle(1.0, 1.0, false);
+}
 
 CadModel square_chain(int n, bool ring) {
   if (n < 1 || (ring && n < 3)) throw std::invalid_argument("square_chain: bad n = " + std::to_string(n));
@@ -174,7 +176,9 @@ CadModel square_chain(int n, bool ring) {
   return b.done(ring ? "square ring" : "square chain");
 }
 
-CadModel two_squares() { return square_chain(2, false); }
+CadModel two_squares() {
+  return square_chain(2, false);
+}
 
 CadModel three_patch_book() {
   PlanarBuilder b;

@@ -3,8 +3,8 @@
 #include <gmsh.h>
 
 #include <algorithm>
-#include <map>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -81,7 +81,6 @@ void fill_hull_notches(const std::vector<NodeData>& nodes, std::vector<std::vect
     if (!added) return;
   }
 }
-
 
 }  // namespace
 
@@ -171,7 +170,8 @@ Mesh random_trimesh_once(std::uint64_t seed, const RandomTriOptions& opt, int* n
   gmsh::model::mesh::triangulate(coord, tri);
   std::vector<std::vector<int>> faces;
   for (std::size_t i = 0; i + 2 < tri.size(); i += 3) {
-    std::vector<int> f{static_cast<int>(tri[i] - 1), static_cast<int>(tri[i + 1] - 1), static_cast<int>(tri[i + 2] - 1)};
+    std::vector<int> f{static_cast<int>(tri[i] - 1), static_cast<int>(tri[i + 1] - 1),
+                       static_cast<int>(tri[i + 2] - 1)};
     const double a = area2(nodes[f[0]].uv, nodes[f[1]].uv, nodes[f[2]].uv);
     if (a == 0.0)
       throw std::runtime_error("random_trimesh(seed " + std::to_string(seed) + "): a flat triangle");
@@ -190,7 +190,8 @@ Mesh random_trimesh_once(std::uint64_t seed, const RandomTriOptions& opt, int* n
       continue;
     }
     const double th = a0 + 1.5 * std::sin(k1 * d.uv.x() + ph1) + 1.5 * std::cos(k2 * d.uv.y() + ph2);
-    const double r = 1.0 + (opt.max_anisotropy - 1.0) * (0.5 + 0.5 * std::sin(k2 * d.uv.x() - k1 * d.uv.y() + ph1));
+    const double r =
+        1.0 + (opt.max_anisotropy - 1.0) * (0.5 + 0.5 * std::sin(k2 * d.uv.x() - k1 * d.uv.y() + ph1));
     d.M = metric_from(th, h0 * std::sqrt(r), h0 / std::sqrt(r));
   }
   Mesh m = Mesh::from_index_faces(std::move(nodes), faces);
@@ -252,10 +253,14 @@ Mesh graded_trimesh(std::uint64_t seed, int target_quads) {
       d.xyz = Vec3(x, y, 0.0);
       const double h1 = hx(x, c) * sc, h2 = 0.25 * c;
       d.M = metric_from(0.0, h1, h2);
-      if (bi && bj) d.cls = Classification{NodeKind::Vertex, (i ? 1 : 0) + (j ? 2 : 0) + 1, 0.0};
-      else if (bj) d.cls = Classification{NodeKind::Curve, j ? 3 : 1, x / L};
-      else if (bi) d.cls = Classification{NodeKind::Curve, i ? 2 : 4, y / H};
-      else d.cls = Classification{NodeKind::Surface, 1, 0.0};
+      if (bi && bj)
+        d.cls = Classification{NodeKind::Vertex, (i ? 1 : 0) + (j ? 2 : 0) + 1, 0.0};
+      else if (bj)
+        d.cls = Classification{NodeKind::Curve, j ? 3 : 1, x / L};
+      else if (bi)
+        d.cls = Classification{NodeKind::Curve, i ? 2 : 4, y / H};
+      else
+        d.cls = Classification{NodeKind::Surface, 1, 0.0};
       nodes.push_back(d);
     }
   std::vector<std::vector<int>> faces;

@@ -8,12 +8,12 @@
 namespace aniquad::test {
 
 struct RandomTriOptions {
-  int n_sides = 4;            ///< 4: the unit square; more: a random convex polygon in the unit disc
-  int n_boundary = 24;        ///< boundary points including corners; made even
+  int n_sides = 4;      ///< 4: the unit square; more: a random convex polygon in the unit disc
+  int n_boundary = 24;  ///< boundary points including corners; made even
   int n_interior = 60;
-  double flip_fraction = 0.3; ///< random swaps tried, as a fraction of the edges (valid ones done)
+  double flip_fraction = 0.3;  ///< random swaps tried, as a fraction of the edges (valid ones done)
   double max_anisotropy = 50.0;
-  bool metric = true;         ///< random smooth metric, else the identity scaled to the spacing
+  bool metric = true;  ///< random smooth metric, else the identity scaled to the spacing
 };
 
 /// Random options for family member `seed` (sizes, polygon, flips all drawn from the seed).
