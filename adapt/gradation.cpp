@@ -10,12 +10,6 @@
 namespace aniquad::adapt {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 double eta2(const Vec3& d, const Mat3& Mp, double beta) {
   const double l = std::sqrt(std::max(0.0, d.dot(Mp * d)));
   const double eta = 1.0 / (1.0 + l * std::log(beta));

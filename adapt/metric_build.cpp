@@ -11,12 +11,6 @@
 namespace aniquad::adapt {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 /// A tangent-plane tensor by its eigen-decomposition (values ascending).
 struct Local {
   Vec2 mu;
