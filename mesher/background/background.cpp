@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "mesher/background/initial_tri.hpp"
+#include "mesher/background/pole_fix.hpp"
 #include "mesher/background/surface_metric.hpp"
 
 namespace aniquad {
@@ -26,16 +27,36 @@ double since(double t0) {
   return Clock::now() - t0;
 }
 
-/// Cost of one more segment on a degenerate curve: two nodes at one 3D point, avoid it.
+/// A degenerate curve is in no patch's parity row (it is one pole node, no segment): never chosen.
 constexpr double kDegenerateCost = 1e3;
 
+/// The metric stored at a pole: the mean of its neighbours' (each triangle counts its two
+/// other corners). The pull-back Jᵀ M3D J is singular there (r_u = 0 along the degenerate
+/// side); the neighbours' mean is SPD and of the size of the elements around the pole.
+std::vector<Mat2> pole_metrics(const bg::TriStore& s) {
+  std::vector<Mat2> out(s.pole.size(), Mat2::Zero());
+  std::vector<int> n(s.pole.size(), 0);
+  for (std::size_t t = 0; t < s.tv.size(); ++t) {
+    if (s.tdead[t]) continue;
+    for (int i = 0; i < 3; ++i) {
+      const int v = s.tv[t][i];
+      if (!s.is_pole(v)) continue;
+      out[v] += s.M[s.tv[t][bg::nx3(i)]] + s.M[s.tv[t][bg::pv3(i)]];
+      n[v] += 2;
+    }
+  }
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] = n[v] > 0 ? Mat2(out[v] / n[v]) : s.M[v];
+  return out;
+}
+
 Mesh to_mesh(const bg::TriStore& s) {
+  const std::vector<Mat2> pole_M = pole_metrics(s);
   std::vector<int> old2new(s.p.size(), -1);
   std::vector<NodeData> nodes;
   for (std::size_t v = 0; v < s.p.size(); ++v) {
     if (s.vdead[v] || s.vtri[v] < 0) continue;
     old2new[v] = static_cast<int>(nodes.size());
-    nodes.push_back({s.p[v], s.x[v], s.M[v], s.cls[v]});
+    nodes.push_back({s.p[v], s.x[v], s.is_pole(static_cast<int>(v)) ? pole_M[v] : s.M[v], s.cls[v]});
   }
   std::vector<std::vector<int>> faces;
   faces.reserve(static_cast<std::size_t>(s.n_live_tris));
@@ -71,6 +92,74 @@ void check_closed(const CadModel& model, const PatchInfo& patch, const std::vect
   }
 }
 
+/// One boundary node of a patch, before it enters the store.
+struct BoundaryNode {
+  Vec2 uv;
+  Vec3 xyz;
+  Classification cls;
+  int pole_free = -1;  ///< a pole: the (u,v) coordinate along which its degenerate curve runs
+};
+
+/// The nodes of one boundary loop, in loop order, each curve use contributing its nodes but
+/// the last (the next use's first). A degenerate curve (cone apex, sphere pole: a whole side
+/// of the (u,v) rectangle at one 3D point) becomes ONE node, a pole, at the middle of its
+/// pcurve, classified on its CAD point; the end nodes of the neighbouring uses, which are the
+/// same 3D point, are dropped. So the apex is a single node of the patch, every boundary
+/// segment has a non-zero 3D length and no triangle has two nodes at the apex.
+std::vector<BoundaryNode> loop_nodes(const CadModel& model, const PatchInfo& patch,
+                                     const std::vector<CurveUse>& loop, const CurveSet& curves,
+                                     const std::string& what) {
+  std::vector<BoundaryNode> out;
+  bool after_pole = false;
+  for (std::size_t j = 0; j < loop.size(); ++j) {
+    const CurveUse& u = loop[j];
+    const CurveInfo& ci = model.curve(u.curve);
+    if (ci.is_degenerate) {
+      const auto [t0, t1] = ci.geom->range();
+      const double tm = 0.5 * (t0 + t1);
+      const Vec2 d = ci.geom->uv_on(patch.tag, t1, u.which) - ci.geom->uv_on(patch.tag, t0, u.which);
+      BoundaryNode b{ci.geom->uv_on(patch.tag, tm, u.which),
+                     Vec3::Zero(),
+                     {NodeKind::Curve, ci.tag, t0},
+                     std::abs(d.x()) >= std::abs(d.y()) ? 0 : 1};
+      if (ci.start_point >= 0) {
+        b.cls = {NodeKind::Vertex, ci.start_point, 0.0};
+        b.xyz = model.point(ci.start_point).xyz;
+      } else {
+        ci.geom->evaluate({&t0, 1}, {&b.xyz, 1}, {});
+      }
+      if (after_pole)
+        throw std::runtime_error(what + ": two degenerate curves in a row (curve " + std::to_string(ci.tag) +
+                                 ")");
+      out.push_back(b);
+      after_pole = true;
+      continue;
+    }
+    auto it = std::find_if(curves.curves.begin(), curves.curves.end(),
+                           [&](const CurveDiscretisation& cd) { return cd.curve == u.curve; });
+    if (it == curves.curves.end())
+      throw std::runtime_error(what + ": curve " + std::to_string(u.curve) + " is not discretised");
+    const std::vector<double>& t = it->t;
+    const int nseg = static_cast<int>(t.size()) - 1;
+    for (int k = after_pole ? 1 : 0; k < nseg; ++k) {
+      const int kk = u.forward ? k : nseg - k;
+      const double tk = t[static_cast<std::size_t>(kk)];
+      BoundaryNode b{ci.geom->uv_on(patch.tag, tk, u.which), Vec3::Zero(), {NodeKind::Curve, ci.tag, tk}};
+      const int point = kk == 0 ? ci.start_point : (kk == nseg ? ci.end_point : -1);
+      if (point >= 0) {
+        b.cls = {NodeKind::Vertex, point, 0.0};
+        b.xyz = model.point(point).xyz;
+      } else {
+        ci.geom->evaluate({&tk, 1}, {&b.xyz, 1}, {});
+      }
+      out.push_back(b);
+    }
+    after_pole = false;
+  }
+  // A pole closing the loop replaces the first use's first node as well.
+  if (after_pole && !out.empty() && out.front().pole_free < 0) out.erase(out.begin());
+  return out;
+}
 }  // namespace
 
 CurveSet discretise_curves(const CadModel& model, const MetricField& field, const BackgroundOptions& opt,
@@ -103,6 +192,8 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
         if (it == col_of.end())
           throw std::runtime_error("patch " + std::to_string(p.tag) + " uses curve " +
                                    std::to_string(u.curve) + " which is not in the model");
+        // A degenerate curve is one pole node in the patch (mesh_patch): no boundary segment.
+        if (model.curves[static_cast<std::size_t>(it->second)].is_degenerate) continue;
         ++uses[it->second];
         segs += n[it->second];
       }
@@ -134,6 +225,7 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
       int longest = -1;
       for (const CurveUse& u : loop) {
         const int c = col_of.at(u.curve);
+        if (model.curves[static_cast<std::size_t>(c)].is_degenerate) continue;
         segs += n[c];
         if (longest < 0 || tables[c].length() > tables[longest].length()) longest = c;
       }
@@ -164,34 +256,15 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
   bg::TriStore s;
   std::vector<std::vector<int>> loops;
   for (const auto& loop : patch.loops) {
-    std::vector<int> ids;
-    for (const CurveUse& u : loop) {
-      const CurveInfo& ci = model.curve(u.curve);
-      auto it = std::find_if(curves.curves.begin(), curves.curves.end(),
-                             [&](const CurveDiscretisation& d) { return d.curve == u.curve; });
-      if (it == curves.curves.end())
-        throw std::runtime_error(what + ": curve " + std::to_string(u.curve) + " is not discretised");
-      const std::vector<double>& t = it->t;
-      const int nseg = static_cast<int>(t.size()) - 1;
-      for (int k = 0; k < nseg; ++k) {  // the last node is the next use's first
-        const int kk = u.forward ? k : nseg - k;
-        const double tk = t[static_cast<std::size_t>(kk)];
-        const Vec2 uv = ci.geom->uv_on(patch_tag, tk, u.which);
-        Classification cls{NodeKind::Curve, ci.tag, tk};
-        Vec3 xyz;
-        const int point = kk == 0 ? ci.start_point : (kk == nseg ? ci.end_point : -1);
-        if (point >= 0) {
-          cls = {NodeKind::Vertex, point, 0.0};
-          xyz = model.point(point).xyz;
-        } else {
-          ci.geom->evaluate({&tk, 1}, {&xyz, 1}, {});
-        }
-        Mat2 M;
-        sm.eval(uv, nullptr, &M);
-        ids.push_back(s.add_vertex(uv, M, xyz, cls, true));
-      }
-    }
     check_closed(model, patch, loop, what);
+    std::vector<int> ids;
+    for (const BoundaryNode& b : loop_nodes(model, patch, loop, curves, what)) {
+      Mat2 M;
+      sm.eval(b.uv, nullptr, &M);
+      const int v = s.add_vertex(b.uv, M, b.xyz, b.cls, true);
+      if (b.pole_free >= 0) s.set_pole(v, b.pole_free);
+      ids.push_back(v);
+    }
     loops.push_back(std::move(ids));
   }
   bg::triangulate_loops(s, loops, what);
@@ -200,6 +273,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
     sm.eval_batch(uv, xyz, M);
   };
   const bg::RemeshStats st = bg::remesh(s, eval, patch_tag, opt.remesh);
+  if (!s.pole.empty()) bg::unfold_at_poles(s, *patch.surface);
   if (stats != nullptr) {
     stats->n_split += st.n_split;
     stats->n_collapse += st.n_collapse;

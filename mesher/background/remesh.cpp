@@ -32,6 +32,20 @@ struct Remesher {
     pending.clear();
   }
 
+  /// True when splitting edge (t,i) at q (off the segment: an edge at a pole) leaves the four
+  /// triangles positive in (u,v) (see TriStore::split for the stencil).
+  bool split_keeps_positive(int t, int i, const Vec2& q) const {
+    const int a = s.tv[t][i], b = s.tv[t][nx3(i)], c = s.tv[t][pv3(i)];
+    const int h2 = s.tn[t][i];
+    const int d = s.tv[h2 / 3][h2 % 3];
+    const auto& P = s.p;
+    // Positive with a margin (relative to the squared edge lengths): no (u,v) sliver.
+    auto ok = [](const Vec2& x, const Vec2& y, const Vec2& z) {
+      return orient(x, y, z) > 1e-6 * ((y - x).squaredNorm() + (z - y).squaredNorm() + (x - z).squaredNorm());
+    };
+    return ok(P[a], P[b], q) && ok(P[a], q, P[c]) && ok(P[d], P[c], q) && ok(P[d], q, P[b]);
+  }
+
   /// One sweep: each untouched triangle splits its longest interior edge above lmax, when
   /// the neighbour is untouched too (longest-edge bisection keeps shapes).
   long split_pass() {
@@ -52,8 +66,18 @@ struct Remesher {
       }
       if (best < 0 || s.stamp[s.tn[t][best] / 3] == s.pass) continue;
       const int a = s.tv[t][nx3(best)], b = s.tv[t][pv3(best)];
-      const int m = s.add_vertex(0.5 * (s.p[a] + s.p[b]), 0.5 * (s.M[a] + s.M[b]), 0.5 * (s.x[a] + s.x[b]),
-                                 surface_cls, false);
+      Vec2 mid = 0.5 * (s.p[a] + s.p[b]);
+      if (s.is_pole(a) || s.is_pole(b)) {
+        // The middle of the edge on the surface: half-way between the far end and the pole
+        // seen from it (the (u,v) mid-point sits at another angle about the apex); the (u,v)
+        // mid-point when that would fold the triangles in (u,v).
+        const Vec2 on_surface =
+            s.is_pole(a) ? 0.5 * (s.seen_from(a, s.p[b]) + s.p[b]) : 0.5 * (s.p[a] + s.seen_from(b, s.p[a]));
+        if (split_keeps_positive(t, best, on_surface)) mid = on_surface;
+      }
+      // Near a pole the (u,v) triangles are thin: no split that leaves a (u,v) sliver.
+      if (!s.pole.empty() && !split_keeps_positive(t, best, mid)) continue;
+      const int m = s.add_vertex(mid, 0.5 * (s.M[a] + s.M[b]), 0.5 * (s.x[a] + s.x[b]), surface_cls, false);
       s.split(t, best, m);
       pending.push_back(m);
       ++n;
@@ -83,11 +107,8 @@ struct Remesher {
       const int nb = s.tn[t][k];
       const int t2 = nb / 3;
       const int a = s.tv[t][k], b = s.tv[t][nx3(k)], c = s.tv[t][pv3(k)], d = s.tv[t2][nb % 3];
-      const auto& P = s.p;
-      const auto& M = s.M;
       const double q_old = std::min(s.quality(t), s.quality(t2));
-      const double q_new = std::min(mquality(P[a], P[b], P[d], M[a], M[b], M[d]),
-                                    mquality(P[d], P[c], P[a], M[d], M[c], M[a]));
+      const double q_new = std::min(s.tri_quality(a, b, d), s.tri_quality(d, c, a));
       if (!(q_new > q_old * opt.swap_gain + 1e-12) || !s.can_swap(t, k)) continue;
       s.swap(t, k);
       ++n;
@@ -138,8 +159,9 @@ struct Remesher {
       for (int e : s.ball_buf) {
         const int T = e / 3, li = e % 3;
         const int w = s.tv[T][nx3(li)];
-        const double l = mlen(p0, s.p[w], s.M[v], s.M[w]);
-        target += s.p[w] + (p0 - s.p[w]) / std::max(l, 1e-12);
+        const Vec2 pw = s.is_pole(w) ? s.seen_from(w, p0) : s.p[w];
+        const double l = s.len(v, w);
+        target += pw + (p0 - pw) / std::max(l, 1e-12);
         q_old = std::min(q_old, s.quality(T));
       }
       target /= static_cast<double>(s.ball_buf.size());

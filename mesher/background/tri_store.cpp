@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <numeric>
+#include <tuple>
 
 namespace aniquad::bg {
 
@@ -15,7 +16,30 @@ int TriStore::add_vertex(const Vec2& uv, const Mat2& m, const Vec3& xyz, const C
   vdead.push_back(0);
   vtri.push_back(-1);
   vmark.push_back(0);
+  if (!pole.empty()) pole.push_back(-1);
   return static_cast<int>(p.size()) - 1;
+}
+
+void TriStore::set_pole(int v, int free) {
+  assert(free == 0 || free == 1);
+  if (pole.empty()) pole.assign(p.size(), -1);
+  pole[static_cast<std::size_t>(v)] = static_cast<std::int8_t>(free);
+}
+
+double TriStore::tri_quality(int a, int b, int c) const {
+  if (pole.empty() || (pole[a] < 0 && pole[b] < 0 && pole[c] < 0))
+    return mquality(p[a], p[b], p[c], M[a], M[b], M[c]);
+  // Rotate so that a is the pole (one pole per degenerate curve, never two in a triangle).
+  if (pole[b] >= 0) std::tie(a, b, c) = std::make_tuple(b, c, a);
+  if (pole[c] >= 0) std::tie(a, b, c) = std::make_tuple(c, a, b);
+  const Mat2 Ma = 0.5 * (M[b] + M[c]);
+  const double scale =
+      (p[b] - p[a]).squaredNorm() + (p[c] - p[b]).squaredNorm() + (p[a] - p[c]).squaredNorm();
+  if (!(orient(p[a], p[b], p[c]) > 1e-6 * scale)) return -1.0;  // a (u,v) sliver counts as inverted
+  // Both shapes must be good: the one on the surface (pole seen from the opposite edge) and
+  // the one in (u,v), so that no operation makes a (u,v) sliver near the pole either.
+  return std::min(mquality(seen_from(a, 0.5 * (p[b] + p[c])), p[b], p[c], Ma, M[b], M[c]),
+                  mquality(p[a], p[b], p[c], Ma, M[b], M[c]));
 }
 
 int TriStore::new_tri(int a, int b, int c) {
@@ -180,7 +204,8 @@ bool TriStore::collapse(int t, int i, int rm, double lmax) {
     const int r1 = tv[T][nx3(li)], r2 = tv[T][pv3(li)];
     const double ref = 1e-14 * ((p[r1] - pk).squaredNorm() + (p[r2] - pk).squaredNorm());
     if (orient(pk, p[r1], p[r2]) <= ref) return false;
-    if (r1 != c && r1 != d && mlen(pk, p[r1], M[kp], M[r1]) > lmax) return false;
+    if (!pole.empty() && !(tri_quality(kp, r1, r2) > 0.0)) return false;  // folded at a pole
+    if (r1 != c && r1 != d && len(kp, r1) > lmax) return false;
   }
   // Link condition: the rings of rm and kp share exactly c and d.
   ++mark_counter;
@@ -282,6 +307,7 @@ void TriStore::renumber() {
   permute(cls, v_new2old);
   permute(fixed, v_new2old);
   permute(vtri, v_new2old);
+  if (!pole.empty()) permute(pole, v_new2old);
   for (int& t : vtri) t = t >= 0 ? t_old2new[static_cast<std::size_t>(t)] : -1;
   vdead.assign(v_new2old.size(), 0);
   vmark.assign(v_new2old.size(), 0);

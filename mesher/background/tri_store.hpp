@@ -54,6 +54,9 @@ struct TriStore {
   std::vector<std::uint8_t> fixed;  ///< boundary vertex: never moved or removed
   std::vector<std::uint8_t> vdead;
   std::vector<int> vtri;  ///< a live triangle using the vertex
+  /// Poles (set_pole): per vertex -1, or the (u,v) coordinate (0: u, 1: v) along which the
+  /// vertex's degenerate curve runs. Empty while the patch has no pole (the common case).
+  std::vector<std::int8_t> pole;
   // triangles
   std::vector<std::array<int, 3>> tv;
   std::vector<std::array<int, 3>> tn;
@@ -69,6 +72,30 @@ struct TriStore {
   std::uint32_t mark_counter = 0;
 
   int add_vertex(const Vec2& uv, const Mat2& m, const Vec3& xyz, const Classification& c, bool is_fixed);
+  /// Marks v as a pole: the single node of a degenerate curve (a whole side of the (u,v)
+  /// rectangle at one 3D point, e.g. a cone apex) whose (u,v) coordinate `free` is arbitrary.
+  void set_pole(int v, int free);
+  [[nodiscard]] bool is_pole(int v) const { return !pole.empty() && pole[static_cast<std::size_t>(v)] >= 0; }
+  /// Where pole v is seen from q: the point of its degenerate side nearest to q in (u,v)
+  /// (q's free coordinate). Lengths and shapes at a pole are measured from there, since the
+  /// chart collapses the whole side onto the pole: r(seen_from(v, q)) is the pole's 3D point.
+  [[nodiscard]] Vec2 seen_from(int v, const Vec2& q) const {
+    Vec2 r = p[static_cast<std::size_t>(v)];
+    const int f = pole[static_cast<std::size_t>(v)];
+    r[f] = q[f];
+    return r;
+  }
+  /// Metric length of the edge a–b (mlen; at a pole, from seen_from in the other end's metric,
+  /// the pole's own metric being singular).
+  [[nodiscard]] double len(int a, int b) const {
+    if (is_pole(a)) return mlen(seen_from(a, p[b]), p[b], M[b], M[b]);
+    if (is_pole(b)) return mlen(p[a], seen_from(b, p[a]), M[a], M[a]);
+    return mlen(p[a], p[b], M[a], M[b]);
+  }
+  /// Metric quality of (a,b,c) (mquality). With a pole corner: −1 if inverted in (u,v), else
+  /// the quality of the triangle with the pole seen from the mid-point of the opposite edge
+  /// and the mean metric of the other two corners (≤ 0: folded on the surface).
+  [[nodiscard]] double tri_quality(int a, int b, int c) const;
   int new_tri(int a, int b, int c);
   void kill_tri(int t);
   /// tn at half-edge ht = o, and the reverse link when o >= 0.
@@ -99,14 +126,8 @@ struct TriStore {
   /// and drops dead entities, so that neighbours sit close in memory. Invalidates every id.
   /// O(N log N).
   void renumber();
-  [[nodiscard]] double edge_len(int t, int i) const {
-    const int a = tv[t][nx3(i)], b = tv[t][pv3(i)];
-    return mlen(p[a], p[b], M[a], M[b]);
-  }
-  [[nodiscard]] double quality(int t) const {
-    const auto& v = tv[t];
-    return mquality(p[v[0]], p[v[1]], p[v[2]], M[v[0]], M[v[1]], M[v[2]]);
-  }
+  [[nodiscard]] double edge_len(int t, int i) const { return len(tv[t][nx3(i)], tv[t][pv3(i)]); }
+  [[nodiscard]] double quality(int t) const { return tri_quality(tv[t][0], tv[t][1], tv[t][2]); }
 };
 
 }  // namespace aniquad::bg

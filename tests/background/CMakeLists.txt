@@ -8,3 +8,7 @@ endif()
 if(TARGET aniquad_cases)
   aniquad_test(NAME background_cases_tests SOURCES cases_background.cpp DEPS aniquad::background aniquad::cases)
 endif()
+if(TARGET aniquad_test_support_gmsh)
+  aniquad_test(NAME background_degenerate_tests SOURCES degenerate_patches.cpp
+               DEPS aniquad_test_support_gmsh aniquad::background aniquad::gmsh)
+endif()
