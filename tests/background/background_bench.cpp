@@ -1,9 +1,14 @@
 // background_bench: the background triangulation of the reference cases (plate, wing, nozzle)
 // and the cylinder sweep c = 2^(-k/2), printed as a table. Not a test.
-//   background_bench [k_max=14] [k_min=0]   (k_min > 0: only the sweep k_min..k_max)
+//   background_bench [k_max=14] [k_min=0] [repeats=3]   (k_min > 0: only the sweep k_min..k_max)
+// Every sweep size runs `repeats` times; the row shows the run with the median CPU time, and
+// the exponent k of time ∝ NT^k is fitted on the medians, both for CPU and for wall time
+// (CPU seconds are robust to a loaded machine, wall seconds are what a user waits).
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +30,34 @@ double peak_rss_bytes() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   return static_cast<double>(ru.ru_maxrss) * 1024.0;
+}
+
+/// Resident set size now (bytes), from /proc/self/statm.
+double rss_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) return NAN;
+  long pages = 0, resident = 0;
+  const int n = std::fscanf(f, "%ld %ld", &pages, &resident);
+  std::fclose(f);
+  return n == 2 ? static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) : NAN;
+}
+
+/// Least-squares slope of log(y) against log(x).
+double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += std::log(x[i]);
+    my += std::log(y[i]);
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+  }
+  return sxy / sxx;
 }
 
 struct Row {
@@ -111,37 +144,42 @@ int main(int argc, char** argv) {
   try {
     const int k_max = argc > 1 ? std::atoi(argv[1]) : 14;
     const int k_min = argc > 2 ? std::atoi(argv[2]) : 0;  // > 0: the sweep only, from k_min
+    const int repeats = std::max(1, argc > 3 ? std::atoi(argv[3]) : 3);
     print_header();
     if (k_min == 0)
       for (const char* name : {"plate", "wing", "nozzle"}) print(run(name, make_case(name)));
-    std::vector<double> lx, ly;
+    std::vector<double> nts, cpus, walls;
     for (int k = k_min; k <= k_max; ++k) {
       const double cval = std::pow(2.0, -0.5 * k);
-      const Row r = run("cylinder k=" + std::to_string(k), make_case("cylinder", {{"c", cval}}));
-      print(r);
-      if (r.nt >= 20000) {
-        lx.push_back(std::log(static_cast<double>(r.nt)));
-        ly.push_back(std::log(r.cpu));
+      const Case c = make_case("cylinder", {{"c", cval}});
+      const double rss0 = rss_bytes();
+      std::vector<Row> rows;
+      for (int rep = 0; rep < repeats; ++rep) rows.push_back(run("cylinder k=" + std::to_string(k), c));
+      std::vector<double> wall;
+      for (const Row& r : rows) wall.push_back(r.s_total);
+      std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.cpu < b.cpu; });
+      std::sort(wall.begin(), wall.end());
+      const Row& med = rows[rows.size() / 2];
+      print(med);
+      if (med.nt >= 20000) {
+        nts.push_back(static_cast<double>(med.nt));
+        cpus.push_back(med.cpu);
+        walls.push_back(wall[wall.size() / 2]);
       }
       if (k == k_max)
-        std::printf("peak RSS %.0f MB, %.0f bytes per triangle of the largest case\n", peak_rss_bytes() / 1e6,
-                    peak_rss_bytes() / static_cast<double>(r.nt));
+        std::printf(
+            "peak RSS %.0f MB; largest case: %.0f bytes per triangle over the RSS before it (%.0f MB), "
+            "%.0f bytes per triangle of peak RSS\n",
+            peak_rss_bytes() / 1e6, (peak_rss_bytes() - rss0) / static_cast<double>(med.nt), rss0 / 1e6,
+            peak_rss_bytes() / static_cast<double>(med.nt));
     }
-    if (lx.size() >= 2) {
-      double mx = 0, my = 0;
-      for (std::size_t i = 0; i < lx.size(); ++i) {
-        mx += lx[i];
-        my += ly[i];
-      }
-      mx /= static_cast<double>(lx.size());
-      my /= static_cast<double>(lx.size());
-      double sxy = 0, sxx = 0;
-      for (std::size_t i = 0; i < lx.size(); ++i) {
-        sxy += (lx[i] - mx) * (ly[i] - my);
-        sxx += (lx[i] - mx) * (lx[i] - mx);
-      }
-      std::printf("fitted exponent k (cpu time ∝ NT^k, NT >= 20000, %zu sizes): %.3f\n", lx.size(),
-                  sxy / sxx);
+    if (nts.size() >= 2) {
+      std::printf("median of %d runs per size; NT >= 20000, %zu sizes, largest NT %.0f\n", repeats,
+                  nts.size(), nts.back());
+      std::printf("  cpu : %.2f s per million triangles at the largest size, fitted k (time ∝ NT^k) %.3f\n",
+                  cpus.back() / (nts.back() * 1e-6), fit_exponent(nts, cpus));
+      std::printf("  wall: %.2f s per million triangles at the largest size, fitted k (time ∝ NT^k) %.3f\n",
+                  walls.back() / (nts.back() * 1e-6), fit_exponent(nts, walls));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
