@@ -17,34 +17,12 @@ namespace aniquad {
 namespace {
 
 using bench_detail::CaseRun;
+using bench_detail::cpu_now;
 using bench_detail::MethodFigures;
-/// CPU seconds of the calling thread: robust to a machine loaded by others (the stages are
-/// single-threaded, as BackgroundSeconds measures them).
-double cpu_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
 QualityReport quality_of(const Mesh& m) {
   QualityOptions qo;
   qo.keep_values = false;
   return measure_quality(m, qo);
-}
-
-/// The background triangles of one patch as Gmsh's input (live nodes densely numbered).
-void gmsh_input(const Mesh& bg, std::vector<Vec2>& pts, std::vector<std::array<int, 3>>& tris) {
-  pts.clear();
-  tris.clear();
-  std::vector<int> dense(bg.n_nodes_allocated(), -1);
-  bg.for_each_node([&](NodeH n) {
-    dense[n.idx] = static_cast<int>(pts.size());
-    pts.push_back(bg.uv(n));
-  });
-  bg.for_each_face([&](FaceH f) {
-    const auto v = bg.face_nodes(f);
-    tris.push_back({dense[v[0].idx], dense[v[1].idx], dense[v[2].idx]});
-  });
 }
 
 struct PatchBg {
@@ -68,12 +46,10 @@ MethodFigures run_gmsh(const CadModel& model, const MetricField& metric, const s
   std::vector<std::array<int, 3>> tris;
   try {
     for (const PatchBg& b : bgs) {
-      gmsh_input(b.mesh, pts, tris);
-      const double t0 = cpu_now();
-      const GmshRecombineResult r = gmsh_recombine(pts, tris, alg);
-      // The smaller of Gmsh's own recombine() wall time and the CPU time of the whole call
-      // (scratch model included): the comparison never favours aniquad.
-      fig.seconds += std::min(r.seconds, cpu_now() - t0);
+      bench_detail::gmsh_input(b.mesh, pts, tris);
+      double seconds = 0.0;
+      const GmshRecombineResult r = bench_detail::timed_gmsh_recombine(pts, tris, alg, seconds);
+      fig.seconds += seconds;
       const SurfaceMetric sm(*model.patch(b.tag).surface, metric);
       combine(fig.quality, quality_of(bench_detail::mesh_from_gmsh(b.mesh, r, sm, b.tag)));
     }
@@ -129,6 +105,39 @@ CaseRun run_case(const std::string& label, const Case& c, const BenchOptions& op
 
 }  // namespace
 
+namespace bench_detail {
+
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+void gmsh_input(const Mesh& bg, std::vector<Vec2>& pts, std::vector<std::array<int, 3>>& tris) {
+  pts.clear();
+  tris.clear();
+  std::vector<int> dense(bg.n_nodes_allocated(), -1);
+  bg.for_each_node([&](NodeH n) {
+    dense[n.idx] = static_cast<int>(pts.size());
+    pts.push_back(bg.uv(n));
+  });
+  bg.for_each_face([&](FaceH f) {
+    const auto v = bg.face_nodes(f);
+    tris.push_back({dense[v[0].idx], dense[v[1].idx], dense[v[2].idx]});
+  });
+}
+
+GmshRecombineResult timed_gmsh_recombine(const std::vector<Vec2>& pts,
+                                         const std::vector<std::array<int, 3>>& tris, int alg,
+                                         double& seconds) {
+  const double t0 = cpu_now();
+  GmshRecombineResult r = gmsh_recombine(pts, tris, alg);
+  seconds = std::min(r.seconds, cpu_now() - t0);  // scratch model included in the CPU time
+  return r;
+}
+
+}  // namespace bench_detail
+
 BenchResult run_bench(const BenchOptions& opt, const std::function<void(std::string_view)>& progress) {
   GmshSession session;
   BenchResult r;
@@ -153,7 +162,12 @@ BenchResult run_bench(const BenchOptions& opt, const std::function<void(std::str
     r.json["cases"] = bench_detail::cases_json(runs);
   }
   if (opt.sweep_steps > 0) {
-    const auto rows = bench_detail::run_sweep(opt.sweep_steps, progress);
+    bench_detail::SweepOptions so;
+    so.steps = opt.sweep_steps;
+    so.with_gmsh = opt.with_gmsh;
+    so.gmsh0_max_triangles = opt.sweep_gmsh_max_triangles;
+    so.gmsh1_max_triangles = opt.gmsh_max_triangles;
+    const auto rows = bench_detail::run_sweep(so, progress);
     r.table += (r.table.empty() ? "" : "\n") + bench_detail::format_sweep(rows);
     r.json["sweep"] = bench_detail::sweep_json(rows);
   }

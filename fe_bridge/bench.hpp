@@ -26,6 +26,10 @@ struct BenchOptions {
   int sweep_steps = 0;         ///< cylinder sweep rows k = 0 … sweep_steps−1, c = sweep_c(k) (0: none)
   bool with_gmsh = true;       ///< also Gmsh's recombination on the same triangles
   int gmsh_max_triangles = 25000;  ///< Blossom (1, 3) is super-linear: skipped above this per patch
+  /// Sweep rows up to this many background triangles also time Gmsh's simple recombination
+  /// (algorithm 0) on the same triangles, Blossom (1) up to gmsh_max_triangles. Bounded so that
+  /// Gmsh's memory stays below aniquad's in the largest rows, whose peak RSS is reported.
+  long sweep_gmsh_max_triangles = 300000;
 };
 
 struct BenchResult {
@@ -66,6 +70,17 @@ struct CaseRun {
   std::vector<MethodFigures> gmsh;  ///< algorithms 0–3
 };
 
+/// The live triangles of a background mesh as Gmsh's input (nodes densely numbered by index).
+void gmsh_input(const Mesh& bg, std::vector<Vec2>& pts, std::vector<std::array<int, 3>>& tris);
+/// CPU seconds of the calling thread (the stages are serial; robust to a machine loaded by others).
+[[nodiscard]] double cpu_now();
+/// The time charged to Gmsh's recombination of (pts, tris) with algorithm alg: the smaller of
+/// recombine()'s own wall time and the CPU time of the whole call, so that the comparison never
+/// favours aniquad.
+[[nodiscard]] GmshRecombineResult timed_gmsh_recombine(const std::vector<Vec2>& pts,
+                                                       const std::vector<std::array<int, 3>>& tris, int alg,
+                                                       double& seconds);
+
 /// Gmsh's recombination of the background mesh bg of patch `patch_tag` as an aniquad::Mesh:
 /// input nodes keep their data (where Gmsh left them in place), new nodes get xyz and M from
 /// `metric`, new boundary nodes are classified on the curve of their boundary neighbours.
@@ -81,13 +96,21 @@ struct SweepRow {
   double c = 0.0;
   long nt = 0, nq = 0, triangles_left = 0, inverted = 0;
   double s_background = 0.0, s_conversion = 0.0;
-  long peak_rss_kb = 0;  ///< getrusage ru_maxrss after the row (monotone: a high-water mark)
+  long peak_rss_kb = 0;  ///< getrusage ru_maxrss after aniquad's row, before Gmsh's (a high-water mark)
+  double s_gmsh0 = -1.0, s_gmsh1 = -1.0;  ///< Gmsh's recombination 0 / 1 on the same triangles (< 0: not run)
+};
+
+struct SweepOptions {
+  int steps = 0;
+  bool with_gmsh = true;
+  long gmsh0_max_triangles = 300000;  ///< whole row
+  long gmsh1_max_triangles = 25000;   ///< per patch (Blossom is super-linear)
 };
 
 /// c of sweep row k: 2^(−k/2) for the paper's 8 rows (k ≤ 7), then 2^(−3.5 − 0.6 (k − 7)).
 [[nodiscard]] double sweep_c(int k);
 /// The sweep rows, one case build + pipeline each; `progress` gets one line per row.
-[[nodiscard]] std::vector<SweepRow> run_sweep(int steps,
+[[nodiscard]] std::vector<SweepRow> run_sweep(const SweepOptions& opt,
                                               const std::function<void(std::string_view)>& progress);
 /// Least-squares slope of log t against log NQ over the rows with NQ ≥ min_nq (NaN if < 2).
 [[nodiscard]] double fitted_exponent(const std::vector<SweepRow>& rows, bool conversion, long min_nq = 10000);
