@@ -67,6 +67,14 @@ struct BackgroundResult {
 /// The metric-conforming triangulation of one patch whose curves are discretised in `curves`.
 /// Boundary nodes: NodeKind::Vertex (point tag) at curve ends, NodeKind::Curve (tag, t)
 /// elsewhere, uv from CurveGeometry::uv_on (seam side from the loop's `which`).
+/// Degenerate curves (a cone apex, a sphere pole: a side of the (u,v) rectangle at one 3D
+/// point) give ONE node, a pole: NodeKind::Vertex on the curve's point, at the middle of the
+/// curve's pcurve in (u,v), xyz the point, metric the mean of its neighbours' (the pull-back
+/// is singular there). The neighbouring boundary segments join the pole directly, so the
+/// degenerate curve adds no boundary segment (and takes no part in the parity solve), no
+/// triangle has two nodes at the apex, and the assembled mesh has one node there. Near the
+/// pole the remesher measures lengths and shapes from the pole "seen from" the other end
+/// (TriStore::seen_from) and a last pass swaps away triangles folded on the surface.
 /// Throws std::runtime_error naming the patch on a broken boundary.
 [[nodiscard]] Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
                               const MetricField& field, const BackgroundOptions& opt = {},
