@@ -21,6 +21,8 @@ struct QPoint {
   double a, b, w;  // reference coordinates and weight
 };
 
+constexpr int kMaxPieces = 64;  // per side of a cell, bounds the cost of a composite rule
+
 std::vector<QPoint> tri_rule(int degree) {
   if (degree <= 2)
     return {{1.0 / 6, 1.0 / 6, 1.0 / 6}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}};
@@ -82,13 +84,55 @@ Eval evaluate(const FeMesh& m, std::size_t c, double a, double b) {
   return e;
 }
 
+int node_of(const FeMesh& m, std::size_t c, int k) {
+  return static_cast<int>(m.cell_nodes[static_cast<std::size_t>(m.cell_offsets[c] + k)]);
+}
+
 std::vector<QPoint> rule(const FeMesh& m, std::size_t c, bool high) {
   if (m.cell_size(c) == 3) return tri_rule(high ? 5 : 2);
   return quad_rule(high ? 3 : 2);
 }
 
-int node_of(const FeMesh& m, std::size_t c, int k) {
-  return static_cast<int>(m.cell_nodes[static_cast<std::size_t>(m.cell_offsets[c] + k)]);
+/// Pieces along a side of physical length len so that each is at most h (1 when h = 0).
+int pieces(double len, double h) {
+  if (!(h > 0.0)) return 1;
+  return std::clamp(static_cast<int>(std::ceil(len / h - 1e-9)), 1, kMaxPieces);
+}
+
+double side(const FeMesh& m, std::size_t c, int a, int b) {
+  return (m.nodes[static_cast<std::size_t>(node_of(m, c, a))] -
+          m.nodes[static_cast<std::size_t>(node_of(m, c, b))])
+      .norm();
+}
+
+/// The cell's rule, composite when the cell is larger than q.max_piece: a quad is split into
+/// ka × kb equal squares of its reference square (ka, kb from the sides along ξ and η, so an
+/// aligned stretched quad is cut along its length only), a triangle into k² equal triangles.
+std::vector<QPoint> composite_rule(const FeMesh& m, std::size_t c, bool high, const Quadrature& q) {
+  const std::vector<QPoint> base = rule(m, c, high);
+  if (!(q.max_piece > 0.0)) return base;
+  std::vector<QPoint> out;
+  if (m.cell_size(c) == 4) {
+    const int ka = pieces(std::max(side(m, c, 0, 1), side(m, c, 3, 2)), q.max_piece);
+    const int kb = pieces(std::max(side(m, c, 0, 3), side(m, c, 1, 2)), q.max_piece);
+    if (ka == 1 && kb == 1) return base;
+    const double sa = 1.0 / ka, sb = 1.0 / kb;  // half-widths of a piece in [-1, 1]
+    for (int i = 0; i < ka; ++i)
+      for (int j = 0; j < kb; ++j)
+        for (const QPoint& p : base)
+          out.push_back({-1 + (2 * i + 1 + p.a) * sa, -1 + (2 * j + 1 + p.b) * sb, p.w * sa * sb});
+    return out;
+  }
+  const int k = pieces(std::max({side(m, c, 0, 1), side(m, c, 1, 2), side(m, c, 2, 0)}), q.max_piece);
+  if (k == 1) return base;
+  const double s = 1.0 / k;
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; i + j < k; ++j)
+      for (const QPoint& p : base) {
+        out.push_back({(i + p.a) * s, (j + p.b) * s, p.w * s * s});  // upright piece
+        if (i + j + 1 < k) out.push_back({(i + 1 - p.a) * s, (j + 1 - p.b) * s, p.w * s * s});  // flipped
+      }
+  return out;
 }
 
 void check_mesh(const FeMesh& m) {
@@ -116,6 +160,11 @@ void check_mesh(const FeMesh& m) {
   }
 }
 
+void check_quadrature(const Quadrature& q) {
+  if (!(q.max_piece >= 0.0) || !std::isfinite(q.max_piece))
+    throw SolverError("quadrature: max_piece = " + num(q.max_piece) + " must be >= 0");
+}
+
 }  // namespace
 
 std::vector<int> boundary_nodes(const FeMesh& m) {
@@ -133,8 +182,9 @@ std::vector<int> boundary_nodes(const FeMesh& m) {
   return out;
 }
 
-SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g) {
+SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g, const Quadrature& quad) {
   check_mesh(m);
+  check_quadrature(quad);
   SolveResult r;
   r.u.assign(m.n_nodes(), 0.0);
   std::vector<int> dof(m.n_nodes(), 0);  // ≥ 0: free unknown index; −1: Dirichlet
@@ -151,15 +201,19 @@ SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g)
     const int s = m.cell_size(c);
     Eigen::Matrix4d K = Eigen::Matrix4d::Zero();
     Eigen::Vector4d F = Eigen::Vector4d::Zero();
+    // The stiffness needs only the plain rule (exact on parallelograms); the load f may vary
+    // on a scale far below the cell (an unresolved layer), hence the composite rule.
     for (const QPoint& q : rule(m, c, false)) {
       const Eval e = evaluate(m, c, q.a, q.b);
       const double wdet = q.w * e.detJ;
-      const double fx = f(Vec3(e.x.x(), e.x.y(), 0.0));
-      for (int i = 0; i < s; ++i) {
-        F[i] += wdet * fx * e.N[static_cast<std::size_t>(i)];
+      for (int i = 0; i < s; ++i)
         for (int j = 0; j < s; ++j)
           K(i, j) += wdet * e.grad[static_cast<std::size_t>(i)].dot(e.grad[static_cast<std::size_t>(j)]);
-      }
+    }
+    for (const QPoint& q : composite_rule(m, c, quad.max_piece > 0.0, quad)) {
+      const Eval e = evaluate(m, c, q.a, q.b);
+      const double wf = q.w * e.detJ * f(Vec3(e.x.x(), e.x.y(), 0.0));
+      for (int i = 0; i < s; ++i) F[i] += wf * e.N[static_cast<std::size_t>(i)];
     }
     for (int i = 0; i < s; ++i) {
       const int di = dof[static_cast<std::size_t>(node_of(m, c, i))];
@@ -187,14 +241,16 @@ SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g)
   return r;
 }
 
-ErrorNorms errors(const FeMesh& m, const std::vector<double>& uh, const ScalarFn& u, const GradFn& grad_u) {
+ErrorNorms errors(const FeMesh& m, const std::vector<double>& uh, const ScalarFn& u, const GradFn& grad_u,
+                  const Quadrature& quad) {
   check_mesh(m);
+  check_quadrature(quad);
   if (uh.size() != m.n_nodes())
     throw SolverError("solution has " + std::to_string(uh.size()) + " values, mesh has " +
                       std::to_string(m.n_nodes()) + " nodes");
   double l2 = 0.0, h1 = 0.0;
   for (std::size_t c = 0; c < m.n_cells(); ++c)
-    for (const QPoint& q : rule(m, c, true)) {
+    for (const QPoint& q : composite_rule(m, c, true, quad)) {
       const Eval e = evaluate(m, c, q.a, q.b);
       double v = 0.0;
       Vec2 gv = Vec2::Zero();

@@ -43,17 +43,29 @@ struct ErrorNorms {
   double h1 = 0.0;  ///< |u − u_h|_H1 (seminorm)
 };
 
+/// Composite quadrature for the integrals of given functions (the load f, the errors against
+/// an exact u): a cell longer than max_piece along a reference direction is cut into equal
+/// pieces along it (at most 64 per side), each integrated with the cell's rule. A solution
+/// with a layer of width δ needs pieces below δ wherever cells are wider, or the load misses
+/// the layer and the error norms misjudge it. 0: the plain rule.
+struct Quadrature {
+  double max_piece = 0.0;
+};
+
 /// Solves −Δu = f, u = g on the boundary. Throws SolverError on a non-planar mesh ("mesh:
 /// node 5 has z = 0.3, the solver needs z = 0"), a cell that is not a triangle or quad,
 /// a cell with non-positive Jacobian ("mesh: cell 17 has non-positive area (-0.25), cells must
 /// be counter-clockwise"), or a factorisation failure. O(nnz^~1.5) for the direct solve.
-[[nodiscard]] SolveResult solve_poisson(const FeMesh& mesh, const ScalarFn& f, const ScalarFn& g);
+/// The load uses 2 × 2 Gauss (3 points on triangles) on each piece of `quad`. Throws SolverError
+/// on max_piece < 0 too.
+[[nodiscard]] SolveResult solve_poisson(const FeMesh& mesh, const ScalarFn& f, const ScalarFn& g,
+                                        const Quadrature& quad = {});
 
 /// L2 and H1-seminorm errors of the FE function uh against the exact solution, by Gauss
-/// quadrature (3×3 on quads, 7 points degree 5 on triangles). Throws SolverError on an
-/// invalid mesh or "solution has 3 values, mesh has 4 nodes".
+/// quadrature (3×3 on quads, 7 points degree 5 on triangles, on each piece of `quad`). Throws
+/// SolverError on an invalid mesh or "solution has 3 values, mesh has 4 nodes".
 [[nodiscard]] ErrorNorms errors(const FeMesh& mesh, const std::vector<double>& uh, const ScalarFn& u,
-                                const GradFn& grad_u);
+                                const GradFn& grad_u, const Quadrature& quad = {});
 
 /// Nodes on the boundary (an edge used by exactly one cell), ascending.
 [[nodiscard]] std::vector<int> boundary_nodes(const FeMesh& mesh);

@@ -104,6 +104,49 @@ TEST(Poisson, TanhLayerErrorsDecreaseWithRefinement) {
   }
 }
 
+// s = x + y − 1 has density 1 − |s| on the unit square, so ∫∫ tanh²(s/δ) = 1 − 2δ² ln cosh(1/δ)
+// and ∫∫ |∇ tanh(s/δ)|² = 8/(3δ) − (8 ln 2)/3 + 2/3 (to e^(−2/δ)). On a 4 × 4 grid (h = 25δ)
+// the plain Gauss rules sample the layer at a handful of points; the composite rule with
+// pieces of δ/2 must get both integrals, on quads and on triangles.
+TEST(Poisson, CompositeQuadratureMeasuresAnUnresolvedLayer) {
+  const double delta = 0.01;
+  const AnalyticProblem p = tanh_problem(delta);
+  const double l2 = std::sqrt(1 - 2 * delta * delta * std::log(std::cosh(1 / delta)));
+  const double h1 = std::sqrt(8 / (3 * delta) - 8 * std::log(2.0) / 3 + 2.0 / 3);
+  for (const bool quads : {true, false}) {
+    SCOPED_TRACE(quads ? "quads" : "triangles");
+    const FeMesh m = quads ? quad_grid(4, 4) : tri_grid(4, 4);
+    const std::vector<double> zero(m.n_nodes(), 0.0);  // u_h = 0: the norms of u itself
+    const ErrorNorms plain = errors(m, zero, p.u, p.grad);
+    const ErrorNorms fine = errors(m, zero, p.u, p.grad, {delta / 2});
+    EXPECT_NEAR(fine.l2, l2, 1e-5 * l2);
+    EXPECT_NEAR(fine.h1, h1, 1e-4 * h1);
+    EXPECT_GT(std::abs(plain.h1 - h1), 0.05 * h1) << "plain rule " << plain.h1 << ", exact " << h1;
+  }
+}
+
+// The Galerkin solution minimises |u − v|_H1 over the v with its boundary values (Galerkin
+// orthogonality), so it is no worse in H1 than the nodal interpolant — provided the load is
+// integrated well enough. On a 16 × 16 grid at δ = 0.01 (h = 6δ) the 2 × 2 rule misses the
+// layer's load (L2 error 2–3× larger: 0.41 against 0.14 on quads); pieces of δ/2 restore it.
+TEST(Poisson, LoadQuadratureKeepsTheGalerkinSolutionOptimalInH1) {
+  const double delta = 0.01;
+  const AnalyticProblem p = tanh_problem(delta);
+  const Quadrature fine{delta / 2};
+  for (const bool quads : {true, false}) {
+    SCOPED_TRACE(quads ? "quads" : "triangles");
+    const FeMesh m = quads ? quad_grid(16, 16) : tri_grid(16, 16);
+    std::vector<double> interp(m.n_nodes());
+    for (std::size_t i = 0; i < m.n_nodes(); ++i) interp[i] = p.u(m.nodes[i]);
+    const double h1_interp = errors(m, interp, p.u, p.grad, fine).h1;
+    const ErrorNorms e_fine = errors(m, solve_poisson(m, p.f, p.u, fine).u, p.u, p.grad, fine);
+    const ErrorNorms e_plain = errors(m, solve_poisson(m, p.f, p.u).u, p.u, p.grad, fine);
+    EXPECT_LE(e_fine.h1, h1_interp);
+    EXPECT_GT(e_plain.h1, h1_interp) << "the plain load was expected to lose the optimality";
+    EXPECT_GT(e_plain.l2, 2 * e_fine.l2) << "(L2, measured on the fine rule)";
+  }
+}
+
 template <class F>
 std::string message_of(F&& f) {
   try {
@@ -130,6 +173,8 @@ TEST(Poisson, ErrorsByMessage) {
             }),
             "solution has 3 values, mesh has 9 nodes");
   EXPECT_EQ(message_of([] { (void)quad_grid(0, 3); }), "grid: 0 x 3 cells, need >= 1 x 1");
+  EXPECT_EQ(message_of([&] { (void)solve_poisson(ok, zero, zero, {-0.5}); }),
+            "quadrature: max_piece = -0.5 must be >= 0");
 }
 
 }  // namespace
