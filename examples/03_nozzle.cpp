@@ -12,7 +12,10 @@
 //  appears once in the global arrays, and every edge there is used by two quads, one of
 //  each patch.
 //
-//  Run:   ./03_nozzle --out out/     (the paper's size)
+//  Pictures: the background triangles (Fig. 19c) and the quads (Fig. 19d), in an oblique
+//  view coloured by the scaled Jacobian in the metric.
+//
+//  Run:   ./03_nozzle --out out/     (the paper's size; --px 640 for smaller pictures)
 //         ./03_nozzle --small        (elements twice as large)
 // ---------------------------------------------------------------------------------------
 #include <cmath>
@@ -40,13 +43,27 @@ int main(int argc, char** argv) {
   std::printf("case nozzle: %zu patches, metric %s\n", nozzle.model.patches.size(),
               nozzle.metric->describe().c_str());
 
-  // Step 2: mesh every patch (global numbering, shared curve nodes stored once).
+  // Step 2: the background triangles alone (paper: 684 nodes, 1254 triangles), then every
+  // patch meshed to quads (global numbering, shared curve nodes stored once).
+  PipelineOptions background_only;
+  background_only.stage = Stage::Background;
+  const QuadMesh tri = mesh_quads(nozzle.model, *nozzle.metric, background_only);
+  std::printf("background: %zu nodes, %zu triangles (paper: 684 nodes, 1254 triangles)\n",
+              tri.mesh.nodes.size(), tri.mesh.triangles.size());
+  io::draw_mesh_quality(
+      tri.mesh, {}, args.out + "/nozzle_background.png",
+      args.picture("nozzle: " + std::to_string(tri.mesh.triangles.size()) + " background triangles"));
   const QuadMesh r = mesh_quads(nozzle.model, *nozzle.metric);
   for (const PatchReport& p : r.report.patches)
     std::printf("  patch %d: %ld background triangles -> %ld quads\n", p.patch, p.n_background_triangles,
                 static_cast<long>(p.quality.n_quads));
-  std::printf("nozzle: %zu nodes, %zu quads, %zu triangles\n", r.mesh.nodes.size(), r.mesh.quads.size(),
-              r.mesh.triangles.size());
+  const QualityReport& q = r.report.quality;
+  std::printf(
+      "nozzle: %zu nodes, %zu quads, %zu triangles left, %lld inverted; metric lengths in [1/sqrt2, sqrt2] "
+      "%.1f%%, quads with angles in [45,135] %.1f%%, scaled Jacobian min %.3f mean %.3f\n",
+      r.mesh.nodes.size(), r.mesh.quads.size(), r.mesh.triangles.size(), static_cast<long long>(q.n_inverted),
+      100 * q.fraction_length_in_sqrt2(), 100 * q.fraction_quads_45_135(), q.min_scaled_jacobian(),
+      q.mean_scaled_jacobian());
 
   // Step 3: the conformity check. (a) no two nodes at the same place;
   std::set<std::array<long long, 3>> places;
@@ -78,9 +95,9 @@ int main(int argc, char** argv) {
 
   // Step 4: files and an oblique picture of the surface.
   io::write_h5(r.mesh, args.out + "/nozzle.h5");
-  io::MeshPictureOptions pic;
-  pic.title = "nozzle: " + std::to_string(r.mesh.quads.size()) + " quads on 3 patches";
-  io::draw_mesh_quality(r.mesh, {}, args.out + "/nozzle.png", pic);
-  std::printf("wrote %s/nozzle.h5, nozzle.xdmf, nozzle.png\n", args.out.c_str());
-  return duplicates == 0 && bad_edges == 0 && shared_edges > 0 ? 0 : 1;
+  io::draw_mesh_quality(
+      r.mesh, {}, args.out + "/nozzle.png",
+      args.picture("nozzle: " + std::to_string(r.mesh.quads.size()) + " quads on 3 patches"));
+  std::printf("wrote %s/nozzle.h5, nozzle.xdmf, nozzle_background.png, nozzle.png\n", args.out.c_str());
+  return duplicates == 0 && bad_edges == 0 && shared_edges > 0 && r.mesh.triangles.empty() ? 0 : 1;
 }
