@@ -122,7 +122,7 @@ void draw_fig23(const std::vector<std::string>& labels, const std::vector<Qualit
         100 * q[i].fraction_quads_45_135());
   }
   io::HistogramOptions h;
-  h.width = args.px * 3 / 4;
+  h.width = std::max(640, args.px * 3 / 4);
   h.height = h.width * 2 / 3;
   h.title = "Fig. 23a: metric edge lengths";
   h.x_label = "edge length in the metric";
@@ -190,9 +190,9 @@ int main(int argc, char** argv) {
         "%.3f), background k = %.3f\n",
         k_today, k_paper, slope(nq, background, 1000));
     io::LogLogOptions plot;
-    plot.width = args.px * 3 / 4;
-    plot.height = plot.width * 13 / 18;
-    plot.title = "Fig. 22: conversion time against NQ (cylinder)";
+    plot.width = std::max(720, args.px * 3 / 4);  // a plot compresses well: keep it readable
+    plot.height = plot.width * 7 / 9;
+    plot.title = "Fig. 22: conversion time against NQ";
     plot.x_label = "NQ (quads)";
     plot.y_label = "seconds";
     const std::string k_str = std::isnan(k_today) ? "-" : std::to_string(k_today).substr(0, 4);
@@ -200,7 +200,10 @@ int main(int argc, char** argv) {
         {"aniquad today, CPU s, k = " + k_str, nq, seconds},
         {"background triangles today, CPU s", nq, background},
         {"paper (Pentium III 500 MHz), k = " + std::to_string(k_paper).substr(0, 4), paper_nq, paper_seconds},
-        io::slope_line("NQ^1.1", 1.1, paper_nq.front(), paper_seconds.front(), paper_nq.front(), nq.back())};
+        // The reference line runs a decade past the data, so that the legend (top right)
+        // sits above every measured point.
+        io::slope_line("NQ^1.1", 1.1, paper_nq.front(), paper_seconds.front(), paper_nq.front(),
+                       10 * nq.back())};
     if (args.small) series.erase(series.begin() + 2, series.end());  // keep the smoke run's plot simple
     io::draw_loglog(series, args.out + "/cylinder_time.png", plot);
     std::printf("plot: %s/cylinder_time.png\n", args.out.c_str());
