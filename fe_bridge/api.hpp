@@ -89,6 +89,23 @@ struct MeshReport {
   std::vector<std::string> files;  ///< written
 };
 
+/// One step of a long run, for progress output: a stage starting or done as a whole
+/// (patch == -1), or done on one patch. Stages in order: "model", "curves", "background",
+/// "quads" (the merging front and its fallback), "post" (clean-up and smoothing, run inside
+/// each patch's conversion), "write"; convert has "chart" (nodes into (u,v)) before "quads".
+struct ProgressEvent {
+  std::string stage;
+  int patch = -1;      ///< the patch, or -1 for the whole stage
+  int rank = 0;        ///< the rank that did it (patch events)
+  bool start = false;  ///< the stage begins (then seconds and counts are 0)
+  double seconds = 0.0;
+  std::map<std::string, double> counts;  ///< e.g. "triangles", "quads", "triangles_left"
+  std::string text;                      ///< the same as one human-readable line
+  /// A callback written for lines (taking std::string_view) takes events too.
+  operator std::string_view() const noexcept { return text; }  // NOLINT(google-explicit-constructor)
+};
+using ProgressFn = std::function<void(const ProgressEvent&)>;
+
 /// A model with its metric field, ready to mesh.
 struct ModelAndMetric {
   CadModel model;
@@ -113,26 +130,27 @@ struct ModelAndMetric {
 
 /// The whole pipeline, serial and in memory: curves + parity, background triangles, SMT +
 /// post-processing of every patch; returns the global arrays (model-order numbering, shared
-/// curve nodes once) and the report. `progress` (optional) gets one line per stage and patch.
+/// curve nodes once) and the report. `progress` (optional) gets an event per stage (start and
+/// done) and per patch and stage, as each is done.
 struct QuadMesh {
   OutputMesh mesh;
   MeshReport report;
 };
 [[nodiscard]] QuadMesh mesh_quads(const CadModel& model, const MetricField& metric,
-                                  const PipelineOptions& opt = {},
-                                  const std::function<void(std::string_view)>& progress = {});
+                                  const PipelineOptions& opt = {}, const ProgressFn& progress = {});
 
 /// Runs a job on every rank of `comm` (patches dealt to ranks by expected quad count, output
 /// written collectively); the same files whatever the number of ranks. Every rank must call
-/// it; every rank returns the same report, or every rank throws the same error.
-[[nodiscard]] MeshReport run_mesh(const MeshJob& job, MPI_Comm comm,
-                                  const std::function<void(std::string_view)>& progress = {});
+/// it; every rank returns the same report, or every rank throws the same error. `progress` is
+/// called on rank 0 only: its own patches as they are done, the other ranks' patches when the
+/// stage is done everywhere.
+[[nodiscard]] MeshReport run_mesh(const MeshJob& job, MPI_Comm comm, const ProgressFn& progress = {});
 
 /// The same on a model already loaded (every rank holds the same mm). `decorate`, when given,
 /// is applied to each rank's rows before they are written (e.g. fields transferred from a
 /// prior mesh onto the new nodes).
 [[nodiscard]] MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
-                                  const std::function<void(std::string_view)>& progress = {},
+                                  const ProgressFn& progress = {},
                                   const std::function<void(OutputMesh&)>& decorate = {});
 
 /// Program version string ("aniquad 0.1.0").

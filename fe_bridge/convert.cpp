@@ -1,20 +1,88 @@
 // convert_triangles(): a given background triangulation (a user's own, or Gmsh's) into quads,
-// patch by patch, on planar patches.
+// patch by patch, in each patch's CAD (u,v) or, without geometry, in its plane.
 #include "fe_bridge/convert.hpp"
+
+#include <fmt/format.h>
 
 #include <chrono>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/planar.hpp"
+#include "fe_bridge/progress.hpp"
 #include "fe_bridge/report_util.hpp"
+#include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
 
 namespace aniquad {
 
-ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const SmtOptions& opt,
-                                const std::function<void(std::string_view)>& progress) {
+namespace {
+
+/// The PatchInfo of tag `patch` in the model; throws naming it and the model's surfaces.
+const PatchInfo& model_patch(const CadModel& model, int patch) {
+  std::string tags;
+  for (const PatchInfo& p : model.patches) {
+    if (p.tag == patch) return p;
+    tags += (tags.empty() ? "" : ", ") + std::to_string(p.tag);
+  }
+  throw std::invalid_argument("patch " + std::to_string(patch) + " is not a surface of " + model.source +
+                              " (its surfaces: " + tags + ")");
+}
+
+/// A patch in its (u,v) and the PatchMetric the SMT evaluates moved and new nodes with.
+struct Charted {
+  ChartedPatch cp;
+  std::unique_ptr<PatchMetric> pm;
+  std::string how;
+};
+
+Charted chart(int tag, const FeMesh& in, const std::vector<std::vector<std::int64_t>>& faces,
+              const MetricField& metric, const ConvertOptions& opt) {
+  Charted c;
+  if (opt.model != nullptr) {
+    const PatchInfo& p = model_patch(*opt.model, tag);
+    c.cp = chart_on_cad(
+        p, in.nodes, faces, [&](std::int64_t, const Vec3& x) { return metric.at(x); }, true, opt.uv);
+    c.pm = std::make_unique<SurfaceMetric>(*p.surface, metric);
+    c.how = "the (u,v) of its " + p.type + " surface";
+    return c;
+  }
+  std::vector<Vec3> pts;
+  for (const auto& f : faces)
+    for (std::int64_t g : f) pts.push_back(in.nodes[static_cast<std::size_t>(g)]);
+  const PlanarChart plane = fit_plane(pts);
+  if (!plane.is_planar(1e-6))
+    throw std::invalid_argument(
+        "patch " + std::to_string(tag) + " is not planar (off its best-fit plane by " +
+        fmt::format("{:.3g}", plane.max_deviation) + ", size " + fmt::format("{:.3g}", plane.extent) +
+        "): give the geometry it lies on (--case NAME or --geometry FILE)");
+  auto pm = std::make_unique<PlanarMetric>(plane, metric);
+  c.cp = chart_patch(tag, in.nodes, faces, plane, *pm);
+  c.pm = std::move(pm);
+  c.how = "its plane";
+  return c;
+}
+
+ProgressEvent chart_event(const PatchReport& r, const Charted& c, double seconds) {
+  ProgressEvent e;
+  e.stage = "chart";
+  e.patch = r.patch;
+  e.seconds = seconds;
+  e.counts = {{"nodes", static_cast<double>(c.cp.mesh.n_nodes())}};
+  e.text = fmt::format("{:<10} patch {:>4} (rank 0): {} nodes into {} in {:.2f} s", "chart", r.patch,
+                       c.cp.mesh.n_nodes(), c.how, seconds);
+  return e;
+}
+
+}  // namespace
+
+ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const ConvertOptions& opt,
+                                const ProgressFn& progress) {
+  auto say = [&](const ProgressEvent& e) {
+    if (progress) progress(e);
+  };
   ConvertResult out;
   std::map<int, std::vector<std::vector<std::int64_t>>> by_patch;
   for (std::size_t c = 0; c < in.n_cells(); ++c) {
@@ -34,22 +102,15 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
   std::vector<int> tags;
   std::map<std::int64_t, std::int64_t> boundary_id;
   for (auto& [tag, faces] : by_patch) {
-    std::vector<Vec3> pts;
-    for (const auto& f : faces)
-      for (std::int64_t g : f) pts.push_back(in.nodes[static_cast<std::size_t>(g)]);
-    const PlanarChart chart = fit_plane(pts);
-    if (!chart.is_planar(1e-6))
-      throw std::invalid_argument(
-          "patch " + std::to_string(tag) + " is not planar (off its best-fit plane by " +
-          std::to_string(chart.max_deviation) +
-          "); convert works on planar patches, use `aniquad mesh` for curved geometry");
-    const auto t0 = std::chrono::steady_clock::now();
-    PlanarMetric pm(chart, metric);
-    ChartedPatch cp = chart_patch(tag, in.nodes, faces, chart, pm);
+    auto t0 = std::chrono::steady_clock::now();
     PatchReport rep;
     rep.patch = tag;
+    Charted ch = chart(tag, in, faces, metric, opt);
+    say(chart_event(rep, ch, seconds_since(t0)));
+    ChartedPatch& cp = ch.cp;
+    t0 = std::chrono::steady_clock::now();
     rep.n_background_triangles = cp.mesh.n_triangles();
-    rep.smt = convert_to_quads(cp.mesh, opt, &pm);
+    rep.smt = convert_to_quads(cp.mesh, opt.smt, ch.pm.get());
     if (rep.smt.status == SmtStatus::InvalidInput)
       throw std::invalid_argument("patch " + std::to_string(tag) + ": " + rep.smt.message);
     rep.seconds_quads = seconds_since(t0);
@@ -66,7 +127,8 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
       if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);
     });
     finish_patch_report(rep, cp.mesh);
-    if (progress) progress(patch_line(rep, Stage::Quads));
+    say(quads_event(rep));
+    say(post_event(rep));
     out.report.patches.push_back(rep);
     tags.push_back(tag);
     charted.push_back(std::move(cp));

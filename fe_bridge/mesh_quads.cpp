@@ -1,4 +1,6 @@
 // mesh_quads(): the whole pipeline, serial and in memory.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <stdexcept>
 
@@ -6,6 +8,7 @@
 #include "fe_bridge/assemble.hpp"
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/patch_work.hpp"
+#include "fe_bridge/progress.hpp"
 #include "fe_bridge/report_util.hpp"
 
 namespace aniquad {
@@ -37,35 +40,60 @@ void finish_report(MeshReport& report) {
 }
 
 QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
-                    const std::function<void(std::string_view)>& progress) {
+                    const ProgressFn& progress) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
-  auto say = [&](const std::string& s) {
-    if (progress) progress(s);
+  auto say = [&](const ProgressEvent& e) {
+    if (progress) progress(e);
   };
   QuadMesh out;
   MeshReport& report = out.report;
+  say(stage_start("curves", fmt::format("{} curves", model.curves.size())));
   auto t0 = Clock::now();
   const CurveSet curves = discretise_curves(model, metric, opt.background);
   report.seconds_curves = seconds_since(t0);
   report.parity_added = curves.parity_added;
-  say("curves: " + std::to_string(curves.curves.size()) + " discretised, " +
-      std::to_string(curves.parity_added.size()) + " got one more segment for parity");
+  say(stage_done("curves", report.seconds_curves,
+                 fmt::format("{} discretised, {} got one more segment for parity", curves.curves.size(),
+                             curves.parity_added.size())));
   const BoundaryNumbering numbering(model, curves.curves);
+  // Stage by stage over the patches (each patch's result does not depend on the order).
+  say(stage_start("background", fmt::format("{} patches", model.patches.size())));
   std::vector<PatchWork> works;
+  long n_triangles = 0;
   for (const PatchInfo& p : model.patches) {
-    works.push_back(process_patch(model, p.tag, curves, metric, opt));
-    PatchWork& w = works.back();
+    works.push_back(background_patch(model, p.tag, curves, metric, opt.background));
+    report.seconds_background += works.back().report.seconds_background;
+    n_triangles += works.back().report.n_background_triangles;
+    say(background_event(works.back().report));
+  }
+  say(stage_done("background", report.seconds_background, fmt::format("{} triangles", n_triangles),
+                 {{"triangles", static_cast<double>(n_triangles)}}));
+  if (opt.stage == Stage::Quads) say(stage_start("quads", fmt::format("{} patches", works.size())));
+  double seconds_post = 0.0;
+  for (PatchWork& w : works) {
+    quads_patch(w, model, metric, opt);
     finish_patch_report(w.report, w.mesh);
-    report.seconds_background += w.report.seconds_background;
     report.seconds_quads += w.report.seconds_quads;
-    say(patch_line(w.report, opt.stage));
+    seconds_post += w.report.smt.seconds_post;
+    if (opt.stage == Stage::Quads) {
+      say(quads_event(w.report));
+      say(post_event(w.report));
+    }
     report.patches.push_back(w.report);
+  }
+  finish_report(report);
+  if (opt.stage == Stage::Quads) {
+    say(stage_done(
+        "quads", report.seconds_quads - seconds_post,
+        fmt::format("{} quads, {} triangles left", report.quality.n_quads, report.quality.n_triangles),
+        {{"quads", static_cast<double>(report.quality.n_quads)},
+         {"triangles_left", static_cast<double>(report.quality.n_triangles)}}));
+    say(stage_done("post", seconds_post, "clean-up and smoothing"));
   }
   std::vector<PatchOutput> outs;
   for (const PatchWork& w : works) outs.push_back({w.patch, model.patch(w.patch).orientation, &w.mesh});
   out.mesh = assemble(outs, numbering, model, &metric, numbering.size(), true);
-  finish_report(report);
   report.seconds_total = seconds_since(t_start);
   return out;
 }

@@ -83,24 +83,26 @@ double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curv
   return std::max(1.0, c * step.x() * step.y());
 }
 
-PatchWork process_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
-                        const MetricField& metric, const PipelineOptions& opt) {
+PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
+                           const MetricField& metric, const BackgroundOptions& opt) {
   PatchWork w;
   w.patch = patch_tag;
   w.report.patch = patch_tag;
-  auto t0 = std::chrono::steady_clock::now();
-  w.mesh = mesh_patch(model, patch_tag, curves, metric, opt.background);
+  const auto t0 = std::chrono::steady_clock::now();
+  w.mesh = mesh_patch(model, patch_tag, curves, metric, opt);
   w.report.n_background_triangles = w.mesh.n_triangles();
   w.report.seconds_background = since(t0);
+  return w;
+}
+
+void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt) {
   if (opt.stage == Stage::Quads) {
-    t0 = std::chrono::steady_clock::now();
-    const PatchInfo& p = model.patch(patch_tag);
-    SurfaceMetric sm(*p.surface, metric);
+    const auto t0 = std::chrono::steady_clock::now();
+    SurfaceMetric sm(*model.patch(w.patch).surface, metric);
     w.report.smt = convert_to_quads(w.mesh, opt.smt, &sm);
     w.report.seconds_quads = since(t0);
   }
   w.mesh.compact();
-  return w;
 }
 
 }  // namespace aniquad

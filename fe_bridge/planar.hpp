@@ -1,6 +1,7 @@
 #pragma once
 // Planar patches of plain meshes (a user's triangles, an output file): a best-fit plane chart
 // gives them the (u,v) space and the parametric metric M = Jᵀ M3D J the algorithms work in.
+#include <map>
 #include <span>
 #include <vector>
 
@@ -52,8 +53,16 @@ struct ChartedPatch {
                                        std::span<const std::vector<std::int64_t>> faces,
                                        const PlanarChart& chart, const PatchMetric& metric);
 
-/// Quality of an output mesh in its stored metric, patch by patch (planar patches only).
-/// Throws std::invalid_argument naming a patch that is not planar or a file without metric.
-[[nodiscard]] QualityReport quality_of_output(const OutputMesh& m);
+/// The common tail of chart_patch / chart_on_cad: faces (local node ids into `nodes`) turned
+/// counter-clockwise in (u,v) when their total signed area is negative, the Mesh built, its
+/// boundary nodes classified NodeKind::Curve (tag = patch). With refuse_folds a face whose
+/// (u,v) area has the other sign throws std::invalid_argument naming the patch and the face;
+/// a non-manifold patch throws naming the patch.
+[[nodiscard]] ChartedPatch make_charted_patch(int patch, std::vector<NodeData> nodes,
+                                              std::vector<std::vector<NodeH>> faces,
+                                              std::vector<std::int64_t> local2global, bool refuse_folds);
+
+/// The faces of an output mesh (quads, then triangles) by patch tag, ascending.
+[[nodiscard]] std::map<int, std::vector<std::vector<std::int64_t>>> faces_by_patch(const OutputMesh& m);
 
 }  // namespace aniquad

@@ -113,7 +113,8 @@ int run(int argc, char** argv, MPI_Comm comm) {
   app.require_subcommand(1);
   CommonArgs common;
   app.add_flag("--quiet,-q", common.quiet, "no progress output");
-  app.add_flag("--json", common.json, "print a JSON summary on stdout");
+  app.add_flag("--json", common.json,
+               "print a JSON summary on stdout and the progress as one JSON object per line on stderr");
 
   // ---- mesh ----
   MeshJob job;
@@ -144,10 +145,18 @@ int run(int argc, char** argv, MPI_Comm comm) {
       app.add_subcommand("convert", "convert a given background triangulation into quads, patch by patch");
   convert->footer(
       "Examples:\n  aniquad convert tri.msh --case plate -o quads.h5\n"
+      "  aniquad mesh --case cylinder --stage background -o t.msh && aniquad convert t.msh --case cylinder "
+      "-o q.h5\n"
+      "  aniquad convert tri.msh --geometry part.step --metric-iso 0.5 -o quads.h5\n"
       "  aniquad convert tri.h5 --metric-iso 0.05 -o quads.h5");
   convert->add_option("triangles", conv.input, "triangles (.msh, or .h5 written by aniquad)")->required();
-  convert->add_option("--case", conv.case_name, "use this built-in case's metric");
+  convert->add_option("--case", conv.case_name,
+                      "the built-in case the triangles were made on: its geometry (curved patches work in "
+                      "their CAD (u,v)) and, without another metric option, its metric");
   convert->add_option("--param", conv.params, "case parameter NAME=VALUE");
+  convert->add_option("--geometry", conv.geometry,
+                      "the geometry file the triangles were made on (patch tags = its surface tags); "
+                      "without --case or --geometry every patch must be planar");
   conv_metric.add_to(*convert, true);
   convert->add_flag("--level", conv.level, "level criterion for base segments");
   convert->add_option("-o,--output", conv.output, "output OUT.h5")->required();
@@ -170,8 +179,13 @@ int run(int argc, char** argv, MPI_Comm comm) {
   // ---- quality ----
   QualityArgs qa;
   auto* quality = app.add_subcommand("quality", "quality report of a mesh file written by aniquad");
-  quality->footer("Example:\n  aniquad quality plate.h5 --picture");
+  quality->footer(
+      "Examples:\n  aniquad quality plate.h5 --picture\n  aniquad quality cyl.h5 --case cylinder --json\n"
+      "  aniquad quality part.h5 --geometry part.step");
   quality->add_option("mesh", qa.mesh, "mesh (.h5 written by aniquad)")->required();
+  quality->add_option("--case", qa.case_name, "the built-in case the mesh was made on (curved patches)");
+  quality->add_option("--param", qa.params, "case parameter NAME=VALUE");
+  quality->add_option("--geometry", qa.geometry, "the geometry file the mesh was made on (curved patches)");
   quality->add_flag("--picture", qa.picture, "also MESH.png");
 
   // ---- bench ----
@@ -215,7 +229,10 @@ int run(int argc, char** argv, MPI_Comm comm) {
       ad.metric = ad_metric.spec();
       return run_adapt_command(ad, common, comm);
     }
-    if (quality->parsed()) return run_quality_command(qa, common, comm);
+    if (quality->parsed()) {
+      qa.case_params = parse_params(qa.params);
+      return run_quality_command(qa, common, comm);
+    }
     if (bench->parsed()) return run_bench_command(ba, common, comm);
     return BadInput;
   } catch (const InternalError& e) {

@@ -9,8 +9,9 @@ namespace aniquad::cli {
 
 enum ExitCode : int { Done = 0, BadInput = 1, Partial = 2, Bug = 3 };
 
-/// Parses argv and runs the subcommand on every rank of comm. Prints progress (rank 0) on
-/// stdout unless --quiet, a JSON summary with --json, `error: …` on stderr.
+/// Parses argv and runs the subcommand on every rank of comm. Prints (rank 0) progress per
+/// stage and patch on stderr unless --quiet (JSON lines with --json), the summary on stdout
+/// (JSON with --json), `error: …` as the last line on stderr.
 int run(int argc, char** argv, MPI_Comm comm);
 
 /// Same with the arguments as strings (argv[0] not included).

@@ -1,4 +1,7 @@
 // aniquad convert / aniquad adapt.
+#include <fmt/format.h>
+
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -7,6 +10,8 @@
 #include "fe_bridge/convert.hpp"
 #include "fe_bridge/mpi_util.hpp"
 #include "fe_bridge/prior_domain.hpp"
+#include "fe_bridge/progress.hpp"
+#include "fe_bridge/report_util.hpp"
 #include "fe_bridge/solution_source.hpp"
 #include "fe_bridge/transfer.hpp"
 #include "io/pictures.hpp"
@@ -57,14 +62,27 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   } else {
     metric = make_metric(args.metric);
   }
+  if (!args.case_name.empty() && !args.geometry.empty())
+    throw std::invalid_argument("give --case or --geometry, not both");
+  CadModel model;
+  if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
+  if (!args.geometry.empty()) model = load_geometry(args.geometry);
   const FeMesh tris = read_triangles(args.input);
-  SmtOptions opt;
-  if (args.level) opt.selection = BaseSelection::Level;
-  auto progress = [&](std::string_view line) {
-    if (!common.quiet && !common.json) std::cout << line << std::endl;
+  ConvertOptions opt;
+  if (args.level) opt.smt.selection = BaseSelection::Level;
+  if (!model.patches.empty()) opt.model = &model;
+  const ProgressFn progress = progress_printer(common, comm);
+  auto say = [&](const ProgressEvent& e) {
+    if (progress) progress(e);
   };
+  const auto t_start = std::chrono::steady_clock::now();
   ConvertResult r = convert_triangles(tris, *metric, opt, progress);
+  const double seconds_convert = seconds_since(t_start);
+  say(stage_start("write", args.output));
+  const auto t_write = std::chrono::steady_clock::now();
   r.mesh.attributes = {{"program", version_string()}, {"input", args.input}, {"metric", metric->describe()}};
+  if (opt.model != nullptr)
+    r.mesh.attributes["geometry"] = args.geometry.empty() ? "case " + args.case_name : args.geometry;
   io::write_h5(r.mesh, args.output);
   std::vector<io::PatchQuality> pq;
   for (const PatchReport& p : r.report.patches) pq.push_back({p.patch, p.quality});
@@ -74,6 +92,10 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
     io::draw_mesh_quality(r.mesh, {}, stem(args.output) + ".png");
     r.report.files.push_back(stem(args.output) + ".png");
   }
+  for (const PatchReport& p : r.report.patches) r.report.seconds_quads += p.seconds_quads;
+  r.report.seconds_write = seconds_since(t_write);
+  r.report.seconds_total = seconds_convert + r.report.seconds_write;
+  say(stage_done("write", r.report.seconds_write, fmt::format("{} files", r.report.files.size())));
   print_summary(r.report, common);
   return r.report.status == MeshStatus::Done ? Done : Partial;
 }
@@ -108,10 +130,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
       if (f.name != "metric") user.push_back(f);
     out.node_fields = transfer.transfer(user, out.nodes);
   };
-  auto progress = [&](std::string_view line) {
-    if (!common.quiet && !common.json) std::cout << line << std::endl;
-  };
-  const MeshReport report = run_mesh(job, mm, comm, progress, decorate);
+  const MeshReport report = run_mesh(job, mm, comm, progress_printer(common, comm), decorate);
   if (mpi_rank(comm) == 0) print_summary(report, common);
   return report.status == MeshStatus::Done ? Done : Partial;
 }

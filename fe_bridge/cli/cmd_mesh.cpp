@@ -7,10 +7,13 @@
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/mpi_util.hpp"
-#include "fe_bridge/planar.hpp"
+#include "fe_bridge/output_quality.hpp"
 #include "io/pictures.hpp"
 #include "io/quality_report.hpp"
 #include "io/read_mesh.hpp"
+#include "mesher/cases/case.hpp"
+#include "mesher/gmsh/load_geometry.hpp"
+#include "mesher/gmsh/session.hpp"
 
 namespace aniquad::cli {
 
@@ -43,24 +46,44 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
   if (report.status == MeshStatus::Partial) std::cout << "PARTIAL: " << report.message << "\n";
 }
 
+ProgressFn progress_printer(const CommonArgs& common, MPI_Comm comm) {
+  if (common.quiet || mpi_rank(comm) != 0) return {};
+  if (!common.json) return [](const ProgressEvent& e) { std::cerr << e.text << std::endl; };
+  return [](const ProgressEvent& e) {
+    nlohmann::json j;
+    j["progress"] = e.stage;
+    j["event"] = e.start ? "start" : e.patch >= 0 ? "patch" : "stage";
+    if (e.patch >= 0) j["patch"] = e.patch, j["rank"] = e.rank;
+    j["seconds"] = e.seconds;
+    for (const auto& [k, v] : e.counts) j["counts"][k] = v;
+    j["text"] = e.text;
+    std::cerr << j.dump() << std::endl;
+  };
+}
+
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm) {
   const bool root = mpi_rank(comm) == 0;
-  auto progress = [&](std::string_view line) {
-    if (!common.quiet && !common.json) std::cout << line << std::endl;
-  };
-  const MeshReport report = run_mesh(job, comm, progress);
+  const MeshReport report = run_mesh(job, comm, progress_printer(common, comm));
   if (root) print_summary(report, common);
   return report.status == MeshStatus::Done ? Done : Partial;
 }
 
 int run_quality_command(const QualityArgs& args, const CommonArgs& common, MPI_Comm comm) {
   if (mpi_rank(comm) != 0) return Done;
+  GmshSession session;
+  CadModel model;
+  if (!args.case_name.empty() && !args.geometry.empty())
+    throw std::invalid_argument("give --case or --geometry, not both");
+  if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
+  if (!args.geometry.empty()) model = load_geometry(args.geometry);
+  const bool with_model = !model.patches.empty();
   const OutputMesh m = io::read_h5_mesh(args.mesh);
-  const QualityReport q = quality_of_output(m);
+  std::vector<io::PatchQuality> pq;
+  for (const auto& [patch, q] : quality_of_output(m, with_model ? &model : nullptr)) pq.push_back({patch, q});
   if (common.json) {
-    std::cout << io::quality_json(q).dump(2) << "\n";
+    std::cout << io::quality_json(pq).dump(2) << "\n";
   } else if (!common.quiet) {
-    std::cout << io::quality_table({io::PatchQuality{0, q}});
+    std::cout << io::quality_table(pq);
   }
   if (args.picture) {
     const std::string png = args.mesh.substr(0, args.mesh.rfind('.')) + ".png";

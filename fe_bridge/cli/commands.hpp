@@ -16,7 +16,7 @@ struct CommonArgs {
 };
 
 struct ConvertArgs {
-  std::string input, output, case_name;
+  std::string input, output, case_name, geometry;
   std::vector<std::string> params;
   std::map<std::string, double> case_params;
   MetricSpec metric;
@@ -30,7 +30,9 @@ struct AdaptArgs {
 };
 
 struct QualityArgs {
-  std::string mesh;
+  std::string mesh, case_name, geometry;
+  std::vector<std::string> params;
+  std::map<std::string, double> case_params;
   bool picture = false;
 };
 
@@ -46,6 +48,10 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
 int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm comm);
 int run_quality_command(const QualityArgs& args, const CommonArgs& common, MPI_Comm comm);
 int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm comm);
+
+/// The progress printer of the meshing commands: one line per event on stderr (rank 0), a
+/// JSON object per line with --json, nothing with --quiet.
+[[nodiscard]] ProgressFn progress_printer(const CommonArgs& common, MPI_Comm comm);
 
 /// The summary every meshing command prints: the quality table, timings, files.
 void print_summary(const MeshReport& report, const CommonArgs& common);

@@ -1,7 +1,9 @@
-// The command line's contract for bad input: exit code 1, one line `error: …` on stderr
-// naming the thing and the value, and no output file left behind.
+// The command line's contract for bad input: exit code 1, one line `error: …` on stderr (the
+// last; progress lines may precede it) naming the thing and the value, and no output file
+// left behind.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -25,10 +27,19 @@ void expect_bad_input(const std::string& args, const std::vector<std::string>& n
   const CliResult r = run_in_process(words, dir);
   EXPECT_EQ(r.rc, 1) << r.err;
   ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Progress lines may come first (stderr); the error is the one last line `error: …`.
+  std::vector<std::string> lines;
+  std::istringstream err(r.err);
+  for (std::string l; std::getline(err, l);) lines.push_back(l);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back().rfind("error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(),
+                          [](const std::string& l) { return l.rfind("error: ", 0) == 0; }),
+            1)
+      << r.err;
+  EXPECT_EQ(r.err.back(), '\n');
   for (const std::string& n : names)
-    EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in: " << r.err;
+    EXPECT_NE(lines.back().find(n), std::string::npos) << "'" << n << "' not in: " << lines.back();
   EXPECT_EQ(outputs_in(dir, inputs), std::vector<std::string>{});
 }
 

@@ -1,0 +1,70 @@
+// quality_of_output(): an output mesh measured in its stored metric, planar or on its CAD.
+#include "fe_bridge/output_quality.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "fe_bridge/cad_chart.hpp"
+#include "fe_bridge/planar.hpp"
+#include "mesher/cases/basic_metrics.hpp"
+#include "mesher/core/metric.hpp"
+
+namespace aniquad {
+namespace {
+
+/// The PatchInfo of tag `patch` in the model; throws naming it and the model's tags.
+const PatchInfo& model_patch(const CadModel& model, int patch) {
+  std::string tags;
+  for (const PatchInfo& p : model.patches) {
+    if (p.tag == patch) return p;
+    tags += (tags.empty() ? "" : ", ") + std::to_string(p.tag);
+  }
+  throw std::invalid_argument(
+      fmt::format("patch {} is not a surface of {} (its surfaces: {})", patch, model.source, tags));
+}
+
+/// A planar patch in its plane: the metric of each node is its stored M3D restricted to it.
+Mesh planar_patch(const OutputMesh& m, int patch, const std::vector<std::vector<std::int64_t>>& faces) {
+  std::vector<Vec3> pts;
+  for (const auto& f : faces)
+    for (std::int64_t g : f) pts.push_back(m.nodes[static_cast<std::size_t>(g)]);
+  const PlanarChart chart = fit_plane(pts);
+  if (!chart.is_planar(1e-6))
+    throw std::invalid_argument(
+        fmt::format("patch {} is curved (off its best-fit plane by {:.3g}, size {:.3g}): give its geometry "
+                    "(--case NAME or --geometry FILE) to measure it in its CAD (u,v)",
+                    patch, chart.max_deviation, chart.extent));
+  ConstantMetric unit(Mat3::Identity());
+  PlanarMetric pm(chart, unit);
+  ChartedPatch cp = chart_patch(patch, m.nodes, faces, chart, pm);
+  cp.mesh.for_each_node([&](NodeH n) {
+    const Mat3 M3 = metric::from_voigt(m.node_metric[static_cast<std::size_t>(cp.local2global[n.idx])]);
+    cp.mesh.set_metric(n, metric::surface_metric(M3, chart.e1, chart.e2));
+  });
+  return std::move(cp.mesh);
+}
+
+}  // namespace
+
+std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadModel* model) {
+  if (m.node_metric.size() != m.nodes.size())
+    throw std::invalid_argument("the mesh file has no per-node metric");
+  QualityOptions qo;
+  qo.keep_values = false;
+  std::map<int, QualityReport> out;
+  const NodeMetric3 stored = [&](std::int64_t g, const Vec3&) {
+    return metric::from_voigt(m.node_metric[static_cast<std::size_t>(g)]);
+  };
+  for (const auto& [patch, faces] : faces_by_patch(m)) {
+    if (model != nullptr) {
+      const ChartedPatch cp = chart_on_cad(model_patch(*model, patch), m.nodes, faces, stored, false);
+      out[patch] = measure_quality(cp.mesh, qo);
+    } else {
+      out[patch] = measure_quality(planar_patch(m, patch, faces), qo);
+    }
+  }
+  return out;
+}
+
+}  // namespace aniquad

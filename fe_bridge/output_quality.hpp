@@ -1,0 +1,22 @@
+#pragma once
+// The quality report of a mesh file (`aniquad quality`): the measures of mesher/core/quality
+// in the metric stored at the nodes, patch by patch, in the (u,v) space the mesh was made in.
+#include <map>
+
+#include "mesher/core/cad_model.hpp"
+#include "mesher/core/output_mesh.hpp"
+#include "mesher/core/quality.hpp"
+
+namespace aniquad {
+
+/// Quality of every patch of an output mesh (by patch tag) in its stored per-node metric M3D,
+/// measured as `aniquad mesh` measures it: in the parametric metric M = Jᵀ M3D J of each
+/// node's (u,v). With `model` each patch's (u,v) is recovered on its CAD surface (the patch
+/// tags are the model's surface tags; seams cut as in the background stage); without, a
+/// planar patch is measured in its best-fit plane. Throws std::invalid_argument naming the
+/// patch: a curved patch without a model (with its deviation from a plane), a patch tag the
+/// model lacks, a node off its surface; also for a file without a per-node metric.
+[[nodiscard]] std::map<int, QualityReport> quality_of_output(const OutputMesh& m,
+                                                             const CadModel* model = nullptr);
+
+}  // namespace aniquad
