@@ -26,9 +26,7 @@ void TriStore::set_pole(int v, int free) {
   pole[static_cast<std::size_t>(v)] = static_cast<std::int8_t>(free);
 }
 
-double TriStore::tri_quality(int a, int b, int c) const {
-  if (pole.empty() || (pole[a] < 0 && pole[b] < 0 && pole[c] < 0))
-    return mquality(p[a], p[b], p[c], M[a], M[b], M[c]);
+double TriStore::pole_quality(int a, int b, int c) const {
   // Rotate so that a is the pole (one pole per degenerate curve, never two in a triangle).
   if (pole[b] >= 0) std::tie(a, b, c) = std::make_tuple(b, c, a);
   if (pole[c] >= 0) std::tie(a, b, c) = std::make_tuple(c, a, b);
@@ -254,6 +252,22 @@ std::uint32_t morton(std::uint32_t x, std::uint32_t y) {
   return spread(x) | (spread(y) << 1);
 }
 
+/// Sorts keys (code << 32 | id), pushed in increasing id order, by code: a stable LSD radix
+/// sort on the upper 32 bits (3 digits of 11 bits), which gives std::sort's order (ties on
+/// the id) in O(N) with sequential memory traffic.
+void sort_keys(std::vector<std::uint64_t>& keys) {
+  std::vector<std::uint64_t> tmp(keys.size());
+  constexpr int kBits = 11;
+  constexpr std::uint64_t kMask = (1U << kBits) - 1;
+  for (int shift = 32; shift < 64; shift += kBits) {
+    std::vector<std::size_t> count(kMask + 2, 0);
+    for (std::uint64_t k : keys) ++count[((k >> shift) & kMask) + 1];
+    for (std::size_t d = 1; d < count.size(); ++d) count[d] += count[d - 1];
+    for (std::uint64_t k : keys) tmp[count[(k >> shift) & kMask]++] = k;
+    keys.swap(tmp);
+  }
+}
+
 template <class T>
 void permute(std::vector<T>& v, const std::vector<int>& new2old) {
   std::vector<T> out;
@@ -282,7 +296,7 @@ void TriStore::renumber() {
   for (int v = 0; v < nv; ++v)
     if (!vdead[v])
       vkey.push_back((static_cast<std::uint64_t>(code(p[v])) << 32) | static_cast<std::uint32_t>(v));
-  std::sort(vkey.begin(), vkey.end());
+  sort_keys(vkey);
   std::vector<int> v_new2old(vkey.size()), v_old2new(static_cast<std::size_t>(nv), -1);
   for (std::size_t k = 0; k < vkey.size(); ++k) {
     v_new2old[k] = static_cast<int>(vkey[k] & 0xFFFFFFFFU);
@@ -295,7 +309,7 @@ void TriStore::renumber() {
       tkey.push_back(
           (static_cast<std::uint64_t>(code((p[tv[t][0]] + p[tv[t][1]] + p[tv[t][2]]) / 3.0)) << 32) |
           static_cast<std::uint32_t>(t));
-  std::sort(tkey.begin(), tkey.end());
+  sort_keys(tkey);
   std::vector<int> t_new2old(tkey.size()), t_old2new(static_cast<std::size_t>(nt), -1);
   for (std::size_t k = 0; k < tkey.size(); ++k) {
     t_new2old[k] = static_cast<int>(tkey[k] & 0xFFFFFFFFU);

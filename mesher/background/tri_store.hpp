@@ -95,7 +95,13 @@ struct TriStore {
   /// Metric quality of (a,b,c) (mquality). With a pole corner: −1 if inverted in (u,v), else
   /// the quality of the triangle with the pole seen from the mid-point of the opposite edge
   /// and the mean metric of the other two corners (≤ 0: folded on the surface).
-  [[nodiscard]] double tri_quality(int a, int b, int c) const;
+  [[nodiscard]] double tri_quality(int a, int b, int c) const {
+    if (pole.empty() || (pole[a] < 0 && pole[b] < 0 && pole[c] < 0))
+      return mquality(p[a], p[b], p[c], M[a], M[b], M[c]);
+    return pole_quality(a, b, c);
+  }
+  /// tri_quality of a triangle with a pole corner (out of line: rare).
+  [[nodiscard]] double pole_quality(int a, int b, int c) const;
   int new_tri(int a, int b, int c);
   void kill_tri(int t);
   /// tn at half-edge ht = o, and the reverse link when o >= 0.

@@ -63,7 +63,8 @@ double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) 
 struct Row {
   std::string name;
   long nt = 0;
-  double cpu = 0;  // process CPU seconds of mesh_background (robust to a loaded machine)
+  double cpu = 0;       // process CPU seconds of mesh_background (robust to a loaded machine)
+  double peak_rss = 0;  // process peak RSS (bytes) when mesh_background returns
   double s_curves = 0, s_parity = 0, s_initial = 0, s_refine = 0, s_improve = 0, s_mesh = 0, s_total = 0;
   double frac_in = 0;
   double mean_len = 0;
@@ -79,6 +80,7 @@ Row run(const std::string& name, const Case& c) {
   const std::clock_t c0 = std::clock();
   const BackgroundResult res = mesh_background(c.model, *c.metric);
   r.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  r.peak_rss = peak_rss_bytes();  // before the quality measures below allocate their own
   r.nt = res.n_triangles;
   r.s_curves = res.seconds.curves;
   r.s_parity = res.seconds.parity;
@@ -166,12 +168,14 @@ int main(int argc, char** argv) {
         cpus.push_back(med.cpu);
         walls.push_back(wall[wall.size() / 2]);
       }
+      double peak = rows[0].peak_rss;  // the first repetition's high-water mark is the smallest
+      for (const Row& r : rows) peak = std::min(peak, r.peak_rss);
       if (k == k_max)
         std::printf(
-            "peak RSS %.0f MB; largest case: %.0f bytes per triangle over the RSS before it (%.0f MB), "
-            "%.0f bytes per triangle of peak RSS\n",
-            peak_rss_bytes() / 1e6, (peak_rss_bytes() - rss0) / static_cast<double>(med.nt), rss0 / 1e6,
-            peak_rss_bytes() / static_cast<double>(med.nt));
+            "largest case: peak RSS %.0f MB when mesh_background returns, %.0f MB before it (Gmsh, "
+            "model, earlier cases' heap); %.0f bytes per triangle over that, %.0f of the whole peak\n",
+            peak / 1e6, rss0 / 1e6, (peak - rss0) / static_cast<double>(med.nt),
+            peak / static_cast<double>(med.nt));
     }
     if (nts.size() >= 2) {
       std::printf("median of %d runs per size; NT >= 20000, %zu sizes, largest NT %.0f\n", repeats,
