@@ -159,6 +159,21 @@ TEST(BackgroundDegenerate, QuarterConeWithoutSeam) {
   expect_good(model, mesh_background(model, *field), *field, 0.95, 0.05 * 0.15 * 0.15);
 }
 
+TEST(BackgroundDegenerate, ApexAtEitherEndFlatOrSteep) {
+  // The generator traversed rim → apex (apex at v_max), and a nearly flat cone (a disc with
+  // its centre as the pole: angle sum ≈ 2π, about 6 triangles around it).
+  const auto field = test::isotropic_metric(0.12);
+  for (const CadModel& model :
+       {test::occ_cone(1.0, 2.0, 2 * kPi, false), test::occ_cone(1.0, 1e-4, 2 * kPi)}) {
+    SCOPED_TRACE(model.source);
+    const BackgroundResult r = mesh_background(model, *field);
+    expect_good(model, r, *field, 0.95, 0.05 * 0.12 * 0.12);
+  }
+  const CadModel flat = test::occ_cone(1.0, 1e-4, 2 * kPi);
+  const BackgroundResult r = mesh_background(flat, *field);
+  EXPECT_NEAR(figures(flat, r.patches[0], *field).pole_faces, 6.0, 2.0);
+}
+
 TEST(BackgroundDegenerate, SphereWithTwoPolesSharesItsEquator) {
   const CadModel model = test::occ_sphere(1.0, 2 * kPi);
   const auto field = test::isotropic_metric(0.1);

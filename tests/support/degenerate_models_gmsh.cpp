@@ -7,11 +7,11 @@
 
 namespace aniquad::test {
 
-CadModel occ_cone(double R, double H, double angle) {
+CadModel occ_cone(double R, double H, double angle, bool apex_first) {
   OccBuilder b("occ cone");
   const int apex = b.point(Vec3(0, 0, H));
   const int rim = b.point(Vec3(R, 0, 0));
-  b.revolve({b.line(apex, rim)}, Vec3::Zero(), Vec3::UnitZ(), angle);
+  b.revolve({apex_first ? b.line(apex, rim) : b.line(rim, apex)}, Vec3::Zero(), Vec3::UnitZ(), angle);
   return b.finish();
 }
 
