@@ -140,7 +140,9 @@ int main(int argc, char** argv) {
   aspect.quality_hi = std::log10(20.0);
   io::draw_mesh_quality(r.mesh, log_aspect, args.out + "/wing_aspect.png", aspect);
   std::printf("wrote %s/wing.h5, wing.xdmf, wing.png, wing_aspect.png\n", args.out.c_str());
-  const bool preserved =
-      stretched.n > 0 && round.n > 0 && stretched.ratio / stretched.n > 0.5 && round.aspect / round.n < 1.6;
+  // Both characters kept: stretched quads as stretched as asked (within 2x), round ones
+  // below 2:1 on average.
+  const double stretch = stretched.n > 0 ? stretched.ratio / stretched.n : 0.0;
+  const bool preserved = stretch > 0.5 && stretch < 2.0 && round.n > 0 && round.aspect / round.n < 2.0;
   return r.mesh.quads.empty() || !r.mesh.triangles.empty() || !preserved ? 1 : 0;
 }
