@@ -100,7 +100,15 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
     best = e.energy, bi = i;
   }
   if (bi < 0) return false;
+  const Vec3 x0 = m.xyz(n);
+  const Mat2 M0 = Mn;
   move_node(c, n, cand[bi]);
+  // An evaluator gives the node a new metric at its new place: the guard must hold in it too,
+  // or the mesh's worst element could get worse after all.
+  if (c.pm && star_eval(m, n, cand[bi], 0.0).min_sine < floor) {
+    m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
+    return false;
+  }
   return true;
 }
 

@@ -7,6 +7,8 @@
 #include "mesher/smt/optimize.hpp"
 #include "mesher/smt/smoothing.hpp"
 #include "mesher/smt/smt.hpp"
+#include "mesher/smt/untangle.hpp"
+#include "mesher/smt/valence.hpp"
 
 namespace aniquad {
 namespace {
@@ -97,6 +99,31 @@ bool collapse_diamond(Ctx& c, FaceH q) {
   return false;
 }
 
+// Global smoothing passes in node order (§3.6), never inverting an element.
+void smooth_passes(Ctx& c, const PostOptions& opt, int passes, PostResult& res) {
+  Mesh& mesh = c.m;
+  for (int pass = 0; pass < passes; ++pass)
+    for (int i = 0; i < mesh.n_nodes_allocated(); ++i) {
+      const NodeH n(i);
+      if (mesh.is_deleted(n) || mesh.is_isolated(n) || smt::is_fixed(mesh, n)) continue;
+      if (opt.optimize) {
+        const smt::OptimizeOptions oo{opt.w_len, opt.sine_floor};
+        if (smt::optimize_node(c, n, oo))
+          ++res.moves;
+        else
+          ++res.rejected_moves;
+        continue;
+      }
+      const Vec2 p = smt::area_target(mesh, n);
+      if (p.allFinite() && smt::star_valid_with(mesh, n, p)) {
+        smt::move_node(c, n, p);
+        ++res.moves;
+      } else {
+        ++res.rejected_moves;
+      }
+    }
+}
+
 }  // namespace
 
 PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* metric) {
@@ -120,26 +147,19 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
       if (!mesh.is_deleted(FaceH(i)) && mesh.is_quad(FaceH(i)) && collapse_diamond(c, FaceH(i)))
         ++res.diamonds;
   }
-  for (int pass = 0; pass < opt.smoothing_passes; ++pass)
-    for (int i = 0; i < mesh.n_nodes_allocated(); ++i) {
-      const NodeH n(i);
-      if (mesh.is_deleted(n) || mesh.is_isolated(n) || smt::is_fixed(mesh, n)) continue;
-      if (opt.optimize) {
-        const smt::OptimizeOptions oo{opt.w_len, opt.sine_floor};
-        if (smt::optimize_node(c, n, oo))
-          ++res.moves;
-        else
-          ++res.rejected_moves;
-        continue;
-      }
-      const Vec2 p = smt::area_target(mesh, n);
-      if (p.allFinite() && smt::star_valid_with(mesh, n, p)) {
-        smt::move_node(c, n, p);
-        ++res.moves;
-      } else {
-        ++res.rejected_moves;
-      }
-    }
+  if (opt.rotate_edges) res.rotations = smt::rotate_edges(c, smt::RotateOptions{4, opt.rotate_min_sine});
+  smooth_passes(c, opt, opt.smoothing_passes, res);
+  if (opt.untangle) {
+    // Repair, polish the lengths and angles the repair disturbed (guarded: the worst star
+    // stays above min(its value, sine_floor)), repair what the polish lowered.
+    const smt::UntangleOptions uo{opt.untangle_target, opt.untangle_rounds};
+    const smt::UntangleResult r1 = smt::untangle(c, uo);
+    smooth_passes(c, opt, opt.polish_passes, res);
+    const smt::UntangleResult r2 = smt::untangle(c, uo);
+    res.untangle_moves = r1.moves + r2.moves;
+    res.min_sine_before_untangle = r1.min_before;
+    res.min_sine_after_untangle = r2.min_after;
+  }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

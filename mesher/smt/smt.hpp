@@ -20,12 +20,23 @@ enum class BaseSelection : std::uint8_t {
 struct PostOptions {
   bool remove_doublets = true;    ///< valence-2 interior nodes: their two quads become one
   bool collapse_diamonds = true;  ///< quads with two opposite valence-3 interior nodes
-  int smoothing_passes = 5;       ///< global metric-space smoothing, never inverting
+  /// Edge rotations between two quads that lower the valence deviation (valence.hpp).
+  bool rotate_edges = true;
+  double rotate_min_sine = 0.3;  ///< smallest metric corner sine of a rotated quad
+  int smoothing_passes = 5;      ///< global metric-space smoothing, never inverting
   /// The smoothing passes move each node to the best of a few targets by a metric energy
   /// (optimize.hpp) instead of the plain area-weighted centroid.
   bool optimize = true;
   double w_len = 2.0;  ///< optimize: weight of the metric length term (plate: 1 → 83.0/87.2%, 2 → 86.0/85.7%)
   double sine_floor = 0.5;  ///< optimize: a move may lower a star's min corner sine to this
+  /// Worst-element repair after the smoothing (untangle.hpp): the free nodes of faces whose
+  /// metric scaled Jacobian is below untangle_target maximise their star's smallest corner
+  /// sine; then polish_passes smoothing passes and a second repair (plate: min SJ 0.056 →
+  /// 0.225 for 86.0 → 84.1% unit lengths, 85.7 → 83.5% quads in [45°, 135°]).
+  bool untangle = true;
+  double untangle_target = 0.5;
+  int untangle_rounds = 4;
+  int polish_passes = 2;
 };
 
 struct SmtOptions {
@@ -125,8 +136,12 @@ SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt = {}, const PatchMe
 struct PostResult {
   int doublets = 0;
   int diamonds = 0;
+  int rotations = 0;
   int moves = 0;
   int rejected_moves = 0;
+  int untangle_moves = 0;
+  double min_sine_before_untangle = 1.0;  ///< smallest metric corner sine over all faces
+  double min_sine_after_untangle = 1.0;
   double seconds = 0.0;
 };
 

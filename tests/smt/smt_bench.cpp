@@ -1,5 +1,5 @@
 // smt_bench: robustness over seeded random cases and a size sweep of the SMT.
-//   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose] [--passes N] [--nopost]
+//   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose] [--worst] [--passes N] [--nopost]
 //             [--unguarded]
 // Prints: all-quad %, inverted, failures over the random family; then for the graded
 // (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
@@ -7,6 +7,7 @@
 // largest case sets it) per quad, and quality figures (mesher/core/quality.hpp).
 #include <sys/resource.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,12 +45,33 @@ void print_quality(const Mesh& m) {
       100.0 * q.n_irregular_interior / std::max<double>(1, q.n_interior_nodes));
 }
 
+// The worst face by metric scaled Jacobian, with each corner's angle, whether its node is on
+// the boundary and its number of faces (where to look for the cause).
+void print_worst(const Mesh& m, int seed) {
+  FaceH w;
+  double ws = 2.0;
+  m.for_each_face([&](FaceH f) {
+    const double s = scaled_jacobian(m, f);
+    if (s < ws) ws = s, w = f;
+  });
+  if (!w.is_valid()) return;
+  std::array<double, 4> deg{};
+  const int k = metric_corner_angles(m, w, deg);
+  const auto ns = m.face_nodes(w);
+  std::printf("  seed %d worst face %d sj %.4f:", seed, w.idx, ws);
+  for (int j = 0; j < k; ++j)
+    std::printf(" [%s f%d %.1f°]", m.is_boundary(ns[j]) ? "B" : "I",
+                static_cast<int>(m.faces_around(ns[j]).size()), deg[j]);
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int n_random = 2000;
   int max_quads = 1000000;
   bool verbose = false;
+  bool worst = false;
   SmtOptions opt;
   std::vector<std::string> pos;
   for (int i = 1; i < argc; ++i) {
@@ -57,6 +79,8 @@ int main(int argc, char** argv) {
       opt.selection = BaseSelection::Level;
     else if (!std::strcmp(argv[i], "--verbose"))
       verbose = true;
+    else if (!std::strcmp(argv[i], "--worst"))
+      worst = true;
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
       opt.smoothing_passes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--nopost"))
@@ -91,6 +115,7 @@ int main(int argc, char** argv) {
       ++all_quad;
     else
       ++failures;
+    if (worst) print_worst(m, s);
     sum.quads_front += r.counts.quads_front;
     sum.quads_closing += r.counts.quads_closing;
     sum.quads_pairing += r.counts.quads_pairing;

@@ -1,7 +1,7 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
-//   smt_cases [--level] [--verbose] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
-//             [--w-len W] [--floor S] [--no-optimize] CASE[:k=v,...] ...     e.g. smt_cases plate nozzle
-//             cylinder:c=0.35 wing
+//   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
+//             [--w-len W] [--floor S] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ... e.g.
+//             smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
 // the conversion rate (quads/s, best of N repeats on fresh copies of the background).
@@ -24,7 +24,33 @@ using namespace aniquad;
 
 namespace {
 
-void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool verbose) {
+// The n worst quads by metric scaled Jacobian: value, corner, whether its node is fixed (on the
+// boundary), its number of faces and the quad's metric angles (where to look for the cause).
+void print_worst(const Mesh& m, int n, int patch) {
+  std::vector<std::pair<double, int>> sj;
+  m.for_each_face([&](FaceH f) { sj.emplace_back(scaled_jacobian(m, f), f.idx); });
+  std::sort(sj.begin(), sj.end());
+  for (int i = 0; i < n && i < static_cast<int>(sj.size()); ++i) {
+    const FaceH f(sj[i].second);
+    std::array<double, 4> deg{};
+    const int k = metric_corner_angles(m, f, deg);
+    const auto ns = m.face_nodes(f);
+    std::printf("    patch %d face %d sj %.3f:", patch, f.idx, sj[i].first);
+    for (int j = 0; j < k; ++j) {
+      int nf = 0;
+      const HalfedgeH h0 = m.halfedge(ns[j]);
+      HalfedgeH h = h0;
+      do {
+        nf += m.face(h).is_valid() ? 1 : 0;
+        h = m.ccw_rotated(h);
+      } while (h != h0);
+      std::printf(" [%d %s f%d %.1f°]", ns[j].idx, m.is_boundary(ns[j]) ? "B" : "I", nf, deg[j]);
+    }
+    std::printf("\n");
+  }
+}
+
+void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool verbose, int worst) {
   const std::size_t colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
   std::map<std::string, double> par;
@@ -65,6 +91,7 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
     quads += out.n_quads();
     left += out.n_triangles();
     combine(total, measure_quality(out, qo));
+    if (worst > 0) print_worst(out, worst, pm.patch);
     if (verbose)
       std::printf(
           "  patch %d: tris %d, front %d closing %d pairing %d rings %d moves %d seams %d splits %d "
@@ -87,6 +114,7 @@ int main(int argc, char** argv) {
   SmtOptions opt;
   int repeat = 1;
   bool verbose = false;
+  int worst = 0;
   std::vector<std::string> cases;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--level"))
@@ -95,12 +123,18 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--verbose"))
       verbose = true;
+    else if (!std::strcmp(argv[i], "--worst") && i + 1 < argc)
+      worst = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--post-passes") && i + 1 < argc)
       opt.post_options.smoothing_passes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--w-len") && i + 1 < argc)
       opt.post_options.w_len = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--floor") && i + 1 < argc)
       opt.post_options.sine_floor = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--no-untangle"))
+      opt.post_options.untangle = false;
+    else if (!std::strcmp(argv[i], "--no-rotate"))
+      opt.post_options.rotate_edges = false;
     else if (!std::strcmp(argv[i], "--no-optimize"))
       opt.post_options.optimize = false;
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
@@ -116,6 +150,6 @@ int main(int argc, char** argv) {
       cases.emplace_back(argv[i]);
   }
   if (cases.empty()) cases = {"plate", "nozzle", "cylinder:c=0.35", "wing"};
-  for (const std::string& s : cases) run_case(s, opt, repeat, verbose);
+  for (const std::string& s : cases) run_case(s, opt, repeat, verbose, worst);
   return 0;
 }

@@ -1,0 +1,142 @@
+#include "mesher/smt/untangle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+namespace aniquad::smt {
+namespace {
+
+// Sine of the corner at node i of face f (vectors a, b from the corner to its next and
+// previous node), in the metric M of node i: det(M^(1/2)) (a × b) / (|a|_M |b|_M).
+double corner_sine(const Mat2& M, const Vec2& a, const Vec2& b) {
+  const double aa = a.dot(M * a), bb = b.dot(M * b);
+  const double det = std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0);
+  return (a.x() * b.y() - a.y() * b.x()) * std::sqrt(det) / std::sqrt(std::max(aa * bb, 1e-300));
+}
+
+double face_min_sine(const Mesh& m, FaceH f) {
+  const auto ns = m.face_nodes(f);
+  const int k = m.face_size(f);
+  double s = 1.0;
+  for (int i = 0; i < k; ++i) {
+    const Vec2& p = m.uv(ns[i]);
+    s = std::min(s, corner_sine(m.metric(ns[i]), m.uv(ns[(i + 1) % k]) - p, m.uv(ns[(i + k - 1) % k]) - p));
+  }
+  return s;
+}
+
+// The 16 compass directions of unit metric length at a node with metric M (uv vectors).
+std::array<Vec2, 16> compass(const Mat2& M) {
+  const Mat2 Si = metric::inv_sqrt(M);
+  std::array<Vec2, 16> d;
+  for (int k = 0; k < 16; ++k) {
+    const double t = k * std::numbers::pi / 8.0;
+    d[k] = Si * Vec2(std::cos(t), std::sin(t));
+  }
+  return d;
+}
+
+}  // namespace
+
+double star_min_sine(const Mesh& m, NodeH n, const Vec2& p) {
+  double s = 1.0;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const FaceH f = m.face(h);
+    if (f.is_valid()) {
+      const auto ns = m.face_nodes(f);
+      const int k = m.face_size(f);
+      std::array<Vec2, 4> x;
+      for (int i = 0; i < k; ++i) x[i] = ns[i] == n ? p : m.uv(ns[i]);
+      for (int i = 0; i < k; ++i)
+        s = std::min(s, corner_sine(m.metric(ns[i]), x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
+    }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  return s;
+}
+
+bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
+  Mesh& m = c.m;
+  if (is_fixed(m, n) || m.is_isolated(n)) return false;
+  const Vec2 p0 = m.uv(n);
+  // First step: a fifth of the mean metric edge length at n (the shortest edge of a sliver
+  // may be tiny; too long a step fails and is halved).
+  double lsum = 0.0;
+  int ne = 0;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    lsum += mlen(m, n, m.to_node(h)), ++ne;
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  const std::array<Vec2, 16> dir = compass(m.metric(n));
+  Vec2 p = p0;
+  double f = star_min_sine(m, n, p);
+  double step = 0.2 * lsum / ne;
+  const double step_min = 1e-3 * step;
+  for (int it = 0; it < max_steps && step > step_min && f < cap; ++it) {
+    int best = -1;
+    double fb = f;
+    for (int k = 0; k < 16; ++k) {
+      const double fk = star_min_sine(m, n, p + step * dir[k]);
+      if (fk > fb) fb = fk, best = k;
+    }
+    // Strict convexity (the mesh's validity rule) is checked only for the winner.
+    if (best >= 0 && fb > f + 1e-12 && star_valid_with(m, n, p + step * dir[best])) {
+      p += step * dir[best];
+      f = fb;
+    } else {
+      step *= 0.5;
+    }
+  }
+  if (p == p0) return false;
+  const Vec3 x0 = m.xyz(n);
+  const Mat2 M0 = m.metric(n);
+  const double f0 = star_min_sine(m, n, p0);
+  move_node(c, n, p);
+  // With a metric evaluator the node's metric changes with its position: keep the move only
+  // when the star is still better than before in the new metric.
+  if (c.pm && star_min_sine(m, n, p) <= f0) {
+    m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
+    return false;
+  }
+  return true;
+}
+
+UntangleResult untangle(Ctx& c, const UntangleOptions& opt) {
+  Mesh& m = c.m;
+  UntangleResult r;
+  std::vector<std::pair<double, int>> bad;
+  auto collect = [&]() {
+    bad.clear();
+    double mn = 1.0;
+    m.for_each_face([&](FaceH f) {
+      const double s = face_min_sine(m, f);
+      mn = std::min(mn, s);
+      if (s < opt.target) bad.emplace_back(s, f.idx);
+    });
+    std::sort(bad.begin(), bad.end());  // worst first, ties by id
+    return mn;
+  };
+  r.min_before = r.min_after = collect();
+  for (int round = 0; round < opt.rounds && !bad.empty(); ++round) {
+    int moved = 0;
+    for (const auto& [s, fi] : bad) {
+      const FaceH f(fi);
+      if (m.is_deleted(f)) continue;
+      const auto ns = m.face_nodes(f);
+      for (int i = 0; i < m.face_size(f); ++i)
+        moved += maximise_min_sine(c, ns[i], opt.max_steps, opt.cap) ? 1 : 0;
+    }
+    r.moves += moved;
+    r.min_after = collect();
+    if (moved == 0) break;
+  }
+  return r;
+}
+
+}  // namespace aniquad::smt

@@ -1,0 +1,135 @@
+// The worst-element repair of the global post-processing (untangle.hpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mesher/background/background.hpp"
+#include "mesher/background/surface_metric.hpp"
+#include "mesher/cases/case.hpp"
+#include "mesher/core/quality.hpp"
+#include "mesher/core/validate.hpp"
+#include "mesher/smt/smt.hpp"
+#include "mesher/smt/untangle.hpp"
+#include "tests/smt/smt_test_util.hpp"
+#include "tests/support/random_trimesh_gmsh.hpp"
+
+namespace aniquad {
+namespace {
+
+// A 3×3 grid of quads, unit in M = diag(1/h², 1/(4h)²); inner node 5 starts displaced by d.
+Mesh grid(double h, const Vec2& d) {
+  const Mat2 M = (Mat2() << 1.0 / (h * h), 0.0, 0.0, 1.0 / (16.0 * h * h)).finished();
+  std::vector<NodeData> nd;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      NodeData n;
+      n.uv = Vec2(i * h, j * 4.0 * h);
+      n.M = M;
+      const bool inner = i > 0 && i < 3 && j > 0 && j < 3;
+      n.cls = inner ? Classification{} : Classification{NodeKind::Curve, 1, 0.0};
+      nd.push_back(n);
+    }
+  nd[5].uv += d;
+  std::vector<std::vector<int>> f;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) f.push_back({j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i});
+  return Mesh::from_index_faces(nd, f);
+}
+
+double min_sj(const Mesh& m, bool interior_only = false) {
+  double s = 1.0;
+  m.for_each_face([&](FaceH f) {
+    const auto ns = m.face_nodes(f);
+    bool touches = false;
+    for (int i = 0; i < m.face_size(f); ++i) touches = touches || m.is_boundary(ns[i]);
+    if (!interior_only || !touches) s = std::min(s, scaled_jacobian(m, f));
+  });
+  return s;
+}
+
+TEST(SmtUntangle, NearlyFlatQuadIsRepaired) {
+  // Node 5 pushed almost onto the diagonal 1–4: the quad (0, 1, 5, 4) is a sliver (~178°).
+  const double h = 0.1;
+  Mesh m = grid(h, Vec2(-0.048, -0.2));
+  const double before = min_sj(m);
+  ASSERT_GT(before, 0.0);
+  ASSERT_LT(before, 0.1);
+  const auto bsig = test::boundary_signature(m);
+  SmtOptions so;
+  SmtCounts cnt;
+  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5};
+  const smt::UntangleResult r = smt::untangle(c, smt::UntangleOptions{});
+  EXPECT_NEAR(r.min_before, before, 1e-12);
+  EXPECT_NEAR(r.min_after, min_sj(m), 1e-12);
+  EXPECT_GT(r.min_after, 0.5);  // the target
+  EXPECT_GT(r.moves, 0);
+  EXPECT_TRUE(validate(m).ok());
+  EXPECT_EQ(test::boundary_signature(m), bsig);
+}
+
+TEST(SmtUntangle, StarMinSineNeverFalls) {
+  Mesh m = grid(0.1, Vec2(0.05, -0.3));
+  SmtOptions so;
+  SmtCounts cnt;
+  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5};
+  for (int it = 0; it < 3; ++it)
+    for (int n : {5, 6, 9, 10}) {
+      const double s0 = smt::star_min_sine(m, NodeH(n), m.uv(NodeH(n)));
+      smt::maximise_min_sine(c, NodeH(n), 40, 1.0);
+      EXPECT_GE(smt::star_min_sine(m, NodeH(n), m.uv(NodeH(n))), s0) << "node " << n << " iteration " << it;
+    }
+  EXPECT_FALSE(smt::maximise_min_sine(c, NodeH(0), 40, 1.0)) << "boundary nodes are fixed";
+}
+
+// The seeded random family (anisotropy up to 50:1): the post-processing's repair never lowers
+// the worst element and reports it exactly. (No absolute bound here: the family's boundary
+// corners, fixed, reach metric angles of 1°; the cases below carry the bound.)
+TEST(SmtUntangle, RandomFamilyNeverWorse) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Mesh m = test::random_trimesh(seed, test::random_tri_family(seed));
+    SmtOptions o;
+    o.post = false;
+    ASSERT_EQ(convert_to_quads(m, o).status, SmtStatus::Done);
+    const PostResult pr = post_process(m, o.post_options);
+    EXPECT_GE(pr.min_sine_after_untangle, pr.min_sine_before_untangle);
+    EXPECT_NEAR(pr.min_sine_after_untangle, min_sj(m), 1e-12);
+    EXPECT_TRUE(validate(m).ok());
+  }
+}
+
+// The built-in plate and nozzle cases through the real background mesher and surface metric:
+// the worst quad's metric scaled Jacobian stays above 0.45 (it was 0.056 and 0.113 before the
+// edge rotations and the repair), with no triangle left and the other figures kept.
+TEST(SmtUntangle, CasesWorstQuadBound) {
+  for (const char* name : {"plate", "nozzle"}) {
+    SCOPED_TRACE(name);
+    const Case cs = make_case(name, {});
+    const BackgroundResult bg = mesh_background(cs.model, *cs.metric);
+    QualityReport total;
+    QualityOptions qo;
+    qo.keep_values = false;
+    for (const PatchMesh& pm : bg.patches) {
+      const PatchInfo* info = nullptr;
+      for (const PatchInfo& p : cs.model.patches)
+        if (p.tag == pm.patch) info = &p;
+      ASSERT_NE(info, nullptr);
+      const SurfaceMetric sm(*info->surface, *cs.metric);
+      Mesh m = pm.mesh;
+      const SmtResult r = convert_to_quads(m, {}, &sm);
+      EXPECT_EQ(r.status, SmtStatus::Done) << r.message;
+      EXPECT_TRUE(validate(m).ok());
+      combine(total, measure_quality(m, qo));
+    }
+    EXPECT_EQ(total.n_triangles, 0);
+    EXPECT_EQ(total.n_inverted, 0);
+    EXPECT_GT(total.min_scaled_jacobian(), 0.45);
+    EXPECT_GT(total.fraction_length_in_sqrt2(), 0.83);
+    EXPECT_GT(total.fraction_quads_45_135(), 0.85);
+  }
+}
+
+}  // namespace
+}  // namespace aniquad
