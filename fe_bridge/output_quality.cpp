@@ -7,6 +7,7 @@
 
 #include "fe_bridge/cad_chart.hpp"
 #include "fe_bridge/planar.hpp"
+#include "fe_bridge/tangent_quality.hpp"
 #include "mesher/cases/basic_metrics.hpp"
 #include "mesher/core/metric.hpp"
 
@@ -24,17 +25,15 @@ const PatchInfo& model_patch(const CadModel& model, int patch) {
       fmt::format("patch {} is not a surface of {} (its surfaces: {})", patch, model.source, tags));
 }
 
-/// A planar patch in its plane: the metric of each node is its stored M3D restricted to it.
-Mesh planar_patch(const OutputMesh& m, int patch, const std::vector<std::vector<std::int64_t>>& faces) {
+/// A planar patch in its best-fit plane, a curved one in its faces' tangent planes; the metric
+/// of each node is its stored M3D restricted to the plane.
+QualityReport without_cad(const OutputMesh& m, int patch, const std::vector<std::vector<std::int64_t>>& faces,
+                          const QualityOptions& qo) {
   std::vector<Vec3> pts;
   for (const auto& f : faces)
     for (std::int64_t g : f) pts.push_back(m.nodes[static_cast<std::size_t>(g)]);
   const PlanarChart chart = fit_plane(pts);
-  if (!chart.is_planar(1e-6))
-    throw std::invalid_argument(
-        fmt::format("patch {} is curved (off its best-fit plane by {:.3g}, size {:.3g}): give its geometry "
-                    "(--case NAME or --geometry FILE) to measure it in its CAD (u,v)",
-                    patch, chart.max_deviation, chart.extent));
+  if (!chart.is_planar(1e-6)) return tangent_plane_quality(m, faces);
   ConstantMetric unit(Mat3::Identity());
   PlanarMetric pm(chart, unit);
   ChartedPatch cp = chart_patch(patch, m.nodes, faces, chart, pm);
@@ -42,7 +41,7 @@ Mesh planar_patch(const OutputMesh& m, int patch, const std::vector<std::vector<
     const Mat3 M3 = metric::from_voigt(m.node_metric[static_cast<std::size_t>(cp.local2global[n.idx])]);
     cp.mesh.set_metric(n, metric::surface_metric(M3, chart.e1, chart.e2));
   });
-  return std::move(cp.mesh);
+  return measure_quality(cp.mesh, qo);
 }
 
 }  // namespace
@@ -61,7 +60,7 @@ std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadMod
       const ChartedPatch cp = chart_on_cad(model_patch(*model, patch), m.nodes, faces, stored, false);
       out[patch] = measure_quality(cp.mesh, qo);
     } else {
-      out[patch] = measure_quality(planar_patch(m, patch, faces), qo);
+      out[patch] = without_cad(m, patch, faces, qo);
     }
   }
   return out;

@@ -164,10 +164,24 @@ TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   const nlohmann::json want = nlohmann::json::parse(slurp(dir / "out.quality.json"));
   ASSERT_GT(want["total"]["counts"]["quads"].get<int>(), 50);
   expect_same_json(got, want, "");
-  // Without the geometry the curved patch is refused, naming it.
-  const CliResult flat = run_in_process({"quality", "out.h5"}, dir);
-  EXPECT_EQ(flat.rc, 1);
-  EXPECT_NE(flat.err.find("error: patch 1 is curved"), std::string::npos) << flat.err;
+  // Without the geometry, in the tangent planes: the same counts, the measures to first order
+  // in h·curvature (here h ≈ 0.1 to 0.2 on R = 1).
+  const CliResult tp = run_in_process({"--json", "quality", "out.h5"}, dir);
+  ASSERT_EQ(tp.rc, 0) << tp.err;
+  const nlohmann::json t = nlohmann::json::parse(tp.out)["total"];
+  const nlohmann::json& w = want["total"];
+  EXPECT_EQ(t["counts"], w["counts"]);
+  auto near = [&](const char* a, const char* b, double tol) {
+    EXPECT_NEAR(t[a][b].get<double>(), w[a][b].get<double>(), tol) << a << "/" << b;
+  };
+  near("metric_edge_length", "fraction_in_sqrt2", 0.03);
+  near("metric_angle_deg", "fraction_quads_45_135", 0.03);
+  near("scaled_jacobian", "mean", 0.01);
+  near("scaled_jacobian", "min", 0.02);
+  EXPECT_NEAR(t["metric_edge_length"]["stats"]["mean"].get<double>(),
+              w["metric_edge_length"]["stats"]["mean"].get<double>(), 0.01);
+  EXPECT_NE(t["metric_edge_length"]["stats"]["mean"].get<double>(),
+            w["metric_edge_length"]["stats"]["mean"].get<double>());  // not the CAD path by accident
 }
 
 TEST(CliQualityCurved, NozzleReportEqualsTheMeshCommands) {

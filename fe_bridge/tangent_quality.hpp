@@ -1,0 +1,28 @@
+#pragma once
+// The quality of a curved patch of a mesh file when its geometry is not at hand: each face is
+// measured in its own tangent plane, each edge in the tangent planes of its two end nodes.
+#include <cstdint>
+#include <vector>
+
+#include "mesher/core/output_mesh.hpp"
+#include "mesher/core/quality.hpp"
+
+namespace aniquad {
+
+/// The measures of measure_quality() for the faces of one patch (global node ids into m, the
+/// file's orientation), without a (u,v) chart:
+///   - node normal: the normalised sum of the vector areas of the faces around the node;
+///   - face measures (angles, scaled Jacobian, inversion, triangle aspect): in the plane
+///     through the face's centroid normal to the mean of its node normals, with each node's
+///     metric the restriction of its stored M3D to that plane (a face folded against its
+///     neighbours shows as inverted);
+///   - edge length: the mean of the lengths of the chord projected on the two end nodes'
+///     tangent planes in their restricted metrics (metric::length's rule);
+///   - nodes, interior nodes and valences from the connectivity.
+/// To first order in h·curvature these are the (u,v) measures of `aniquad mesh`; a periodic
+/// patch is not cut at a seam here, so its seam nodes count once and as interior.
+/// Precondition: m.node_metric holds every node's metric.
+[[nodiscard]] QualityReport tangent_plane_quality(const OutputMesh& m,
+                                                  const std::vector<std::vector<std::int64_t>>& faces);
+
+}  // namespace aniquad
