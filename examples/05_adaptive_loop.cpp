@@ -6,19 +6,23 @@
 //  each cycle recovers the Hessian of the discrete solution, builds the Lp-optimal metric
 //  with target complexity N (∫ √det M = N), meshes the square into quads in that metric
 //  (background triangles → SMT), transfers the solution onto the new nodes and solves again.
-//  Several N, a few fixed-point cycles each; then uniform grids with as many nodes.
+//  Several N, a few fixed-point cycles each; then uniform n × n grids spanning the same range.
 //
-//  Prints the table (N, nodes, quads, L2 and H1-seminorm errors, adapted and uniform), the
-//  fitted convergence rates, and plots error vs nodes (log–log) to OUT/convergence.png.
+//  Prints every cycle (errors, seconds per stage), the table of adapted errors against the
+//  uniform curve interpolated at the same node count (log–log), the fitted convergence rates,
+//  and plots error vs nodes (log–log) to OUT/convergence.png.
 //
 //  Run:   ./05_adaptive_loop --out out/     (N = 250 … 8000, 3 cycles each)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
+//  Options: --n 250,500,1000  --cycles K  --delta D  --gradation B  --hmax H  --p P
+//           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "fe_bridge/adaptive_loop.hpp"
@@ -29,22 +33,47 @@ using namespace aniquad;
 namespace {
 
 struct Args {
-  bool small = false;
+  AdaptiveLoopOptions loop;
   std::string out = "out";
-  double delta = 0.01;
+  bool verbose = false;
 };
+
+std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
+  return v;
+}
 
 Args parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--small") == 0) {
-      a.small = true;
-    } else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+    const std::string k = argv[i];
+    const bool has = i + 1 < argc;
+    if (k == "--small") {
+      a.loop.complexities = {250, 500, 1000};
+      a.loop.cycles = 2;
+    } else if (k == "--verbose") {
+      a.verbose = true;
+    } else if (k == "--out" && has) {
       a.out = argv[++i];
-    } else if (std::strcmp(argv[i], "--delta") == 0 && i + 1 < argc) {
-      a.delta = std::stod(argv[++i]);
+    } else if (k == "--delta" && has) {
+      a.loop.delta = std::stod(argv[++i]);
+    } else if (k == "--n" && has) {
+      a.loop.complexities = parse_list(argv[++i]);
+    } else if (k == "--cycles" && has) {
+      a.loop.cycles = std::stoi(argv[++i]);
+    } else if (k == "--gradation" && has) {
+      a.loop.gradation = std::stod(argv[++i]);
+    } else if (k == "--hmax" && has) {
+      a.loop.h_max = std::stod(argv[++i]);
+    } else if (k == "--p" && has) {
+      a.loop.p = std::stod(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--small] [--out DIR] [--delta D]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--small] [--out DIR] [--delta D] [--n N1,N2,..] [--cycles K] [--gradation B] "
+                   "[--hmax H] [--p P] [--verbose]\n",
+                   argv[0]);
       std::exit(1);
     }
   }
@@ -55,26 +84,43 @@ Args parse(int argc, char** argv) {
 void print_cycles(const AdaptiveLoopResult& r) {
   std::printf("coarse %dx%d grid: %ld nodes, L2 %.3e, H1 %.3e\n\n", r.coarse.n, r.coarse.n, r.coarse.n_nodes,
               r.coarse.l2, r.coarse.h1);
-  std::printf("every cycle (transfer L2: the previous solution interpolated on the new nodes, vs u)\n");
-  std::printf("%8s %5s %10s %7s %7s %5s %6s %10s %10s %10s %11s %8s %8s\n", "N", "cycle", "C(graded)",
-              "nodes", "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transfer L2", "mesh s", "solve s");
+  std::printf(
+      "every cycle (interp L2: nodal interpolant of u; transfer L2: previous u_h on the new nodes)\n");
+  std::printf("%6s %3s %9s %6s %6s %4s %4s %10s %10s %10s %10s | seconds: %6s %6s %6s %6s\n", "N", "cyc",
+              "C(graded)", "nodes", "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transf L2", "metric",
+              "mesh", "transf", "solve");
   for (const CycleRecord& c : r.cycles)
-    std::printf("%8.0f %5d %10.0f %7ld %7ld %5ld %6ld %10.3e %10.3e %10.3e %11.3e %8.2f %8.2f%s\n", c.target,
-                c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1,
-                c.interp_l2, c.transfer_l2, c.seconds_mesh, c.seconds_solve, c.partial ? "  (partial)" : "");
+    std::printf(
+        "%6.0f %3d %9.0f %6ld %6ld %4ld %4ld %10.3e %10.3e %10.3e %10.3e |          %6.2f %6.2f %6.2f "
+        "%6.2f%s\n",
+        c.target, c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1,
+        c.interp_l2, c.transfer_l2, c.seconds_metric, c.seconds_mesh, c.seconds_transfer, c.seconds_solve,
+        c.partial ? "  (partial)" : "");
+}
+
+/// log e at log n, piecewise linear in log–log through the uniform points (the end segments
+/// extended outside them).
+double on_curve(const std::vector<UniformRecord>& uni, double n, bool h1) {
+  std::size_t k = 1;
+  while (k + 1 < uni.size() && static_cast<double>(uni[k].n_nodes) < n) ++k;
+  const UniformRecord &a = uni[k - 1], &b = uni[k];
+  const double ea = h1 ? a.h1 : a.l2, eb = h1 ? b.h1 : b.l2;
+  const double t = std::log(n / static_cast<double>(a.n_nodes)) /
+                   std::log(static_cast<double>(b.n_nodes) / static_cast<double>(a.n_nodes));
+  return std::exp(std::log(ea) + t * (std::log(eb) - std::log(ea)));
 }
 
 void print_table(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni) {
-  std::printf("\nadapted (last cycle of each N) vs uniform grid with about as many nodes\n");
-  std::printf("%8s | %7s %7s %10s %10s | %5s %7s %10s %10s | %8s\n", "N target", "nodes", "quads", "L2", "H1",
-              "grid", "nodes", "L2", "H1", "L2 ratio");
-  for (std::size_t i = 0; i < last.size(); ++i) {
-    const CycleRecord& a = last[i];
-    const UniformRecord* u = nullptr;  // the grid closest in node count
-    for (const UniformRecord& g : uni)
-      if (u == nullptr || std::abs(g.n_nodes - a.n_nodes) < std::abs(u->n_nodes - a.n_nodes)) u = &g;
-    std::printf("%8.0f | %7ld %7ld %10.3e %10.3e | %5d %7ld %10.3e %10.3e | %8.1f\n", a.target, a.n_nodes,
-                a.n_quads, a.l2, a.h1, u->n, u->n_nodes, u->l2, u->h1, u->l2 / a.l2);
+  std::printf("\nuniform n x n grids\n%5s %7s %10s %10s\n", "n", "nodes", "L2", "H1");
+  for (const UniformRecord& u : uni) std::printf("%5d %7ld %10.3e %10.3e\n", u.n, u.n_nodes, u.l2, u.h1);
+  std::printf("\nadapted (last cycle of each N) vs the uniform curve at the same number of nodes\n");
+  std::printf("%8s | %7s %7s %10s %10s | %10s %10s | %8s %8s\n", "N target", "nodes", "quads", "L2", "H1",
+              "unif L2", "unif H1", "L2 ratio", "H1 ratio");
+  for (const CycleRecord& a : last) {
+    const double n = static_cast<double>(a.n_nodes);
+    const double ul = on_curve(uni, n, false), uh = on_curve(uni, n, true);
+    std::printf("%8.0f | %7ld %7ld %10.3e %10.3e | %10.3e %10.3e | %8.1f %8.1f\n", a.target, a.n_nodes,
+                a.n_quads, a.l2, a.h1, ul, uh, ul / a.l2, uh / a.h1);
   }
 }
 
@@ -95,39 +141,56 @@ void plot(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>
   io::PlotSeries s2 = io::slope_line("slope N^-1/2", -0.5, x_lo, 0.5 * ah.y.front(), x_lo, x_hi);
   s1.colour = 0, s2.colour = 2;
   io::LogLogOptions o;
-  o.title = "-Δu = f, u = tanh((x+y-1)/" + std::to_string(delta).substr(0, 5) + "): Q1 error vs nodes";
+  std::ostringstream d;
+  d << delta;
+  o.title = "-Δu = f, u = tanh((x+y-1)/" + d.str() + "): Q1 error vs nodes";
   o.x_label = "number of nodes";
   o.y_label = "error";
   io::draw_loglog({al, ul, ah, uh, s1, s2}, path, o);
 }
 
+void print_rates(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni) {
+  std::vector<long> an, un;
+  std::vector<double> al, ah, ul, uh;
+  for (const CycleRecord& c : last) an.push_back(c.n_nodes), al.push_back(c.l2), ah.push_back(c.h1);
+  for (const UniformRecord& u : uni) un.push_back(u.n_nodes), ul.push_back(u.l2), uh.push_back(u.h1);
+  std::printf("\nfitted rates (least squares, log error vs log nodes; optimal Q1: L2 -1, H1 -0.5)\n");
+  if (an.size() >= 2) {
+    const RateFit fa = fit_rates(an, al, ah);
+    std::printf("  adapted, all N:        L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate);
+  }
+  if (an.size() >= 3) {  // without the first N, which starts from the coarse grid
+    const RateFit fa =
+        fit_rates({an.begin() + 1, an.end()}, {al.begin() + 1, al.end()}, {ah.begin() + 1, ah.end()});
+    std::printf("  adapted, without the first N: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate);
+  }
+  const RateFit fu = fit_rates(un, ul, uh);
+  std::printf("  uniform, all grids:    L2 %.2f  H1 %.2f\n", fu.l2_rate, fu.h1_rate);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = parse(argc, argv);
-  AdaptiveLoopOptions opt;
-  opt.delta = args.delta;
-  if (args.small) {
-    opt.complexities = {250, 500, 1000};
-    opt.cycles = 2;
-  }
+  Args args = parse(argc, argv);
+  AdaptiveLoopOptions& opt = args.loop;
+  // Uniform grids from 8 × 8 up to beyond the largest target, about √2 apart in n.
+  const double n_max = 1.3 * std::sqrt(2.5 * opt.complexities.back());
+  for (double n = 8; n <= n_max; n *= std::sqrt(2.0))
+    opt.uniform_n.push_back(static_cast<int>(std::lround(n)));
   opt.on_cycle = [](const CycleRecord& c) {
-    std::printf("  N %.0f cycle %d: %ld nodes, L2 %.3e, H1 %.3e\n", c.target, c.cycle, c.n_nodes, c.l2, c.h1);
+    std::printf("  N %.0f cycle %d: %ld nodes, L2 %.3e, H1 %.3e (metric %.2f s, mesh %.2f s, solve %.2f s)\n",
+                c.target, c.cycle, c.n_nodes, c.l2, c.h1, c.seconds_metric, c.seconds_mesh, c.seconds_solve);
     std::fflush(stdout);
   };
+  if (args.verbose)
+    opt.pipeline_progress = [](std::string_view line) {
+      std::fprintf(stderr, "    %.*s\n", static_cast<int>(line.size()), line.data());
+    };
   const AdaptiveLoopResult r = run_adaptive_loop(opt);
   print_cycles(r);
   const std::vector<CycleRecord> last = r.last_cycles();
   print_table(last, r.uniform);
-
-  std::vector<long> an, un;
-  std::vector<double> al, ah, ul, uh;
-  for (const CycleRecord& c : last) an.push_back(c.n_nodes), al.push_back(c.l2), ah.push_back(c.h1);
-  for (const UniformRecord& u : r.uniform) un.push_back(u.n_nodes), ul.push_back(u.l2), uh.push_back(u.h1);
-  const RateFit fa = fit_rates(an, al, ah), fu = fit_rates(un, ul, uh);
-  std::printf("\nfitted rates (least squares, log error vs log nodes; optimal Q1: L2 -1, H1 -0.5)\n");
-  std::printf("  adapted: L2 %.2f  H1 %.2f\n  uniform: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate,
-              fu.l2_rate, fu.h1_rate);
+  print_rates(last, r.uniform);
   const std::string png = args.out + "/convergence.png";
   plot(last, r.uniform, png, opt.delta);
   std::printf("\nplot: %s\n", png.c_str());

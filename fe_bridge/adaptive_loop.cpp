@@ -37,6 +37,8 @@ void check_options(const AdaptiveLoopOptions& o) {
       bad("complexities must ascend (" + std::to_string(o.complexities[i]) + " after " +
           std::to_string(o.complexities[i - 1]) + ")");
   }
+  if (!std::isfinite(o.quadrature_piece))
+    bad("quadrature_piece = " + std::to_string(o.quadrature_piece) + " must be finite (< 0: automatic)");
   for (int n : o.uniform_n)
     if (n < 1) bad("uniform grid n = " + std::to_string(n) + " must be >= 1");
 }
@@ -73,10 +75,14 @@ long count_nonconvex(const FeMesh& m) {
   return bad;
 }
 
-UniformRecord uniform_run(int n, const fe::AnalyticProblem& prob) {
+fe::Quadrature quadrature(const AdaptiveLoopOptions& o) {
+  return {o.quadrature_piece < 0.0 ? 0.5 * o.delta : o.quadrature_piece};
+}
+
+UniformRecord uniform_run(int n, const fe::AnalyticProblem& prob, const fe::Quadrature& quad) {
   const FeMesh mesh = fe::quad_grid(n, n);
-  const fe::SolveResult s = fe::solve_poisson(mesh, prob.f, prob.u);
-  const fe::ErrorNorms e = fe::errors(mesh, s.u, prob.u, prob.grad);
+  const fe::SolveResult s = fe::solve_poisson(mesh, prob.f, prob.u, quad);
+  const fe::ErrorNorms e = fe::errors(mesh, s.u, prob.u, prob.grad, quad);
   return {n, static_cast<long>(mesh.n_nodes()), static_cast<long>(mesh.n_cells()), e.l2, e.h1};
 }
 
@@ -86,6 +92,7 @@ MetricSpec metric_spec(const AdaptiveLoopOptions& o, double target) {
   spec.complexity = target;
   spec.p = o.p;
   spec.h_min = o.h_min;
+  spec.h_max = o.h_max;
   spec.max_anisotropy = o.max_anisotropy;
   spec.gradation = o.gradation;
   return spec;
@@ -101,12 +108,17 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
                   const fe::AnalyticProblem& prob) {
   CycleRecord r;
   r.target = target;
+  const fe::Quadrature quad = quadrature(o);
   auto t0 = Clock::now();
   const std::vector<NodalField> fields{{"u", 1, st.u}};
   const MetricFieldPtr metric = metric_from_solution(st.mesh, fields, metric_spec(o, target));
   if (const auto* mf = dynamic_cast<const adapt::MeshMetricField*>(metric.get()))
     r.complexity = adapt::complexity(mf->mesh(), mf->metrics());
-  const QuadMesh qm = mesh_quads(square, *metric, o.pipeline);
+  r.seconds_metric = seconds_since(t0);
+  t0 = Clock::now();
+  // (an empty progress function is not passed on: wrapped, it would be called and throw)
+  const QuadMesh qm = o.pipeline_progress ? mesh_quads(square, *metric, o.pipeline, o.pipeline_progress)
+                                          : mesh_quads(square, *metric, o.pipeline);
   r.partial = qm.report.status == MeshStatus::Partial;
   FeMesh next = to_fe_mesh(qm.mesh);
   r.seconds_mesh = seconds_since(t0);
@@ -116,17 +128,19 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
 
   // The previous solution at the new nodes: the warm start an iterative solver would use. The
   // reference solver is direct (LDLT), so it only measures what the transfer loses.
+  t0 = Clock::now();
   const FieldTransfer transfer(st.mesh);
   const std::vector<double> warm = transfer.transfer(fields, next.nodes).front().values;
-  r.transfer_l2 = fe::errors(next, warm, prob.u, prob.grad).l2;
+  r.transfer_l2 = fe::errors(next, warm, prob.u, prob.grad, quad).l2;
   std::vector<double> exact(next.n_nodes());
   for (std::size_t i = 0; i < exact.size(); ++i) exact[i] = prob.u(next.nodes[i]);
-  r.interp_l2 = fe::errors(next, exact, prob.u, prob.grad).l2;
+  r.interp_l2 = fe::errors(next, exact, prob.u, prob.grad, quad).l2;
   r.n_nonconvex = count_nonconvex(next);
+  r.seconds_transfer = seconds_since(t0);
 
   t0 = Clock::now();
-  const fe::SolveResult s = fe::solve_poisson(next, prob.f, prob.u);
-  const fe::ErrorNorms e = fe::errors(next, s.u, prob.u, prob.grad);
+  const fe::SolveResult s = fe::solve_poisson(next, prob.f, prob.u, quad);
+  const fe::ErrorNorms e = fe::errors(next, s.u, prob.u, prob.grad, quad);
   r.seconds_solve = seconds_since(t0);
   r.l2 = e.l2;
   r.h1 = e.h1;
@@ -212,8 +226,8 @@ AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& o) {
   const CadModel square = unit_square_model();
   AdaptiveLoopResult res;
   State st{fe::quad_grid(o.coarse_n, o.coarse_n), {}};
-  st.u = fe::solve_poisson(st.mesh, prob.f, prob.u).u;
-  res.coarse = uniform_run(o.coarse_n, prob);
+  st.u = fe::solve_poisson(st.mesh, prob.f, prob.u, quadrature(o)).u;
+  res.coarse = uniform_run(o.coarse_n, prob, quadrature(o));
   for (double target : o.complexities)
     for (int k = 0; k < o.cycles; ++k) {
       res.cycles.push_back(cycle(st, square, o, target, prob));
@@ -227,7 +241,7 @@ AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& o) {
           std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(r.n_nodes)))) - 1));
   std::sort(grids.begin(), grids.end());
   grids.erase(std::unique(grids.begin(), grids.end()), grids.end());
-  for (int n : grids) res.uniform.push_back(uniform_run(n, prob));
+  for (int n : grids) res.uniform.push_back(uniform_run(n, prob, quadrature(o)));
   res.final_mesh = std::move(st.mesh);
   res.final_u = std::move(st.u);
   return res;

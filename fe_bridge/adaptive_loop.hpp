@@ -13,6 +13,7 @@
 // starts from the coarse grid, whose h ≫ δ barely sees the layer, and needs its cycles to
 // find it; later N start from a mesh that already resolves it).
 #include <functional>
+#include <string_view>
 #include <vector>
 
 #include "fe_bridge/api.hpp"
@@ -32,12 +33,18 @@ struct AdaptiveLoopOptions {
   double gradation = 1.3;  ///< metric gradation β (≤ 0: none)
   double max_anisotropy = 1e3;
   double h_min = 0.0;        ///< 0: automatic (adapt::MetricOptions)
+  double h_max = 0.0;        ///< 0: automatic (the domain's diagonal)
   PipelineOptions pipeline;  ///< background + SMT options of mesh_quads
   /// Uniform reference grids n × n; empty: one per target N, with as many nodes as the
   /// adapted mesh of its last cycle ((n+1)² ≈ nodes).
   std::vector<int> uniform_n;
+  /// Composite quadrature piece for the load and the error norms (fe::Quadrature); < 0: δ/2,
+  /// so that cells wider than the layer (coarse and uniform grids) integrate it properly.
+  double quadrature_piece = -1.0;
   /// Called after every cycle (progress for long runs); optional.
   std::function<void(const CycleRecord&)> on_cycle;
+  /// Passed to mesh_quads: a line per pipeline stage and patch (diagnosis of slow stages).
+  std::function<void(std::string_view)> pipeline_progress;
 };
 
 /// One fixed-point cycle on one target complexity.
@@ -52,7 +59,10 @@ struct CycleRecord {
   double interp_l2 = 0.0;            ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh
   long n_nonconvex = 0;              ///< quads with a corner cross product ≤ 0 (Q1 Jacobian not > 0)
   bool partial = false;              ///< mesh_quads returned MeshStatus::Partial
-  double seconds_mesh = 0.0, seconds_solve = 0.0;
+  double seconds_metric = 0.0;       ///< Hessian recovery, Lp metric, gradation, field
+  double seconds_mesh = 0.0;         ///< mesh_quads (curves, background, SMT, post) + to_fe_mesh
+  double seconds_transfer = 0.0;     ///< transfer of the previous solution and its error
+  double seconds_solve = 0.0;        ///< assembly, factorisation and the error norms
 };
 
 /// A uniform n × n quad grid's errors.

@@ -174,6 +174,9 @@ TEST(AdaptiveLoop, RejectsBadOptions) {
   o = {};
   o.cycles = 0;
   EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
+  o = {};
+  o.quadrature_piece = std::nan("");
+  EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
 }
 
 // A clockwise quad (outward side −z) is reversed keeping its first node; a CCW one is kept.
