@@ -16,7 +16,7 @@
 //  (<= 1.25) they must be near squares. A picture colours the quads by their aspect.
 //
 //  Run:   ./02_wing --out out/      (the paper's size; --px 640 for smaller pictures)
-//         ./02_wing --small         (elements twice as large)
+//         ./02_wing --small         (the case's own sizes: about a tenth of the elements)
 // ---------------------------------------------------------------------------------------
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -93,7 +93,9 @@ int main(int argc, char** argv) {
 
   // Step 1: the case and its metric (the case's parameters are printed for the record).
   std::map<std::string, double> params;
-  if (args.small) params["scale"] = 2.0;
+  // The case's sizes give ~700 triangles; the paper's wing has 6360: all sizes times 1/3
+  // (the count grows like 1/scale^2) brings it to the paper's.
+  params["scale"] = args.small ? 1.0 : 1.0 / 3.0;
   const Case wing = make_case("wing", params);
   std::printf("case wing: %s\n", wing.metric->describe().c_str());
 
@@ -135,9 +137,10 @@ int main(int argc, char** argv) {
   io::write_h5(r.mesh, args.out + "/wing.h5");
   io::draw_mesh_quality(r.mesh, {}, args.out + "/wing.png",
                         args.picture("wing: " + std::to_string(r.mesh.quads.size()) + " quads"));
-  io::MeshPictureOptions aspect = args.picture("wing: quad aspect ratio in the metric's frame");
+  io::MeshPictureOptions aspect = args.picture("wing: quad aspect ratio");
   aspect.quality_label = "log10 aspect ratio (metric asks up to 20:1)";
   aspect.quality_hi = std::log10(20.0);
+  aspect.draw_edges = false;  // the thin layers would be all edge lines
   io::draw_mesh_quality(r.mesh, log_aspect, args.out + "/wing_aspect.png", aspect);
   std::printf("wrote %s/wing.h5, wing.xdmf, wing.png, wing_aspect.png\n", args.out.c_str());
   // Both characters kept: stretched quads as stretched as asked (within 2x), round ones
