@@ -17,8 +17,10 @@ class Packer {
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const char*>(&v);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
+    // resize + memcpy: GCC 12 warns (falsely, -Wstringop-overflow) on insert into an empty vector
+    const std::size_t at = bytes.size();
+    bytes.resize(at + sizeof(T));
+    std::memcpy(bytes.data() + at, &v, sizeof(T));
   }
   template <int R, int C>
   void put(const Eigen::Matrix<double, R, C>& m) {

@@ -66,9 +66,11 @@ PatchFigures figures(const CadModel& model, const PatchMesh& pm, const MetricFie
       EXPECT_NEAR((m.xyz(n) - p.surface->point(m.uv(n))).norm(), 0.0, 1e-9) << "node " << n.idx;
     }
     // No other node at a pole's 3D point (the apex is one node).
-    for (int pt : pole_points)
-      if (!(c.kind == NodeKind::Vertex && c.tag == pt))
+    for (int pt : pole_points) {
+      if (!(c.kind == NodeKind::Vertex && c.tag == pt)) {
         EXPECT_GT((m.xyz(n) - model.point(pt).xyz).norm(), 1e-6) << "node " << n.idx;
+      }
+    }
   });
   m.for_each_face([&](FaceH fh) {
     const auto v = m.face_nodes(fh);
@@ -147,8 +149,11 @@ TEST(BackgroundDegenerate, ClosedConeIsotropic) {
   const PatchFigures f = figures(model, r.patches[0], *field);
   EXPECT_NEAR(f.pole_faces, 6.0 / std::sqrt(5.0), 1.5);
   // The degenerate curve keeps one segment and never takes a parity segment.
-  for (const CurveDiscretisation& d : r.curves.curves)
-    if (model.curve(d.curve).is_degenerate) EXPECT_EQ(d.n_segments(), 1);
+  for (const CurveDiscretisation& d : r.curves.curves) {
+    if (model.curve(d.curve).is_degenerate) {
+      EXPECT_EQ(d.n_segments(), 1);
+    }
+  }
   for (int c : r.curves.parity_added) EXPECT_FALSE(model.curve(c).is_degenerate);
 }
 

@@ -190,7 +190,7 @@ TEST(Cases, CylinderQuarterShellAndMetric) {
 }
 
 TEST(Cases, OutwardSideIsAwayFromTheAxisOrUp) {
-  for (const std::string name : case_names()) {
+  for (const std::string& name : case_names()) {
     const Case c = make_case(name);
     for (const PatchInfo& p : c.model.patches) {
       const Vec2 uv = 0.5 * (p.uv_min + p.uv_max);

@@ -170,7 +170,7 @@ TEST_P(LoadCylinder, SeamLoopsAndDerivatives) {
 }
 
 INSTANTIATE_TEST_SUITE_P(LoadGeometry, LoadCylinder, ::testing::Values(".brep", ".step"),
-                         [](const auto& info) { return info.param.substr(1); });
+                         [](const auto& param_info) { return param_info.param.substr(1); });
 
 TEST(LoadGeometry, BoxStepEveryCurveSharedByTwoPatches) {
   GmshSession session;
