@@ -75,8 +75,12 @@ struct Remesher {
             s.is_pole(a) ? 0.5 * (s.seen_from(a, s.p[b]) + s.p[b]) : 0.5 * (s.p[a] + s.seen_from(b, s.p[a]));
         if (split_keeps_positive(t, best, on_surface)) mid = on_surface;
       }
-      // Near a pole the (u,v) triangles are thin: no split that leaves a (u,v) sliver.
-      if (!s.pole.empty() && !split_keeps_positive(t, best, mid)) continue;
+      // No split that leaves a (u,v) sliver: near a pole the (u,v) triangles are thin, and
+      // elsewhere a triangle whose opposite corner lies almost on the edge (a strongly
+      // anisotropic metric refined from an isotropic start) would put the new node on top of
+      // it, and the cascade of splits that follows ends in coincident nodes. The sliver is
+      // left to the swaps; its edge is split once they have made it a proper triangle.
+      if (!split_keeps_positive(t, best, mid)) continue;
       const int m = s.add_vertex(mid, 0.5 * (s.M[a] + s.M[b]), 0.5 * (s.x[a] + s.x[b]), surface_cls, false);
       s.split(t, best, m);
       pending.push_back(m);

@@ -75,6 +75,9 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
                      (is_front_node(m, f.node[i]) ? 0.6 : 0.0);
     if (s < bs) bs = s, best = i;
   }
+  // Every score non-finite (a zero-length fan edge: coincident nodes in the input): no side
+  // edge here; the caller tries another base.
+  if (best < 0) return {};
   NodeH x = f.node[best];
   if (std::abs(f.ang[best] - kHalfPi) > c.opt.side_swap_tol) {
     for (int i = 0; i + 1 < f.k; ++i) {

@@ -146,6 +146,33 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
   EXPECT_EQ(r.final_u.size(), r.final_mesh.n_nodes());
 }
 
+// The loop of example 05 (δ = 0.01) up to N = 4000, three cycles each. Regression: from the
+// third cycle at N = 1000 the metric asks for 1000:1 stretching along the layer; the
+// background remesher then split edges of (u,v) slivers, putting new nodes on top of their
+// opposite corners (a cascade down to coincident nodes), and at N = 4000 the SMT indexed a
+// fan in which no side edge had a finite score (a crash). Every cycle must stay all-quad,
+// and the adapted L2 error must be at least 10× below the uniform grid's with as many nodes.
+TEST(AdaptiveLoop, ExampleLoopToN4000) {
+  AdaptiveLoopOptions o;
+  o.complexities = {250, 500, 1000, 2000, 4000};
+  o.cycles = 3;
+  long triangles = 0, partial = 0;
+  o.on_cycle = [&](const CycleRecord& c) { triangles += c.n_triangles, partial += c.partial; };
+  const AdaptiveLoopResult r = run_adaptive_loop(o);
+  EXPECT_EQ(triangles, 0);
+  EXPECT_EQ(partial, 0);
+  const std::vector<CycleRecord> last = r.last_cycles();
+  ASSERT_EQ(last.size(), 5U);
+  ASSERT_EQ(r.uniform.size(), 5U);
+  for (std::size_t i = 1; i < last.size(); ++i) {  // N = 250 starts from the coarse grid
+    SCOPED_TRACE("N = " + std::to_string(last[i].target));
+    EXPECT_NEAR(static_cast<double>(r.uniform[i].n_nodes), static_cast<double>(last[i].n_nodes),
+                0.1 * last[i].n_nodes);
+    EXPECT_LT(10.0 * last[i].l2, r.uniform[i].l2);
+  }
+  EXPECT_LT(last.back().l2, 5e-4);
+}
+
 TEST(AdaptiveLoop, IsDeterministic) {
   AdaptiveLoopOptions o;
   o.coarse_n = 16;

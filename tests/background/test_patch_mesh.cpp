@@ -187,5 +187,45 @@ TEST(BackgroundPatch, Deterministic) {
   ma.for_each_face([&](FaceH f) { EXPECT_EQ(ma.face_nodes(f), mb.face_nodes(f)); });
 }
 
+// A layer along x + y = 1 stretched up to 80:1 across it (the adaptive loop's tanh layer at
+// δ = 0.01): sizes h0 across at the line, growing with the distance to 0.05, 0.05 along.
+class LayerMetric final : public MetricField {
+ public:
+  explicit LayerMetric(double h0) : h0_(h0) {}
+  [[nodiscard]] Mat3 at(const Vec3& x) const override {
+    const double d = std::abs(x.x() + x.y() - 1.0) / std::sqrt(2.0);
+    const double hn = std::min(0.05, h0_ + 0.1 * d), ht = 0.05;
+    const Vec3 n = Vec3(1, 1, 0).normalized(), t = Vec3(1, -1, 0).normalized();
+    return n * n.transpose() / (hn * hn) + t * t.transpose() / (ht * ht) +
+           Vec3::UnitZ() * Vec3::UnitZ().transpose();
+  }
+  [[nodiscard]] std::string describe() const override { return "layer"; }
+
+ private:
+  double h0_;
+};
+
+// Regression: splits of (u,v) slivers put new nodes on top of the sliver's opposite corner,
+// and the cascade of splits that followed ended in coincident nodes. No edge may be much
+// shorter than the metric's smallest size, and every triangle is positive.
+TEST(BackgroundPatch, StrongLayerKeepsNodesApart) {
+  const CadModel model = test::unit_square();
+  for (double h0 : {2e-3, 6e-4}) {
+    SCOPED_TRACE("h0 = " + std::to_string(h0));
+    const LayerMetric field(h0);
+    const BackgroundResult r = mesh_background(model, field);
+    const Mesh& m = r.patches[0].mesh;
+    EXPECT_TRUE(validate(m).ok()) << validate(m).summary();
+    EXPECT_EQ(n_inverted(m), 0);
+    double shortest = 1e300;
+    m.for_each_edge([&](EdgeH e) {
+      const HalfedgeH h = Mesh::halfedge(e, 0);
+      shortest = std::min(shortest, (m.uv(m.to_node(h)) - m.uv(m.from_node(h))).norm());
+    });
+    EXPECT_GT(shortest, 0.1 * h0) << m.n_triangles() << " triangles";
+    EXPECT_GE(edge_stats(m).frac_in, 0.9);
+  }
+}
+
 }  // namespace
 }  // namespace aniquad
