@@ -58,13 +58,13 @@ Mesh to_mesh(const bg::TriStore& s) {
     old2new[v] = static_cast<int>(nodes.size());
     nodes.push_back({s.p[v], s.x[v], s.is_pole(static_cast<int>(v)) ? pole_M[v] : s.M[v], s.cls[v]});
   }
-  std::vector<std::vector<int>> faces;
-  faces.reserve(static_cast<std::size_t>(s.n_live_tris));
+  std::vector<std::array<int, 3>> tris;
+  tris.reserve(static_cast<std::size_t>(s.n_live_tris));
   for (std::size_t t = 0; t < s.tv.size(); ++t) {
     if (s.tdead[t]) continue;
-    faces.push_back({old2new[s.tv[t][0]], old2new[s.tv[t][1]], old2new[s.tv[t][2]]});
+    tris.push_back({old2new[s.tv[t][0]], old2new[s.tv[t][1]], old2new[s.tv[t][2]]});
   }
-  return Mesh::from_index_faces(std::move(nodes), faces);
+  return Mesh::from_triangles(std::move(nodes), tris);
 }
 
 /// Consecutive curve uses of a loop must meet in (u,v): the end of one is the start of the next.

@@ -1,5 +1,6 @@
 #include "mesher/background/remesh.hpp"
 
+#include <algorithm>
 #include <ctime>
 
 namespace aniquad::bg {
@@ -48,11 +49,16 @@ struct Remesher {
 
   /// One sweep: each untouched triangle splits its longest interior edge above lmax, when
   /// the neighbour is untouched too (longest-edge bisection keeps shapes).
-  long split_pass() {
+  /// With `only` (ascending ids), just those triangles are visited: a superset of the ones
+  /// that can split (see remesh()), so the result is the full sweep's. Triangles with a long
+  /// edge that did not split are appended to `retry`.
+  long split_pass(const std::vector<int>* only = nullptr, std::vector<int>* retry = nullptr) {
     ++s.pass;
     long n = 0;
     const int nt = static_cast<int>(s.tv.size());
-    for (int t = 0; t < nt; ++t) {
+    const int nv = only != nullptr ? static_cast<int>(only->size()) : nt;
+    for (int it = 0; it < nv; ++it) {
+      const int t = only != nullptr ? (*only)[static_cast<std::size_t>(it)] : it;
       if (s.tdead[t] || s.stamp[t] == s.pass) continue;
       int best = -1;
       double lbest = opt.lmax;
@@ -64,7 +70,11 @@ struct Remesher {
           best = k;
         }
       }
-      if (best < 0 || s.stamp[s.tn[t][best] / 3] == s.pass) continue;
+      if (best < 0) continue;
+      if (s.stamp[s.tn[t][best] / 3] == s.pass) {
+        if (retry != nullptr) retry->push_back(t);
+        continue;
+      }
       const int a = s.tv[t][nx3(best)], b = s.tv[t][pv3(best)];
       Vec2 mid = 0.5 * (s.p[a] + s.p[b]);
       if (s.is_pole(a) || s.is_pole(b)) {
@@ -80,7 +90,10 @@ struct Remesher {
       // anisotropic metric refined from an isotropic start) would put the new node on top of
       // it, and the cascade of splits that follows ends in coincident nodes. The sliver is
       // left to the swaps; its edge is split once they have made it a proper triangle.
-      if (!split_keeps_positive(t, best, mid)) continue;
+      if (!split_keeps_positive(t, best, mid)) {
+        if (retry != nullptr) retry->push_back(t);
+        continue;
+      }
       const int m = s.add_vertex(mid, 0.5 * (s.M[a] + s.M[b]), 0.5 * (s.x[a] + s.x[b]), surface_cls, false);
       s.split(t, best, m);
       pending.push_back(m);
@@ -93,10 +106,15 @@ struct Remesher {
 
   /// Swaps from a work stack seeded with the interior edges of the triangles touched since
   /// the last swap sweep; a swap re-queues the four outer edges of its quad.
-  long swap_all() {
+  /// With `seeds` (ascending ids, holding every triangle stamped since the last swap sweep)
+  /// the stack is seeded from those only, in the same order as the full scan.
+  long swap_all(const std::vector<int>* seeds = nullptr) {
     ++s.pass;
     stack.clear();
-    for (int t = 0; t < static_cast<int>(s.tv.size()); ++t) {
+    const int nt = static_cast<int>(s.tv.size());
+    const int ns = seeds != nullptr ? static_cast<int>(seeds->size()) : nt;
+    for (int it = 0; it < ns; ++it) {
+      const int t = seeds != nullptr ? (*seeds)[static_cast<std::size_t>(it)] : it;
       if (s.tdead[t] || s.stamp[t] <= last_swap) continue;
       for (int k = 0; k < 3; ++k)
         if (s.tn[t][k] > 3 * t + k) stack.push_back(3 * t + k);
@@ -183,7 +201,7 @@ struct Remesher {
         s.p[v] = p0;
       }
       if (s.p[v] != p0) {
-        for (int e : s.ball_buf) s.stamp[e / 3] = s.pass;
+        for (int e : s.ball_buf) s.mark(e / 3);
         pending.push_back(v);
         ++n;
       }
@@ -210,16 +228,42 @@ RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const Reme
   Remesher r{s, eval, opt, Classification{NodeKind::Surface, patch_tag, 0.0}, {}, {}, {}, {}, {}, {}};
   auto t0 = cpu_now();
   int n_sorted = s.n_live_tris;
+  // Work lists: a triangle can split in a pass only if it changed since the previous one
+  // (its edges' lengths depend on its own nodes only: new nodes come with new triangles) or
+  // it had a long edge and did not split (its neighbour was busy, or the split would make a
+  // sliver: that depends on the neighbour). So each pass visits those instead of every
+  // triangle (the passes grow like log NT; a full sweep each made refinement O(NT log NT)),
+  // in ascending order: the same splits as full sweeps.
+  std::vector<int> touched, retry, work;
+  bool full = true;
+  auto sorted_live = [&](std::vector<int>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    std::erase_if(v, [&](int t) { return s.tdead[t] != 0; });
+  };
+  s.touched = &touched;
   for (int it = 0; it < opt.max_refine_passes; ++it) {
     if (s.n_live_tris > 4 * n_sorted + 1000) {  // keep neighbours close in memory as it grows
       s.renumber();
       n_sorted = s.n_live_tris;
+      full = true;
     }
-    const long ns = r.split_pass();
-    r.swap_all();
+    touched.clear();
+    retry.clear();
+    const long ns = r.split_pass(full ? nullptr : &work, &retry);
+    // Seeds of the swaps: what the split pass stamped (the first sweep after a full pass or
+    // a renumbering scans everything, as before).
+    work = touched;
+    sorted_live(work);
+    r.swap_all(full ? nullptr : &work);
     ++r.st.n_passes;
+    work.swap(touched);
+    work.insert(work.end(), retry.begin(), retry.end());
+    sorted_live(work);
+    full = false;
     if (ns == 0) break;
   }
+  s.touched = nullptr;
   s.renumber();
   r.last_swap = 0;  // stamps were permuted, not reset: every triangle counts as touched
   r.st.seconds_refine = seconds_since(t0);

@@ -55,7 +55,7 @@ int TriStore::new_tri(int a, int b, int c) {
   tv[t] = {a, b, c};
   tn[t] = {-1, -1, -1};
   tdead[t] = 0;
-  stamp[t] = pass;
+  mark(t);
   ++n_live_tris;
   return t;
 }
@@ -127,7 +127,7 @@ void TriStore::split(int t, int i, int m) {
   const int t4 = new_tri(d, m, b);
   tv[t] = {a, b, m};
   tv[t2] = {d, c, m};
-  stamp[t] = stamp[t2] = pass;
+  mark(t), mark(t2);
   link(3 * t + 0, 3 * t4 + 0);
   link(3 * t + 1, 3 * t3 + 2);
   link(3 * t + 2, o_ab);
@@ -168,7 +168,7 @@ void TriStore::swap(int t, int i) {
   //      d               d
   tv[t] = {a, b, d};
   tv[t2] = {d, c, a};
-  stamp[t] = stamp[t2] = pass;
+  mark(t), mark(t2);
   link(3 * t + 0, o_bd);
   link(3 * t + 1, 3 * t2 + 1);
   link(3 * t + 2, o_ab);
@@ -223,7 +223,7 @@ bool TriStore::collapse(int t, int i, int rm, double lmax) {
     const int T = e / 3;
     if (T == t1 || T == t2) continue;
     tv[T][e % 3] = kp;
-    stamp[T] = pass;
+    mark(T);
   }
   link(X1, Y1);
   link(X2, Y2);

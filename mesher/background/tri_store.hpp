@@ -62,6 +62,13 @@ struct TriStore {
   std::vector<std::array<int, 3>> tn;
   std::vector<std::uint8_t> tdead;
   std::vector<std::uint32_t> stamp;  ///< pass number that last touched the triangle
+  /// When set, every triangle stamped is also appended here (the remesher's work lists, so
+  /// that a refinement pass visits what changed instead of every triangle).
+  std::vector<int>* touched = nullptr;
+  void mark(int t) {
+    stamp[t] = pass;
+    if (touched != nullptr) touched->push_back(t);
+  }
   std::vector<int> free_tris;
   std::uint32_t pass = 1;
   int n_live_tris = 0;

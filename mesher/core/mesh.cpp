@@ -4,7 +4,6 @@
 #include <cassert>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 namespace aniquad {
 namespace {
@@ -51,63 +50,88 @@ void Mesh::link_face(FaceH f, std::span<const HalfedgeH> hs) {
   face_he_[f.idx] = hs[0];
 }
 
-Mesh Mesh::from_index_faces(std::vector<NodeData> nodes, std::span<const std::vector<int>> faces) {
-  std::vector<std::vector<NodeH>> fh;
-  fh.reserve(faces.size());
-  for (const auto& f : faces) {
-    std::vector<NodeH> v;
-    v.reserve(f.size());
-    for (int i : f) v.emplace_back(i);
-    fh.push_back(std::move(v));
-  }
-  return from_faces(std::move(nodes), fh);
-}
-
-Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<NodeH>> faces) {
+// Half-edges are paired without a hash map: the face corners (directed edges a→b) are
+// bucketed by their origin node (a counting sort), and the opposite of a→b is looked up among
+// the few corners leaving b. Edges are created in the order their first corner appears in the
+// face list, so the edge numbering is that of an incremental construction.
+template <class Size, class Node>
+Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node) {
   Mesh m;
   const int nn = static_cast<int>(nodes.size());
   m.uv_.reserve(nodes.size());
   for (const auto& d : nodes) m.add_node(d);
-  std::unordered_map<std::uint64_t, HalfedgeH> he_of;
-  he_of.reserve(faces.size() * 4);
-  for (std::size_t fi = 0; fi < faces.size(); ++fi) {
-    const auto& f = faces[fi];
-    const std::string where = "face " + std::to_string(fi);
-    if (f.size() != 3 && f.size() != 4)
-      throw std::invalid_argument(where + " has " + std::to_string(f.size()) + " nodes (3 or 4 expected)");
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      if (f[i].idx < 0 || f[i].idx >= nn)
-        throw std::invalid_argument(where + " refers to node " + std::to_string(f[i].idx) + ", mesh has " +
+  // Corners: face f's are [off[f], off[f + 1]).
+  std::vector<std::int64_t> off(nf + 1, 0);
+  for (std::size_t fi = 0; fi < nf; ++fi) {
+    const int k = size(fi);
+    auto where = [&] { return "face " + std::to_string(fi); };
+    if (k != 3 && k != 4)
+      throw std::invalid_argument(where() + " has " + std::to_string(k) + " nodes (3 or 4 expected)");
+    for (int i = 0; i < k; ++i) {
+      const int a = node(fi, i);
+      if (a < 0 || a >= nn)
+        throw std::invalid_argument(where() + " refers to node " + std::to_string(a) + ", mesh has " +
                                     std::to_string(nn) + " nodes");
-      for (std::size_t j = 0; j < i; ++j)
-        if (f[i] == f[j])
-          throw std::invalid_argument(where + " uses node " + std::to_string(f[i].idx) + " twice");
+      for (int j = 0; j < i; ++j)
+        if (node(fi, j) == a)
+          throw std::invalid_argument(where() + " uses node " + std::to_string(a) + " twice");
     }
+    off[fi + 1] = off[fi] + k;
+  }
+  const auto nc = static_cast<std::size_t>(off[nf]);
+  std::vector<int> c_from(nc), c_to(nc);
+  std::vector<std::int32_t> c_face(nc);
+  for (std::size_t fi = 0; fi < nf; ++fi) {
+    const int k = size(fi);
+    for (int i = 0; i < k; ++i) {
+      const auto c = static_cast<std::size_t>(off[fi] + i);
+      c_from[c] = node(fi, i), c_to[c] = node(fi, (i + 1) % k), c_face[c] = static_cast<std::int32_t>(fi);
+    }
+  }
+  std::vector<std::int64_t> start(static_cast<std::size_t>(nn) + 1, 0);
+  for (std::size_t c = 0; c < nc; ++c) ++start[static_cast<std::size_t>(c_from[c]) + 1];
+  for (int v = 0; v < nn; ++v) start[v + 1] += start[v];
+  std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+  std::vector<std::int64_t> by_origin(nc);
+  for (std::size_t c = 0; c < nc; ++c)
+    by_origin[static_cast<std::size_t>(fill[c_from[c]]++)] = static_cast<std::int64_t>(c);
+  // The opposite corner of each corner (−1: a boundary edge); an edge used twice in the same
+  // direction is refused at the later of its two faces.
+  std::vector<std::int64_t> opp(nc, -1);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const int a = c_from[c], b = c_to[c];
+    for (std::int64_t q = start[a]; q < start[a + 1]; ++q) {
+      const auto d = static_cast<std::size_t>(by_origin[q]);
+      if (d != c && c_to[d] == b)
+        throw std::invalid_argument("face " + std::to_string(std::max(c_face[c], c_face[d])) + ": edge " +
+                                    std::to_string(a) + "-" + std::to_string(b) +
+                                    " is used twice in the same direction (non-manifold or inconsistent "
+                                    "orientation)");
+    }
+    for (std::int64_t q = start[b]; q < start[b + 1]; ++q)
+      if (c_to[by_origin[q]] == a) opp[c] = by_origin[q];
+  }
+  m.he_to_.reserve(2 * nc), m.he_next_.reserve(2 * nc), m.he_prev_.reserve(2 * nc),
+      m.he_face_.reserve(2 * nc);
+  m.face_he_.reserve(nf), m.face_size_.reserve(nf), m.face_deleted_.reserve(nf);
+  std::vector<HalfedgeH> c_he(nc);
+  for (std::size_t fi = 0; fi < nf; ++fi) {
+    const int k = size(fi);
     std::array<HalfedgeH, 4> hs{};
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const NodeH a = f[i];
-      const NodeH b = f[(i + 1) % f.size()];
-      auto it = he_of.find(key(a, b));
-      HalfedgeH h;
-      if (it != he_of.end()) {
-        h = it->second;
-        if (m.he_face_[h.idx].is_valid())
-          throw std::invalid_argument(
-              where + ": edge " + std::to_string(a.idx) + "-" + std::to_string(b.idx) +
-              " is used twice in the same direction (non-manifold or inconsistent orientation)");
-      } else {
-        h = m.new_edge(a, b);
-        he_of.emplace(key(a, b), h);
-        he_of.emplace(key(b, a), opposite(h));
+    for (int i = 0; i < k; ++i) {
+      const auto c = static_cast<std::size_t>(off[fi] + i);
+      if (!c_he[c].is_valid()) {
+        c_he[c] = m.new_edge(NodeH(c_from[c]), NodeH(c_to[c]));
+        if (opp[c] >= 0) c_he[static_cast<std::size_t>(opp[c])] = opposite(c_he[c]);
       }
-      hs[i] = h;
+      hs[i] = c_he[c];
     }
     m.face_he_.emplace_back();
-    m.face_size_.push_back(static_cast<std::uint8_t>(f.size()));
+    m.face_size_.push_back(static_cast<std::uint8_t>(k));
     m.face_deleted_.push_back(0);
     ++m.n_live_faces_;
-    if (f.size() == 3) ++m.n_live_tris_;
-    m.link_face(FaceH(static_cast<int>(fi)), std::span(hs.data(), f.size()));
+    if (k == 3) ++m.n_live_tris_;
+    m.link_face(FaceH(static_cast<int>(fi)), std::span(hs.data(), static_cast<std::size_t>(k)));
   }
   // Boundary half-edges: link them along their loops; a node with two outgoing boundary
   // half-edges is a bow-tie (non-manifold vertex).
@@ -134,12 +158,38 @@ Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<N
   }
   for (int n = 0; n < nn; ++n) {
     if (bnd_out[n].is_valid()) m.node_he_[n] = bnd_out[n];
-    if (!m.node_he_[n].is_valid()) continue;
-    if (static_cast<int>(m.outgoing(NodeH(n)).size()) != n_out[n])
+    const HalfedgeH h0 = m.node_he_[n];
+    if (!h0.is_valid()) continue;
+    // The fan through node_he_ must hold every outgoing half-edge (no allocation per node).
+    int around = 0;
+    HalfedgeH h = h0;
+    do {
+      ++around;
+      h = m.ccw_rotated(h);
+    } while (h != h0 && around <= n_out[n]);
+    if (around != n_out[n])
       throw std::invalid_argument("node " + std::to_string(n) +
                                   " is non-manifold (its faces form several fans)");
   }
   return m;
+}
+
+Mesh Mesh::from_index_faces(std::vector<NodeData> nodes, std::span<const std::vector<int>> faces) {
+  return build(
+      std::move(nodes), faces.size(), [&](std::size_t f) { return static_cast<int>(faces[f].size()); },
+      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)]; });
+}
+
+Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<NodeH>> faces) {
+  return build(
+      std::move(nodes), faces.size(), [&](std::size_t f) { return static_cast<int>(faces[f].size()); },
+      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)].idx; });
+}
+
+Mesh Mesh::from_triangles(std::vector<NodeData> nodes, std::span<const std::array<int, 3>> tris) {
+  return build(
+      std::move(nodes), tris.size(), [](std::size_t) { return 3; },
+      [&](std::size_t f, int i) { return tris[f][static_cast<std::size_t>(i)]; });
 }
 
 HalfedgeH Mesh::find_halfedge(NodeH a, NodeH b) const {

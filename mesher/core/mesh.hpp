@@ -53,6 +53,8 @@ class Mesh {
   static Mesh from_faces(std::vector<NodeData> nodes, std::span<const std::vector<NodeH>> faces);
   /// Same as from_faces, with int node ids.
   static Mesh from_index_faces(std::vector<NodeData> nodes, std::span<const std::vector<int>> faces);
+  /// Same as from_faces, for triangles only (no per-face allocation: the background stage).
+  static Mesh from_triangles(std::vector<NodeData> nodes, std::span<const std::array<int, 3>> tris);
 
   // ---- sizes (allocated = including deleted) ----
   [[nodiscard]] int n_nodes_allocated() const { return static_cast<int>(uv_.size()); }
@@ -159,6 +161,9 @@ class Mesh {
  private:
   friend struct MeshCorruptor;  ///< tests/core/test_validate.cpp breaks invariants on purpose
 
+  /// from_faces' work: nf faces, face f has size(f) nodes, its i-th is node(f, i).
+  template <class Size, class Node>
+  static Mesh build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node);
   HalfedgeH new_edge(NodeH a, NodeH b);  ///< returns a→b; opposite is b→a
   void link_face(FaceH f, std::span<const HalfedgeH> hs);
   void repair_node_halfedge(NodeH n);
