@@ -1,6 +1,8 @@
 // run_adaptive_loop(): the closed loop on the tanh layer problem, and its uniform reference.
 #include "fe_bridge/adaptive_loop.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -175,9 +177,15 @@ FeMesh to_fe_mesh(const OutputMesh& in) {
     const double a = signed_area(m, c);
     const bool quad = c < in.quads.size();
     const std::size_t id = quad ? c : c - in.quads.size();
-    if (a == 0.0 || !std::isfinite(a))
+    if (a == 0.0 || !std::isfinite(a)) {
+      std::string at;
+      for (auto k = m.cell_offsets[c]; k < m.cell_offsets[c + 1]; ++k) {
+        const Vec3& x = m.nodes[static_cast<std::size_t>(m.cell_nodes[static_cast<std::size_t>(k)])];
+        at += fmt::format(" {} ({:.17g}, {:.17g})", m.cell_nodes[static_cast<std::size_t>(k)], x.x(), x.y());
+      }
       throw std::invalid_argument(std::string(quad ? "quad " : "triangle ") + std::to_string(id) +
-                                  " is degenerate");
+                                  " is degenerate (area " + fmt::format("{:.3g}", a) + "; nodes" + at + ")");
+    }
     if (a < 0.0) {  // the surface's outward side is −z: keep the first node, reverse the rest
       auto b = m.cell_nodes.begin() + m.cell_offsets[c];
       std::reverse(b + 1, m.cell_nodes.begin() + m.cell_offsets[c + 1]);

@@ -167,7 +167,10 @@ bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const Node
   std::vector<Vec2> in(n);
   std::vector<Vec2> pos(n);
   for (int i = 0; i < n; ++i) pos[i] = m.uv(poly[i]);
-  for (double s = 0.5; s > 1e-9; s *= 0.5) {
+  // The inner ring shrinks towards p until every quad is convex, but not below 1/64 of the
+  // polygon's inner radius: a smaller ring is a cluster of nearly coincident nodes (down to
+  // 1e-10 apart, quads of zero area in floating point), worse than failing here.
+  for (double s = 0.5; s >= 1.0 / 64.0; s *= 0.5) {
     for (int i = 0; i < n; ++i) in[i] = p + s * rmin * (pos[i] - p).normalized();
     bool ok = true;
     for (int i = 0; i < n && ok; ++i) {
