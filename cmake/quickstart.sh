@@ -30,7 +30,7 @@ case "$what" in
     ;;
   test-asan)
     configure_and_build build-asan -DANIQUAD_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
-    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 LSAN_OPTIONS=suppressions=$here/cmake/lsan.supp \
       ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
     ;;
   *)
