@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "adapt/mesh_metric_field.hpp"
@@ -154,7 +155,10 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
 // and the adapted L2 error must be at least 10× below the uniform grid's with as many nodes.
 TEST(AdaptiveLoop, ExampleLoopToN4000) {
   AdaptiveLoopOptions o;
-  o.complexities = {250, 500, 1000, 2000, 4000};
+  // ANIQUAD_TEST_QUICK (quickstart.sh test-asan, ~35x slower): the same chain to N = 1000.
+  const bool quick = std::getenv("ANIQUAD_TEST_QUICK") != nullptr;
+  o.complexities =
+      quick ? std::vector<double>{250, 500, 1000} : std::vector<double>{250, 500, 1000, 2000, 4000};
   o.cycles = 3;
   long triangles = 0, partial = 0;
   o.on_cycle = [&](const CycleRecord& c) { triangles += c.n_triangles, partial += c.partial; };
@@ -162,15 +166,15 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
   EXPECT_EQ(triangles, 0);
   EXPECT_EQ(partial, 0);
   const std::vector<CycleRecord> last = r.last_cycles();
-  ASSERT_EQ(last.size(), 5U);
-  ASSERT_EQ(r.uniform.size(), 5U);
+  ASSERT_EQ(last.size(), o.complexities.size());
+  ASSERT_EQ(r.uniform.size(), o.complexities.size());
   for (std::size_t i = 1; i < last.size(); ++i) {  // N = 250 starts from the coarse grid
     SCOPED_TRACE("N = " + std::to_string(last[i].target));
     EXPECT_NEAR(static_cast<double>(r.uniform[i].n_nodes), static_cast<double>(last[i].n_nodes),
                 0.1 * last[i].n_nodes);
     EXPECT_LT(10.0 * last[i].l2, r.uniform[i].l2);
   }
-  EXPECT_LT(last.back().l2, 5e-4);
+  EXPECT_LT(last.back().l2, quick ? 2e-3 : 5e-4);
 }
 
 TEST(AdaptiveLoop, IsDeterministic) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <set>
 #include <string>
 
@@ -29,14 +30,22 @@ void check_case(std::uint64_t seed, const SmtOptions& opt) {
   EXPECT_EQ(test::boundary_signature(m), before);
 }
 
+// ANIQUAD_TEST_QUICK (set by `quickstart.sh test-asan`): fewer seeds, so that the sanitizer
+// build (about 35x slower here) stays within the test timeout.
+bool quick() {
+  return std::getenv("ANIQUAD_TEST_QUICK") != nullptr;
+}
+
 TEST(SmtRandom, AllQuadValidBoundaryKept) {
-  for (std::uint64_t seed = 1; seed <= 300; ++seed) check_case(seed, {});
+  const std::uint64_t n = quick() ? 40 : 300;
+  for (std::uint64_t seed = 1; seed <= n; ++seed) check_case(seed, {});
 }
 
 TEST(SmtRandom, LevelOptionAllQuad) {
   SmtOptions o;
   o.selection = BaseSelection::Level;
-  for (std::uint64_t seed = 1000; seed < 1100; ++seed) check_case(seed, o);
+  const std::uint64_t n = quick() ? 30 : 100;
+  for (std::uint64_t seed = 1000; seed < 1000 + n; ++seed) check_case(seed, o);
 }
 
 TEST(SmtRandom, Deterministic) {
