@@ -26,12 +26,28 @@ function(aniquad_library)
 endfunction()
 
 # aniquad_test(NAME name SOURCES ... DEPS ...): a GoogleTest executable, each TEST its own ctest entry.
+# Under the sanitizer, a test whose process starts MPI or cairo's fonts needs full stacks
+# (fast unwinding stops inside those libraries, and OpenMPI's plugins are unloaded before
+# LeakSanitizer looks) for cmake/lsan.supp to recognise their process-lifetime allocations.
+set(ANIQUAD_FULL_STACKS_ENV "ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0")
+function(aniquad_full_stacks)
+  if(ANIQUAD_SANITIZE)
+    foreach(t ${ARGN})
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${ANIQUAD_FULL_STACKS_ENV})
+    endforeach()
+  endif()
+endfunction()
+
 function(aniquad_test)
-  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(A "FULL_STACKS" "NAME" "SOURCES;DEPS" ${ARGN})
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} aniquad_test_support GTest::gtest_main)
   aniquad_warnings(${A_NAME})
+  set(env "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  if(ANIQUAD_SANITIZE AND A_FULL_STACKS)
+    list(APPEND env ${ANIQUAD_FULL_STACKS_ENV})
+  endif()
   gtest_discover_tests(${A_NAME} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-                       PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                       PROPERTIES ENVIRONMENT "${env}"
                        DISCOVERY_TIMEOUT 60)
 endfunction()

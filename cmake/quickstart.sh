@@ -30,11 +30,11 @@ case "$what" in
     ;;
   test-asan)
     configure_and_build build-asan -DANIQUAD_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
-    # fast_unwind_on_malloc=0: full stacks, so that the third-party allocations of
-    # cmake/lsan.supp are recognised (OpenMPI's plugins are unloaded by the time LSan looks);
-    # ANIQUAD_TEST_QUICK: the few heavy property tests run fewer seeds.
-    ANIQUAD_TEST_QUICK=1 ASAN_OPTIONS=detect_leaks=1:fast_unwind_on_malloc=0 UBSAN_OPTIONS=print_stacktrace=1 \
-      LSAN_OPTIONS=suppressions=$here/cmake/lsan.supp:fast_unwind_on_malloc=0 \
+    # cmake/lsan.supp: third-party process-lifetime allocations only (tests that start MPI
+    # get full stacks for it, see aniquad_full_stacks); ANIQUAD_TEST_QUICK: the few heavy
+    # property tests run fewer seeds.
+    ANIQUAD_TEST_QUICK=1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      LSAN_OPTIONS=suppressions=$here/cmake/lsan.supp \
       ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
     ;;
   *)

@@ -11,6 +11,7 @@ foreach(src ${example_sources})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example_${name} PROPERTIES TIMEOUT 120
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  aniquad_full_stacks(example_${name})
 endforeach()
 
 # The MPI batch example is a shell script around the `aniquad` command line.
@@ -20,4 +21,5 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(example_06_mpi_batch PROPERTIES TIMEOUT 120 PROCESSORS 2
                        ENVIRONMENT "ANIQUAD=$<TARGET_FILE:aniquad>;MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  aniquad_full_stacks(example_06_mpi_batch)
 endif()

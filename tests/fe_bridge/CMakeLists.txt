@@ -1,7 +1,7 @@
 # Tests of the public API, the `aniquad` command line (in process and as a subprocess), MPI
 # runs and the installed CMake package.
 set(cli_dir ${PROJECT_SOURCE_DIR}/fe_bridge/cli)
-aniquad_test(NAME fe_bridge_tests
+aniquad_test(NAME fe_bridge_tests FULL_STACKS
   SOURCES cli_errors_test.cpp cli_mesh_test.cpp cli_curved_test.cpp adapt_transfer_test.cpp mpi_environment.cpp
           ${cli_dir}/cli.cpp ${cli_dir}/cmd_mesh.cpp ${cli_dir}/cmd_convert.cpp ${cli_dir}/cmd_bench.cpp
   DEPS aniquad::fe aniquad::fe_solver aniquad::io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
@@ -20,3 +20,4 @@ add_test(NAME fe_install_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work ${CMAKE_COMMAND})
 set_tests_properties(fe_install_consumer PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "PASS" RUN_SERIAL TRUE)
+aniquad_full_stacks(fe_mpi_identical_np124 fe_install_consumer)

@@ -1,4 +1,4 @@
-aniquad_test(NAME io_tests
+aniquad_test(NAME io_tests FULL_STACKS
              SOURCES io_fixtures.cpp test_roundtrip.cpp test_bad_files.cpp test_foreign.cpp test_quality_report.cpp test_pictures.cpp
              DEPS aniquad::io)
 
@@ -10,3 +10,4 @@ add_test(NAME io_mpi_np2 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2
          ${MPIEXEC_PREFLAGS} $<TARGET_FILE:io_mpi_tests> ${MPIEXEC_POSTFLAGS})
 set_tests_properties(io_mpi_np2 PROPERTIES PROCESSORS 2
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+aniquad_full_stacks(io_mpi_np2)
