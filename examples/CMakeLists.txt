@@ -1,5 +1,10 @@
 # The numbered examples: every examples/NN_name.cpp is an executable linking aniquad::fe and a
 # CTest smoke test run with --small (a new numbered file is picked up without editing this).
+# The sanitizer build runs about 35x slower: its smoke tests get the suite's timeout.
+set(example_timeout 120)
+if(ANIQUAD_SANITIZE)
+  set(example_timeout 1800)
+endif()
 file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(src ${example_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -9,7 +14,7 @@ foreach(src ${example_sources})
   aniquad_warnings(example_${name})
   add_test(NAME example_${name} COMMAND example_${name} --small --out ${CMAKE_CURRENT_BINARY_DIR}/out_${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example_${name} PROPERTIES TIMEOUT 120
+  set_tests_properties(example_${name} PROPERTIES TIMEOUT ${example_timeout}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   aniquad_full_stacks(example_${name})
 endforeach()
@@ -19,7 +24,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh)
   add_test(NAME example_06_mpi_batch
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh --small --out ${CMAKE_CURRENT_BINARY_DIR}/out_06_mpi_batch
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example_06_mpi_batch PROPERTIES TIMEOUT 120 PROCESSORS 2
+  set_tests_properties(example_06_mpi_batch PROPERTIES TIMEOUT ${example_timeout} PROCESSORS 2
                        ENVIRONMENT "ANIQUAD=$<TARGET_FILE:aniquad>;MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   aniquad_full_stacks(example_06_mpi_batch)
 endif()
