@@ -43,9 +43,12 @@ function(aniquad_test)
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} aniquad_test_support GTest::gtest_main)
   aniquad_warnings(${A_NAME})
-  set(env "OMPI_ALLOW_RUN_AS_ROOT=1" "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  # gtest_discover_tests splits a ';' list here into separate property arguments, so one
+  # variable only: the OpenMPI root switches come from the environment (quickstart.sh
+  # exports them), the sanitizer's full stacks from here.
+  set(env "OMPI_ALLOW_RUN_AS_ROOT=1")
   if(ANIQUAD_SANITIZE AND A_FULL_STACKS)
-    list(APPEND env ${ANIQUAD_FULL_STACKS_ENV})
+    set(env ${ANIQUAD_FULL_STACKS_ENV})
   endif()
   gtest_discover_tests(${A_NAME} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        PROPERTIES ENVIRONMENT "${env}"
