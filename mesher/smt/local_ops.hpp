@@ -2,6 +2,7 @@
 // The SMT's working context and its elementary operations (§2.2), written over
 // Mesh::replace_faces with the geometric checks the conversion needs (strict convexity in
 // (u,v), patch boundary fixed). Internal to mesher/smt.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -32,6 +33,14 @@ struct Ctx {
 /// Metric length of a→b (the core's rule: mean of the two end metrics, eq. A4).
 [[nodiscard]] inline double mlen(const Mesh& m, NodeH a, NodeH b) {
   return metric::length(m.uv(a), m.uv(b), m.metric(a), m.metric(b));
+}
+
+/// Sine of the corner between a and b (vectors from the corner, b counter-clockwise from a)
+/// in the metric M: det(M^(1/2)) (a × b) / (|a|_M |b|_M); negative for a reflex corner.
+[[nodiscard]] inline double metric_corner_sine(const Mat2& M, const Vec2& a, const Vec2& b) {
+  const double aa = a.dot(M * a), bb = b.dot(M * b);
+  const double det = std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0);
+  return (a.x() * b.y() - a.y() * b.x()) * std::sqrt(det) / std::sqrt(std::max(aa * bb, 1e-300));
 }
 
 /// Metric angle at node o from o→a counter-clockwise to o→b, in M(o) (eq. A5).

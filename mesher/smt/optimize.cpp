@@ -15,10 +15,8 @@ double quad_form(const Mat2& M, const Vec2& a, const Vec2& b) {
 // Metric cosine and sine of the corner between a and b (vectors from the corner) in M.
 void corner(const Mat2& M, const Vec2& a, const Vec2& b, double* cs, double* sn) {
   const double aa = quad_form(M, a, a), bb = quad_form(M, b, b);
-  const double den = std::sqrt(std::max(aa * bb, 1e-300));
-  const double det = std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0);
-  *cs = quad_form(M, a, b) / den;
-  *sn = (a.x() * b.y() - a.y() * b.x()) * std::sqrt(det) / den;
+  *cs = quad_form(M, a, b) / std::sqrt(std::max(aa * bb, 1e-300));
+  *sn = metric_corner_sine(M, a, b);
 }
 
 }  // namespace

@@ -8,21 +8,14 @@
 namespace aniquad::smt {
 namespace {
 
-// Sine of the corner at node i of face f (vectors a, b from the corner to its next and
-// previous node), in the metric M of node i: det(M^(1/2)) (a × b) / (|a|_M |b|_M).
-double corner_sine(const Mat2& M, const Vec2& a, const Vec2& b) {
-  const double aa = a.dot(M * a), bb = b.dot(M * b);
-  const double det = std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0);
-  return (a.x() * b.y() - a.y() * b.x()) * std::sqrt(det) / std::sqrt(std::max(aa * bb, 1e-300));
-}
-
 double face_min_sine(const Mesh& m, FaceH f) {
   const auto ns = m.face_nodes(f);
   const int k = m.face_size(f);
   double s = 1.0;
   for (int i = 0; i < k; ++i) {
     const Vec2& p = m.uv(ns[i]);
-    s = std::min(s, corner_sine(m.metric(ns[i]), m.uv(ns[(i + 1) % k]) - p, m.uv(ns[(i + k - 1) % k]) - p));
+    s = std::min(
+        s, metric_corner_sine(m.metric(ns[i]), m.uv(ns[(i + 1) % k]) - p, m.uv(ns[(i + k - 1) % k]) - p));
   }
   return s;
 }
@@ -52,7 +45,8 @@ double star_min_sine(const Mesh& m, NodeH n, const Vec2& p) {
       std::array<Vec2, 4> x;
       for (int i = 0; i < k; ++i) x[i] = ns[i] == n ? p : m.uv(ns[i]);
       for (int i = 0; i < k; ++i)
-        s = std::min(s, corner_sine(m.metric(ns[i]), x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
+        s = std::min(s,
+                     metric_corner_sine(m.metric(ns[i]), x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
     }
     h = m.ccw_rotated(h);
   } while (h != h0);

@@ -33,4 +33,25 @@ inline std::vector<double> mesh_signature(const Mesh& m) {
   return s;
 }
 
+/// A 3×3 grid of quads of unit metric size (M = diag(1/h², 1/(4h)²)) whose 4 inner nodes are
+/// free (the rest on a curve); node `moved` starts displaced by d.
+inline Mesh metric_grid(double h, const Vec2& d, int moved) {
+  const Mat2 M = (Mat2() << 1.0 / (h * h), 0.0, 0.0, 1.0 / (16.0 * h * h)).finished();
+  std::vector<NodeData> nd;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      NodeData n;
+      n.uv = Vec2(i * h, j * 4.0 * h);
+      n.M = M;
+      const bool inner = i > 0 && i < 3 && j > 0 && j < 3;
+      n.cls = inner ? Classification{} : Classification{NodeKind::Curve, 1, 0.0};
+      nd.push_back(n);
+    }
+  nd[static_cast<std::size_t>(moved)].uv += d;
+  std::vector<std::vector<int>> f;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) f.push_back({j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i});
+  return Mesh::from_index_faces(nd, f);
+}
+
 }  // namespace aniquad::test

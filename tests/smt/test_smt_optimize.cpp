@@ -4,34 +4,14 @@
 #include <cmath>
 
 #include "mesher/smt/optimize.hpp"
+#include "tests/smt/smt_test_util.hpp"
 
 namespace aniquad {
 namespace {
 
-// A 3×3 grid of quads of unit metric size (M = diag(1/h², 1/(4h)²)): the inner nodes are
-// free; node `moved` starts displaced by d.
-Mesh grid(double h, const Vec2& d, int moved) {
-  const Mat2 M = (Mat2() << 1.0 / (h * h), 0.0, 0.0, 1.0 / (16.0 * h * h)).finished();
-  std::vector<NodeData> nd;
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) {
-      NodeData n;
-      n.uv = Vec2(i * h, j * 4.0 * h);
-      n.M = M;
-      const bool inner = i > 0 && i < 3 && j > 0 && j < 3;
-      n.cls = inner ? Classification{} : Classification{NodeKind::Curve, 1, 0.0};
-      nd.push_back(n);
-    }
-  nd[moved].uv += d;
-  std::vector<std::vector<int>> f;
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) f.push_back({j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i});
-  return Mesh::from_index_faces(nd, f);
-}
-
 TEST(SmtOptimize, DisplacedNodeGoesBackAndEnergyFalls) {
   const double h = 0.1;
-  Mesh m = grid(h, Vec2(0.04, 0.1), 5);
+  Mesh m = test::metric_grid(h, Vec2(0.04, 0.1), 5);
   SmtOptions so;
   SmtCounts cnt;
   smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5};
@@ -50,7 +30,7 @@ TEST(SmtOptimize, DisplacedNodeGoesBackAndEnergyFalls) {
 }
 
 TEST(SmtOptimize, IdealGridStays) {
-  Mesh m = grid(0.1, Vec2::Zero(), 5);
+  Mesh m = test::metric_grid(0.1, Vec2::Zero(), 5);
   SmtOptions so;
   SmtCounts cnt;
   smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5};
@@ -60,7 +40,7 @@ TEST(SmtOptimize, IdealGridStays) {
 
 TEST(SmtOptimize, NeverLowersTheWorstCorner) {
   // A strongly skewed start: every accepted move keeps the star's min sine ≥ min(before, floor).
-  Mesh m = grid(0.1, Vec2(0.08, -0.3), 10);
+  Mesh m = test::metric_grid(0.1, Vec2(0.08, -0.3), 10);
   SmtOptions so;
   SmtCounts cnt;
   smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5};

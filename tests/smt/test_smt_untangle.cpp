@@ -18,26 +18,6 @@
 namespace aniquad {
 namespace {
 
-// A 3×3 grid of quads, unit in M = diag(1/h², 1/(4h)²); inner node 5 starts displaced by d.
-Mesh grid(double h, const Vec2& d) {
-  const Mat2 M = (Mat2() << 1.0 / (h * h), 0.0, 0.0, 1.0 / (16.0 * h * h)).finished();
-  std::vector<NodeData> nd;
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) {
-      NodeData n;
-      n.uv = Vec2(i * h, j * 4.0 * h);
-      n.M = M;
-      const bool inner = i > 0 && i < 3 && j > 0 && j < 3;
-      n.cls = inner ? Classification{} : Classification{NodeKind::Curve, 1, 0.0};
-      nd.push_back(n);
-    }
-  nd[5].uv += d;
-  std::vector<std::vector<int>> f;
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) f.push_back({j * 4 + i, j * 4 + i + 1, (j + 1) * 4 + i + 1, (j + 1) * 4 + i});
-  return Mesh::from_index_faces(nd, f);
-}
-
 double min_sj(const Mesh& m, bool interior_only = false) {
   double s = 1.0;
   m.for_each_face([&](FaceH f) {
@@ -52,7 +32,7 @@ double min_sj(const Mesh& m, bool interior_only = false) {
 TEST(SmtUntangle, NearlyFlatQuadIsRepaired) {
   // Node 5 pushed almost onto the diagonal 1–4: the quad (0, 1, 5, 4) is a sliver (~178°).
   const double h = 0.1;
-  Mesh m = grid(h, Vec2(-0.048, -0.2));
+  Mesh m = test::metric_grid(h, Vec2(-0.048, -0.2), 5);
   const double before = min_sj(m);
   ASSERT_GT(before, 0.0);
   ASSERT_LT(before, 0.1);
@@ -70,7 +50,7 @@ TEST(SmtUntangle, NearlyFlatQuadIsRepaired) {
 }
 
 TEST(SmtUntangle, StarMinSineNeverFalls) {
-  Mesh m = grid(0.1, Vec2(0.05, -0.3));
+  Mesh m = test::metric_grid(0.1, Vec2(0.05, -0.3), 5);
   SmtOptions so;
   SmtCounts cnt;
   smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5};
