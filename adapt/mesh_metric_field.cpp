@@ -43,6 +43,7 @@ struct CellGeo {
   Vec3 n, o, centre;
   std::array<Vec2, 4> p;
   double radius2 = 0.0;
+  bool convex = false;  ///< a strictly convex quad: the half-plane test below is exact
 };
 
 struct MeshMetricField::Impl {
@@ -66,6 +67,13 @@ struct MeshMetricField::Impl {
         G.p[static_cast<std::size_t>(k)] = G.T.transpose() * (x - G.o);
         G.radius2 = std::max(G.radius2, (x - G.centre).squaredNorm());
       }
+      if (mesh.cell_size(c) == 4) {
+        G.convex = true;
+        for (int k = 0; k < 4; ++k) {
+          const Vec2 e0 = G.p[(k + 1) % 4] - G.p[k], e1 = G.p[(k + 2) % 4] - G.p[(k + 1) % 4];
+          G.convex = G.convex && e0.x() * e1.y() - e0.y() * e1.x() > 0.0;
+        }
+      }
     }
   }
 
@@ -87,6 +95,15 @@ struct MeshMetricField::Impl {
       loc.w = {1.0 - b.x() - b.y(), b.x(), b.y(), 0.0};
       if (std::min({loc.w[0], loc.w[1], loc.w[2]}) < -eps) return false;
     } else {
+      if (G.convex) {
+        // Outside a half-plane of a convex quad (beyond a relative margin): outside the cell,
+        // no Newton needed (most candidates of an anisotropic mesh end here).
+        const double tol = 1e-9 * G.radius2;
+        for (int k = 0; k < 4; ++k) {
+          const Vec2 e = p[(k + 1) % 4] - p[k], r = q - p[k];
+          if (e.x() * r.y() - e.y() * r.x() < -tol) return false;
+        }
+      }
       Vec2 st(0.0, 0.0);  // Newton on the bilinear map of [-1,1]²
       bool converged = false;
       for (int it = 0; it < 30 && !converged; ++it) {

@@ -12,9 +12,9 @@
 //  uniform curve interpolated at the same node count (log–log), the fitted convergence rates,
 //  and plots error vs nodes (log–log) to OUT/convergence.png.
 //
-//  Run:   ./05_adaptive_loop --out out/     (N = 250 … 8000, 3 cycles each)
+//  Run:   ./05_adaptive_loop --out out/     (N = 250 … 8000, 3 cycles each, 2 more at N = 250)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
-//  Options: --n 250,500,1000  --cycles K  --delta D  --gradation B  --hmax H  --p P
+//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N)  --delta D  --gradation B  --hmax H  --p P
 //           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
 #include <cmath>
@@ -63,6 +63,8 @@ Args parse(int argc, char** argv) {
       a.loop.complexities = parse_list(argv[++i]);
     } else if (k == "--cycles" && has) {
       a.loop.cycles = std::stoi(argv[++i]);
+    } else if (k == "--warmup" && has) {
+      a.loop.warmup_cycles = std::stoi(argv[++i]);
     } else if (k == "--gradation" && has) {
       a.loop.gradation = std::stod(argv[++i]);
     } else if (k == "--hmax" && has) {
@@ -71,8 +73,8 @@ Args parse(int argc, char** argv) {
       a.loop.p = std::stod(argv[++i]);
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--small] [--out DIR] [--delta D] [--n N1,N2,..] [--cycles K] [--gradation B] "
-                   "[--hmax H] [--p P] [--verbose]\n",
+                   "usage: %s [--small] [--out DIR] [--delta D] [--n N1,N2,..] [--cycles K] [--warmup W] "
+                   "[--gradation B] [--hmax H] [--p P] [--verbose]\n",
                    argv[0]);
       std::exit(1);
     }

@@ -32,6 +32,7 @@ void check_options(const AdaptiveLoopOptions& o) {
   if (!(o.delta > 0.0)) bad("delta = " + std::to_string(o.delta) + " must be > 0");
   if (o.coarse_n < 2) bad("coarse_n = " + std::to_string(o.coarse_n) + " must be >= 2");
   if (o.cycles < 1) bad("cycles = " + std::to_string(o.cycles) + " must be >= 1");
+  if (o.warmup_cycles < 0) bad("warmup_cycles = " + std::to_string(o.warmup_cycles) + " must be >= 0");
   if (o.complexities.empty()) bad("no target complexity");
   for (std::size_t i = 0; i < o.complexities.size(); ++i) {
     if (!(o.complexities[i] > 0.0)) bad("complexity " + std::to_string(o.complexities[i]) + " must be > 0");
@@ -173,6 +174,16 @@ FeMesh to_fe_mesh(const OutputMesh& in) {
   }
   for (const auto& q : in.quads) m.add_cell({q[0], q[1], q[2], q[3]});
   for (const auto& t : in.triangles) m.add_cell({t[0], t[1], t[2]});
+  {
+    std::vector<std::uint8_t> used(m.nodes.size(), 0);
+    for (const auto k : m.cell_nodes) used[static_cast<std::size_t>(k)] = 1;
+    for (std::size_t i = 0; i < used.size(); ++i)
+      if (!used[i])
+        throw std::invalid_argument("mesh: node " + std::to_string(i) + " (" +
+                                    fmt::format("{:.17g}", m.nodes[i].x()) + ", " +
+                                    fmt::format("{:.17g}", m.nodes[i].y()) +
+                                    ") is in no cell (the stiffness matrix would be singular)");
+  }
   for (std::size_t c = 0; c < m.n_cells(); ++c) {
     const double a = signed_area(m, c);
     const bool quad = c < in.quads.size();
@@ -236,8 +247,9 @@ AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& o) {
   State st{fe::quad_grid(o.coarse_n, o.coarse_n), {}};
   st.u = fe::solve_poisson(st.mesh, prob.f, prob.u, quadrature(o)).u;
   res.coarse = uniform_run(o.coarse_n, prob, quadrature(o));
-  for (double target : o.complexities)
-    for (int k = 0; k < o.cycles; ++k) {
+  for (std::size_t t = 0; t < o.complexities.size(); ++t)
+    for (int k = 0, n = o.cycles + (t == 0 ? o.warmup_cycles : 0); k < n; ++k) {
+      const double target = o.complexities[t];
       res.cycles.push_back(cycle(st, square, o, target, prob));
       res.cycles.back().cycle = k;
       if (o.on_cycle) o.on_cycle(res.cycles.back());

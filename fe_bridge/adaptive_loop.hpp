@@ -29,6 +29,10 @@ struct AdaptiveLoopOptions {
   int coarse_n = 16;    ///< the starting mesh: coarse_n × coarse_n uniform quads
   std::vector<double> complexities{250, 500, 1000, 2000, 4000, 8000};  ///< target N, ascending
   int cycles = 3;                                                      ///< fixed-point cycles per N (≥ 1)
+  /// Extra cycles at the first N: its loop starts from the coarse uniform grid, the later ones
+  /// from the previous N's adapted mesh, so the first needs longer to converge (δ = 0.01,
+  /// N = 250: after 3 cycles the L2 error is 7× below the uniform grid's, after 5 cycles 22×).
+  int warmup_cycles = 2;
   double p = 2.0;          ///< Lp norm of the metric (1, 2 or inf)
   double gradation = 1.3;  ///< metric gradation β (≤ 0: none)
   double max_anisotropy = 1e3;

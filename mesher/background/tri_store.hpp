@@ -41,7 +41,12 @@ inline double mquality(const Vec2& a, const Vec2& b, const Vec2& c, const Mat2& 
   const Mat2 M = (Ma + Mb + Mc) / 3.0;
   const Vec2 e0 = b - a, e1 = c - b, e2 = a - c;
   const double s = e0.dot(M * e0) + e1.dot(M * e1) + e2.dot(M * e2);
-  const double area = 0.5 * orient(a, b, c) * std::sqrt(std::max(0.0, M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)));
+  const double o = orient(a, b, c);
+  // A (u,v) sliver (twice its area under 1e-5 of its squared edges: a turn sine about 1e-5,
+  // far below any triangle of unit metric size at the largest anisotropy, 1000:1) counts as
+  // inverted, so that swaps remove it and no operation makes one.
+  if (!(o > 1e-5 * (e0.squaredNorm() + e1.squaredNorm() + e2.squaredNorm()))) return -1.0;
+  const double area = 0.5 * o * std::sqrt(std::max(0.0, M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)));
   return s > 0.0 ? 4.0 * std::sqrt(3.0) * area / s : -1.0;
 }
 

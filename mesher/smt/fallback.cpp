@@ -102,7 +102,9 @@ HalfedgeH shared_halfedge(const Mesh& m, FaceH f, FaceH g) {
 
 // Moves triangle t across quad q (sharing an edge) to the edge q shares with `toward`.
 // Returns the new triangle or invalid.
-FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward) {
+bool ring_plan(std::span<const Vec2> pos, const Vec2& p, std::vector<Vec2>& in);
+
+FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward, bool allow_new_nodes) {
   Mesh& m = c.m;
   const HalfedgeH hs = shared_halfedge(m, t, q), hn = shared_halfedge(m, q, toward);
   if (!hs.is_valid() || !hn.is_valid()) return {};
@@ -142,9 +144,17 @@ FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward) {
       return m.face(m.find_halfedge(a, b));
     }
   }
+  if (!allow_new_nodes) return {};
   Vec2 p;
   if (!kernel_point(m, hs, poly, &p)) return {};
   const Vec2 k = 0.5 * (p + 0.5 * (m.uv(a) + m.uv(b)));
+  {
+    // The ring first: a node is created only for a ring that will be made.
+    std::vector<Vec2> pos, in;
+    for (NodeH v : poly) pos.push_back(m.uv(v));
+    pos.push_back(k);
+    if (!ring_plan(pos, p, in)) return {};
+  }
   std::vector<NodeH> hex(poly);
   const std::array<NodeH, 3> par{a, b, m.from_node(hs)};
   const std::array<double, 3> w{1.0, 1.0, 1.0};
@@ -156,21 +166,18 @@ FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward) {
   return m.find_halfedge(a, b).is_valid() ? m.face(m.find_halfedge(a, b)) : FaceH();
 }
 
-}  // namespace
-
-bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const NodeH> poly, const Vec2& p,
-                        const std::array<NodeH, 3>* extra_tri) {
-  Mesh& m = c.m;
-  const int n = static_cast<int>(poly.size());
-  double rmin = 1e300;
-  for (NodeH v : poly) rmin = std::min(rmin, (m.uv(v) - p).norm());
-  std::vector<Vec2> in(n);
-  std::vector<Vec2> pos(n);
-  for (int i = 0; i < n; ++i) pos[i] = m.uv(poly[i]);
+// Inner ring positions of the ring quadrangulation of pos from the kernel point p (see
+// fallback.hpp); false when no allowed radius makes every face strictly convex.
+bool ring_plan(std::span<const Vec2> pos, const Vec2& p, std::vector<Vec2>& in) {
+  const int n = static_cast<int>(pos.size());
+  double rmin = 1e300, rmax = 0.0;
+  for (const Vec2& v : pos) rmin = std::min(rmin, (v - p).norm()), rmax = std::max(rmax, (v - p).norm());
+  in.resize(n);
   // The inner ring shrinks towards p until every quad is convex, but not below 1/64 of the
-  // polygon's inner radius: a smaller ring is a cluster of nearly coincident nodes (down to
-  // 1e-10 apart, quads of zero area in floating point), worse than failing here.
-  for (double s = 0.5; s >= 1.0 / 64.0; s *= 0.5) {
+  // polygon's inner radius, nor below 1e-4 of its outer one: a smaller ring is a cluster of
+  // nearly coincident nodes (down to 1e-10 apart, quads of zero area in floating point), worse
+  // than failing here.
+  for (double s = 0.5; s >= 1.0 / 64.0 && s * rmin >= 1e-4 * rmax; s *= 0.5) {
     for (int i = 0; i < n; ++i) in[i] = p + s * rmin * (pos[i] - p).normalized();
     bool ok = true;
     for (int i = 0; i < n && ok; ++i) {
@@ -182,7 +189,239 @@ bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const Node
       const std::array<Vec2, 4> q{in[0], in[i], in[i + 1], in[i + 2]};
       ok = is_convex(q.data(), 4);
     }
-    if (!ok) continue;
+    if (ok) return true;
+  }
+  return false;
+}
+
+// ---- path splitting: the two triangles at the ends of a dual path become quads together ----
+//
+// The path t, q1 … qk, t' is cut into regions of six corners each: for k ≥ 2, t ∪ q1 and
+// qk ∪ t' (pentagons) and every inner qi (a quad), each with the midpoints of the edges
+// qi–q(i+1) inserted (one per pentagon, two per inner quad); for k = 1, t ∪ q1 ∪ t'. Every
+// hexagon becomes two quads (a diagonal) or three around a centre node. The new nodes are edge
+// midpoints and centres: sizes halve once, unlike moving the triangle along the path, whose
+// kernel points crept towards the edges and, over long paths under strong anisotropy, put
+// nodes 1e-15 apart.
+
+struct Corner {
+  NodeH node;  ///< invalid: the midpoint of split edge `split`
+  int split = -1;
+  Vec2 p;
+};
+
+// The CCW boundary of a region of faces with the midpoints of the split edges inserted; false
+// when the boundary is not one simple loop through every node of the region.
+bool region_polygon(const Mesh& m, std::span<const FaceH> region,
+                    std::span<const std::array<NodeH, 2>> splits, std::vector<Corner>& poly) {
+  poly.clear();
+  auto in_region = [&](FaceH f) { return std::find(region.begin(), region.end(), f) != region.end(); };
+  std::vector<HalfedgeH> bnd;
+  std::vector<NodeH> nodes;
+  for (FaceH f : region) {
+    HalfedgeH h = m.halfedge(f);
+    for (int k = 0; k < m.face_size(f); ++k, h = m.next(h)) {
+      if (std::find(nodes.begin(), nodes.end(), m.from_node(h)) == nodes.end())
+        nodes.push_back(m.from_node(h));
+      if (!in_region(m.face(Mesh::opposite(h)))) bnd.push_back(h);
+    }
+  }
+  if (bnd.size() != nodes.size()) return false;  // a node inside, or a pinch
+  HalfedgeH h = bnd.front();
+  for (std::size_t step = 0; step < bnd.size(); ++step) {
+    const NodeH a = m.from_node(h), b = m.to_node(h);
+    poly.push_back({a, -1, m.uv(a)});
+    for (std::size_t s = 0; s < splits.size(); ++s)
+      if ((splits[s][0] == a && splits[s][1] == b) || (splits[s][0] == b && splits[s][1] == a))
+        poly.push_back({NodeH(), static_cast<int>(s), 0.5 * (m.uv(a) + m.uv(b))});
+    // the next boundary half-edge from b
+    HalfedgeH nx;
+    for (HalfedgeH g : bnd)
+      if (m.from_node(g) == b) {
+        if (nx.is_valid()) return false;
+        nx = g;
+      }
+    if (!nx.is_valid()) return false;
+    h = nx;
+    if (h == bnd.front() && step + 1 != bnd.size()) return false;
+  }
+  return h == bnd.front();
+}
+
+// Smallest metric corner sine of the polygon (corners in the metric M).
+double poly_min_sine(const Mat2& M, std::span<const Vec2> q) {
+  const int k = static_cast<int>(q.size());
+  double s = 1.0;
+  for (int i = 0; i < k; ++i)
+    s = std::min(s, metric_corner_sine(M, q[(i + 1) % k] - q[i], q[(i + k - 1) % k] - q[i]));
+  return s;
+}
+
+// The best split of a hexagon: faces as indices into the hexagon (6: the centre at *centre).
+bool split_hexagon(const std::vector<Corner>& hx, const Mat2& M, std::vector<std::array<int, 4>>& faces,
+                   Vec2* centre) {
+  double best = 0.0;
+  bool found = false;
+  auto pos = [&](int i, const Vec2& x) { return i == 6 ? x : hx[i % 6].p; };
+  for (int d = 0; d < 3; ++d) {
+    const std::array<int, 4> f1{d, d + 1, d + 2, (d + 3) % 6}, f2{(d + 3) % 6, (d + 4) % 6, (d + 5) % 6, d};
+    std::array<Vec2, 4> a, b;
+    for (int i = 0; i < 4; ++i) a[i] = pos(f1[i], {}), b[i] = pos(f2[i], {});
+    if (!is_convex(a.data(), 4) || !is_convex(b.data(), 4)) continue;
+    const double s = std::min(poly_min_sine(M, a), poly_min_sine(M, b));
+    if (s > best) best = s, faces = {f1, f2}, found = true;
+  }
+  if (found && best > 0.3) return true;  // two quads without a new node, when not poor
+  Vec2 c = Vec2::Zero();
+  for (const Corner& k : hx) c += k.p;
+  c /= 6.0;
+  for (int r = 0; r < 2; ++r)
+    for (double w : {0.0, 0.25, 0.5})
+      for (int t = 0; t < 6; ++t) {
+        // the centroid, or pulled towards one of the corners
+        const Vec2 x = (1.0 - w) * c + w * hx[t].p;
+        const std::array<std::array<int, 4>, 3> fs{
+            {{r, r + 1, r + 2, 6}, {r + 2, r + 3, r + 4, 6}, {r + 4, (r + 5) % 6, r, 6}}};
+        double s = 1.0;
+        bool ok = true;
+        for (const auto& f : fs) {
+          std::array<Vec2, 4> q;
+          for (int i = 0; i < 4; ++i) q[i] = pos(f[i], x);
+          ok = ok && is_convex(q.data(), 4);
+          if (ok) s = std::min(s, poly_min_sine(M, q));
+        }
+        if (ok && s > best) best = s, faces.assign(fs.begin(), fs.end()), *centre = x, found = true;
+        if (w == 0.0) break;
+      }
+  return found;
+}
+
+// A star-shaped hexagon that neither split handles: its ring quadrangulation (8 quads) from
+// the kernel point farthest from its edges' lines among a few candidates.
+bool ring_hexagon(const std::vector<Corner>& hx, std::vector<std::array<int, 4>>& faces,
+                  std::vector<Vec2>& ring) {
+  std::array<Vec2, 6> pos;
+  for (int i = 0; i < 6; ++i) pos[i] = hx[i].p;
+  Vec2 c = Vec2::Zero();
+  for (const Vec2& q : pos) c += q / 6.0;
+  Vec2 best_p = c;
+  double best = 0.0;
+  auto margin = [&](const Vec2& p) {
+    double d = 1e300;
+    for (int i = 0; i < 6; ++i) {
+      const Vec2 a = pos[i], b = pos[(i + 1) % 6];
+      d = std::min(d, 2.0 * signed_area(a, b, p) / std::max((b - a).norm(), 1e-300));
+    }
+    return d;
+  };
+  std::vector<Vec2> cand{c};
+  for (int i = 0; i < 6; ++i)
+    for (int j = i + 2; j < 6; ++j) cand.push_back(0.5 * (pos[i] + pos[j]));
+  for (int i = 0; i < 6; ++i) cand.push_back(0.5 * (c + pos[i]));
+  for (const Vec2& p : cand) {
+    const double d = margin(p);
+    if (d > best) best = d, best_p = p;
+  }
+  if (best <= 0.0 || !ring_plan(pos, best_p, ring)) return false;
+  faces.clear();
+  for (int i = 0; i < 6; ++i) faces.push_back({i, (i + 1) % 6, 6 + (i + 1) % 6, 6 + i});
+  faces.push_back({6, 7, 8, 9});
+  faces.push_back({6, 9, 10, 11});
+  return true;
+}
+
+}  // namespace
+
+bool split_path(Ctx& c, std::span<const FaceH> path) {
+  Mesh& m = c.m;
+  const std::size_t n = path.size();
+  if (n < 3) return false;
+  std::vector<std::array<NodeH, 2>> splits;  // the edges q_i–q_(i+1), i = 1 … k−1
+  for (std::size_t i = 1; i + 2 < n; ++i) {
+    const HalfedgeH h = shared_halfedge(m, path[i], path[i + 1]);
+    if (!h.is_valid()) return false;
+    splits.push_back({m.from_node(h), m.to_node(h)});
+  }
+  std::vector<std::vector<FaceH>> regions;
+  if (n == 3) {
+    regions.push_back({path[0], path[1], path[2]});
+  } else {
+    regions.push_back({path[0], path[1]});
+    for (std::size_t i = 2; i + 2 < n; ++i) regions.push_back({path[i]});
+    regions.push_back({path[n - 2], path[n - 1]});
+  }
+  struct Plan {
+    std::vector<Corner> hx;
+    std::vector<std::array<int, 4>> faces;  ///< indices into hx; 6: the centre; 6 + i: ring node i
+    Vec2 centre;
+    std::vector<Vec2> ring;
+  };
+  std::vector<Plan> plans(regions.size());
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    Plan& pl = plans[r];
+    if (!region_polygon(m, regions[r], splits, pl.hx) || pl.hx.size() != 6) return false;
+    std::array<Mat2, 8> Ms;
+    std::array<double, 8> ws;
+    int k = 0;
+    for (const Corner& co : pl.hx)
+      if (co.node.is_valid() && k < 8) Ms[k] = m.metric(co.node), ws[k++] = 1.0;
+    const Mat2 M =
+        metric::interpolate(std::span<const Mat2>(Ms.data(), k), std::span<const double>(ws.data(), k));
+    if (!split_hexagon(pl.hx, M, pl.faces, &pl.centre) && !ring_hexagon(pl.hx, pl.faces, pl.ring))
+      return false;
+  }
+  // Everything checked: create the nodes, replace the path's faces.
+  std::vector<NodeH> mid(splits.size());
+  for (std::size_t s = 0; s < splits.size(); ++s) {
+    const std::array<double, 2> w{1.0, 1.0};
+    mid[s] = new_node(c, 0.5 * (m.uv(splits[s][0]) + m.uv(splits[s][1])), splits[s].data(), w.data(), 2);
+  }
+  c.new_faces.clear();
+  for (const Plan& pl : plans) {
+    NodeH centre;
+    bool uses_centre = false;
+    for (const auto& f : pl.faces) uses_centre = uses_centre || f[3] == 6;
+    std::vector<NodeH> ring(pl.ring.size());
+    if (!pl.ring.empty()) {
+      std::array<NodeH, 6> par;
+      int k = 0;
+      for (const Corner& co : pl.hx) par[k++] = co.node.is_valid() ? co.node : mid[co.split];
+      const std::array<double, 6> w{1, 1, 1, 1, 1, 1};
+      for (std::size_t i = 0; i < ring.size(); ++i)
+        ring[i] = new_node(c, pl.ring[i], par.data(), w.data(), 6);
+      uses_centre = false;
+    }
+    if (uses_centre) {
+      std::array<NodeH, 6> par;
+      int k = 0;
+      for (const Corner& co : pl.hx) par[k++] = co.node.is_valid() ? co.node : mid[co.split];
+      const std::array<double, 6> w{1, 1, 1, 1, 1, 1};
+      centre = new_node(c, pl.centre, par.data(), w.data(), 6);
+    }
+    for (const auto& f : pl.faces) {
+      std::vector<NodeH> v(4);
+      for (int i = 0; i < 4; ++i) {
+        const int j = f[i];
+        v[i] = j >= 6 ? (ring.empty() ? centre : ring[j - 6])
+                      : (pl.hx[j].node.is_valid() ? pl.hx[j].node : mid[pl.hx[j].split]);
+      }
+      c.new_faces.push_back(std::move(v));
+    }
+  }
+  m.replace_faces(path, c.new_faces);
+  ++c.cnt.fallback_paths;
+  return true;
+}
+
+bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const NodeH> poly, const Vec2& p,
+                        const std::array<NodeH, 3>* extra_tri) {
+  Mesh& m = c.m;
+  const int n = static_cast<int>(poly.size());
+  std::vector<Vec2> in(n);
+  std::vector<Vec2> pos(n);
+  for (int i = 0; i < n; ++i) pos[i] = m.uv(poly[i]);
+  if (!ring_plan(pos, p, in)) return false;
+  {
     std::vector<NodeH> inner(n);
     const std::vector<NodeH> par(poly.begin(), poly.end());
     const std::vector<double> w(par.size(), 1.0);
@@ -197,9 +436,8 @@ bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const Node
     if (extra_tri) c.new_faces.push_back({(*extra_tri)[0], (*extra_tri)[1], (*extra_tri)[2]});
     m.replace_faces(old, c.new_faces);
     ++c.cnt.fallback_rings;
-    return true;
   }
-  return false;
+  return true;
 }
 
 int finish_leftovers(Ctx& c) {
@@ -230,11 +468,26 @@ int finish_leftovers(Ctx& c) {
     FaceH t(i);
     if (!is_tri(m, t)) continue;
     if (!dual_path(m, t, path, from)) continue;
+    // Along the path: moves without new nodes while they are possible, then the rest of the
+    // path split at edge midpoints; moves with a ring only where that fails.
+    bool done = false;
     for (std::size_t k = 1; k + 1 < path.size() && t.is_valid(); ++k) {
-      t = move_triangle(c, t, path[k], path[k + 1]);
+      const FaceH t1 = move_triangle(c, t, path[k], path[k + 1], false);
+      if (t1.is_valid()) {
+        t = t1;
+        ++c.cnt.fallback_moves;
+        continue;
+      }
+      std::vector<FaceH> rest{t};
+      rest.insert(rest.end(), path.begin() + static_cast<std::ptrdiff_t>(k), path.end());
+      if (split_path(c, rest)) {
+        done = true;
+        break;
+      }
+      t = move_triangle(c, t, path[k], path[k + 1], true);
       ++c.cnt.fallback_moves;
     }
-    if (!t.is_valid()) continue;
+    if (done || !t.is_valid()) continue;
     const FaceH t2 = path.back();
     const HalfedgeH hs = shared_halfedge(m, t, t2);
     if (!hs.is_valid()) continue;

@@ -23,6 +23,14 @@ bool crosses(const Vec2& a, const Vec2& b, const Vec2& p, const Vec2& q) {
 }  // namespace
 
 bool is_convex(const Vec2* p, int k) {
+  // Every edge at least kMinEdgeRel of the coordinates' magnitude: below that the turn test
+  // below is rounding noise (a cluster of nodes 1e-10 apart at coordinates ~1 once passed it
+  // as a "convex" quad that was flat in xyz).
+  double s = 0.0;
+  for (int i = 0; i < k; ++i) s = std::max({s, std::abs(p[i].x()), std::abs(p[i].y())});
+  const double floor2 = (kMinEdgeRel * s) * (kMinEdgeRel * s);
+  for (int i = 0; i < k; ++i)
+    if ((p[(i + 1) % k] - p[i]).squaredNorm() < floor2) return false;
   // Every corner must turn left by more than a relative margin (sin of the turn > 1e-9): a
   // nearly flat corner would let a later midpoint land exactly on a node.
   for (int i = 0; i < k; ++i) {

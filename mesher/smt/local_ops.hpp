@@ -51,7 +51,12 @@ struct Ctx {
 /// Corners flatter than this (sine of the turn) count as not convex.
 inline constexpr double kMinTurnSine = 1e-9;
 
-/// Strictly convex polygon of k positions: every corner turns left, by more than kMinTurnSine.
+/// No edge of a face shorter than this fraction of its nodes' largest (u,v) coordinate
+/// magnitude: the floating-point floor of the turn test (1e-7: turns are then exact to ~1e-9).
+inline constexpr double kMinEdgeRel = 1e-7;
+
+/// Strictly convex polygon of k positions: every corner turns left, by more than kMinTurnSine,
+/// and no edge is shorter than kMinEdgeRel of the largest coordinate magnitude.
 [[nodiscard]] bool is_convex(const Vec2* p, int k);
 
 /// Face f stays valid (positive triangle / strictly convex quad) when node n sits at p.

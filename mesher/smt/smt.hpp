@@ -104,6 +104,7 @@ struct SmtCounts {
   int quads_pairing = 0;   ///< quads from adjacent leftover triangle pairs (fallback)
   int fallback_rings = 0;  ///< star-polygon ring quadrangulations (fallback)
   int fallback_moves = 0;  ///< triangle moves along dual paths (fallback)
+  int fallback_paths = 0;  ///< dual paths split at edge midpoints (fallback)
   int swaps = 0;
   int splits = 0;      ///< side-edge divisions (even-front condition)
   int recoveries = 0;  ///< top edges recovered by swaps

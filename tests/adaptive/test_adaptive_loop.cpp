@@ -92,6 +92,7 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
   o.coarse_n = 32;
   o.complexities = {500};
   o.cycles = 1;
+  o.warmup_cycles = 0;
   const AdaptiveLoopResult r = run_adaptive_loop(o);
   ASSERT_EQ(r.cycles.size(), 1U);
   ASSERT_EQ(r.uniform.size(), 1U);
@@ -151,15 +152,18 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
 // third cycle at N = 1000 the metric asks for 1000:1 stretching along the layer; the
 // background remesher then split edges of (u,v) slivers, putting new nodes on top of their
 // opposite corners (a cascade down to coincident nodes), and at N = 4000 the SMT indexed a
-// fan in which no side edge had a finite score (a crash). Every cycle must stay all-quad,
-// and the adapted L2 error must be at least 10× below the uniform grid's with as many nodes.
+// fan in which no side edge had a finite score (a crash); with two more cycles at N = 250 the
+// fallback of the SMT, moving leftover triangles along long dual paths, crept down to nodes
+// 1e-10 apart (a quad of zero area at N = 4000). Every cycle must stay all-quad, and the
+// adapted L2 error must be at least 10× below the uniform grid's with as many nodes, at every
+// N including the first (its two warm-up cycles).
 TEST(AdaptiveLoop, ExampleLoopToN4000) {
   AdaptiveLoopOptions o;
   // ANIQUAD_TEST_QUICK (quickstart.sh test-asan, ~35x slower): the same chain to N = 1000.
   const bool quick = std::getenv("ANIQUAD_TEST_QUICK") != nullptr;
   o.complexities =
       quick ? std::vector<double>{250, 500, 1000} : std::vector<double>{250, 500, 1000, 2000, 4000};
-  o.cycles = 3;
+  o.cycles = 3;  // and the default 2 warm-up cycles at N = 250
   long triangles = 0, partial = 0;
   o.on_cycle = [&](const CycleRecord& c) { triangles += c.n_triangles, partial += c.partial; };
   const AdaptiveLoopResult r = run_adaptive_loop(o);
@@ -168,7 +172,8 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
   const std::vector<CycleRecord> last = r.last_cycles();
   ASSERT_EQ(last.size(), o.complexities.size());
   ASSERT_EQ(r.uniform.size(), o.complexities.size());
-  for (std::size_t i = 1; i < last.size(); ++i) {  // N = 250 starts from the coarse grid
+  EXPECT_EQ(r.cycles.size(), 3 * o.complexities.size() + 2);
+  for (std::size_t i = 0; i < last.size(); ++i) {
     SCOPED_TRACE("N = " + std::to_string(last[i].target));
     EXPECT_NEAR(static_cast<double>(r.uniform[i].n_nodes), static_cast<double>(last[i].n_nodes),
                 0.1 * last[i].n_nodes);
@@ -182,6 +187,7 @@ TEST(AdaptiveLoop, IsDeterministic) {
   o.coarse_n = 16;
   o.complexities = {300};
   o.cycles = 2;
+  o.warmup_cycles = 0;
   const AdaptiveLoopResult a = run_adaptive_loop(o), b = run_adaptive_loop(o);
   ASSERT_EQ(a.final_mesh.nodes.size(), b.final_mesh.nodes.size());
   for (std::size_t i = 0; i < a.final_mesh.nodes.size(); ++i)
@@ -206,6 +212,9 @@ TEST(AdaptiveLoop, RejectsBadOptions) {
   o.cycles = 0;
   EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
   o = {};
+  o.warmup_cycles = -1;
+  EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
+  o = {};
   o.quadrature_piece = std::nan("");
   EXPECT_THROW((void)run_adaptive_loop(o), std::invalid_argument);
 }
@@ -224,6 +233,16 @@ TEST(AdaptiveLoop, ToFeMeshMakesCellsCounterClockwise) {
   m.nodes[5].z() = 0.0;
   m.quads[1] = {1, 1, 1, 1};
   EXPECT_THROW((void)to_fe_mesh(m), std::invalid_argument);
+  // a node in no cell (the stiffness matrix would be singular) is named
+  m.quads[1] = {1, 4, 5, 2};
+  m.nodes.emplace_back(3, 3, 0);
+  try {
+    (void)to_fe_mesh(m);
+    ADD_FAILURE() << "no error for a node in no cell";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "mesh: node 6 (3, 3) is in no cell (the stiffness matrix would be singular)");
+  }
 }
 
 TEST(AdaptiveLoop, FitRatesRecoversExactPowerLaws) {

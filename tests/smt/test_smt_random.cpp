@@ -25,6 +25,9 @@ void check_case(std::uint64_t seed, const SmtOptions& opt) {
   int inverted = 0;
   m.for_each_face([&](FaceH f) { inverted += is_face_valid_uv(m, f) ? 0 : 1; });
   EXPECT_EQ(inverted, 0);
+  int isolated = 0;  // a node no face uses (the FE matrix would be singular)
+  m.for_each_node([&](NodeH n) { isolated += m.is_isolated(n) ? 1 : 0; });
+  EXPECT_EQ(isolated, 0);
   const auto rep = validate(m);
   EXPECT_TRUE(rep.ok()) << rep.summary();
   EXPECT_EQ(test::boundary_signature(m), before);
