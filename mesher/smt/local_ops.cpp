@@ -42,6 +42,48 @@ bool is_convex(const Vec2* p, int k) {
   return true;
 }
 
+void Star::gather(const Mesh& m, NodeH n) {
+  faces.clear();
+  nbr.clear();
+  nbr_M.clear();
+  edge_face.clear();
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const NodeH o = m.to_node(h);
+    nbr.push_back(m.uv(o));
+    nbr_M.push_back(&m.metric(o));
+    const FaceH f = m.face(h);
+    edge_face.push_back(f.is_valid() ? static_cast<int>(faces.size()) : -1);
+    if (f.is_valid()) {
+      Face& F = faces.emplace_back();
+      const auto ns = m.face_nodes(f);
+      F.k = m.face_size(f);
+      for (int i = 0; i < F.k; ++i) {
+        if (ns[i] == n) F.self = i;
+        F.x[i] = m.uv(ns[i]);
+        const Mat2& M = m.metric(ns[i]);
+        F.M[i] = &M;
+        F.sdet[i] = std::sqrt(std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0));
+      }
+    }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+}
+
+double Star::min_sine(const Vec2& p) const {
+  double s = 1.0;
+  for (const Face& F : faces) {
+    std::array<Vec2, 4> x = F.x;
+    x[F.self] = p;
+    const int k = F.k;
+    for (int i = 0; i < k; ++i)
+      s = std::min(
+          s, metric_corner_sine_sd(*F.M[i], F.sdet[i], x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
+  }
+  return s;
+}
+
 bool face_valid_with(const Mesh& m, FaceH f, NodeH n, const Vec2& p) {
   const auto ns = m.face_nodes(f);
   const int k = m.face_size(f);

@@ -14,6 +14,31 @@
 
 namespace aniquad::smt {
 
+/// metric_corner_sine with √det M given (the same arithmetic: the same bits).
+[[nodiscard]] inline double metric_corner_sine_sd(const Mat2& M, double sdet, const Vec2& a, const Vec2& b) {
+  const double aa = a.dot(M * a), bb = b.dot(M * b);
+  return (a.x() * b.y() - a.y() * b.x()) * sdet / std::sqrt(std::max(aa * bb, 1e-300));
+}
+
+/// A node's star gathered once (positions, metrics, √det of the corner metrics), for the
+/// searches that evaluate many candidate positions of that node while nothing else moves.
+struct Star {
+  struct Face {
+    int k = 0;     ///< 3 or 4 corners
+    int self = 0;  ///< the corner that is the node
+    std::array<Vec2, 4> x;
+    std::array<const Mat2*, 4> M{};
+    std::array<double, 4> sdet{};
+  };
+  std::vector<Face> faces;  ///< in the node's counter-clockwise order, as the mesh walks them
+  std::vector<Vec2> nbr;    ///< the other ends of the node's edges, same order
+  std::vector<const Mat2*> nbr_M;
+  std::vector<int> edge_face;  ///< per edge: the index in faces of the face left of it, or −1
+  void gather(const Mesh& m, NodeH n);
+  /// Smallest metric corner sine of the star with the node at p (star_min_sine's value).
+  [[nodiscard]] double min_sine(const Vec2& p) const;
+};
+
 struct Ctx {
   Mesh& m;
   const SmtOptions& opt;
@@ -24,6 +49,7 @@ struct Ctx {
   std::vector<std::vector<NodeH>> new_faces;
   std::vector<std::array<NodeH, 2>> pairs;
   double side_length_weight = 0.5;  ///< the weight of this run (SmtOptions::side_length_weights)
+  Star star;                        ///< scratch of the node searches (untangle, optimize)
 };
 
 [[nodiscard]] inline bool is_fixed(const Mesh& m, NodeH n) {

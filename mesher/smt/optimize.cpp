@@ -21,6 +21,36 @@ void corner(const Mat2& M, const Vec2& a, const Vec2& b, double* cs, double* sn)
 
 }  // namespace
 
+namespace {
+
+// star_eval on a gathered star: the same terms in the same order (the same bits).
+StarEval star_eval_gathered(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
+  StarEval r;
+  for (std::size_t e = 0; e < st.nbr.size(); ++e) {
+    const double l = metric::length(p, st.nbr[e], Mn, *st.nbr_M[e]);
+    const double ll = std::log(std::max(l, 1e-300));
+    r.energy += w_len * ll * ll;
+    if (st.edge_face[e] < 0) continue;
+    const Star::Face& F = st.faces[static_cast<std::size_t>(st.edge_face[e])];
+    std::array<Vec2, 4> x = F.x;
+    x[F.self] = p;
+    const int k = F.k;
+    const double target = k == 4 ? 0.0 : 0.5;
+    for (int i = 0; i < k; ++i) {
+      const Mat2& M = *F.M[i];
+      const Vec2 a = x[(i + 1) % k] - x[i], b = x[(i + k - 1) % k] - x[i];
+      const double cs =
+          quad_form(M, a, b) / std::sqrt(std::max(quad_form(M, a, a) * quad_form(M, b, b), 1e-300));
+      const double sn = metric_corner_sine_sd(M, F.sdet[i], a, b);
+      r.energy += (cs - target) * (cs - target);
+      r.min_sine = std::min(r.min_sine, sn);
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
 StarEval star_eval(const Mesh& m, NodeH n, const Vec2& p, double w_len) {
   StarEval r;
   const Mat2& Mn = m.metric(n);
@@ -86,13 +116,15 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
   if (nq > 0 && all_quads) cand[nc++] = iso / nq;
   const int nfull = nc;
   for (int i = 0; i < nfull; ++i) cand[nc++] = 0.5 * (p0 + cand[i]);
-  const StarEval e0 = star_eval(m, n, p0, o.w_len);
+  Star& star = c.star;
+  star.gather(m, n);
+  const StarEval e0 = star_eval_gathered(star, Mn, p0, o.w_len);
   const double floor = std::min(e0.min_sine, o.sine_floor);
   double best = e0.energy * (1.0 - 1e-6);
   int bi = -1;
   for (int i = 0; i < nc; ++i) {
     if (!cand[i].allFinite()) continue;
-    const StarEval e = star_eval(m, n, cand[i], o.w_len);
+    const StarEval e = star_eval_gathered(star, Mn, cand[i], o.w_len);
     // The validity check (the costlier one) only for a candidate that would win.
     if (e.min_sine < floor || e.energy >= best || !star_valid_with(m, n, cand[i])) continue;
     best = e.energy, bi = i;

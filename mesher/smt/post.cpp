@@ -131,7 +131,7 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
   PostResult res;
   SmtOptions so;
   SmtCounts cnt;
-  Ctx c{mesh, so, metric, cnt, {}, {}, {}, 0.5};
+  Ctx c{mesh, so, metric, cnt, {}, {}, {}, 0.5, {}};
   if (opt.remove_doublets) {
     // Removing a doublet can make a neighbour one: sweep until none is left.
     for (bool again = true; again;) {

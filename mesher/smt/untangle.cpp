@@ -69,14 +69,16 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
   } while (h != h0);
   const std::array<Vec2, 16> dir = compass(m.metric(n));
   Vec2 p = p0;
-  double f = star_min_sine(m, n, p);
+  Star& star = c.star;
+  star.gather(m, n);
+  double f = star.min_sine(p);
   double step = 0.2 * lsum / ne;
   const double step_min = 1e-3 * step;
   for (int it = 0; it < max_steps && step > step_min && f < cap; ++it) {
     int best = -1;
     double fb = f;
     for (int k = 0; k < 16; ++k) {
-      const double fk = star_min_sine(m, n, p + step * dir[k]);
+      const double fk = star.min_sine(p + step * dir[k]);
       if (fk > fb) fb = fk, best = k;
     }
     // Strict convexity (the mesh's validity rule) is checked only for the winner.
@@ -90,7 +92,7 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
   if (p == p0) return false;
   const Vec3 x0 = m.xyz(n);
   const Mat2 M0 = m.metric(n);
-  const double f0 = star_min_sine(m, n, p0);
+  const double f0 = star.min_sine(p0);
   move_node(c, n, p);
   // With a metric evaluator the node's metric changes with its position: keep the move only
   // when the star is still better than before in the new metric.

@@ -78,7 +78,7 @@ TEST(SmtFallbackPath, LongStripBecomesQuadsWithMidpointsOnly) {
     const int nodes0 = b.m.n_nodes();
     SmtOptions opt;
     SmtCounts cnt;
-    smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5};
+    smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
     ASSERT_TRUE(smt::split_path(c, b.path));
     expect_all_quads_valid(b.m);
     EXPECT_EQ(test::boundary_signature(b.m), bnd);
@@ -99,7 +99,7 @@ TEST(SmtFallbackPath, OneQuadBetweenTwoTriangles) {
   Built b = strip(1, 1.0, 0.5);
   SmtOptions opt;
   SmtCounts cnt;
-  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5};
+  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
   const int nodes0 = b.m.n_nodes();
   ASSERT_TRUE(smt::split_path(c, b.path));
   expect_all_quads_valid(b.m);
@@ -118,7 +118,7 @@ TEST(SmtFallbackPath, TurningPathUsesACentre) {
   const auto bnd = test::boundary_signature(b.m);
   SmtOptions opt;
   SmtCounts cnt;
-  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5};
+  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
   const int nodes0 = b.m.n_nodes();
   ASSERT_TRUE(smt::split_path(c, b.path));
   expect_all_quads_valid(b.m);
@@ -134,7 +134,7 @@ TEST(SmtFallbackPath, NotAPathIsRefusedUntouched) {
   const auto sig = test::mesh_signature(b.m);
   SmtOptions opt;
   SmtCounts cnt;
-  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5};
+  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
   const std::vector<FaceH> broken{b.path[0], b.path[1], b.path[3], b.path[4]};  // q2 missing
   EXPECT_FALSE(smt::split_path(c, broken));
   EXPECT_EQ(test::mesh_signature(b.m), sig);
