@@ -163,16 +163,18 @@ SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric*
   if (ws.size() == 1) {
     convert_once(mesh, opt, ws[0], metric, res, true);
   } else {
-    const Mesh input = mesh;
+    // Two meshes alive at a time, not three: the input moves out of `mesh` (the first run's
+    // result always takes its place) and into the last run.
+    Mesh input = std::move(mesh);
     double best = -1e300;
     double sf = 0.0, sb = 0.0, sp = 0.0;
     for (std::size_t k = 0; k < ws.size(); ++k) {
-      Mesh m = input;
+      Mesh m = k + 1 == ws.size() ? std::move(input) : Mesh(input);
       SmtResult r;
       convert_once(m, opt, ws[k], metric, r, false);
       sf += r.seconds_front, sb += r.seconds_fallback, sp += r.seconds_post;
       const double sc = score(m);
-      if (sc > best) best = sc, res = r, mesh = std::move(m);
+      if (k == 0 || sc > best) best = sc, res = r, mesh = std::move(m);
     }
     res.seconds_front = sf, res.seconds_fallback = sb, res.seconds_post = sp;
   }

@@ -49,7 +49,7 @@ struct Ctx {
   std::vector<std::vector<NodeH>> new_faces;
   std::vector<std::array<NodeH, 2>> pairs;
   double side_length_weight = 0.5;  ///< the weight of this run (SmtOptions::side_length_weights)
-  Star star;                        ///< scratch of the node searches (untangle, optimize)
+  Star star{};                      ///< scratch of the node searches (untangle, optimize)
 };
 
 [[nodiscard]] inline bool is_fixed(const Mesh& m, NodeH n) {
