@@ -78,8 +78,10 @@ struct Ctx {
 inline constexpr double kMinTurnSine = 1e-9;
 
 /// No edge of a face shorter than this fraction of its nodes' largest (u,v) coordinate
-/// magnitude: the floating-point floor of the turn test (1e-7: turns are then exact to ~1e-9).
-inline constexpr double kMinEdgeRel = 1e-7;
+/// magnitude: the floating-point floor of the turn test (turns are then exact to ~1e-7). 1e-7
+/// was too coarse: on the cylinder at 1.3M quads, where the (u,v) coordinates are large
+/// against the elements, it blocked the fallback (18 triangles left).
+inline constexpr double kMinEdgeRel = 1e-9;
 
 /// Strictly convex polygon of k positions: every corner turns left, by more than kMinTurnSine,
 /// and no edge is shorter than kMinEdgeRel of the largest coordinate magnitude.
