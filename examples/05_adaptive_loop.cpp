@@ -14,7 +14,8 @@
 //
 //  Run:   ./05_adaptive_loop --out out/     (N = 250 … 8000, 3 cycles each, 2 more at N = 250)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
-//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N)  --delta D  --gradation B  --hmax H  --p P
+//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N)  --delta D  --gradation B
+//  --hmax H  --p P
 //           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
 #include <cmath>
