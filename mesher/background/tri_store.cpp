@@ -31,11 +31,9 @@ double TriStore::pole_quality(int a, int b, int c) const {
   if (pole[b] >= 0) std::tie(a, b, c) = std::make_tuple(b, c, a);
   if (pole[c] >= 0) std::tie(a, b, c) = std::make_tuple(c, a, b);
   const Mat2 Ma = 0.5 * (M[b] + M[c]);
-  const double scale =
-      (p[b] - p[a]).squaredNorm() + (p[c] - p[b]).squaredNorm() + (p[a] - p[c]).squaredNorm();
-  if (!(orient(p[a], p[b], p[c]) > 1e-6 * scale)) return -1.0;  // a (u,v) sliver counts as inverted
   // Both shapes must be good: the one on the surface (pole seen from the opposite edge) and
-  // the one in (u,v), so that no operation makes a (u,v) sliver near the pole either.
+  // the one in (u,v), so that no operation makes a (u,v) sliver near the pole either (mquality
+  // counts a (u,v) sliver as inverted).
   return std::min(mquality(seen_from(a, 0.5 * (p[b] + p[c])), p[b], p[c], Ma, M[b], M[c]),
                   mquality(p[a], p[b], p[c], Ma, M[b], M[c]));
 }

@@ -21,14 +21,21 @@ void union_polygon(const Mesh& m, HalfedgeH hf, std::vector<NodeH>& poly) {
 
 // Smallest signed distance from p to the lines of the polygon's edges (> 0: p is strictly in
 // the kernel).
-double kernel_margin(const Mesh& m, std::span<const NodeH> poly, const Vec2& p) {
+double kernel_margin(std::span<const Vec2> poly, const Vec2& p) {
   const std::size_t n = poly.size();
   double d = 1e300;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = m.uv(poly[i]), b = m.uv(poly[(i + 1) % n]);
+    const Vec2 a = poly[i], b = poly[(i + 1) % n];
     d = std::min(d, 2.0 * signed_area(a, b, p) / std::max((b - a).norm(), 1e-300));
   }
   return d;
+}
+
+std::vector<Vec2> positions(const Mesh& m, std::span<const NodeH> poly) {
+  std::vector<Vec2> pos;
+  pos.reserve(poly.size());
+  for (NodeH v : poly) pos.push_back(m.uv(v));
+  return pos;
 }
 
 Vec2 centroid(const Mesh& m, FaceH f) {
@@ -44,12 +51,13 @@ Vec2 centroid(const Mesh& m, FaceH f) {
 bool kernel_point(const Mesh& m, HalfedgeH hf, std::span<const NodeH> poly, Vec2* out) {
   const Vec2 k0 = 0.5 * (m.uv(m.from_node(hf)) + m.uv(m.to_node(hf)));
   const Vec2 c1 = centroid(m, m.face(hf)), c2 = centroid(m, m.face(Mesh::opposite(hf)));
+  const std::vector<Vec2> pos = positions(m, poly);
   double best = 0.0;
   bool found = false;
   for (double w1 : {0.0, 0.15, 0.3, 0.5})
     for (double w2 : {0.0, 0.15, 0.3, 0.5}) {
       const Vec2 p = (1.0 - w1 - w2) * k0 + w1 * c1 + w2 * c2;
-      const double d = kernel_margin(m, poly, p);
+      const double d = kernel_margin(pos, p);
       if (d > best) best = d, *out = p, found = true;
     }
   return found;
@@ -100,10 +108,55 @@ HalfedgeH shared_halfedge(const Mesh& m, FaceH f, FaceH g) {
   return {};
 }
 
+// Inner ring positions of the ring quadrangulation of pos from the kernel point p (see
+// fallback.hpp); false when no allowed radius makes every face strictly convex.
+bool ring_plan(std::span<const Vec2> pos, const Vec2& p, std::vector<Vec2>& in) {
+  const int n = static_cast<int>(pos.size());
+  double rmin = 1e300, rmax = 0.0;
+  for (const Vec2& v : pos) rmin = std::min(rmin, (v - p).norm()), rmax = std::max(rmax, (v - p).norm());
+  in.resize(n);
+  // The inner ring shrinks towards p until every quad is convex, but not below 1/64 of the
+  // polygon's inner radius, nor below 1e-4 of its outer one: a smaller ring is a cluster of
+  // nearly coincident nodes (down to 1e-10 apart, quads of zero area in floating point), worse
+  // than failing here.
+  for (double s = 0.5; s >= 1.0 / 64.0 && s * rmin >= 1e-4 * rmax; s *= 0.5) {
+    for (int i = 0; i < n; ++i) in[i] = p + s * rmin * (pos[i] - p).normalized();
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i) {
+      const int j = (i + 1) % n;
+      const std::array<Vec2, 4> q{pos[i], pos[j], in[j], in[i]};
+      ok = is_convex(q.data(), 4);
+    }
+    for (int i = 1; i + 2 < n && ok; i += 2) {
+      const std::array<Vec2, 4> q{in[0], in[i], in[i + 1], in[i + 2]};
+      ok = is_convex(q.data(), 4);
+    }
+    if (ok) return true;
+  }
+  return false;
+}
+
+// Applies a ring quadrangulation of poly planned by ring_plan (inner positions `in`) in place
+// of the faces `old`, plus the triangle extra_tri when given.
+void apply_ring(Ctx& c, std::span<const FaceH> old, std::span<const NodeH> poly, std::span<const Vec2> in,
+                const std::array<NodeH, 3>* extra_tri) {
+  const int n = static_cast<int>(poly.size());
+  std::vector<NodeH> inner(n);
+  const std::vector<double> w(poly.size(), 1.0);
+  for (int i = 0; i < n; ++i) inner[i] = new_node(c, in[i], poly.data(), w.data(), std::min(n, 8));
+  c.new_faces.clear();
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    c.new_faces.push_back({poly[i], poly[j], inner[j], inner[i]});
+  }
+  for (int i = 1; i + 2 < n; i += 2) c.new_faces.push_back({inner[0], inner[i], inner[i + 1], inner[i + 2]});
+  if (extra_tri) c.new_faces.push_back({(*extra_tri)[0], (*extra_tri)[1], (*extra_tri)[2]});
+  c.m.replace_faces(old, c.new_faces);
+  ++c.cnt.fallback_rings;
+}
+
 // Moves triangle t across quad q (sharing an edge) to the edge q shares with `toward`.
 // Returns the new triangle or invalid.
-bool ring_plan(std::span<const Vec2> pos, const Vec2& p, std::vector<Vec2>& in);
-
 FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward, bool allow_new_nodes) {
   Mesh& m = c.m;
   const HalfedgeH hs = shared_halfedge(m, t, q), hn = shared_halfedge(m, q, toward);
@@ -148,50 +201,19 @@ FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward, bool allow_new_nodes
   Vec2 p;
   if (!kernel_point(m, hs, poly, &p)) return {};
   const Vec2 k = 0.5 * (p + 0.5 * (m.uv(a) + m.uv(b)));
-  {
-    // The ring first: a node is created only for a ring that will be made.
-    std::vector<Vec2> pos, in;
-    for (NodeH v : poly) pos.push_back(m.uv(v));
-    pos.push_back(k);
-    if (!ring_plan(pos, p, in)) return {};
-  }
-  std::vector<NodeH> hex(poly);
+  // The ring is planned first: K is created only for a ring that will be made.
+  std::vector<Vec2> pos = positions(m, poly), in;
+  pos.push_back(k);
+  if (!ring_plan(pos, p, in)) return {};
   const std::array<NodeH, 3> par{a, b, m.from_node(hs)};
   const std::array<double, 3> w{1.0, 1.0, 1.0};
   const NodeH kn = new_node(c, k, par.data(), w.data(), 3);
+  std::vector<NodeH> hex(poly);
   hex.push_back(kn);
   const std::array<FaceH, 2> old{t, q};
   const std::array<NodeH, 3> tri{a, b, kn};
-  if (!ring_quadrangulate(c, old, hex, p, &tri)) return {};
+  apply_ring(c, old, hex, in, &tri);
   return m.find_halfedge(a, b).is_valid() ? m.face(m.find_halfedge(a, b)) : FaceH();
-}
-
-// Inner ring positions of the ring quadrangulation of pos from the kernel point p (see
-// fallback.hpp); false when no allowed radius makes every face strictly convex.
-bool ring_plan(std::span<const Vec2> pos, const Vec2& p, std::vector<Vec2>& in) {
-  const int n = static_cast<int>(pos.size());
-  double rmin = 1e300, rmax = 0.0;
-  for (const Vec2& v : pos) rmin = std::min(rmin, (v - p).norm()), rmax = std::max(rmax, (v - p).norm());
-  in.resize(n);
-  // The inner ring shrinks towards p until every quad is convex, but not below 1/64 of the
-  // polygon's inner radius, nor below 1e-4 of its outer one: a smaller ring is a cluster of
-  // nearly coincident nodes (down to 1e-10 apart, quads of zero area in floating point), worse
-  // than failing here.
-  for (double s = 0.5; s >= 1.0 / 64.0 && s * rmin >= 1e-4 * rmax; s *= 0.5) {
-    for (int i = 0; i < n; ++i) in[i] = p + s * rmin * (pos[i] - p).normalized();
-    bool ok = true;
-    for (int i = 0; i < n && ok; ++i) {
-      const int j = (i + 1) % n;
-      const std::array<Vec2, 4> q{pos[i], pos[j], in[j], in[i]};
-      ok = is_convex(q.data(), 4);
-    }
-    for (int i = 1; i + 2 < n && ok; i += 2) {
-      const std::array<Vec2, 4> q{in[0], in[i], in[i + 1], in[i + 2]};
-      ok = is_convex(q.data(), 4);
-    }
-    if (ok) return true;
-  }
-  return false;
 }
 
 // ---- path splitting: the two triangles at the ends of a dual path become quads together ----
@@ -257,9 +279,10 @@ double poly_min_sine(const Mat2& M, std::span<const Vec2> q) {
   return s;
 }
 
-// The best split of a hexagon: faces as indices into the hexagon (6: the centre at *centre).
+// The best split of a hexagon: faces as indices into the hexagon, 6 for the new centre (its
+// position in *extra, left empty by the diagonal splits).
 bool split_hexagon(const std::vector<Corner>& hx, const Mat2& M, std::vector<std::array<int, 4>>& faces,
-                   Vec2* centre) {
+                   std::vector<Vec2>* extra) {
   double best = 0.0;
   bool found = false;
   auto pos = [&](int i, const Vec2& x) { return i == 6 ? x : hx[i % 6].p; };
@@ -269,7 +292,7 @@ bool split_hexagon(const std::vector<Corner>& hx, const Mat2& M, std::vector<std
     for (int i = 0; i < 4; ++i) a[i] = pos(f1[i], {}), b[i] = pos(f2[i], {});
     if (!is_convex(a.data(), 4) || !is_convex(b.data(), 4)) continue;
     const double s = std::min(poly_min_sine(M, a), poly_min_sine(M, b));
-    if (s > best) best = s, faces = {f1, f2}, found = true;
+    if (s > best) best = s, faces = {f1, f2}, extra->clear(), found = true;
   }
   if (found && best > 0.3) return true;  // two quads without a new node, when not poor
   Vec2 c = Vec2::Zero();
@@ -290,7 +313,7 @@ bool split_hexagon(const std::vector<Corner>& hx, const Mat2& M, std::vector<std
           ok = ok && is_convex(q.data(), 4);
           if (ok) s = std::min(s, poly_min_sine(M, q));
         }
-        if (ok && s > best) best = s, faces.assign(fs.begin(), fs.end()), *centre = x, found = true;
+        if (ok && s > best) best = s, faces.assign(fs.begin(), fs.end()), extra->assign(1, x), found = true;
         if (w == 0.0) break;
       }
   return found;
@@ -306,20 +329,12 @@ bool ring_hexagon(const std::vector<Corner>& hx, std::vector<std::array<int, 4>>
   for (const Vec2& q : pos) c += q / 6.0;
   Vec2 best_p = c;
   double best = 0.0;
-  auto margin = [&](const Vec2& p) {
-    double d = 1e300;
-    for (int i = 0; i < 6; ++i) {
-      const Vec2 a = pos[i], b = pos[(i + 1) % 6];
-      d = std::min(d, 2.0 * signed_area(a, b, p) / std::max((b - a).norm(), 1e-300));
-    }
-    return d;
-  };
   std::vector<Vec2> cand{c};
   for (int i = 0; i < 6; ++i)
     for (int j = i + 2; j < 6; ++j) cand.push_back(0.5 * (pos[i] + pos[j]));
   for (int i = 0; i < 6; ++i) cand.push_back(0.5 * (c + pos[i]));
   for (const Vec2& p : cand) {
-    const double d = margin(p);
+    const double d = kernel_margin(pos, p);
     if (d > best) best = d, best_p = p;
   }
   if (best <= 0.0 || !ring_plan(pos, best_p, ring)) return false;
@@ -352,9 +367,8 @@ bool split_path(Ctx& c, std::span<const FaceH> path) {
   }
   struct Plan {
     std::vector<Corner> hx;
-    std::vector<std::array<int, 4>> faces;  ///< indices into hx; 6: the centre; 6 + i: ring node i
-    Vec2 centre;
-    std::vector<Vec2> ring;
+    std::vector<std::array<int, 4>> faces;  ///< indices into hx; 6 + i: new node i
+    std::vector<Vec2> extra;                ///< the new nodes: a centre, or a ring, or none
   };
   std::vector<Plan> plans(regions.size());
   for (std::size_t r = 0; r < regions.size(); ++r) {
@@ -367,7 +381,7 @@ bool split_path(Ctx& c, std::span<const FaceH> path) {
       if (co.node.is_valid() && k < 8) Ms[k] = m.metric(co.node), ws[k++] = 1.0;
     const Mat2 M =
         metric::interpolate(std::span<const Mat2>(Ms.data(), k), std::span<const double>(ws.data(), k));
-    if (!split_hexagon(pl.hx, M, pl.faces, &pl.centre) && !ring_hexagon(pl.hx, pl.faces, pl.ring))
+    if (!split_hexagon(pl.hx, M, pl.faces, &pl.extra) && !ring_hexagon(pl.hx, pl.faces, pl.extra))
       return false;
   }
   // Everything checked: create the nodes, replace the path's faces.
@@ -378,33 +392,18 @@ bool split_path(Ctx& c, std::span<const FaceH> path) {
   }
   c.new_faces.clear();
   for (const Plan& pl : plans) {
-    NodeH centre;
-    bool uses_centre = false;
-    for (const auto& f : pl.faces) uses_centre = uses_centre || f[3] == 6;
-    std::vector<NodeH> ring(pl.ring.size());
-    if (!pl.ring.empty()) {
+    auto corner = [&](int j) { return pl.hx[j].node.is_valid() ? pl.hx[j].node : mid[pl.hx[j].split]; };
+    std::vector<NodeH> extra(pl.extra.size());
+    if (!extra.empty()) {
       std::array<NodeH, 6> par;
-      int k = 0;
-      for (const Corner& co : pl.hx) par[k++] = co.node.is_valid() ? co.node : mid[co.split];
+      for (int j = 0; j < 6; ++j) par[j] = corner(j);
       const std::array<double, 6> w{1, 1, 1, 1, 1, 1};
-      for (std::size_t i = 0; i < ring.size(); ++i)
-        ring[i] = new_node(c, pl.ring[i], par.data(), w.data(), 6);
-      uses_centre = false;
-    }
-    if (uses_centre) {
-      std::array<NodeH, 6> par;
-      int k = 0;
-      for (const Corner& co : pl.hx) par[k++] = co.node.is_valid() ? co.node : mid[co.split];
-      const std::array<double, 6> w{1, 1, 1, 1, 1, 1};
-      centre = new_node(c, pl.centre, par.data(), w.data(), 6);
+      for (std::size_t i = 0; i < extra.size(); ++i)
+        extra[i] = new_node(c, pl.extra[i], par.data(), w.data(), 6);
     }
     for (const auto& f : pl.faces) {
       std::vector<NodeH> v(4);
-      for (int i = 0; i < 4; ++i) {
-        const int j = f[i];
-        v[i] = j >= 6 ? (ring.empty() ? centre : ring[j - 6])
-                      : (pl.hx[j].node.is_valid() ? pl.hx[j].node : mid[pl.hx[j].split]);
-      }
+      for (int i = 0; i < 4; ++i) v[i] = f[i] >= 6 ? extra[f[i] - 6] : corner(f[i]);
       c.new_faces.push_back(std::move(v));
     }
   }
@@ -415,28 +414,9 @@ bool split_path(Ctx& c, std::span<const FaceH> path) {
 
 bool ring_quadrangulate(Ctx& c, std::span<const FaceH> old, std::span<const NodeH> poly, const Vec2& p,
                         const std::array<NodeH, 3>* extra_tri) {
-  Mesh& m = c.m;
-  const int n = static_cast<int>(poly.size());
-  std::vector<Vec2> in(n);
-  std::vector<Vec2> pos(n);
-  for (int i = 0; i < n; ++i) pos[i] = m.uv(poly[i]);
-  if (!ring_plan(pos, p, in)) return false;
-  {
-    std::vector<NodeH> inner(n);
-    const std::vector<NodeH> par(poly.begin(), poly.end());
-    const std::vector<double> w(par.size(), 1.0);
-    for (int i = 0; i < n; ++i) inner[i] = new_node(c, in[i], par.data(), w.data(), std::min(n, 8));
-    c.new_faces.clear();
-    for (int i = 0; i < n; ++i) {
-      const int j = (i + 1) % n;
-      c.new_faces.push_back({poly[i], poly[j], inner[j], inner[i]});
-    }
-    for (int i = 1; i + 2 < n; i += 2)
-      c.new_faces.push_back({inner[0], inner[i], inner[i + 1], inner[i + 2]});
-    if (extra_tri) c.new_faces.push_back({(*extra_tri)[0], (*extra_tri)[1], (*extra_tri)[2]});
-    m.replace_faces(old, c.new_faces);
-    ++c.cnt.fallback_rings;
-  }
+  std::vector<Vec2> in;
+  if (!ring_plan(positions(c.m, poly), p, in)) return false;
+  apply_ring(c, old, poly, in, extra_tri);
   return true;
 }
 

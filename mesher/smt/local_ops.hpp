@@ -64,9 +64,7 @@ struct Ctx {
 /// Sine of the corner between a and b (vectors from the corner, b counter-clockwise from a)
 /// in the metric M: det(M^(1/2)) (a × b) / (|a|_M |b|_M); negative for a reflex corner.
 [[nodiscard]] inline double metric_corner_sine(const Mat2& M, const Vec2& a, const Vec2& b) {
-  const double aa = a.dot(M * a), bb = b.dot(M * b);
-  const double det = std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0);
-  return (a.x() * b.y() - a.y() * b.x()) * std::sqrt(det) / std::sqrt(std::max(aa * bb, 1e-300));
+  return metric_corner_sine_sd(M, std::sqrt(std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0)), a, b);
 }
 
 /// Metric angle at node o from o→a counter-clockwise to o→b, in M(o) (eq. A5).

@@ -12,19 +12,8 @@ double quad_form(const Mat2& M, const Vec2& a, const Vec2& b) {
   return a.dot(M * b);
 }
 
-// Metric cosine and sine of the corner between a and b (vectors from the corner) in M.
-void corner(const Mat2& M, const Vec2& a, const Vec2& b, double* cs, double* sn) {
-  const double aa = quad_form(M, a, a), bb = quad_form(M, b, b);
-  *cs = quad_form(M, a, b) / std::sqrt(std::max(aa * bb, 1e-300));
-  *sn = metric_corner_sine(M, a, b);
-}
-
-}  // namespace
-
-namespace {
-
-// star_eval on a gathered star: the same terms in the same order (the same bits).
-StarEval star_eval_gathered(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
+// E and the smallest corner sine of a gathered star with its node at p, in the node metric Mn.
+StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
   StarEval r;
   for (std::size_t e = 0; e < st.nbr.size(); ++e) {
     const double l = metric::length(p, st.nbr[e], Mn, *st.nbr_M[e]);
@@ -52,32 +41,9 @@ StarEval star_eval_gathered(const Star& st, const Mat2& Mn, const Vec2& p, doubl
 }  // namespace
 
 StarEval star_eval(const Mesh& m, NodeH n, const Vec2& p, double w_len) {
-  StarEval r;
-  const Mat2& Mn = m.metric(n);
-  const HalfedgeH h0 = m.halfedge(n);
-  HalfedgeH h = h0;
-  do {
-    const NodeH o = m.to_node(h);
-    const double l = metric::length(p, m.uv(o), Mn, m.metric(o));
-    const double ll = std::log(std::max(l, 1e-300));
-    r.energy += w_len * ll * ll;
-    const FaceH f = m.face(h);
-    if (f.is_valid()) {
-      const auto ns = m.face_nodes(f);
-      const int k = m.face_size(f);
-      std::array<Vec2, 4> x;
-      for (int i = 0; i < k; ++i) x[i] = ns[i] == n ? p : m.uv(ns[i]);
-      const double target = k == 4 ? 0.0 : 0.5;
-      for (int i = 0; i < k; ++i) {
-        double cs = 0.0, sn = 0.0;
-        corner(m.metric(ns[i]), x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i], &cs, &sn);
-        r.energy += (cs - target) * (cs - target);
-        r.min_sine = std::min(r.min_sine, sn);
-      }
-    }
-    h = m.ccw_rotated(h);
-  } while (h != h0);
-  return r;
+  Star st;
+  st.gather(m, n);
+  return evaluate(st, m.metric(n), p, w_len);
 }
 
 bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
@@ -118,13 +84,13 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
   for (int i = 0; i < nfull; ++i) cand[nc++] = 0.5 * (p0 + cand[i]);
   Star& star = c.star;
   star.gather(m, n);
-  const StarEval e0 = star_eval_gathered(star, Mn, p0, o.w_len);
+  const StarEval e0 = evaluate(star, Mn, p0, o.w_len);
   const double floor = std::min(e0.min_sine, o.sine_floor);
   double best = e0.energy * (1.0 - 1e-6);
   int bi = -1;
   for (int i = 0; i < nc; ++i) {
     if (!cand[i].allFinite()) continue;
-    const StarEval e = star_eval_gathered(star, Mn, cand[i], o.w_len);
+    const StarEval e = evaluate(star, Mn, cand[i], o.w_len);
     // The validity check (the costlier one) only for a candidate that would win.
     if (e.min_sine < floor || e.energy >= best || !star_valid_with(m, n, cand[i])) continue;
     best = e.energy, bi = i;
@@ -135,7 +101,9 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
   move_node(c, n, cand[bi]);
   // An evaluator gives the node a new metric at its new place: the guard must hold in it too,
   // or the mesh's worst element could get worse after all.
-  if (c.pm && star_eval(m, n, cand[bi], 0.0).min_sine < floor) {
+  if (!c.pm) return true;
+  star.gather(m, n);  // again: the node's metric is the one at its new place
+  if (evaluate(star, m.metric(n), cand[bi], 0.0).min_sine < floor) {
     m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
     return false;
   }

@@ -34,23 +34,9 @@ std::array<Vec2, 16> compass(const Mat2& M) {
 }  // namespace
 
 double star_min_sine(const Mesh& m, NodeH n, const Vec2& p) {
-  double s = 1.0;
-  const HalfedgeH h0 = m.halfedge(n);
-  HalfedgeH h = h0;
-  do {
-    const FaceH f = m.face(h);
-    if (f.is_valid()) {
-      const auto ns = m.face_nodes(f);
-      const int k = m.face_size(f);
-      std::array<Vec2, 4> x;
-      for (int i = 0; i < k; ++i) x[i] = ns[i] == n ? p : m.uv(ns[i]);
-      for (int i = 0; i < k; ++i)
-        s = std::min(s,
-                     metric_corner_sine(m.metric(ns[i]), x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
-    }
-    h = m.ccw_rotated(h);
-  } while (h != h0);
-  return s;
+  Star st;
+  st.gather(m, n);
+  return st.min_sine(p);
 }
 
 bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
@@ -96,7 +82,9 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
   move_node(c, n, p);
   // With a metric evaluator the node's metric changes with its position: keep the move only
   // when the star is still better than before in the new metric.
-  if (c.pm && star_min_sine(m, n, p) <= f0) {
+  if (!c.pm) return true;
+  star.gather(m, n);  // again: the node's metric is the one at its new place
+  if (star.min_sine(p) <= f0) {
     m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
     return false;
   }

@@ -22,6 +22,21 @@ inline std::vector<std::array<double, 4>> boundary_signature(const Mesh& m) {
   return out;
 }
 
+/// A planar mesh of the given faces (indices into p), every node in the metric M, classified on
+/// a curve (boundary) except the `interior` ones.
+inline Mesh mesh_from(const std::vector<Vec2>& p, const std::vector<std::vector<int>>& f,
+                      const std::vector<int>& interior, const Mat2& M = Mat2::Identity()) {
+  std::vector<NodeData> nd(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    nd[i].uv = p[i];
+    nd[i].xyz = Vec3(p[i].x(), p[i].y(), 0);
+    nd[i].M = M;
+    nd[i].cls = Classification{NodeKind::Curve, 1, 0.0};
+  }
+  for (int i : interior) nd[static_cast<std::size_t>(i)].cls = Classification{NodeKind::Surface, 1, 0.0};
+  return Mesh::from_index_faces(nd, f);
+}
+
 /// Every live face's node positions, in face order: equal iff two runs built the same mesh.
 inline std::vector<double> mesh_signature(const Mesh& m) {
   std::vector<double> s;

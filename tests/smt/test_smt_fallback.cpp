@@ -19,18 +19,18 @@ struct Built {
 
 Built build(const std::vector<Vec2>& p, const std::vector<std::vector<int>>& f,
             const std::vector<int>& interior, const Mat2& M) {
-  std::vector<NodeData> nd(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    nd[i].uv = p[i];
-    nd[i].xyz = Vec3(p[i].x(), p[i].y(), 0);
-    nd[i].M = M;
-    nd[i].cls = Classification{NodeKind::Curve, 1, 0.0};
-  }
-  for (int i : interior) nd[static_cast<std::size_t>(i)].cls = Classification{NodeKind::Surface, 1, 0.0};
-  Built b{Mesh::from_index_faces(nd, f), {}};
+  Built b{test::mesh_from(p, f, interior, M), {}};
   for (std::size_t i = 0; i < f.size(); ++i) b.path.emplace_back(static_cast<int>(i));
   return b;
 }
+
+// The SMT context of a test: default options, counts to read back.
+struct SmtRun {
+  explicit SmtRun(Mesh& m) : c{m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}} {}
+  SmtOptions opt;
+  SmtCounts cnt;
+  smt::Ctx c;
+};
 
 // A straight strip of n unit quads (aspect `a` in (u,v): width 1, height a) between two
 // triangles with apexes at distance `apex` from the ends.
@@ -76,13 +76,11 @@ TEST(SmtFallbackPath, LongStripBecomesQuadsWithMidpointsOnly) {
     const auto bnd = test::boundary_signature(b.m);
     const double e0 = min_edge(b.m);
     const int nodes0 = b.m.n_nodes();
-    SmtOptions opt;
-    SmtCounts cnt;
-    smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
-    ASSERT_TRUE(smt::split_path(c, b.path));
+    SmtRun run(b.m);
+    ASSERT_TRUE(smt::split_path(run.c, b.path));
     expect_all_quads_valid(b.m);
     EXPECT_EQ(test::boundary_signature(b.m), bnd);
-    EXPECT_EQ(cnt.fallback_paths, 1);
+    EXPECT_EQ(run.cnt.fallback_paths, 1);
     // 11 midpoints, plus at most one node per hexagon: no ring of tiny nodes on a straight strip
     EXPECT_GE(b.m.n_nodes(), nodes0 + 11);
     EXPECT_LE(b.m.n_nodes(), nodes0 + 11 + 12);
@@ -97,11 +95,9 @@ TEST(SmtFallbackPath, LongStripBecomesQuadsWithMidpointsOnly) {
 
 TEST(SmtFallbackPath, OneQuadBetweenTwoTriangles) {
   Built b = strip(1, 1.0, 0.5);
-  SmtOptions opt;
-  SmtCounts cnt;
-  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  SmtRun run(b.m);
   const int nodes0 = b.m.n_nodes();
-  ASSERT_TRUE(smt::split_path(c, b.path));
+  ASSERT_TRUE(smt::split_path(run.c, b.path));
   expect_all_quads_valid(b.m);
   EXPECT_EQ(b.m.n_nodes(), nodes0);  // the hexagon t ∪ q ∪ t' splits by a diagonal
   EXPECT_EQ(b.m.n_quads(), 2);
@@ -116,11 +112,9 @@ TEST(SmtFallbackPath, TurningPathUsesACentre) {
   std::vector<std::vector<int>> f{{8, 0, 3}, {0, 1, 4, 3}, {1, 2, 5, 4}, {4, 5, 7, 6}, {6, 7, 9}};
   Built b = build(p, f, {}, Mat2::Identity());
   const auto bnd = test::boundary_signature(b.m);
-  SmtOptions opt;
-  SmtCounts cnt;
-  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  SmtRun run(b.m);
   const int nodes0 = b.m.n_nodes();
-  ASSERT_TRUE(smt::split_path(c, b.path));
+  ASSERT_TRUE(smt::split_path(run.c, b.path));
   expect_all_quads_valid(b.m);
   EXPECT_EQ(test::boundary_signature(b.m), bnd);
   // two midpoints and the middle quad's centre; the end hexagons split by diagonals
@@ -132,13 +126,11 @@ TEST(SmtFallbackPath, TurningPathUsesACentre) {
 TEST(SmtFallbackPath, NotAPathIsRefusedUntouched) {
   Built b = strip(3, 1.0, 0.5);
   const auto sig = test::mesh_signature(b.m);
-  SmtOptions opt;
-  SmtCounts cnt;
-  smt::Ctx c{b.m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  SmtRun run(b.m);
   const std::vector<FaceH> broken{b.path[0], b.path[1], b.path[3], b.path[4]};  // q2 missing
-  EXPECT_FALSE(smt::split_path(c, broken));
+  EXPECT_FALSE(smt::split_path(run.c, broken));
   EXPECT_EQ(test::mesh_signature(b.m), sig);
-  EXPECT_EQ(cnt.fallback_paths, 0);
+  EXPECT_EQ(run.cnt.fallback_paths, 0);
 }
 
 }  // namespace

@@ -8,25 +8,12 @@
 #include "mesher/core/validate.hpp"
 #include "mesher/smt/front.hpp"
 #include "mesher/smt/smt.hpp"
+#include "tests/smt/smt_test_util.hpp"
 
 namespace aniquad {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// Nodes on the convex hull of the points are boundary (Curve), the others Surface.
-Mesh build(const std::vector<Vec2>& p, const std::vector<std::vector<int>>& f,
-           const std::vector<int>& interior, const Mat2& M = Mat2::Identity()) {
-  std::vector<NodeData> nd(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    nd[i].uv = p[i];
-    nd[i].xyz = Vec3(p[i].x(), p[i].y(), 0);
-    nd[i].M = M;
-    nd[i].cls = Classification{NodeKind::Curve, 1, 0.0};
-  }
-  for (int i : interior) nd[i].cls = Classification{NodeKind::Surface, 1, 0.0};
-  return Mesh::from_index_faces(nd, f);
-}
 
 // A 2×2 grid of squares split into 8 triangles; node 4 the centre.
 Mesh grid2() {
@@ -40,7 +27,7 @@ Mesh grid2() {
       f.push_back({a, b, c});
       f.push_back({a, c, d});
     }
-  return build(p, f, {4}, Mat2::Identity() * 4.0);  // metric size 0.5: unit edges
+  return test::mesh_from(p, f, {4}, Mat2::Identity() * 4.0);  // metric size 0.5: unit edges
 }
 
 TEST(SmtFront, InitialFrontIsTheBoundaryLoop) {
@@ -105,7 +92,7 @@ TEST(SmtFront, QueueOrdersByHValueThenAnglesThenLevel) {
 }
 
 TEST(SmtClosing, FourSegmentFrontBecomesOneQuad) {
-  Mesh m = build({Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}, {{0, 1, 2}, {0, 2, 3}}, {});
+  Mesh m = test::mesh_from({Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)}, {{0, 1, 2}, {0, 2, 3}}, {});
   const SmtResult r = convert_to_quads(m);
   EXPECT_EQ(r.status, SmtStatus::Done);
   EXPECT_EQ(m.n_quads(), 1);
@@ -116,7 +103,7 @@ TEST(SmtClosing, FourSegmentFrontBecomesOneQuad) {
 TEST(SmtClosing, SixSegmentFrontBecomesTwoQuads) {
   std::vector<Vec2> p;
   for (int k = 0; k < 6; ++k) p.emplace_back(std::cos(k * kPi / 3), std::sin(k * kPi / 3));
-  Mesh m = build(p, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}, {});
+  Mesh m = test::mesh_from(p, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}, {});
   const SmtResult r = convert_to_quads(m);
   EXPECT_EQ(r.status, SmtStatus::Done);
   EXPECT_EQ(m.n_quads(), 2);
@@ -133,8 +120,8 @@ TEST(SmtPost, DoubletRemoved) {
   //   y=3 --- b=2        quads (n, a, x, b) and (n, b, y, a)
   //   |   n   |
   //   a=0 --- x=1
-  Mesh m = build({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2), Vec2(0.8, 1.2)},
-                 {{4, 0, 1, 2}, {4, 2, 3, 0}}, {4});
+  Mesh m = test::mesh_from({Vec2(0, 0), Vec2(2, 0), Vec2(2, 2), Vec2(0, 2), Vec2(0.8, 1.2)},
+                           {{4, 0, 1, 2}, {4, 2, 3, 0}}, {4});
   const PostResult r = post_process(m, {}, nullptr);
   EXPECT_EQ(r.doublets, 1);
   EXPECT_EQ(m.n_quads(), 1);
@@ -147,9 +134,9 @@ TEST(SmtPost, DiamondCollapsed) {
   const std::vector<Vec2> pos{Vec2(3, 0),  Vec2(1, 2), Vec2(-1, 2), Vec2(-3, 0), Vec2(-1, -2),
                               Vec2(1, -2), Vec2(1, 0), Vec2(0, 1),  Vec2(-1, 0), Vec2(0, -1)};
   enum { A, B, C, D, E, F, P, R, S, T };
-  Mesh m =
-      build(pos, {{P, R, S, T}, {A, B, R, P}, {P, T, F, A}, {R, C, D, S}, {S, D, E, T}, {B, C, R}, {E, F, T}},
-            {P, R, S, T});
+  Mesh m = test::mesh_from(
+      pos, {{P, R, S, T}, {A, B, R, P}, {P, T, F, A}, {R, C, D, S}, {S, D, E, T}, {B, C, R}, {E, F, T}},
+      {P, R, S, T});
   const int nf = m.n_faces();
   PostOptions po;
   po.smoothing_passes = 0;
