@@ -34,6 +34,14 @@ std::map<std::string, double> parse_params(const std::vector<std::string>& kv) {
   return out;
 }
 
+void add_smt_flags(CLI::App* app, SmtFlags& f) {
+  app->add_flag("--level", f.level, "base segments by the level criterion (a boundary layer of quads first)");
+  app->add_flag("--no-transition-seams", f.no_transition_seams,
+                "seam only segments of similar length (no transition seams)");
+  app->add_flag("--front-splitting", f.front_splitting,
+                "divide the merging front at narrow regions (Fig. 11; off by default, see SmtOptions)");
+}
+
 /// Metric options shared by mesh, convert and adapt.
 struct MetricArgs {
   double iso = 0.0;
@@ -133,8 +141,8 @@ int run(int argc, char** argv, MPI_Comm comm) {
   metric.add_to(*mesh, true);
   mesh->add_option("--stage", stage, "stop after: background | quads")
       ->check(CLI::IsMember({"background", "quads"}));
-  bool level = false;
-  mesh->add_flag("--level", level, "base segments by the level criterion (a boundary layer of quads first)");
+  SmtFlags smt;
+  add_smt_flags(mesh, smt);
   mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
   mesh->add_flag("--picture", job.picture, "also OUT.png and the histograms of Fig. 23");
 
@@ -158,7 +166,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
                       "the geometry file the triangles were made on (patch tags = its surface tags); "
                       "without --case or --geometry every patch must be planar");
   conv_metric.add_to(*convert, true);
-  convert->add_flag("--level", conv.level, "level criterion for base segments");
+  add_smt_flags(convert, conv.smt);
   convert->add_option("-o,--output", conv.output, "output OUT.h5")->required();
   convert->add_flag("--picture", conv.picture, "also OUT.png");
 
@@ -172,7 +180,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   ad_metric.add_to(*adapt, false);
   adapt->add_option("--geometry", ad.geometry,
                     "geometry file (default: the prior mesh's own boundary, planar)");
-  adapt->add_flag("--level", ad.level, "level criterion for base segments");
+  add_smt_flags(adapt, ad.smt);
   adapt->add_option("-o,--output", ad.output, "output OUT.h5")->required();
   adapt->add_flag("--picture", ad.picture, "also OUT.png");
 
@@ -219,7 +227,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
       job.params = parse_params(params);
       job.metric = metric.spec();
       job.pipeline.stage = stage == "background" ? Stage::Background : Stage::Quads;
-      if (level) job.pipeline.smt.selection = BaseSelection::Level;
+      smt.apply(job.pipeline.smt);
       for (int i = 0; i < argc; ++i) job.command_line += (i ? " " : "") + std::string(argv[i]);
       return run_mesh_command(job, common, comm);
     }

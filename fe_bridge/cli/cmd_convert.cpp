@@ -69,7 +69,7 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   if (!args.geometry.empty()) model = load_geometry(args.geometry);
   const FeMesh tris = read_triangles(args.input);
   ConvertOptions opt;
-  if (args.level) opt.smt.selection = BaseSelection::Level;
+  args.smt.apply(opt.smt);
   if (!model.patches.empty()) opt.model = &model;
   const ProgressFn progress = progress_printer(common, comm);
   auto say = [&](const ProgressEvent& e) {
@@ -121,7 +121,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   job.metric = spec;
   job.output = args.output;
   job.picture = args.picture;
-  if (args.level) job.pipeline.smt.selection = BaseSelection::Level;
+  args.smt.apply(job.pipeline.smt);
   const FieldTransfer transfer(prior.mesh);
   auto decorate = [&](OutputMesh& out) {
     // Every prior field, interpolated at the new nodes (a warm start for the next solve).

@@ -15,18 +15,32 @@ struct CommonArgs {
   bool json = false;
 };
 
+/// The SMT's user-selectable options, common to mesh, convert and adapt.
+struct SmtFlags {
+  bool level = false;                ///< base segments by the level criterion (Fig. 17)
+  bool no_transition_seams = false;  ///< seams only between segments of similar length
+  bool front_splitting = false;      ///< merging-front splitting at narrow regions (Fig. 11)
+  void apply(SmtOptions& o) const {
+    if (level) o.selection = BaseSelection::Level;
+    if (no_transition_seams) o.transition_seams = false;
+    if (front_splitting) o.front_splitting = true;
+  }
+};
+
 struct ConvertArgs {
   std::string input, output, case_name, geometry;
   std::vector<std::string> params;
   std::map<std::string, double> case_params;
   MetricSpec metric;
-  bool level = false, picture = false;
+  SmtFlags smt;
+  bool picture = false;
 };
 
 struct AdaptArgs {
   std::string prior, geometry, output;
   MetricSpec metric;  ///< kind is set to FromSolution with prior as the solution
-  bool level = false, picture = false;
+  SmtFlags smt;
+  bool picture = false;
 };
 
 struct QualityArgs {

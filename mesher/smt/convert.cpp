@@ -74,6 +74,16 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
     if (static_cast<std::size_t>(h.idx) >= attempts.size()) attempts.resize(2 * h.idx + 2, 0);
     if (attempts[h.idx] >= opt.max_attempts) continue;
     const int lv = std::max(queue.level(h), 0);
+    if (opt.front_splitting) {
+      // A base in a narrow region would make a slender quad: divide the front there first.
+      const NodeH s = smt::split_front_at(c, mesh.from_node(h));
+      const NodeH s2 = s.is_valid() ? s : smt::split_front_at(c, mesh.to_node(h));
+      if (s2.is_valid()) {
+        requeue_at(mesh, queue, std::span<const NodeH>(&s2, 1));
+        if (smt::is_segment(mesh, h)) queue.push(h);
+        continue;
+      }
+    }
     smt::FormKind kind;
     const FaceH q = smt::form_quad(c, h, &kind, &split_budget);
     if (!q.is_valid()) {
@@ -97,10 +107,15 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
     if (opt.seaming)
       for (int i = 0; i < 4; ++i)
         if (!mesh.is_deleted(qn[i]) && smt::is_front_node(mesh, qn[i])) {
-          const NodeH s = smt::seam_at(c, qn[i]);
+          smt::seam_at(c, qn[i], touched);
+        }
+    if (opt.front_splitting)
+      for (int i = 0; i < 4; ++i)
+        if (!mesh.is_deleted(qn[i]) && smt::is_front_node(mesh, qn[i])) {
+          const NodeH s = smt::split_front_at(c, qn[i]);
           if (s.is_valid()) touched.push_back(s);
         }
-    FaceH qs = q;  // a seam re-creates the faces around it: find the quad again
+    FaceH qs = q;  // a seam or a division re-creates the faces around it: find the quad again
     if (mesh.is_deleted(qs)) {
       const HalfedgeH e =
           mesh.is_deleted(qn[0]) || mesh.is_deleted(qn[1]) ? HalfedgeH() : mesh.find_halfedge(qn[0], qn[1]);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace aniquad::smt {
 namespace {
@@ -222,9 +223,10 @@ FaceH form_quad(Ctx& c, HalfedgeH h, FormKind* kind, int* split_budget) {
   return f;
 }
 
-NodeH seam_at(Ctx& c, NodeH n) {
-  Mesh& m = c.m;
-  // The front must pass n exactly once.
+namespace {
+
+// The segment ending at n when the front passes n exactly once, else invalid.
+HalfedgeH single_in_segment(const Mesh& m, NodeH n) {
   HalfedgeH in;
   int n_in = 0;
   const HalfedgeH h0 = m.halfedge(n);
@@ -233,13 +235,69 @@ NodeH seam_at(Ctx& c, NodeH n) {
     if (is_segment(m, Mesh::opposite(g))) in = Mesh::opposite(g), ++n_in;
     g = m.ccw_rotated(g);
   } while (g != h0);
-  if (n_in != 1) return {};
+  return n_in == 1 ? in : HalfedgeH();
+}
+
+// The transition of a seam whose segments differ much in length (after Blacker's and Owen
+// et al.'s transition seams): the long segment s = a→b is cut at its midpoint G, and the quad
+// R right of s, now a pentagon, becomes a quad keeping the seam's corner (a when corner_from,
+// else b) and a triangle at the far end, which returns to the unconverted side (the front
+// steps back round it: two segments more, the loops stay even); the triangle left of s becomes
+// two. The seam then joins the short segment with the corner's half of s. Returns G, or
+// invalid when R is not a quad or a new face would not be strictly convex (nothing changed).
+NodeH transition_split(Ctx& c, HalfedgeH s, bool corner_from, std::vector<NodeH>& touched) {
+  Mesh& m = c.m;
+  const HalfedgeH r = Mesh::opposite(s);
+  const FaceH R = m.face(r), T = m.face(s);
+  if (!R.is_valid() || !m.is_quad(R) || !is_tri(m, T)) return {};
+  // R counter-clockwise from r = b→a: A = b, B = a, C, D; the pentagon A, G, B, C, D; T = (a, b, t).
+  const NodeH A = m.from_node(r), B = m.to_node(r), C = m.to_node(m.next(r)),
+              D = m.to_node(m.next(m.next(r)));
+  const NodeH t = m.to_node(m.next(s));
+  const Vec2 g = 0.5 * (m.uv(A) + m.uv(B));
+  std::array<Vec2, 4> q{g, m.uv(B), m.uv(C), m.uv(D)};  // corner a = B: quad (G, B, C, D), triangle (A, G, D)
+  std::array<Vec2, 3> tr{m.uv(A), g, m.uv(D)};
+  if (!corner_from)
+    q = {m.uv(A), g, m.uv(C), m.uv(D)}, tr = {g, m.uv(B), m.uv(C)};  // (A, G, C, D), (G, B, C)
+  const std::array<Vec2, 3> t1{m.uv(B), g, m.uv(t)}, t2{g, m.uv(A), m.uv(t)};
+  if (!is_convex(q.data(), 4) || !is_convex(tr.data(), 3) || !is_convex(t1.data(), 3) ||
+      !is_convex(t2.data(), 3))
+    return {};
+  const std::array<NodeH, 2> par{A, B};
+  const std::array<double, 2> w{0.5, 0.5};
+  const NodeH G = new_node(c, g, par.data(), w.data(), 2);
+  if (corner_from) {
+    c.new_faces = {{G, B, C, D}, {A, G, D}, {B, G, t}, {G, A, t}};
+    touched.insert(touched.end(), {A, D, G});  // their segments are new
+  } else {
+    c.new_faces = {{A, G, C, D}, {G, B, C}, {B, G, t}, {G, A, t}};
+    touched.insert(touched.end(), {B, C, G});
+  }
+  const std::array<FaceH, 2> old{R, T};
+  m.replace_faces(old, c.new_faces);
+  return G;
+}
+
+}  // namespace
+
+NodeH seam_at(Ctx& c, NodeH n, std::vector<NodeH>& touched) {
+  Mesh& m = c.m;
+  const HalfedgeH in = single_in_segment(m, n);  // the front must pass n exactly once
+  if (!in.is_valid()) return {};
   const HalfedgeH out = next_segment(m, in);
-  const NodeH x = m.from_node(in), y = m.to_node(out);
+  NodeH x = m.from_node(in), y = m.to_node(out);
   if (x == y || frontal_angle_end(m, in) > c.opt.seam_angle) return {};
   const double lx = mlen(m, x, n), ly = mlen(m, n, y);
-  if (std::max(lx, ly) > c.opt.seam_length_ratio * std::min(lx, ly))
-    return {};  // would need a transition seam
+  const double ratio = std::max(lx, ly) / std::min(lx, ly);
+  if (!(ratio <= c.opt.seam_length_ratio)) {
+    // A transition first, up to twice the ratio (where the half is again within it).
+    if (!c.opt.transition_seams || !(ratio <= 2.0 * c.opt.seam_length_ratio)) return {};
+    const bool long_out = ly > lx;
+    const NodeH g = transition_split(c, long_out ? out : in, long_out, touched);
+    if (!g.is_valid()) return {};
+    ++c.cnt.transition_seams;
+    (long_out ? y : x) = g;
+  }
   const bool fx = is_fixed(m, x), fy = is_fixed(m, y);
   if (fx && fy) return {};
   int ns = 0;
@@ -252,6 +310,103 @@ NodeH seam_at(Ctx& c, NodeH n) {
   if (!can_collapse(m, hc, p)) return {};
   const NodeH s = do_collapse(c, hc, p);
   ++c.cnt.seams;
+  touched.push_back(s);
+  return s;
+}
+
+namespace {
+
+// Smallest metric corner sines of the quads and of all faces around a and b but f1, f2, with
+// both at p (a's metric at the merged corner).
+std::pair<double, double> merged_min_sine(const Mesh& m, NodeH a, NodeH b, FaceH f1, FaceH f2,
+                                          const Vec2& p) {
+  double sq = 1.0, sa = 1.0;
+  for (const NodeH o : {a, b}) {
+    const HalfedgeH h0 = m.halfedge(o);
+    HalfedgeH g = h0;
+    do {
+      const FaceH f = m.face(g);
+      if (f.is_valid() && f != f1 && f != f2) {
+        const auto ns = m.face_nodes(f);
+        const int k = m.face_size(f);
+        std::array<Vec2, 4> x;
+        std::array<const Mat2*, 4> M;
+        for (int i = 0; i < k; ++i) {
+          const bool merged = ns[i] == a || ns[i] == b;
+          x[i] = merged ? p : m.uv(ns[i]);
+          M[i] = merged ? &m.metric(a) : &m.metric(ns[i]);
+        }
+        for (int i = 0; i < k; ++i) {
+          const double si = metric_corner_sine(*M[i], x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]);
+          sa = std::min(sa, si);
+          if (k == 4) sq = std::min(sq, si);
+        }
+      }
+      g = m.ccw_rotated(g);
+    } while (g != h0);
+  }
+  return {sq, sa};
+}
+
+// Segments from the segment out (starting at out's from node) to the first segment leaving o,
+// and the loop's length; *k = −1 when o is not on out's loop.
+void loop_position(const Mesh& m, HalfedgeH out, NodeH o, int* k, int* len) {
+  *k = -1;
+  int i = 0;
+  HalfedgeH g = out;
+  do {
+    if (*k < 0 && m.from_node(g) == o) *k = i;
+    ++i;
+    g = next_segment(m, g);
+  } while (g != out && i < (1 << 26));
+  *len = i;
+}
+
+}  // namespace
+
+NodeH split_front_at(Ctx& c, NodeH n) {
+  Mesh& m = c.m;
+  const HalfedgeH in = single_in_segment(m, n);
+  if (!in.is_valid()) return {};
+  const HalfedgeH out = next_segment(m, in);
+  const double sn = 0.5 * (mlen(m, m.from_node(in), n) + mlen(m, n, m.to_node(out)));
+  // The shortest interior edge (triangles on both sides) from n to a front node o passed once,
+  // relative to the mean of n's and o's segments.
+  HalfedgeH best;
+  double br = c.opt.split_ratio;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH g = h0;
+  do {
+    const NodeH o = m.to_node(g);
+    if (is_tri(m, m.face(g)) && is_tri(m, m.face(Mesh::opposite(g))) && is_front_node(m, o)) {
+      const HalfedgeH oin = single_in_segment(m, o);
+      if (oin.is_valid()) {
+        const double so = 0.5 * (mlen(m, m.from_node(oin), o) + mlen(m, o, m.to_node(next_segment(m, oin))));
+        const double r = mlen(m, n, o) / std::min(1.0, 0.5 * (sn + so));
+        if (r < br) br = r, best = g;
+      }
+    }
+    g = m.ccw_rotated(g);
+  } while (g != h0);
+  if (!best.is_valid()) return {};
+  const NodeH o = m.to_node(best);
+  // Parity: on the same loop, the two loops after the division have k and len − k segments.
+  int k = 0, len = 0;
+  loop_position(m, out, o, &k, &len);
+  if (k >= 0 && (k % 2 != 0 || k < 4 || len - k < 4)) return {};
+  const bool fn = is_fixed(m, n), fo = is_fixed(m, o);
+  if (fn && fo) return {};
+  const HalfedgeH hc = fo ? Mesh::opposite(best) : best;  // from = survivor
+  const Vec2 p = fn ? m.uv(n) : fo ? m.uv(o) : Vec2(0.5 * (m.uv(n) + m.uv(o)));
+  // No quad around the merged node below split_min_sine, and no face's worst corner worse than
+  // before (the narrow region's triangles are slender already: the floor is for the quads).
+  const FaceH t1 = m.face(hc), t2 = m.face(Mesh::opposite(hc));
+  const auto [quads_after, all_after] = merged_min_sine(m, m.from_node(hc), m.to_node(hc), t1, t2, p);
+  const double all_before = std::min(merged_min_sine(m, n, n, t1, t2, m.uv(n)).second,
+                                     merged_min_sine(m, o, o, t1, t2, m.uv(o)).second);
+  if (quads_after < c.opt.split_min_sine || all_after < all_before || !can_collapse(m, hc, p)) return {};
+  const NodeH s = do_collapse(c, hc, p);
+  ++c.cnt.front_splits;
   return s;
 }
 

@@ -14,9 +14,18 @@ enum class FormKind : std::uint8_t { None, Front, Closing, Pairing };
 /// invalid (the mesh is then still valid; swaps or divisions may have been done).
 FaceH form_quad(Ctx& c, HalfedgeH h, FormKind* kind, int* split_budget);
 
-/// Frontal segment seaming (Fig. 10) at front node n when its frontal angle ≤ opt.seam_angle.
-/// Returns the surviving node or invalid.
-NodeH seam_at(Ctx& c, NodeH n);
+/// Frontal segment seaming (Fig. 10) at front node n when its frontal angle ≤ opt.seam_angle,
+/// through a transition (the longer segment halved, its quad turned into a quad and a
+/// triangle that goes back to the unconverted side) when the two lengths differ by more than
+/// opt.seam_length_ratio. Returns the surviving node or invalid; appends to `touched` the nodes whose front
+/// segments changed.
+NodeH seam_at(Ctx& c, NodeH n, std::vector<NodeH>& touched);
+
+/// Merging-front splitting (Fig. 11) at front node n: the shortest interior edge from n to
+/// another front node, when it spans a narrow region (SmtOptions::split_ratio), is collapsed and
+/// the front divided there, keeping every loop even. Returns the merged node or invalid (the
+/// mesh unchanged).
+NodeH split_front_at(Ctx& c, NodeH n);
 
 /// Fig. 9: swaps of triangles with an angle above opt.max_tri_angle and deletion of valence-3
 /// triangle nodes, around the quad.

@@ -62,9 +62,31 @@ struct SmtOptions {
   double min_divide_length = 1.3;
   /// Frontal segment seaming (§3.5.1 (2)) at frontal angles ≤ this (radians, the paper's 30°)…
   double seam_angle = 0.5235987755982988;
-  /// …when the two segments' metric lengths differ by at most this ratio (otherwise a
-  /// transition seam would be needed; those are not attempted, the front just goes on).
+  /// …when the two segments' metric lengths differ by at most this ratio. Above it (up to
+  /// twice it) a transition seam is made when transition_seams is set: the longer segment is
+  /// halved and its quad becomes a quad and a triangle that returns to the unconverted side,
+  /// then the short segment is seamed with the half at the corner (former.cpp). Measured
+  /// (aniquad bench; smt_bench 400): cylinder c = 0.0884 unit edges 0.837 → 0.909, quads in
+  /// [45°,135°] 0.951 → 0.963, min SJ 0.420 → 0.501, irregular 1576 → 1585; plate 0.867 →
+  /// 0.844, 0.901 → 0.873; random family all four means better.
   double seam_length_ratio = 2.5;
+  bool transition_seams = true;
+  /// Merging-front splitting (§3.5.1 (3), Fig. 11): an interior edge between two front nodes
+  /// shorter than split_ratio in the metric and than split_ratio × the mean length of their
+  /// front segments spans a narrow region; it is collapsed (its slender triangles deleted),
+  /// which divides the front into two loops — only when both stay even and at least 4 long,
+  /// and when no quad around the merged node gets a metric corner sine below split_min_sine
+  /// and no corner there gets worse than the worst one before. Checked at the new quad's nodes
+  /// and at a base's ends before its quad is formed. Off by default, by measurement: on a strip
+  /// of triangles 0.3 high between two rows of unit quads (test_smt_seam.cpp) the result
+  /// without it is better (all quads in [45°, 135°] and min SJ 0.94, against 0.56 and 0.51:
+  /// merging the two sides distorts the rows' quads more than the strip's thin rectangles
+  /// are distorted); at split_ratio 0.5 a single division on the plate (an edge of 0.46 between
+  /// segments of 1.66) cost its run 0.4 of the quality score; at 0.35 the reference cases are
+  /// as without it (it divides 16 narrow regions in 400 random cases, their means unchanged).
+  bool front_splitting = false;
+  double split_ratio = 0.35;
+  double split_min_sine = 0.4;
   /// Structural enhancement (Fig. 9): a triangle next to the new quad with a metric angle above
   /// this is swapped when the swap raises its minimum angle (radians).
   double max_tri_angle = 2.6179938779914944;
@@ -109,6 +131,8 @@ struct SmtCounts {
   int splits = 0;      ///< side-edge divisions (even-front condition)
   int recoveries = 0;  ///< top edges recovered by swaps
   int seams = 0;
+  int transition_seams = 0;  ///< seams of different lengths through a transition (halved segment)
+  int front_splits = 0;      ///< merging-front divisions at narrow regions (Fig. 11)
   int node_deletions = 0;
   int enhancement_swaps = 0;
   int failed_bases = 0;  ///< base segment attempts that formed no quad

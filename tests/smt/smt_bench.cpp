@@ -1,6 +1,6 @@
 // smt_bench: robustness over seeded random cases and a size sweep of the SMT.
 //   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose] [--worst] [--passes N] [--nopost]
-//             [--unguarded]
+//             [--unguarded] [--no-transition] [--front-split]
 // Prints: all-quad %, inverted, failures over the random family; then for the graded
 // (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
 // exponent k of t ∝ NQ^k, the process's peak RSS (input mesh included; sizes grow, so the
@@ -89,6 +89,10 @@ int main(int argc, char** argv) {
       opt.guarded_smoothing = false;
     else if (!std::strcmp(argv[i], "--no-neighbours"))
       opt.smooth_neighbours = false;
+    else if (!std::strcmp(argv[i], "--no-transition"))
+      opt.transition_seams = false;
+    else if (!std::strcmp(argv[i], "--front-split"))
+      opt.front_splitting = true;
     else if (!std::strcmp(argv[i], "--no-enhance"))
       opt.structural_enhancement = false, opt.seaming = false;
     else
@@ -100,6 +104,8 @@ int main(int argc, char** argv) {
   int all_quad = 0, inverted = 0, failures = 0, invalid = 0;
   long total_quads = 0;
   SmtCounts sum;
+  double q_len = 0, q_ang = 0, q_sj = 0, q_irr = 0;
+  int q_n = 0;
   for (int s = 1; s <= n_random; ++s) {
     Mesh m = test::random_trimesh(static_cast<std::uint64_t>(s),
                                   test::random_tri_family(static_cast<std::uint64_t>(s)));
@@ -116,6 +122,15 @@ int main(int argc, char** argv) {
     else
       ++failures;
     if (worst) print_worst(m, s);
+    if (m.n_triangles() == 0) {
+      QualityOptions qo;
+      qo.keep_values = false;
+      const QualityReport q = measure_quality(m, qo);
+      q_len += q.fraction_length_in_sqrt2(), q_ang += q.fraction_quads_45_135(),
+          q_sj += q.min_scaled_jacobian();
+      q_irr += static_cast<double>(q.n_irregular_interior);
+      ++q_n;
+    }
     sum.quads_front += r.counts.quads_front;
     sum.quads_closing += r.counts.quads_closing;
     sum.quads_pairing += r.counts.quads_pairing;
@@ -123,6 +138,8 @@ int main(int argc, char** argv) {
     sum.fallback_moves += r.counts.fallback_moves;
     sum.seams += r.counts.seams;
     sum.splits += r.counts.splits;
+    sum.transition_seams += r.counts.transition_seams;
+    sum.front_splits += r.counts.front_splits;
     if (verbose && (r.status != SmtStatus::Done || inv || !ok_valid))
       std::printf("  seed %d: %s, inverted %d, valid %d %s\n", s, r.message.c_str(), inv, ok_valid ? 1 : 0,
                   vr.summary().substr(0, 300).c_str());
@@ -131,11 +148,16 @@ int main(int argc, char** argv) {
               n_random, 100.0 * all_quad / std::max(1, n_random), inverted, invalid, failures, total_quads);
   std::printf(
       "  quads by front %d, closing %d, pairing %d; fallback rings %d (in %.2f%% of quads), moves %d; "
-      "seams %d, divisions %d\n",
+      "seams %d (transition %d), divisions %d, front splits %d\n",
       sum.quads_front, sum.quads_closing, sum.quads_pairing, sum.fallback_rings,
       100.0 * sum.fallback_rings / std::max<double>(1, static_cast<double>(total_quads)), sum.fallback_moves,
-      sum.seams, sum.splits);
+      sum.seams, sum.transition_seams, sum.splits, sum.front_splits);
 
+  q_n = std::max(q_n, 1);
+  std::printf(
+      "  mean over the all-quad cases: lengths in [1/√2,√2] %.4f, quads in [45°,135°] %.4f, min SJ %.4f, "
+      "irregular interior nodes %.1f\n",
+      q_len / q_n, q_ang / q_n, q_sj / q_n, q_irr / q_n);
   std::printf("size sweep (graded anisotropic triangulations, local smoothing on):\n");
   std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback",
               "peakRSS B/q");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mesher/core/mesh.hpp"
+#include "mesher/smt/local_ops.hpp"
 
 namespace aniquad::test {
 
@@ -36,6 +37,15 @@ inline Mesh mesh_from(const std::vector<Vec2>& p, const std::vector<std::vector<
   for (int i : interior) nd[static_cast<std::size_t>(i)].cls = Classification{NodeKind::Surface, 1, 0.0};
   return Mesh::from_index_faces(nd, f);
 }
+
+/// The SMT context of a test: default options (changeable before the first operation), counts
+/// to read back.
+struct SmtRun {
+  explicit SmtRun(Mesh& m) : c{m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}} {}
+  SmtOptions opt;
+  SmtCounts cnt;
+  smt::Ctx c;
+};
 
 /// Every live face's node positions, in face order: equal iff two runs built the same mesh.
 inline std::vector<double> mesh_signature(const Mesh& m) {

@@ -24,14 +24,6 @@ Built build(const std::vector<Vec2>& p, const std::vector<std::vector<int>>& f,
   return b;
 }
 
-// The SMT context of a test: default options, counts to read back.
-struct SmtRun {
-  explicit SmtRun(Mesh& m) : c{m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}} {}
-  SmtOptions opt;
-  SmtCounts cnt;
-  smt::Ctx c;
-};
-
 // A straight strip of n unit quads (aspect `a` in (u,v): width 1, height a) between two
 // triangles with apexes at distance `apex` from the ends.
 Built strip(int n, double a, double apex) {
@@ -76,7 +68,7 @@ TEST(SmtFallbackPath, LongStripBecomesQuadsWithMidpointsOnly) {
     const auto bnd = test::boundary_signature(b.m);
     const double e0 = min_edge(b.m);
     const int nodes0 = b.m.n_nodes();
-    SmtRun run(b.m);
+    test::SmtRun run(b.m);
     ASSERT_TRUE(smt::split_path(run.c, b.path));
     expect_all_quads_valid(b.m);
     EXPECT_EQ(test::boundary_signature(b.m), bnd);
@@ -95,7 +87,7 @@ TEST(SmtFallbackPath, LongStripBecomesQuadsWithMidpointsOnly) {
 
 TEST(SmtFallbackPath, OneQuadBetweenTwoTriangles) {
   Built b = strip(1, 1.0, 0.5);
-  SmtRun run(b.m);
+  test::SmtRun run(b.m);
   const int nodes0 = b.m.n_nodes();
   ASSERT_TRUE(smt::split_path(run.c, b.path));
   expect_all_quads_valid(b.m);
@@ -112,7 +104,7 @@ TEST(SmtFallbackPath, TurningPathUsesACentre) {
   std::vector<std::vector<int>> f{{8, 0, 3}, {0, 1, 4, 3}, {1, 2, 5, 4}, {4, 5, 7, 6}, {6, 7, 9}};
   Built b = build(p, f, {}, Mat2::Identity());
   const auto bnd = test::boundary_signature(b.m);
-  SmtRun run(b.m);
+  test::SmtRun run(b.m);
   const int nodes0 = b.m.n_nodes();
   ASSERT_TRUE(smt::split_path(run.c, b.path));
   expect_all_quads_valid(b.m);
@@ -126,7 +118,7 @@ TEST(SmtFallbackPath, TurningPathUsesACentre) {
 TEST(SmtFallbackPath, NotAPathIsRefusedUntouched) {
   Built b = strip(3, 1.0, 0.5);
   const auto sig = test::mesh_signature(b.m);
-  SmtRun run(b.m);
+  test::SmtRun run(b.m);
   const std::vector<FaceH> broken{b.path[0], b.path[1], b.path[3], b.path[4]};  // q2 missing
   EXPECT_FALSE(smt::split_path(run.c, broken));
   EXPECT_EQ(test::mesh_signature(b.m), sig);
