@@ -74,29 +74,43 @@ bool merge_pair(Ctx& c, HalfedgeH hf) {
 }
 
 // Shortest dual path from triangle t to another triangle through quads; faces in order.
-bool dual_path(const Mesh& m, FaceH t, std::vector<FaceH>& path, std::vector<std::int32_t>& from) {
-  from.assign(static_cast<std::size_t>(m.n_faces_allocated()), -2);
-  std::deque<FaceH> q{t};
-  from[t.idx] = -1;
+// `from` (−2: not reached) is kept between calls and only its visited entries are reset, so a
+// search costs its own size, not the mesh's (resetting it all cost 5 s for the 1400 leftovers of
+// a 934k-quad mesh).
+struct DualSearch {
+  std::vector<std::int32_t> from;
+  std::vector<std::int32_t> visited;  ///< faces whose from is set
+  std::deque<FaceH> queue;
+};
+
+bool dual_path(const Mesh& m, FaceH t, std::vector<FaceH>& path, DualSearch& s) {
+  if (s.from.size() < static_cast<std::size_t>(m.n_faces_allocated()))
+    s.from.resize(static_cast<std::size_t>(m.n_faces_allocated()), -2);
+  for (const std::int32_t i : s.visited) s.from[static_cast<std::size_t>(i)] = -2;
+  s.visited.clear();
+  s.queue.assign(1, t);
+  s.from[t.idx] = -1;
+  s.visited.push_back(t.idx);
   FaceH goal;
-  while (!q.empty() && !goal.is_valid()) {
-    const FaceH f = q.front();
-    q.pop_front();
+  while (!s.queue.empty() && !goal.is_valid()) {
+    const FaceH f = s.queue.front();
+    s.queue.pop_front();
     HalfedgeH h = m.halfedge(f);
     for (int k = 0; k < m.face_size(f); ++k, h = m.next(h)) {
       const FaceH g = m.face(Mesh::opposite(h));
-      if (!g.is_valid() || from[g.idx] != -2) continue;
-      from[g.idx] = f.idx;
+      if (!g.is_valid() || s.from[g.idx] != -2) continue;
+      s.from[g.idx] = f.idx;
+      s.visited.push_back(g.idx);
       if (m.is_triangle(g)) {
         goal = g;
         break;
       }
-      q.push_back(g);
+      s.queue.push_back(g);
     }
   }
   if (!goal.is_valid()) return false;
   path.clear();
-  for (FaceH f = goal; f.is_valid(); f = from[f.idx] >= 0 ? FaceH(from[f.idx]) : FaceH()) path.push_back(f);
+  for (FaceH f = goal; f.is_valid(); f = s.from[f.idx] >= 0 ? FaceH(s.from[f.idx]) : FaceH()) path.push_back(f);
   std::reverse(path.begin(), path.end());
   return true;
 }
@@ -443,11 +457,11 @@ int finish_leftovers(Ctx& c) {
   }
   // 2. Dual paths.
   std::vector<FaceH> path;
-  std::vector<std::int32_t> from;
+  DualSearch search;
   for (int i = 0; i < m.n_faces_allocated(); ++i) {
     FaceH t(i);
     if (!is_tri(m, t)) continue;
-    if (!dual_path(m, t, path, from)) continue;
+    if (!dual_path(m, t, path, search)) continue;
     // Along the path: moves without new nodes while they are possible, then the rest of the
     // path split at edge midpoints; moves with a ring only where that fails.
     bool done = false;
