@@ -110,7 +110,8 @@ bool dual_path(const Mesh& m, FaceH t, std::vector<FaceH>& path, DualSearch& s) 
   }
   if (!goal.is_valid()) return false;
   path.clear();
-  for (FaceH f = goal; f.is_valid(); f = s.from[f.idx] >= 0 ? FaceH(s.from[f.idx]) : FaceH()) path.push_back(f);
+  for (FaceH f = goal; f.is_valid(); f = s.from[f.idx] >= 0 ? FaceH(s.from[f.idx]) : FaceH())
+    path.push_back(f);
   std::reverse(path.begin(), path.end());
   return true;
 }

@@ -6,6 +6,7 @@
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
 // the conversion rate (quads/s, best of N repeats on fresh copies of the background).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -79,11 +80,12 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
     double best = 1e300;
     Mesh out;
     SmtCounts k;
+    std::array<double, 3> split{};
     for (int r = 0; r < repeat; ++r) {
       Mesh m = pm.mesh;
       const auto t0 = std::chrono::steady_clock::now();
       const SmtResult res = convert_to_quads(m, opt, &sm);
-      if (r == 0) k = res.counts;
+      if (r == 0) k = res.counts, split = {res.seconds_front, res.seconds_fallback, res.seconds_post};
       best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (r == 0) out = std::move(m);
     }
@@ -95,9 +97,11 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
     if (verbose)
       std::printf(
           "  patch %d: tris %d, front %d closing %d pairing %d rings %d moves %d seams %d splits %d "
-          "recoveries %d failed %d swaps %d\n",
+          "recoveries %d failed %d swaps %d transition seams %d front splits %d; s front %.3f fallback %.3f "
+          "post %.3f (first repeat)\n",
           pm.patch, pm.mesh.n_triangles(), k.quads_front, k.quads_closing, k.quads_pairing, k.fallback_rings,
-          k.fallback_moves, k.seams, k.splits, k.recoveries, k.failed_bases, k.swaps);
+          k.fallback_moves, k.seams, k.splits, k.recoveries, k.failed_bases, k.swaps, k.transition_seams,
+          k.front_splits, split[0], split[1], split[2]);
   }
   std::printf(
       "%-16s quads %6ld  L[.71,1.41] %5.1f%%  ang[45,135] %5.1f%%  minSJ %6.3f  irregular %5lld (%4.1f%%)  "
