@@ -38,15 +38,19 @@ std::vector<int> boundary_loops(const Mesh& m, std::vector<NodeH>* first_nodes) 
   return lens;
 }
 
-// Re-queues the front segments at the nodes given (their keys changed).
-void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes) {
+// Re-queues the front segments at the nodes given (their keys changed); segments new there
+// (made by a seam, a transition or a division) get level lv (Fig. 17's layers).
+void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes, int lv) {
   for (NodeH n : nodes) {
     if (m.is_deleted(n) || m.is_isolated(n)) continue;
     const HalfedgeH h0 = m.halfedge(n);
     HalfedgeH g = h0;
     do {
-      if (smt::is_segment(m, g)) q.push(g);
-      if (smt::is_segment(m, Mesh::opposite(g))) q.push(Mesh::opposite(g));
+      for (const HalfedgeH s : {g, Mesh::opposite(g)})
+        if (smt::is_segment(m, s)) {
+          if (q.level(s) < 0) q.set_level(s, lv);
+          q.push(s);
+        }
       g = m.ccw_rotated(g);
     } while (g != h0);
   }
@@ -79,7 +83,7 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
       const NodeH s = smt::split_front_at(c, mesh.from_node(h));
       const NodeH s2 = s.is_valid() ? s : smt::split_front_at(c, mesh.to_node(h));
       if (s2.is_valid()) {
-        requeue_at(mesh, queue, std::span<const NodeH>(&s2, 1));
+        requeue_at(mesh, queue, std::span<const NodeH>(&s2, 1), lv);
         if (smt::is_segment(mesh, h)) queue.push(h);
         continue;
       }
@@ -124,7 +128,7 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
     if (opt.smoothing_passes > 0 && qs.is_valid()) smt::local_smoothing(c, qs, touched);
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    requeue_at(mesh, queue, touched);
+    requeue_at(mesh, queue, touched, lv + 1);
     if (snapshots && opt.snapshot && snap < snaps.size() && mesh.n_quads() >= snaps[snap]) {
       opt.snapshot(mesh, mesh.n_quads());
       while (snap < snaps.size() && snaps[snap] <= mesh.n_quads()) ++snap;
