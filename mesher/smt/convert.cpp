@@ -108,17 +108,15 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
       if (smt::is_segment(mesh, o) && queue.level(o) < 0) queue.set_level(o, lv + 1);
     }
     if (opt.structural_enhancement) smt::enhance_around(c, q);
-    if (opt.seaming)
-      for (int i = 0; i < 4; ++i)
-        if (!mesh.is_deleted(qn[i]) && smt::is_front_node(mesh, qn[i])) {
-          smt::seam_at(c, qn[i], touched);
-        }
+    auto at_front_nodes = [&](auto&& op) {  // the quad's nodes still on the front
+      for (const NodeH n : qn)
+        if (!mesh.is_deleted(n) && smt::is_front_node(mesh, n)) op(n);
+    };
+    if (opt.seaming) at_front_nodes([&](NodeH n) { smt::seam_at(c, n, touched); });
     if (opt.front_splitting)
-      for (int i = 0; i < 4; ++i)
-        if (!mesh.is_deleted(qn[i]) && smt::is_front_node(mesh, qn[i])) {
-          const NodeH s = smt::split_front_at(c, qn[i]);
-          if (s.is_valid()) touched.push_back(s);
-        }
+      at_front_nodes([&](NodeH n) {
+        if (const NodeH s = smt::split_front_at(c, n); s.is_valid()) touched.push_back(s);
+      });
     FaceH qs = q;  // a seam or a division re-creates the faces around it: find the quad again
     if (mesh.is_deleted(qs)) {
       const HalfedgeH e =

@@ -278,6 +278,16 @@ NodeH transition_split(Ctx& c, HalfedgeH s, bool corner_from, std::vector<NodeH>
   return G;
 }
 
+// How a collapse merges a and b (seams, front divisions): a fixed node survives where it is,
+// else a at the midpoint; *keep_b when b survives. False when both are fixed.
+bool merge_plan(const Mesh& m, NodeH a, NodeH b, bool* keep_b, Vec2* p) {
+  const bool fa = is_fixed(m, a), fb = is_fixed(m, b);
+  if (fa && fb) return false;
+  *keep_b = fb;
+  *p = fa ? m.uv(a) : fb ? m.uv(b) : Vec2(0.5 * (m.uv(a) + m.uv(b)));
+  return true;
+}
+
 }  // namespace
 
 NodeH seam_at(Ctx& c, NodeH n, std::vector<NodeH>& touched) {
@@ -298,15 +308,15 @@ NodeH seam_at(Ctx& c, NodeH n, std::vector<NodeH>& touched) {
     ++c.cnt.transition_seams;
     (long_out ? y : x) = g;
   }
-  const bool fx = is_fixed(m, x), fy = is_fixed(m, y);
-  if (fx && fy) return {};
+  bool keep_x = false;
+  Vec2 p;
+  if (!merge_plan(m, y, x, &keep_x, &p)) return {};
   int ns = 0;
   const HalfedgeH e = recover(c, y, x, {x, n, n, y}, &ns);
   if (!e.is_valid()) return {};
   const FaceH t = m.face(e);  // y→x: the corner triangle (x, n, y) on its left
   if (!is_tri(m, t) || m.to_node(m.next(e)) != n) return {};
-  const HalfedgeH hc = fx ? Mesh::opposite(e) : e;  // from = survivor
-  const Vec2 p = fx ? m.uv(x) : fy ? m.uv(y) : Vec2(0.5 * (m.uv(x) + m.uv(y)));
+  const HalfedgeH hc = keep_x ? Mesh::opposite(e) : e;  // from = survivor
   if (!can_collapse(m, hc, p)) return {};
   const NodeH s = do_collapse(c, hc, p);
   ++c.cnt.seams;
@@ -394,10 +404,10 @@ NodeH split_front_at(Ctx& c, NodeH n) {
   int k = 0, len = 0;
   loop_position(m, out, o, &k, &len);
   if (k >= 0 && (k % 2 != 0 || k < 4 || len - k < 4)) return {};
-  const bool fn = is_fixed(m, n), fo = is_fixed(m, o);
-  if (fn && fo) return {};
-  const HalfedgeH hc = fo ? Mesh::opposite(best) : best;  // from = survivor
-  const Vec2 p = fn ? m.uv(n) : fo ? m.uv(o) : Vec2(0.5 * (m.uv(n) + m.uv(o)));
+  bool keep_o = false;
+  Vec2 p;
+  if (!merge_plan(m, n, o, &keep_o, &p)) return {};
+  const HalfedgeH hc = keep_o ? Mesh::opposite(best) : best;  // from = survivor
   // No quad around the merged node below split_min_sine, and no face's worst corner worse than
   // before (the narrow region's triangles are slender already: the floor is for the quads).
   const FaceH t1 = m.face(hc), t2 = m.face(Mesh::opposite(hc));

@@ -55,12 +55,25 @@ Corner corner(double deg, double ly, bool mirror) {
   return c;
 }
 
+// seam_at at the corner with default options; the counts and the nodes it reports touched.
+struct Seamed {
+  bool ok = false;
+  SmtCounts cnt;
+  std::vector<NodeH> touched;
+};
+Seamed seam(Corner& c) {
+  test::SmtRun run(c.m);
+  Seamed r;
+  r.ok = smt::seam_at(run.c, c.n, r.touched).is_valid();
+  r.cnt = run.cnt;
+  return r;
+}
+
 TEST(SmtSeam, PlainSeamJoinsSegmentsOfSimilarLength) {
   Corner c = corner(20.0, 1.5, false);
   const auto bnd = test::boundary_signature(c.m);
-  test::SmtRun run(c.m);
-  std::vector<NodeH> touched;
-  ASSERT_TRUE(smt::seam_at(run.c, c.n, touched).is_valid());
+  const Seamed run = seam(c);
+  ASSERT_TRUE(run.ok);
   EXPECT_EQ(run.cnt.seams, 1);
   EXPECT_EQ(run.cnt.transition_seams, 0);
   expect_valid(c.m);
@@ -76,9 +89,8 @@ TEST(SmtSeam, TransitionHalvesTheLongSegmentFirst) {
     const auto bnd = test::boundary_signature(c.m);
     const int nodes0 = c.m.n_nodes();
     const std::vector<int> loops0 = loop_sizes(c.m);
-    test::SmtRun run(c.m);
-    std::vector<NodeH> touched;
-    ASSERT_TRUE(smt::seam_at(run.c, c.n, touched).is_valid());
+    const Seamed run = seam(c);
+    ASSERT_TRUE(run.ok);
     EXPECT_EQ(run.cnt.transition_seams, 1);
     EXPECT_EQ(run.cnt.seams, 1);
     expect_valid(c.m);
@@ -89,7 +101,7 @@ TEST(SmtSeam, TransitionHalvesTheLongSegmentFirst) {
     // the long segment's quad now ends at the seam: its far half went back to the triangles
     EXPECT_EQ(loops0, std::vector<int>({4}));
     EXPECT_EQ(loop_sizes(c.m), std::vector<int>({4}));
-    EXPECT_GE(touched.size(), 4u);
+    EXPECT_GE(run.touched.size(), 4u);
     // the quad at the corner has its side on the short segment's end now (no flat quad)
     c.m.for_each_face([&](FaceH f) {
       if (c.m.is_quad(f)) {
