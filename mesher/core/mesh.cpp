@@ -224,7 +224,15 @@ std::vector<FaceH> Mesh::faces_around(NodeH n) const {
 }
 
 int Mesh::valence(NodeH n) const {
-  return static_cast<int>(outgoing(n).size());
+  const HalfedgeH h0 = halfedge(n);
+  if (!h0.is_valid()) return 0;
+  int k = 0;
+  HalfedgeH h = h0;
+  do {
+    ++k;
+    h = ccw_rotated(h);
+  } while (h != h0 && k <= n_halfedges_allocated());  // corrupt loop guard, as outgoing()
+  return k;
 }
 
 std::array<NodeH, 4> Mesh::face_nodes(FaceH f) const {

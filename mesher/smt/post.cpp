@@ -99,29 +99,43 @@ bool collapse_diamond(Ctx& c, FaceH q) {
   return false;
 }
 
-// Global smoothing passes in node order (§3.6), never inverting an element.
+// Global smoothing passes in node order (§3.6), never inverting an element. A node is
+// revisited only while its star changes: after the first pass, only nodes that moved by more
+// than opt.settle_length (metric length) and their neighbours are visited again.
 void smooth_passes(Ctx& c, const PostOptions& opt, int passes, PostResult& res) {
   Mesh& mesh = c.m;
-  for (int pass = 0; pass < passes; ++pass)
+  std::vector<char> active(static_cast<std::size_t>(mesh.n_nodes_allocated()), 1);
+  for (int pass = 0; pass < passes; ++pass) {
     for (int i = 0; i < mesh.n_nodes_allocated(); ++i) {
       const NodeH n(i);
+      if (!active[i]) continue;
+      active[i] = 0;
       if (mesh.is_deleted(n) || mesh.is_isolated(n) || smt::is_fixed(mesh, n)) continue;
+      const Vec2 p0 = mesh.uv(n);
+      bool moved = false;
       if (opt.optimize) {
         const smt::OptimizeOptions oo{opt.w_len, opt.sine_floor};
-        if (smt::optimize_node(c, n, oo))
-          ++res.moves;
-        else
-          ++res.rejected_moves;
+        moved = smt::optimize_node(c, n, oo);
+      } else {
+        const Vec2 p = smt::area_target(mesh, n);
+        moved = p.allFinite() && smt::star_valid_with(mesh, n, p);
+        if (moved) smt::move_node(c, n, p);
+      }
+      if (!moved) {
+        ++res.rejected_moves;
         continue;
       }
-      const Vec2 p = smt::area_target(mesh, n);
-      if (p.allFinite() && smt::star_valid_with(mesh, n, p)) {
-        smt::move_node(c, n, p);
-        ++res.moves;
-      } else {
-        ++res.rejected_moves;
-      }
+      ++res.moves;
+      if (metric::length(mesh.uv(n) - p0, mesh.metric(n)) <= opt.settle_length) continue;
+      active[i] = 1;
+      const HalfedgeH h0 = mesh.halfedge(n);
+      HalfedgeH h = h0;
+      do {
+        active[mesh.to_node(h).idx] = 1;
+        h = mesh.ccw_rotated(h);
+      } while (h != h0);
     }
+  }
 }
 
 }  // namespace

@@ -24,6 +24,9 @@ struct PostOptions {
   bool rotate_edges = true;
   double rotate_min_sine = 0.3;  ///< smallest metric corner sine of a rotated quad
   int smoothing_passes = 5;      ///< global metric-space smoothing, never inverting
+  /// A smoothing pass revisits a node only when it or a neighbour moved, in the pass before,
+  /// by more than this metric length (0: every node every pass).
+  double settle_length = 0.02;
   /// The smoothing passes move each node to the best of a few targets by a metric energy
   /// (optimize.hpp) instead of the plain area-weighted centroid.
   bool optimize = true;

@@ -48,7 +48,8 @@ bool try_rotate(Ctx& c, HalfedgeH g, const RotateOptions& opt) {
   // a and b each lose an edge: an interior node keeps at least 3, a boundary one 2.
   for (int i : {0, 3})
     if (val[i] - 1 < (m.is_boundary(H[i]) ? 2 : 3)) return false;
-  const double old_sine = std::min(quad_min_sine(m, m.face_nodes(q1)), quad_min_sine(m, m.face_nodes(q2)));
+  // The old quads' smallest sine only when a rotation lowers the cost (most edges stop here).
+  double old_sine = -1.0;
   int base = 0;
   for (int i = 0; i < 6; ++i) base += sq(val[i] - want[i]);
   int best = -1, best_cost = base;
@@ -65,6 +66,8 @@ bool try_rotate(Ctx& c, HalfedgeH g, const RotateOptions& opt) {
     std::array<Vec2, 4> p1, p2;
     for (int i = 0; i < 4; ++i) p1[i] = m.uv(n1[i]), p2[i] = m.uv(n2[i]);
     if (!is_convex(p1.data(), 4) || !is_convex(p2.data(), 4)) continue;
+    if (old_sine < 0.0)
+      old_sine = std::min(quad_min_sine(m, m.face_nodes(q1)), quad_min_sine(m, m.face_nodes(q2)));
     const double s = std::min(quad_min_sine(m, n1), quad_min_sine(m, n2));
     if (s < std::min(opt.min_sine, old_sine)) continue;
     best = k, best_cost = cost, best_q = {n1, n2};
