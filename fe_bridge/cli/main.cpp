@@ -4,8 +4,10 @@
 #include <mpi.h>
 
 #include "fe_bridge/cli/cli.hpp"
+#include "mesher/core/memory.hpp"
 
 int main(int argc, char** argv) {
+  aniquad::keep_freed_memory();  // large meshes: see mesher/core/memory.hpp
   MPI_Init(&argc, &argv);
   const int code = aniquad::cli::run(argc, argv, MPI_COMM_WORLD);
   MPI_Finalize();

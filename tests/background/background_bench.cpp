@@ -1,9 +1,9 @@
 // background_bench: the background triangulation of the reference cases (plate, wing, nozzle)
 // and the cylinder sweep c = 2^(-k/2), printed as a table. Not a test.
 //   background_bench [k_max=14] [k_min=0] [repeats=3]   (k_min > 0: only the sweep k_min..k_max)
-// Every sweep size runs `repeats` times; the row shows the run with the median CPU time, and
-// the exponent k of time ∝ NT^k is fitted on the medians, both for CPU and for wall time
-// (CPU seconds are robust to a loaded machine, wall seconds are what a user waits).
+// Every sweep size runs `repeats` times (round the sizes); the row shows the run with the median CPU time,
+// and the exponent k of time ∝ NT^k is fitted on the medians, both for CPU and for wall time (CPU seconds are
+// robust to a loaded machine, wall seconds are what a user waits).
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -19,6 +19,7 @@
 
 #include "mesher/background/background.hpp"
 #include "mesher/cases/case.hpp"
+#include "mesher/core/memory.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/validate.hpp"
 
@@ -63,8 +64,7 @@ double fit_exponent(const std::vector<double>& x, const std::vector<double>& y) 
 struct Row {
   std::string name;
   long nt = 0;
-  double cpu = 0;       // process CPU seconds of mesh_background (robust to a loaded machine)
-  double peak_rss = 0;  // process peak RSS (bytes) when mesh_background returns
+  double cpu = 0;  // process CPU seconds of mesh_background (robust to a loaded machine)
   double s_curves = 0, s_parity = 0, s_initial = 0, s_refine = 0, s_improve = 0, s_mesh = 0, s_total = 0;
   double frac_in = 0;
   double mean_len = 0;
@@ -80,7 +80,6 @@ Row run(const std::string& name, const Case& c) {
   const std::clock_t c0 = std::clock();
   const BackgroundResult res = mesh_background(c.model, *c.metric);
   r.cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  r.peak_rss = peak_rss_bytes();  // before the quality measures below allocate their own
   r.nt = res.n_triangles;
   r.s_curves = res.seconds.curves;
   r.s_parity = res.seconds.parity;
@@ -143,6 +142,7 @@ void print(const Row& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  aniquad::keep_freed_memory();  // as the aniquad command line (mesher/core/memory.hpp)
   try {
     const int k_max = argc > 1 ? std::atoi(argv[1]) : 14;
     const int k_min = argc > 2 ? std::atoi(argv[2]) : 0;  // > 0: the sweep only, from k_min
@@ -151,35 +151,44 @@ int main(int argc, char** argv) {
     if (k_min == 0)
       for (const char* name : {"plate", "wing", "nozzle"}) print(run(name, make_case(name)));
     std::vector<double> nts, cpus, walls;
-    for (int k = k_min; k <= k_max; ++k) {
-      const double cval = std::pow(2.0, -0.5 * k);
-      const Case c = make_case("cylinder", {{"c", cval}});
-      const double rss0 = rss_bytes();
-      std::vector<Row> rows;
-      for (int rep = 0; rep < repeats; ++rep) rows.push_back(run("cylinder k=" + std::to_string(k), c));
+    // Repetitions go round the sizes (all sizes, then all again): the machine's speed drifts
+    // over minutes, and consecutive repeats of one size put the drift into the exponent.
+    std::vector<Case> cases;
+    for (int k = k_min; k <= k_max; ++k)
+      cases.push_back(make_case("cylinder", {{"c", std::pow(2.0, -0.5 * k)}}));
+    std::vector<std::vector<Row>> rows(cases.size());
+    double rss0 = 0.0;
+    for (int rep = 0; rep < repeats; ++rep)
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        if (rep == 0 && i + 1 == cases.size()) rss0 = rss_bytes();
+        rows[i].push_back(run("cylinder k=" + std::to_string(k_min + static_cast<int>(i)), cases[i]));
+      }
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      std::vector<Row>& rs = rows[i];
       std::vector<double> wall;
-      for (const Row& r : rows) wall.push_back(r.s_total);
-      std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.cpu < b.cpu; });
+      for (const Row& r : rs) wall.push_back(r.s_total);
+      std::sort(rs.begin(), rs.end(), [](const Row& a, const Row& b) { return a.cpu < b.cpu; });
       std::sort(wall.begin(), wall.end());
-      const Row& med = rows[rows.size() / 2];
+      const Row& med = rs[rs.size() / 2];
       print(med);
       if (med.nt >= 20000) {
         nts.push_back(static_cast<double>(med.nt));
         cpus.push_back(med.cpu);
         walls.push_back(wall[wall.size() / 2]);
       }
-      double peak = rows[0].peak_rss;  // the first repetition's high-water mark is the smallest
-      for (const Row& r : rows) peak = std::min(peak, r.peak_rss);
-      if (k == k_max)
+      if (i + 1 == cases.size()) {
+        // The high-water mark once the largest case has run: the whole process (Gmsh, the
+        // models, and the heap that keep_freed_memory keeps from earlier cases) per triangle.
+        const double peak = peak_rss_bytes();
         std::printf(
-            "largest case: peak RSS %.0f MB when mesh_background returns, %.0f MB before it (Gmsh, "
-            "model, earlier cases' heap); %.0f bytes per triangle over that, %.0f of the whole peak\n",
-            peak / 1e6, rss0 / 1e6, (peak - rss0) / static_cast<double>(med.nt),
-            peak / static_cast<double>(med.nt));
+            "largest case: peak RSS of the process %.0f MB, %.0f bytes per triangle (%.0f MB resident "
+            "before its first run)\n",
+            peak / 1e6, peak / static_cast<double>(med.nt), rss0 / 1e6);
+      }
     }
     if (nts.size() >= 2) {
-      std::printf("median of %d runs per size; NT >= 20000, %zu sizes, largest NT %.0f\n", repeats,
-                  nts.size(), nts.back());
+      std::printf("median of %d runs per size (round the sizes); NT >= 20000, %zu sizes, largest NT %.0f\n",
+                  repeats, nts.size(), nts.back());
       std::printf("  cpu : %.2f s per million triangles at the largest size, fitted k (time ∝ NT^k) %.3f\n",
                   cpus.back() / (nts.back() * 1e-6), fit_exponent(nts, cpus));
       std::printf("  wall: %.2f s per million triangles at the largest size, fitted k (time ∝ NT^k) %.3f\n",
