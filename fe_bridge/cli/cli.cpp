@@ -40,6 +40,9 @@ void add_smt_flags(CLI::App* app, SmtFlags& f) {
                 "seam only segments of similar length (no transition seams)");
   app->add_flag("--front-splitting", f.front_splitting,
                 "divide the merging front at narrow regions (Fig. 11; off by default, see SmtOptions)");
+  app->add_flag("--post-every-run", f.post_every_run,
+                "post-process both side-edge weight runs and keep the better (default: pick the better "
+                "run first, post-process it alone)");
 }
 
 /// Metric options shared by mesh, convert and adapt.

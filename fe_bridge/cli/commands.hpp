@@ -20,10 +20,12 @@ struct SmtFlags {
   bool level = false;                ///< base segments by the level criterion (Fig. 17)
   bool no_transition_seams = false;  ///< seams only between segments of similar length
   bool front_splitting = false;      ///< merging-front splitting at narrow regions (Fig. 11)
+  bool post_every_run = false;       ///< post-process every side-weight run before picking
   void apply(SmtOptions& o) const {
     if (level) o.selection = BaseSelection::Level;
     if (no_transition_seams) o.transition_seams = false;
     if (front_splitting) o.front_splitting = true;
+    if (post_every_run) o.pick_before_post = false;
   }
 };
 

@@ -136,10 +136,14 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
   const auto t1 = Clock::now();
   if (opt.fallback && mesh.n_triangles() > 0) smt::finish_leftovers(c);
   res.seconds_fallback = since(t1);
-  if (opt.post) {
-    const PostResult pr = post_process(mesh, opt.post_options, metric);
-    res.seconds_post = pr.seconds;
-  }
+  res.n_quads = mesh.n_quads();
+  res.n_triangles_left = mesh.n_triangles();
+}
+
+void post_once(Mesh& mesh, const SmtOptions& opt, const PatchMetric* metric, SmtResult& res) {
+  if (!opt.post) return;
+  const PostResult pr = post_process(mesh, opt.post_options, metric);
+  res.seconds_post = pr.seconds;
   res.n_quads = mesh.n_quads();
   res.n_triangles_left = mesh.n_triangles();
 }
@@ -179,6 +183,7 @@ SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric*
   if (opt.snapshot) ws.resize(1);  // the pictures follow one run
   if (ws.size() == 1) {
     convert_once(mesh, opt, ws[0], metric, res, true);
+    post_once(mesh, opt, metric, res);
   } else {
     // Two meshes alive at a time, not three: the input moves out of `mesh` (the first run's
     // result always takes its place) and into the last run.
@@ -189,9 +194,14 @@ SmtResult convert_to_quads(Mesh& mesh, const SmtOptions& opt, const PatchMetric*
       Mesh m = k + 1 == ws.size() ? std::move(input) : Mesh(input);
       SmtResult r;
       convert_once(m, opt, ws[k], metric, r, false);
+      if (!opt.pick_before_post) post_once(m, opt, metric, r);
       sf += r.seconds_front, sb += r.seconds_fallback, sp += r.seconds_post;
       const double sc = score(m);
       if (k == 0 || sc > best) best = sc, res = r, mesh = std::move(m);
+    }
+    if (opt.pick_before_post) {
+      post_once(mesh, opt, metric, res);
+      sp = res.seconds_post;
     }
     res.seconds_front = sf, res.seconds_fallback = sb, res.seconds_post = sp;
   }

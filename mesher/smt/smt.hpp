@@ -60,6 +60,12 @@ struct SmtOptions {
   /// metric angles in [45°, 135°] + min scaled Jacobian; ties: the first) is kept: the front's
   /// outcome is sensitive to this weight, and which one wins differs between meshes.
   std::vector<double> side_length_weights{1.5, 0.5};
+  /// With several side_length_weights: pick the run by its quality score before the global
+  /// post-processing and post-process only that one, instead of every run. Measured (on
+  /// convert_to_quads, smt_cases): the same meshes on plate (both selections), wing, nozzle
+  /// and cylinder c = 0.0884 / 0.03, 1.3–1.8× faster; on the random family (smt_bench 300)
+  /// lengths in [1/√2, √2] 0.3115 → 0.3054, min SJ 0.113 → 0.106.
+  bool pick_before_post = true;
   /// A side edge ending on the front is divided (to keep the front's loops even) only when
   /// its metric length is at least this; shorter ones make the base try the adjacent segment.
   double min_divide_length = 1.3;

@@ -1,6 +1,6 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
-//   [--settle L]
+//   [--settle L] [--post-every-run]
 //             [--w-len W] [--floor S] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ... e.g.
 //             smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
@@ -132,6 +132,8 @@ int main(int argc, char** argv) {
       verbose = true;
     else if (!std::strcmp(argv[i], "--worst") && i + 1 < argc)
       worst = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--post-every-run"))
+      opt.pick_before_post = false;
     else if (!std::strcmp(argv[i], "--settle") && i + 1 < argc)
       opt.post_options.settle_length = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--post-passes") && i + 1 < argc)

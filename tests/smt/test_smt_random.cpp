@@ -79,5 +79,31 @@ TEST(SmtRandom, OddBoundaryRefusedUntouched) {
   EXPECT_EQ(m.n_quads(), 0);
 }
 
+// With two side-edge weights the result is one of the two single-weight conversions, post-
+// processed once: whether the runs are picked before the post-processing (the default) or
+// after it (pick_before_post = false).
+TEST(SmtRandom, SideWeightRunsPickOneCompleteRun) {
+  for (const bool before : {true, false}) {
+    for (std::uint64_t seed = 31; seed < 41; ++seed) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (before ? " pick before post" : " post every run"));
+      SmtOptions two;
+      two.pick_before_post = before;
+      ASSERT_EQ(two.side_length_weights.size(), 2u);
+      Mesh m = test::random_trimesh(seed, test::random_tri_family(seed));
+      convert_to_quads(m, two);
+      const auto got = test::mesh_signature(m);
+      int same = 0;
+      for (const double w : two.side_length_weights) {
+        SmtOptions one = two;
+        one.side_length_weights = {w};
+        Mesh s = test::random_trimesh(seed, test::random_tri_family(seed));
+        convert_to_quads(s, one);
+        same += test::mesh_signature(s) == got ? 1 : 0;
+      }
+      EXPECT_GE(same, 1);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace aniquad
