@@ -37,7 +37,8 @@ bool is_convex(const Vec2* p, int k) {
     const Vec2& a = p[(i + k - 1) % k];
     const Vec2& b = p[i];
     const Vec2& c = p[(i + 1) % k];
-    if (2.0 * orient(a, b, c) <= kMinTurnSine * (b - a).norm() * (c - b).norm()) return false;
+    const double o2 = 2.0 * orient(a, b, c);
+    if (o2 <= 0.0 || o2 <= kMinTurnSine * (b - a).norm() * (c - b).norm()) return false;  // first: no root
   }
   return true;
 }
@@ -66,6 +67,12 @@ void Star::gather(const Mesh& m, NodeH n) {
         F.M[i] = &M;
         F.sdet[i] = std::sqrt(std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0));
       }
+      F.fixed_sine = 1.0;
+      if (F.k == 4) {
+        const int op = (F.self + 2) % 4;
+        F.fixed_sine = metric_corner_sine_sd(*F.M[op], F.sdet[op], F.x[(op + 1) % 4] - F.x[op],
+                                             F.x[(op + 3) % 4] - F.x[op]);
+      }
     }
     h = m.ccw_rotated(h);
   } while (h != h0);
@@ -77,9 +84,12 @@ double Star::min_sine(const Vec2& p) const {
     std::array<Vec2, 4> x = F.x;
     x[F.self] = p;
     const int k = F.k;
-    for (int i = 0; i < k; ++i)
+    s = std::min(s, F.fixed_sine);
+    for (int i = 0; i < k; ++i) {
+      if (k == 4 && i == (F.self + 2) % 4) continue;  // fixed_sine
       s = std::min(
           s, metric_corner_sine_sd(*F.M[i], F.sdet[i], x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
+    }
   }
   return s;
 }

@@ -29,6 +29,8 @@ struct Star {
     std::array<Vec2, 4> x;
     std::array<const Mat2*, 4> M{};
     std::array<double, 4> sdet{};
+    /// A quad's corner opposite the node does not move with it: its sine, once (1 for a triangle).
+    double fixed_sine = 1.0;
   };
   std::vector<Face> faces;  ///< in the node's counter-clockwise order, as the mesh walks them
   std::vector<Vec2> nbr;    ///< the other ends of the node's edges, same order

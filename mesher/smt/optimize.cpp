@@ -28,9 +28,10 @@ StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
     for (int i = 0; i < k; ++i) {
       const Mat2& M = *F.M[i];
       const Vec2 a = x[(i + 1) % k] - x[i], b = x[(i + k - 1) % k] - x[i];
-      const double cs =
-          quad_form(M, a, b) / std::sqrt(std::max(quad_form(M, a, a) * quad_form(M, b, b), 1e-300));
-      const double sn = metric_corner_sine_sd(M, F.sdet[i], a, b);
+      // The metric cosine and sine (metric_corner_sine_sd) share their denominator.
+      const double d = std::sqrt(std::max(quad_form(M, a, a) * quad_form(M, b, b), 1e-300));
+      const double cs = quad_form(M, a, b) / d;
+      const double sn = (a.x() * b.y() - a.y() * b.x()) * F.sdet[i] / d;
       r.energy += (cs - target) * (cs - target);
       r.min_sine = std::min(r.min_sine, sn);
     }
