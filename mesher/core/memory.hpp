@@ -11,7 +11,10 @@
 // 6.6–9.2 at 2.8M, fitted k 1.08–1.14 over 20k–2.8M. With the heap kept (same machine, same
 // session): kernel time 3 s, 4.6–6.2 s per million at 2.8M, k 1.055–1.060. The price: freed
 // memory stays in the process, for its next allocations, until it exits, so the resident
-// size is the run's high-water mark.
+// size is the run's high-water mark, and a heap that cannot hand back the smaller blocks of
+// growing arrays peaks higher: the SMT alone (smt_bench's graded sweep, 934k quads) peaked at
+// 1205 bytes per quad with it and 1013 without, at equal speed — so the SMT benches leave it
+// off, the background bench and the command line (background plus SMT) turn it on.
 namespace aniquad {
 
 /// Large blocks from the heap instead of separate mappings, and the heap never trimmed

@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include "mesher/core/memory.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/validate.hpp"
 #include "mesher/smt/smt.hpp"
@@ -69,7 +68,6 @@ void print_worst(const Mesh& m, int seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  aniquad::keep_freed_memory();  // as the aniquad command line (mesher/core/memory.hpp)
   int n_random = 2000;
   int max_quads = 1000000;
   bool verbose = false;

@@ -19,7 +19,6 @@
 #include "mesher/background/background.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
-#include "mesher/core/memory.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/smt/smt.hpp"
 
@@ -117,7 +116,6 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
 }  // namespace
 
 int main(int argc, char** argv) {
-  aniquad::keep_freed_memory();  // as the aniquad command line (mesher/core/memory.hpp)
   SmtOptions opt;
   int repeat = 1;
   bool verbose = false;
