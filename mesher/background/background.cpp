@@ -53,6 +53,9 @@ Mesh to_mesh(const bg::TriStore& s) {
   const std::vector<Mat2> pole_M = pole_metrics(s);
   std::vector<int> old2new(s.p.size(), -1);
   std::vector<NodeData> nodes;
+  std::size_t n_live = 0;  // reserved: growing a vector of 10⁶ nodes copies it ~20 times
+  for (std::size_t v = 0; v < s.p.size(); ++v) n_live += !s.vdead[v] && s.vtri[v] >= 0 ? 1 : 0;
+  nodes.reserve(n_live);
   for (std::size_t v = 0; v < s.p.size(); ++v) {
     if (s.vdead[v] || s.vtri[v] < 0) continue;
     old2new[v] = static_cast<int>(nodes.size());

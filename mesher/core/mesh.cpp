@@ -58,7 +58,8 @@ template <class Size, class Node>
 Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node) {
   Mesh m;
   const int nn = static_cast<int>(nodes.size());
-  m.uv_.reserve(nodes.size());
+  m.uv_.reserve(nodes.size()), m.xyz_.reserve(nodes.size()), m.M_.reserve(nodes.size());
+  m.cls_.reserve(nodes.size()), m.node_he_.reserve(nodes.size()), m.node_deleted_.reserve(nodes.size());
   for (const auto& d : nodes) m.add_node(d);
   // Corners: face f's are [off[f], off[f + 1]).
   std::vector<std::int64_t> off(nf + 1, 0);
