@@ -19,6 +19,17 @@ decltype(auto) guarded(const std::string& context, F&& f) {
   }
 }
 
+/// guarded() for the per-point calls of the inner loops: the context is built (by calling
+/// context()) only when Gmsh throws.
+template <class C, class F>
+decltype(auto) guarded_lazy(C&& context, F&& f) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const std::string& e) {
+    throw GmshError(std::forward<C>(context)() + ": " + e);
+  }
+}
+
 /// "(dim, tag)" for messages.
 inline std::string entity(int dim, int tag) {
   // Appended piece by piece: `"(" + std::to_string(…)` trips GCC 12's bogus -Wrestrict.

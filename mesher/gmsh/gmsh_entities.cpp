@@ -11,25 +11,33 @@ namespace aniquad::gmsh_detail {
 void GmshSurface::evaluate(std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Vec3> ru,
                            std::span<Vec3> rv) const {
   if (uv.empty()) return;
-  std::vector<double> flat(2 * uv.size());
+  // Called once per moved node by the smoothers: small calls reuse their buffers (large
+  // batches keep theirs local, not to hold their memory), and the messages' context is built
+  // only on an error.
+  thread_local std::vector<double> small_flat, small_out, small_d;
+  std::vector<double> big_flat, big_out, big_d;
+  const bool small = uv.size() <= 16;
+  std::vector<double>& flat = small ? small_flat : big_flat;
+  std::vector<double>& out = small ? small_out : big_out;
+  std::vector<double>& d = small ? small_d : big_d;
+  flat.resize(2 * uv.size());
   for (std::size_t i = 0; i < uv.size(); ++i) {
     flat[2 * i] = uv[i].x();
     flat[2 * i + 1] = uv[i].y();
   }
   model_->make_current();
-  const std::string ctx = model_->source() + ": surface " + entity(2, tag_);
+  const auto ctx = [&] { return model_->source() + ": surface " + entity(2, tag_); };
   if (!xyz.empty()) {
-    std::vector<double> out;
-    guarded(ctx + ": getValue", [&] { gmsh::model::getValue(2, tag_, flat, out); });
+    guarded_lazy([&] { return ctx() + ": getValue"; }, [&] { gmsh::model::getValue(2, tag_, flat, out); });
     if (out.size() != 3 * uv.size())
-      throw GmshError(ctx + ": getValue returned " + std::to_string(out.size()) + " values");
+      throw GmshError(ctx() + ": getValue returned " + std::to_string(out.size()) + " values");
     for (std::size_t i = 0; i < uv.size(); ++i) xyz[i] = Vec3(out[3 * i], out[3 * i + 1], out[3 * i + 2]);
   }
   if (!ru.empty() || !rv.empty()) {
-    std::vector<double> d;
-    guarded(ctx + ": getDerivative", [&] { gmsh::model::getDerivative(2, tag_, flat, d); });
+    guarded_lazy([&] { return ctx() + ": getDerivative"; },
+                 [&] { gmsh::model::getDerivative(2, tag_, flat, d); });
     if (d.size() != 6 * uv.size())
-      throw GmshError(ctx + ": getDerivative returned " + std::to_string(d.size()) + " values");
+      throw GmshError(ctx() + ": getDerivative returned " + std::to_string(d.size()) + " values");
     for (std::size_t i = 0; i < uv.size(); ++i) {
       if (!ru.empty()) ru[i] = Vec3(d[6 * i], d[6 * i + 1], d[6 * i + 2]);
       if (!rv.empty()) rv[i] = Vec3(d[6 * i + 3], d[6 * i + 4], d[6 * i + 5]);

@@ -31,7 +31,8 @@ ModelHandle::~ModelHandle() {
 }
 
 void ModelHandle::make_current() const {
-  guarded(source_ + ": selecting Gmsh model " + name_, [&] { gmsh::model::setCurrent(name_); });
+  guarded_lazy([&] { return source_ + ": selecting Gmsh model " + name_; },
+               [&] { gmsh::model::setCurrent(name_); });
 }
 
 }  // namespace aniquad::gmsh_detail
