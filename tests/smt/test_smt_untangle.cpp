@@ -10,6 +10,7 @@
 #include "mesher/cases/case.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/validate.hpp"
+#include "mesher/smt/local_ops.hpp"
 #include "mesher/smt/smt.hpp"
 #include "mesher/smt/untangle.hpp"
 #include "tests/smt/smt_test_util.hpp"
@@ -77,6 +78,35 @@ TEST(SmtUntangle, RandomFamilyNeverWorse) {
     EXPECT_GE(pr.min_sine_after_untangle, pr.min_sine_before_untangle);
     EXPECT_NEAR(pr.min_sine_after_untangle, min_sj(m), 1e-12);
     EXPECT_TRUE(validate(m).ok());
+  }
+}
+
+// The global smoothing revisits a node only while it or a neighbour moved more than
+// settle_length: with a huge one each free node is visited once (the first pass), with 0 every
+// pass visits nodes again; the mesh stays valid either way.
+TEST(SmtPost, SmoothingRevisitsOnlyMovingStars) {
+  for (std::uint64_t seed = 3; seed <= 6; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Mesh base = test::random_trimesh(seed, test::random_tri_family(seed));
+    SmtOptions o;
+    o.post = false;
+    ASSERT_EQ(convert_to_quads(base, o).status, SmtStatus::Done);
+    PostOptions po;
+    po.remove_doublets = po.collapse_diamonds = po.rotate_edges = po.untangle = false;
+    po.smoothing_passes = 5;
+    int free_nodes = 0;
+    base.for_each_node([&](NodeH n) { free_nodes += smt::is_fixed(base, n) || base.is_isolated(n) ? 0 : 1; });
+    ASSERT_GT(free_nodes, 0);
+    Mesh once = base, all = base;
+    po.settle_length = 1e300;
+    const PostResult r1 = post_process(once, po);
+    EXPECT_EQ(r1.moves + r1.rejected_moves, free_nodes);
+    po.settle_length = 0.0;
+    const PostResult r0 = post_process(all, po);
+    EXPECT_GT(r0.moves + r0.rejected_moves, free_nodes);
+    EXPECT_LE(r0.moves + r0.rejected_moves, 5 * free_nodes);
+    EXPECT_TRUE(validate(once).ok());
+    EXPECT_TRUE(validate(all).ok());
   }
 }
 
