@@ -39,20 +39,26 @@ std::vector<int> boundary_loops(const Mesh& m, std::vector<NodeH>* first_nodes) 
 }
 
 // Re-queues the front segments at the nodes given (their keys changed); segments new there
-// (made by a seam, a transition or a division) get level lv (Fig. 17's layers).
-void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes, int lv) {
+// (made by a seam, a transition or a division) get level lv (Fig. 17's layers). A segment
+// between two of the nodes is keyed once (buf: scratch).
+void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes, int lv,
+                std::vector<HalfedgeH>& buf) {
+  buf.clear();
   for (NodeH n : nodes) {
     if (m.is_deleted(n) || m.is_isolated(n)) continue;
     const HalfedgeH h0 = m.halfedge(n);
     HalfedgeH g = h0;
     do {
       for (const HalfedgeH s : {g, Mesh::opposite(g)})
-        if (smt::is_segment(m, s)) {
-          if (q.level(s) < 0) q.set_level(s, lv);
-          q.push(s);
-        }
+        if (smt::is_segment(m, s)) buf.push_back(s);
       g = m.ccw_rotated(g);
     } while (g != h0);
+  }
+  std::sort(buf.begin(), buf.end(), [](HalfedgeH a, HalfedgeH b) { return a.idx < b.idx; });
+  buf.erase(std::unique(buf.begin(), buf.end()), buf.end());
+  for (const HalfedgeH s : buf) {
+    if (q.level(s) < 0) q.set_level(s, lv);
+    q.push(s);
   }
 }
 
@@ -70,6 +76,7 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
   }
   std::vector<std::uint8_t> attempts(static_cast<std::size_t>(mesh.n_halfedges_allocated()), 0);
   std::vector<NodeH> touched;
+  std::vector<HalfedgeH> segs;
   int split_budget = mesh.n_triangles() + 16;
   std::size_t snap = 0;
   std::vector<int> snaps = opt.snapshot_at;
@@ -83,7 +90,7 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
       const NodeH s = smt::split_front_at(c, mesh.from_node(h));
       const NodeH s2 = s.is_valid() ? s : smt::split_front_at(c, mesh.to_node(h));
       if (s2.is_valid()) {
-        requeue_at(mesh, queue, std::span<const NodeH>(&s2, 1), lv);
+        requeue_at(mesh, queue, std::span<const NodeH>(&s2, 1), lv, segs);
         if (smt::is_segment(mesh, h)) queue.push(h);
         continue;
       }
@@ -126,7 +133,7 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
     if (opt.smoothing_passes > 0 && qs.is_valid()) smt::local_smoothing(c, qs, touched);
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    requeue_at(mesh, queue, touched, lv + 1);
+    requeue_at(mesh, queue, touched, lv + 1, segs);
     if (snapshots && opt.snapshot && snap < snaps.size() && mesh.n_quads() >= snaps[snap]) {
       opt.snapshot(mesh, mesh.n_quads());
       while (snap < snaps.size() && snaps[snap] <= mesh.n_quads()) ++snap;

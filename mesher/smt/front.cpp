@@ -93,9 +93,9 @@ double FrontQueue::key(HalfedgeH h) const {
 }
 
 void FrontQueue::grow(HalfedgeH h) {
-  if (static_cast<std::size_t>(h.idx) >= stamp_.size()) {
-    const std::size_t n = std::max<std::size_t>(2 * stamp_.size(), static_cast<std::size_t>(h.idx) + 1);
-    stamp_.resize(n, 0);
+  if (static_cast<std::size_t>(h.idx) >= pos_.size()) {
+    const std::size_t n = std::max<std::size_t>(2 * pos_.size(), static_cast<std::size_t>(h.idx) + 1);
+    pos_.resize(n, -1);
     level_.resize(n, -1);
   }
 }
@@ -110,21 +110,66 @@ void FrontQueue::set_level(HalfedgeH h, int lv) {
   level_[h.idx] = lv;
 }
 
+void FrontQueue::place(std::size_t i, const Entry& e) {
+  heap_[i] = e;
+  pos_[static_cast<std::size_t>(e.h)] = static_cast<std::int32_t>(i);
+}
+
+void FrontQueue::sift_up(std::size_t i) {
+  const Entry e = heap_[i];
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 2;
+    if (!e.before(heap_[parent])) break;
+    place(i, heap_[parent]);
+    i = parent;
+  }
+  place(i, e);
+}
+
+void FrontQueue::sift_down(std::size_t i) {
+  const Entry e = heap_[i];
+  const std::size_t n = heap_.size();
+  for (;;) {
+    std::size_t c = 2 * i + 1;
+    if (c >= n) break;
+    if (c + 1 < n && heap_[c + 1].before(heap_[c])) ++c;
+    if (!heap_[c].before(e)) break;
+    place(i, heap_[c]);
+    i = c;
+  }
+  place(i, e);
+}
+
 void FrontQueue::push(HalfedgeH h) {
   grow(h);
-  const std::uint32_t st = ++stamp_[h.idx];
   const int lv = opt_.selection == BaseSelection::Level ? std::max(level_[h.idx], 0) : 0;
-  heap_.push(Entry{lv, key(h), h.idx, st});
+  const Entry e{lv, key(h), h.idx};
+  const std::int32_t at = pos_[h.idx];
+  if (at < 0) {
+    heap_.push_back(e);
+    sift_up(heap_.size() - 1);
+    return;
+  }
+  const std::size_t i = static_cast<std::size_t>(at);
+  const bool up = e.before(heap_[i]);
+  heap_[i] = e;
+  if (up)
+    sift_up(i);
+  else
+    sift_down(i);
 }
 
 HalfedgeH FrontQueue::pop() {
   while (!heap_.empty()) {
-    const Entry e = heap_.top();
-    heap_.pop();
-    const HalfedgeH h(e.h);
-    if (e.stamp != stamp_[e.h] || !is_segment(m_, h)) continue;
-    ++stamp_[e.h];  // consumed: a stale duplicate never pops again
-    return h;
+    const HalfedgeH h(heap_.front().h);
+    pos_[h.idx] = -1;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) {
+      heap_.front() = last;
+      sift_down(0);
+    }
+    if (is_segment(m_, h)) return h;
   }
   return {};
 }

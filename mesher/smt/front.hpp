@@ -6,7 +6,6 @@
 // without bookkeeping, and a front that pinches splits into two loops by itself.
 // FrontQueue is the lazily invalidated heap of base segments (§3.3).
 #include <cstdint>
-#include <queue>
 #include <vector>
 
 #include "mesher/core/mesh.hpp"
@@ -53,30 +52,36 @@ class FrontQueue {
   FrontQueue(const Mesh& m, const SmtOptions& opt) : m_(m), opt_(opt) {}
   /// The base key of §3.3: log H (eq. 1) + w · (|θA − θrect| + |θB − θrect|) / (π/2).
   [[nodiscard]] double key(HalfedgeH h) const;
+  /// Queues h with its current key, or re-keys it when it is queued already.
   void push(HalfedgeH h);
-  /// Pops the best live segment, or invalid when the queue is empty.
+  /// Pops the best live segment, or invalid when the queue is empty. Entries that stopped
+  /// being segments are dropped on the way.
   HalfedgeH pop();
   [[nodiscard]] int level(HalfedgeH h) const;
   void set_level(HalfedgeH h, int lv);
   [[nodiscard]] std::size_t size() const { return heap_.size(); }
 
  private:
+  // An indexed binary min-heap on (level, key, halfedge): one entry per halfedge, re-keyed in
+  // place, so the heap holds the front (and segments gone since), not every stale key.
   struct Entry {
     int level;
     double key;
     std::int32_t h;
-    std::uint32_t stamp;
-    bool operator<(const Entry& o) const {  // std::priority_queue is a max-heap
-      if (level != o.level) return level > o.level;
-      if (key != o.key) return key > o.key;
-      return h > o.h;
+    [[nodiscard]] bool before(const Entry& o) const {
+      if (level != o.level) return level < o.level;
+      if (key != o.key) return key < o.key;
+      return h < o.h;
     }
   };
   void grow(HalfedgeH h);
+  void place(std::size_t i, const Entry& e);
+  void sift_up(std::size_t i);
+  void sift_down(std::size_t i);
   const Mesh& m_;
   const SmtOptions& opt_;
-  std::priority_queue<Entry> heap_;
-  std::vector<std::uint32_t> stamp_;
+  std::vector<Entry> heap_;
+  std::vector<std::int32_t> pos_;  ///< per halfedge: its index in heap_, or −1
   std::vector<std::int32_t> level_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <utility>
 
@@ -107,14 +108,36 @@ UntangleResult untangle(Ctx& c, const UntangleOptions& opt) {
     return mn;
   };
   r.min_before = r.min_after = collect();
+  // A node whose search found no move stays put until a node of one of its faces moves: its
+  // star is the same, so the same search would fail again (untangle only moves nodes). Such a
+  // node is skipped — same result, fewer searches (a failed one costs ~10 halvings × 16 stars).
+  std::vector<std::uint8_t> stuck(static_cast<std::size_t>(m.n_nodes_allocated()), 0);
+  auto unstick_around = [&](NodeH n) {
+    const HalfedgeH h0 = m.halfedge(n);
+    HalfedgeH h = h0;
+    do {
+      const FaceH f = m.face(h);
+      if (f.is_valid())
+        for (NodeH o : m.face_nodes(f))
+          if (o.is_valid()) stuck[static_cast<std::size_t>(o.idx)] = 0;
+      h = m.ccw_rotated(h);
+    } while (h != h0);
+  };
   for (int round = 0; round < opt.rounds && !bad.empty(); ++round) {
     int moved = 0;
     for (const auto& [s, fi] : bad) {
       const FaceH f(fi);
       if (m.is_deleted(f)) continue;
       const auto ns = m.face_nodes(f);
-      for (int i = 0; i < m.face_size(f); ++i)
-        moved += maximise_min_sine(c, ns[i], opt.max_steps, opt.cap) ? 1 : 0;
+      for (int i = 0; i < m.face_size(f); ++i) {
+        if (stuck[static_cast<std::size_t>(ns[i].idx)]) continue;
+        if (maximise_min_sine(c, ns[i], opt.max_steps, opt.cap)) {
+          ++moved;
+          unstick_around(ns[i]);
+        } else {
+          stuck[static_cast<std::size_t>(ns[i].idx)] = 1;
+        }
+      }
     }
     r.moves += moved;
     r.min_after = collect();

@@ -1,14 +1,17 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
-//   [--settle L] [--post-every-run]
+//   [--settle L] [--post-every-run] [--digest]
 //             [--w-len W] [--floor S] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ... e.g.
 //             smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
 // the conversion rate (quads/s, best of N repeats on fresh copies of the background).
+// --digest adds a hash of the final meshes (node uv bits and face nodes): equal digests mean an
+// optimisation left the meshes bit for bit unchanged.
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -52,7 +55,24 @@ void print_worst(const Mesh& m, int n, int patch) {
   }
 }
 
-void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool verbose, int worst) {
+// FNV-1a over the live nodes' uv bits and the live faces' node lists, in index order.
+std::uint64_t digest(const Mesh& m, std::uint64_t h) {
+  auto add = [&h](const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  };
+  for (int i = 0; i < m.n_nodes_allocated(); ++i) {
+    if (m.is_deleted(NodeH(i))) continue;
+    const Vec2 p = m.uv(NodeH(i));
+    add(&i, sizeof i), add(p.data(), 2 * sizeof(double));
+  }
+  m.for_each_face([&](FaceH f) {
+    for (NodeH n : m.face_nodes(f)) add(&n.idx, sizeof n.idx);
+  });
+  return h;
+}
+
+void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool verbose, int worst, bool dig) {
   const std::size_t colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
   std::map<std::string, double> par;
@@ -73,6 +93,7 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
   qo.keep_values = false;
   double seconds = 0.0;
   long quads = 0, left = 0;
+  std::uint64_t hash = 1469598103934665603ULL;
   for (const PatchMesh& pm : bg.patches) {
     const PatchInfo* info = nullptr;
     for (const PatchInfo& p : c.model.patches)
@@ -94,6 +115,7 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
     quads += out.n_quads();
     left += out.n_triangles();
     combine(total, measure_quality(out, qo));
+    if (dig) hash = digest(out, hash);
     if (worst > 0) print_worst(out, worst, pm.patch);
     if (verbose)
       std::printf(
@@ -111,6 +133,7 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
       total.min_scaled_jacobian(), static_cast<long long>(total.n_irregular_interior),
       100.0 * total.fraction_irregular_interior(), static_cast<long long>(total.n_inverted), left,
       quads / std::max(seconds, 1e-12));
+  if (dig) std::printf("%-16s digest %016llx\n", spec.c_str(), static_cast<unsigned long long>(hash));
 }
 
 }  // namespace
@@ -120,12 +143,15 @@ int main(int argc, char** argv) {
   int repeat = 1;
   bool verbose = false;
   int worst = 0;
+  bool dig = false;
   std::vector<std::string> cases;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--level"))
       opt.selection = BaseSelection::Level;
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
       repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--digest"))
+      dig = true;
     else if (!std::strcmp(argv[i], "--verbose"))
       verbose = true;
     else if (!std::strcmp(argv[i], "--worst") && i + 1 < argc)
@@ -159,6 +185,6 @@ int main(int argc, char** argv) {
       cases.emplace_back(argv[i]);
   }
   if (cases.empty()) cases = {"plate", "nozzle", "cylinder:c=0.35", "wing"};
-  for (const std::string& s : cases) run_case(s, opt, repeat, verbose, worst);
+  for (const std::string& s : cases) run_case(s, opt, repeat, verbose, worst, dig);
   return 0;
 }
