@@ -236,16 +236,6 @@ int Mesh::valence(NodeH n) const {
   return k;
 }
 
-std::array<NodeH, 4> Mesh::face_nodes(FaceH f) const {
-  std::array<NodeH, 4> out{};
-  HalfedgeH h = halfedge(f);
-  for (int i = 0; i < face_size(f); ++i) {
-    out[i] = from_node(h);
-    h = next(h);
-  }
-  return out;
-}
-
 std::vector<HalfedgeH> Mesh::face_halfedges(FaceH f) const {
   std::vector<HalfedgeH> out;
   HalfedgeH h = halfedge(f);

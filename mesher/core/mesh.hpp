@@ -118,8 +118,17 @@ class Mesh {
   /// Faces around n, counter-clockwise (boundary gaps skipped).
   [[nodiscard]] std::vector<FaceH> faces_around(NodeH n) const;
   [[nodiscard]] int valence(NodeH n) const;
-  /// Node ids of a face, CCW, starting at from_node(halfedge(f)) (the order given on creation).
-  [[nodiscard]] std::array<NodeH, 4> face_nodes(FaceH f) const;  ///< 4th invalid for triangles
+  /// Node ids of a face, CCW, starting at from_node(halfedge(f)) (the order given on creation);
+  /// the 4th is invalid for a triangle.
+  [[nodiscard]] std::array<NodeH, 4> face_nodes(FaceH f) const {
+    std::array<NodeH, 4> out{};
+    HalfedgeH h = halfedge(f);
+    for (int i = 0; i < face_size(f); ++i) {
+      out[i] = from_node(h);
+      h = next(h);
+    }
+    return out;
+  }
   [[nodiscard]] std::vector<HalfedgeH> face_halfedges(FaceH f) const;
 
   // ---- iteration over live entities (in index order: deterministic) ----

@@ -261,16 +261,6 @@ Mat3 interpolate(std::span<const Mat3> Ms, std::span<const double> w) {
 
 // ---- lengths, angles ---------------------------------------------------------------------
 
-double length(const Vec2& d, const Mat2& M) {
-  const double q = d.x() * d.x() * M(0, 0) + d.x() * d.y() * (M(0, 1) + M(1, 0)) + d.y() * d.y() * M(1, 1);
-  return std::sqrt(std::max(0.0, q));
-}
-
-double length(const Vec2& a, const Vec2& b, const Mat2& Ma, const Mat2& Mb) {
-  const Vec2 d = b - a;
-  return 0.5 * (length(d, Ma) + length(d, Mb));
-}
-
 double angle(const Mat2& M, const Vec2& du, const Vec2& dv) {
   // eq. A5 written as atan2(sin, cos): in the transformed space ξ = M^(1/2) x the cross
   // product is det(M^(1/2)) (du × dv) = sqrt(det M) (du × dv), the dot product duᵀ M dv.

@@ -1,7 +1,9 @@
 #pragma once
 // Metric algebra: SPD tensors M = Σ eᵢeᵢᵀ/hᵢ², lengths and angles measured in them
 // (the paper's Appendix A), intersection, interpolation, the surface metric and the H-value.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <span>
 
 #include "mesher/core/types.hpp"
@@ -50,11 +52,17 @@ struct Eig3 {
 [[nodiscard]] Mat3 interpolate(std::span<const Mat3> Ms, std::span<const double> w);
 
 /// Metric length of the vector d in the constant metric M: sqrt(dᵀ M d) (eq. A4).
-[[nodiscard]] double length(const Vec2& d, const Mat2& M);
+[[nodiscard]] inline double length(const Vec2& d, const Mat2& M) {
+  const double q = d.x() * d.x() * M(0, 0) + d.x() * d.y() * (M(0, 1) + M(1, 0)) + d.y() * d.y() * M(1, 1);
+  return std::sqrt(std::max(0.0, q));
+}
 /// Metric length of the segment a→b with metrics Ma, Mb at its ends. Rule: the mean of the
 /// lengths measured in the two end metrics, (sqrt(dᵀMa d) + sqrt(dᵀMb d)) / 2 — exact for a
 /// constant metric, symmetric, and cheap enough for the inner loops.
-[[nodiscard]] double length(const Vec2& a, const Vec2& b, const Mat2& Ma, const Mat2& Mb);
+[[nodiscard]] inline double length(const Vec2& a, const Vec2& b, const Mat2& Ma, const Mat2& Mb) {
+  const Vec2 d = b - a;
+  return 0.5 * (length(d, Ma) + length(d, Mb));
+}
 
 /// The angle from du to dv measured in M (eq. A5), in [0, 2π): acos of the metric cosine
 /// when du × dv > 0, 2π minus it otherwise.

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 
 namespace aniquad::smt {
 namespace {
@@ -27,18 +28,21 @@ bool is_convex(const Vec2* p, int k) {
   // below is rounding noise (a cluster of nodes 1e-10 apart at coordinates ~1 once passed it
   // as a "convex" quad that was flat in xyz).
   double s = 0.0;
-  for (int i = 0; i < k; ++i) s = std::max({s, std::abs(p[i].x()), std::abs(p[i].y())});
+  for (int i = 0; i < k; ++i) s = std::max(s, std::max(std::abs(p[i].x()), std::abs(p[i].y())));
   const double floor2 = (kMinEdgeRel * s) * (kMinEdgeRel * s);
-  for (int i = 0; i < k; ++i)
-    if ((p[(i + 1) % k] - p[i]).squaredNorm() < floor2) return false;
-  // Every corner must turn left by more than a relative margin (sin of the turn > 1e-9): a
-  // nearly flat corner would let a later midpoint land exactly on a node.
+  std::array<double, 4> len2{};  // squared edge i → i+1
   for (int i = 0; i < k; ++i) {
-    const Vec2& a = p[(i + k - 1) % k];
-    const Vec2& b = p[i];
-    const Vec2& c = p[(i + 1) % k];
-    const double o2 = 2.0 * orient(a, b, c);
-    if (o2 <= 0.0 || o2 <= kMinTurnSine * (b - a).norm() * (c - b).norm()) return false;  // first: no root
+    len2[i] = (p[(i + 1) % k] - p[i]).squaredNorm();
+    if (len2[i] < floor2) return false;
+  }
+  // Every corner must turn left by more than a relative margin (sin of the turn > 1e-9): a
+  // nearly flat corner would let a later midpoint land exactly on a node. Both sides are
+  // positive, so the test is squared (no roots).
+  constexpr double t2 = kMinTurnSine * kMinTurnSine;
+  for (int i = 0; i < k; ++i) {
+    const int a = (i + k - 1) % k;
+    const double o2 = 2.0 * orient(p[a], p[i], p[(i + 1) % k]);
+    if (o2 <= 0.0 || o2 * o2 <= t2 * (len2[a] * len2[i])) return false;
   }
   return true;
 }
@@ -72,6 +76,10 @@ void Star::gather(const Mesh& m, NodeH n) {
         const int op = (F.self + 2) % 4;
         F.fixed_sine = metric_corner_sine_sd(*F.M[op], F.sdet[op], F.x[(op + 1) % 4] - F.x[op],
                                              F.x[(op + 3) % 4] - F.x[op]);
+        const CornerCosSin t =
+            corner_cos_sin(*F.M[op], F.sdet[op], F.x[(op + 1) % 4] - F.x[op], F.x[(op + 3) % 4] - F.x[op]);
+        F.fixed_cos2 = t.cs * t.cs;
+        F.fixed_sn = t.sn;
       }
     }
     h = m.ccw_rotated(h);

@@ -20,6 +20,17 @@ namespace aniquad::smt {
   return (a.x() * b.y() - a.y() * b.x()) * sdet / std::sqrt(std::max(aa * bb, 1e-300));
 }
 
+/// The metric cosine and sine of the corner between a and b (the star optimiser's corner terms:
+/// one shared denominator).
+struct CornerCosSin {
+  double cs;
+  double sn;
+};
+[[nodiscard]] inline CornerCosSin corner_cos_sin(const Mat2& M, double sdet, const Vec2& a, const Vec2& b) {
+  const double d = std::sqrt(std::max(a.dot(M * a) * b.dot(M * b), 1e-300));
+  return {a.dot(M * b) / d, (a.x() * b.y() - a.y() * b.x()) * sdet / d};
+}
+
 /// A node's star gathered once (positions, metrics, √det of the corner metrics), for the
 /// searches that evaluate many candidate positions of that node while nothing else moves.
 struct Star {
@@ -31,6 +42,9 @@ struct Star {
     std::array<double, 4> sdet{};
     /// A quad's corner opposite the node does not move with it: its sine, once (1 for a triangle).
     double fixed_sine = 1.0;
+    /// The same corner's terms as the optimiser computes them (cosine², sine; quads only).
+    double fixed_cos2 = 0.0;
+    double fixed_sn = 1.0;
   };
   std::vector<Face> faces;  ///< in the node's counter-clockwise order, as the mesh walks them
   std::vector<Vec2> nbr;    ///< the other ends of the node's edges, same order
@@ -83,7 +97,7 @@ inline constexpr double kMinTurnSine = 1e-9;
 /// against the elements, it blocked the fallback (18 triangles left).
 inline constexpr double kMinEdgeRel = 1e-9;
 
-/// Strictly convex polygon of k positions: every corner turns left, by more than kMinTurnSine,
+/// Strictly convex polygon of k (3 or 4) positions: every corner turns left, by more than kMinTurnSine,
 /// and no edge is shorter than kMinEdgeRel of the largest coordinate magnitude.
 [[nodiscard]] bool is_convex(const Vec2* p, int k);
 

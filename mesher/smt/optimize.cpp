@@ -8,10 +8,6 @@
 namespace aniquad::smt {
 namespace {
 
-double quad_form(const Mat2& M, const Vec2& a, const Vec2& b) {
-  return a.dot(M * b);
-}
-
 // E and the smallest corner sine of a gathered star with its node at p, in the node metric Mn.
 StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
   StarEval r;
@@ -25,15 +21,17 @@ StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
     x[F.self] = p;
     const int k = F.k;
     const double target = k == 4 ? 0.0 : 0.5;
+    const int op = k == 4 ? (F.self + 2) % 4 : -1;  // a quad's corner opposite the node: fixed
     for (int i = 0; i < k; ++i) {
-      const Mat2& M = *F.M[i];
+      if (i == op) {
+        r.energy += F.fixed_cos2;
+        r.min_sine = std::min(r.min_sine, F.fixed_sn);
+        continue;
+      }
       const Vec2 a = x[(i + 1) % k] - x[i], b = x[(i + k - 1) % k] - x[i];
-      // The metric cosine and sine (metric_corner_sine_sd) share their denominator.
-      const double d = std::sqrt(std::max(quad_form(M, a, a) * quad_form(M, b, b), 1e-300));
-      const double cs = quad_form(M, a, b) / d;
-      const double sn = (a.x() * b.y() - a.y() * b.x()) * F.sdet[i] / d;
-      r.energy += (cs - target) * (cs - target);
-      r.min_sine = std::min(r.min_sine, sn);
+      const CornerCosSin t = corner_cos_sin(*F.M[i], F.sdet[i], a, b);
+      r.energy += (t.cs - target) * (t.cs - target);
+      r.min_sine = std::min(r.min_sine, t.sn);
     }
   }
   return r;

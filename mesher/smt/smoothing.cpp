@@ -173,6 +173,80 @@ double star_quality(const Mesh& m, NodeH n, const Vec2& p) {
   return q;
 }
 
+namespace {
+
+// A node's star read once for the smoothing's tests of a few candidate positions: the uv
+// corners (validity, as star_valid_with) and the corners mapped by M^(1/2) at the node
+// (quality, as star_quality), with the quads' corners opposite the node evaluated once.
+// Same values as those two functions.
+class SmoothStar {
+ public:
+  /// False (and unusable) for a star of more than kMaxFaces faces.
+  bool gather(const Mesh& m, NodeH n) {
+    S_ = metric::sqrt(m.metric(n));
+    nf_ = 0;
+    fixed_ = 1.0;
+    const HalfedgeH h0 = m.halfedge(n);
+    HalfedgeH h = h0;
+    do {
+      const FaceH f = m.face(h);
+      if (f.is_valid()) {
+        if (nf_ == kMaxFaces) return false;
+        Face& F = faces_[nf_++];
+        const auto ns = m.face_nodes(f);
+        F.k = m.face_size(f);
+        for (int i = 0; i < F.k; ++i) {
+          if (ns[i] == n) F.self = i;
+          F.uv[i] = m.uv(ns[i]);
+          F.t[i] = S_ * F.uv[i];
+        }
+        if (F.k == 4) fixed_ = std::min(fixed_, corner(F.t, 4, (F.self + 2) % 4));
+      }
+      h = m.ccw_rotated(h);
+    } while (h != h0);
+    return true;
+  }
+  [[nodiscard]] bool valid_with(const Vec2& p) const {
+    for (int f = 0; f < nf_; ++f) {
+      std::array<Vec2, 4> q = faces_[f].uv;
+      q[faces_[f].self] = p;
+      if (!is_convex(q.data(), faces_[f].k)) return false;
+    }
+    return true;
+  }
+  [[nodiscard]] double quality(const Vec2& p) const {
+    double q = fixed_;
+    const Vec2 sp = S_ * p;
+    for (int f = 0; f < nf_; ++f) {
+      const Face& F = faces_[f];
+      std::array<Vec2, 4> t = F.t;
+      t[F.self] = sp;
+      for (int i = 0; i < F.k; ++i)
+        if (F.k != 4 || i != (F.self + 2) % 4) q = std::min(q, corner(t, F.k, i));
+    }
+    return q;
+  }
+
+ private:
+  static constexpr int kMaxFaces = 32;
+  struct Face {
+    int k = 0;
+    int self = 0;
+    std::array<Vec2, 4> uv;
+    std::array<Vec2, 4> t;
+  };
+  static double corner(const std::array<Vec2, 4>& t, int k, int i) {
+    const Vec2 a = t[(i + 1) % k] - t[i], b = t[(i + k - 1) % k] - t[i];
+    return cross(a, b) / std::max(a.norm() * b.norm(), 1e-300);
+  }
+  Mat2 S_;
+  int nf_ = 0;
+  double fixed_ = 1.0;
+  std::array<Face, kMaxFaces> faces_;
+};
+
+}  // namespace
+
 bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   Mesh& m = c.m;
   const RoleInfo r = node_role(m, n);
@@ -189,9 +263,15 @@ bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   // A move must keep every element valid and, when opt.guarded_smoothing, must not lower the
   // worst corner of the star (in the metric): otherwise the area-weighted move is tried, then
   // the node stays (§3.5.2 (4)).
-  const double q0 = c.opt.guarded_smoothing ? star_quality(m, n, m.uv(n)) : -2.0;
+  SmoothStar st;
+  const bool cached = st.gather(m, n);
+  const double q0 = !c.opt.guarded_smoothing ? -2.0
+                    : cached                 ? st.quality(m.uv(n))
+                                             : star_quality(m, n, m.uv(n));
   auto good = [&](const Vec2& x) {
-    return x.allFinite() && star_valid_with(m, n, x) && (q0 < -1.0 || star_quality(m, n, x) >= q0);
+    if (!x.allFinite()) return false;
+    if (!cached) return star_valid_with(m, n, x) && (q0 < -1.0 || star_quality(m, n, x) >= q0);
+    return st.valid_with(x) && (q0 < -1.0 || st.quality(x) >= q0);
   };
   if (as != NodeRole::Other && !good(p)) {
     ++c.cnt.smooth_rejected;

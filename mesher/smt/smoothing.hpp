@@ -26,6 +26,10 @@ struct RoleInfo {
 };
 [[nodiscard]] RoleInfo node_role(const Mesh& m, NodeH n);
 
+/// The smallest corner sine of n's star with n at p, every corner measured in the metric at n
+/// (the guard of smooth_node when SmtOptions::guarded_smoothing).
+[[nodiscard]] double star_quality(const Mesh& m, NodeH n, const Vec2& p);
+
 /// Smooths one node by its role; a move that would invert an element is undone and redone
 /// area-weighted; if that inverts too the node stays. Returns true when it moved.
 bool smooth_node(Ctx& c, NodeH n, NodeRole as);

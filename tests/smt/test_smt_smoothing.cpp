@@ -96,5 +96,34 @@ TEST(SmtSmoothing, InvertingMoveRefused) {
   EXPECT_GE(cnt.smooth_rejected, 1);
 }
 
+// The guarded move on fans of 6 and of 40 triangles (past the 32 faces that smooth_node reads
+// once): the displaced centre moves towards the middle, every element stays valid and the
+// star's worst metric corner does not get worse.
+TEST(SmtSmoothing, GuardedMoveOnSmallAndLargeStars) {
+  for (const int n : {6, 40}) {
+    std::vector<Vec2> p{Vec2(0.12, 0.05)};
+    std::vector<std::vector<int>> f;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * k * std::numbers::pi / n;
+      p.emplace_back(std::cos(a), std::sin(a));
+      f.push_back({0, 1 + k, 1 + (k + 1) % n});
+    }
+    const Mat2 M = metric::from_sizes(Vec2(1, 0), 0.5, 0.25);
+    Mesh m = make(p, f, M, 0);
+    SmtOptions o;
+    ASSERT_TRUE(o.guarded_smoothing);
+    SmtCounts cnt;
+    smt::Ctx c{m, o, nullptr, cnt, {}, {}, {}};
+    const NodeH i(0);
+    const Vec2 p0 = m.uv(i);
+    const double q0 = smt::star_quality(m, i, p0);
+    ASSERT_TRUE(smt::smooth_node(c, i, smt::NodeRole::Other)) << n << " triangles";
+    EXPECT_LT(m.uv(i).norm(), 0.8 * p0.norm()) << n;
+    EXPECT_GE(smt::star_quality(m, i, m.uv(i)), q0) << n;
+    m.for_each_face([&](FaceH g) { EXPECT_TRUE(is_face_valid_uv(m, g)) << n; });
+    EXPECT_EQ(cnt.smooth_area, 1) << n;
+  }
+}
+
 }  // namespace
 }  // namespace aniquad
