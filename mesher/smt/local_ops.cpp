@@ -86,9 +86,10 @@ void Star::gather(const Mesh& m, NodeH n) {
   } while (h != h0);
 }
 
-double Star::min_sine(const Vec2& p) const {
+double Star::min_sine(const Vec2& p, double stop_at) const {
   double s = 1.0;
   for (const Face& F : faces) {
+    if (s <= stop_at) return s;
     std::array<Vec2, 4> x = F.x;
     x[F.self] = p;
     const int k = F.k;

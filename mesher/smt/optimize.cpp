@@ -2,16 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mesher/smt/smoothing.hpp"
 
 namespace aniquad::smt {
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 // E and the smallest corner sine of a gathered star with its node at p, in the node metric Mn.
-StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len) {
+// The terms of E are never negative and the sine only falls: once E ≥ loses_at or the sine is
+// below floor the candidate has lost, and the partial values, which say so too, are returned.
+StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len, double loses_at = kInf,
+                  double floor = -kInf) {
   StarEval r;
   for (std::size_t e = 0; e < st.nbr.size(); ++e) {
+    if (r.energy >= loses_at || r.min_sine < floor) return r;
     const double l = metric::length(p, st.nbr[e], Mn, *st.nbr_M[e]);
     const double ll = std::log(std::max(l, 1e-300));
     r.energy += w_len * ll * ll;
@@ -89,7 +96,7 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
   int bi = -1;
   for (int i = 0; i < nc; ++i) {
     if (!cand[i].allFinite()) continue;
-    const StarEval e = evaluate(star, Mn, cand[i], o.w_len);
+    const StarEval e = evaluate(star, Mn, cand[i], o.w_len, best, floor);
     // The validity check (the costlier one) only for a candidate that would win.
     if (e.min_sine < floor || e.energy >= best || !star_valid_with(m, n, cand[i])) continue;
     best = e.energy, bi = i;

@@ -65,7 +65,7 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
     int best = -1;
     double fb = f;
     for (int k = 0; k < 16; ++k) {
-      const double fk = star.min_sine(p + step * dir[k]);
+      const double fk = star.min_sine(p + step * dir[k], fb);  // only a value above fb counts
       if (fk > fb) fb = fk, best = k;
     }
     // Strict convexity (the mesh's validity rule) is checked only for the winner.
