@@ -14,7 +14,8 @@
 // size is the run's high-water mark, and a heap that cannot hand back the smaller blocks of
 // growing arrays peaks higher: the SMT alone (smt_bench's graded sweep, 934k quads) peaked at
 // 1205 bytes per quad with it and 1013 without, at equal speed (902 without since the front
-// queue holds one entry per segment) — so the SMT benches leave it off, the background bench and the command line (background plus SMT) turn it on.
+// queue holds one entry per segment) — so the SMT benches leave it off, the background
+// bench and the command line (background plus SMT) turn it on.
 namespace aniquad {
 
 /// Large blocks from the heap instead of separate mappings, and the heap never trimmed
