@@ -274,6 +274,17 @@ double angle(const Mat2& M, const Vec2& du, const Vec2& dv) {
   return t + 0.0;  // turns −0 into +0
 }
 
+bool angle_exceeds(const Mat2& M, const Vec2& du, const Vec2& dv, double t) {
+  if (t >= 1.6) {  // atan2 of a non-negative sine and cosine is at most π/2 + rounding < 1.6
+    const Sym2 s(M);
+    const double det = std::max(0.0, s.a * s.c - s.b * s.b);
+    const double cross = du.x() * dv.y() - du.y() * dv.x();
+    const double dot = du.x() * (s.a * dv.x() + s.b * dv.y()) + du.y() * (s.b * dv.x() + s.c * dv.y());
+    if (dot >= 0.0 && !(std::sqrt(det) * cross < 0.0)) return false;
+  }
+  return angle(M, du, dv) > t;
+}
+
 // ---- surface metric, H-value, Voigt ------------------------------------------------------
 
 Mat2 surface_metric(const Mat3& M3, const Vec3& ru, const Vec3& rv) {

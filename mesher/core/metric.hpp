@@ -67,6 +67,9 @@ struct Eig3 {
 /// The angle from du to dv measured in M (eq. A5), in [0, 2π): acos of the metric cosine
 /// when du × dv > 0, 2π minus it otherwise.
 [[nodiscard]] double angle(const Mat2& M, const Vec2& du, const Vec2& dv);
+/// angle(M, du, dv) > t, without the arc tangent where the corner is plainly at most a right
+/// angle (metric dot product ≥ 0, sine ≥ 0) and t is well above one (t ≥ 1.6).
+[[nodiscard]] bool angle_exceeds(const Mat2& M, const Vec2& du, const Vec2& dv, double t);
 
 /// The parametric metric M = Jᵀ M3D J with J = [ru rv] (eq. A3).
 [[nodiscard]] Mat2 surface_metric(const Mat3& M3, const Vec3& ru, const Vec3& rv);

@@ -447,7 +447,7 @@ void enhance_around(Ctx& c, FaceH quad) {
       if (is_tri(m, f)) {
         const auto ns = m.face_nodes(f);
         for (int k = 0; k < 3; ++k)
-          if (nc < 32 && mangle(m, ns[k], ns[(k + 1) % 3], ns[(k + 2) % 3]) > c.opt.max_tri_angle)
+          if (nc < 32 && mangle_exceeds(m, ns[k], ns[(k + 1) % 3], ns[(k + 2) % 3], c.opt.max_tri_angle))
             cand[nc++] = {ns[(k + 1) % 3], ns[(k + 2) % 3]};
       }
       g = m.ccw_rotated(g);

@@ -88,6 +88,10 @@ struct Ctx {
 [[nodiscard]] inline double mangle(const Mesh& m, NodeH o, NodeH a, NodeH b) {
   return metric::angle(m.metric(o), m.uv(a) - m.uv(o), m.uv(b) - m.uv(o));
 }
+/// mangle(m, o, a, b) > t (cheaper for t ≥ 1.6: metric::angle_exceeds).
+[[nodiscard]] inline bool mangle_exceeds(const Mesh& m, NodeH o, NodeH a, NodeH b, double t) {
+  return metric::angle_exceeds(m.metric(o), m.uv(a) - m.uv(o), m.uv(b) - m.uv(o), t);
+}
 
 /// Corners flatter than this (sine of the turn) count as not convex.
 inline constexpr double kMinTurnSine = 1e-9;

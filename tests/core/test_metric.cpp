@@ -324,6 +324,31 @@ TEST(Metric, AngleEqA5) {
   EXPECT_NEAR(metric::angle(Ms, Vec2(1, 0), Vec2(0, 1)), 2 * std::atan(0.1), 1e-14);
 }
 
+// angle_exceeds(M, du, dv, t) is angle(M, du, dv) > t exactly: random corners of every kind
+// (acute, obtuse, reflex, degenerate), thresholds on both sides of its shortcut's 1.6.
+TEST(Metric, AngleExceedsIsTheAngleComparison) {
+  const unsigned seed = 4242;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  int above = 0, below = 0;
+  for (int it = 0; it < 4000; ++it) {
+    const Mat2 M = random_metric2(rng);
+    const Vec2 du(g(rng), g(rng));
+    const Vec2 dv = it % 10 == 0 ? Vec2(2.0 * du) : Vec2(g(rng), g(rng));  // some collinear
+    for (const double t : {0.5, 1.5707963267948966, 1.6, 2.0, 2.6179938779914944, 3.1, 5.0}) {
+      const bool want = metric::angle(M, du, dv) > t;
+      ASSERT_EQ(metric::angle_exceeds(M, du, dv, t), want) << "it " << it << " t " << t;
+      (want ? above : below) += 1;
+    }
+  }
+  EXPECT_GT(above, 1000);
+  EXPECT_GT(below, 1000);
+  EXPECT_FALSE(metric::angle_exceeds(Mat2::Identity(), Vec2(1, 0), Vec2(0, 1), 1.6));
+  EXPECT_TRUE(metric::angle_exceeds(Mat2::Identity(), Vec2(1, 0), Vec2(0, -1), 1.6));  // reflex
+  EXPECT_TRUE(metric::angle_exceeds(Mat2::Identity(), Vec2(1, 0), Vec2(-1, 0.1), 2.6));
+}
+
 TEST(Metric, AngleMatchesLiteralEqA5OnRandomInput) {
   const unsigned seed = 8080;
   SCOPED_TRACE("seed " + std::to_string(seed));
