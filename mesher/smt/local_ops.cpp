@@ -23,28 +23,39 @@ bool crosses(const Vec2& a, const Vec2& b, const Vec2& p, const Vec2& q) {
 
 }  // namespace
 
-bool is_convex(const Vec2* p, int k) {
+namespace {
+
+// is_convex for k = K corners (3 or 4): the loops unrolled, the indices without a modulo.
+template <int K>
+bool convex_k(const Vec2* p) {
   // Every edge at least kMinEdgeRel of the coordinates' magnitude: below that the turn test
   // below is rounding noise (a cluster of nodes 1e-10 apart at coordinates ~1 once passed it
   // as a "convex" quad that was flat in xyz).
   double s = 0.0;
-  for (int i = 0; i < k; ++i) s = std::max(s, std::max(std::abs(p[i].x()), std::abs(p[i].y())));
+  for (int i = 0; i < K; ++i) s = std::max(s, std::max(std::abs(p[i].x()), std::abs(p[i].y())));
   const double floor2 = (kMinEdgeRel * s) * (kMinEdgeRel * s);
-  std::array<double, 4> len2{};  // squared edge i → i+1
-  for (int i = 0; i < k; ++i) {
-    len2[i] = (p[(i + 1) % k] - p[i]).squaredNorm();
+  std::array<double, K> len2{};  // squared edge i → i+1
+  for (int i = 0; i < K; ++i) {
+    len2[i] = (p[i + 1 < K ? i + 1 : 0] - p[i]).squaredNorm();
     if (len2[i] < floor2) return false;
   }
   // Every corner must turn left by more than a relative margin (sin of the turn > 1e-9): a
   // nearly flat corner would let a later midpoint land exactly on a node. Both sides are
   // positive, so the test is squared (no roots).
   constexpr double t2 = kMinTurnSine * kMinTurnSine;
-  for (int i = 0; i < k; ++i) {
-    const int a = (i + k - 1) % k;
-    const double o2 = 2.0 * orient(p[a], p[i], p[(i + 1) % k]);
+  for (int i = 0; i < K; ++i) {
+    const int a = i > 0 ? i - 1 : K - 1;
+    const double o2 = 2.0 * orient(p[a], p[i], p[i + 1 < K ? i + 1 : 0]);
     if (o2 <= 0.0 || o2 * o2 <= t2 * (len2[a] * len2[i])) return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool is_convex(const Vec2* p, int k) {
+  if (k == 4) return convex_k<4>(p);
+  return k == 3 && convex_k<3>(p);  // a mesh face has 3 or 4 corners
 }
 
 void Star::gather(const Mesh& m, NodeH n) {
@@ -86,19 +97,30 @@ void Star::gather(const Mesh& m, NodeH n) {
   } while (h != h0);
 }
 
+namespace {
+
+// The smallest corner sine of face F (K corners) with its node at p, but its fixed corner.
+template <int K>
+double moving_min_sine(const Star::Face& F, const Vec2& p) {
+  std::array<Vec2, 4> x = F.x;
+  x[F.self] = p;
+  double s = 1.0;
+  for (int i = 0; i < K; ++i) {
+    if (K == 4 && i == (F.self + 2) % 4) continue;  // fixed_sine
+    s = std::min(s, metric_corner_sine_sd(*F.M[i], F.sdet[i], x[i + 1 < K ? i + 1 : 0] - x[i],
+                                          x[i > 0 ? i - 1 : K - 1] - x[i]));
+  }
+  return s;
+}
+
+}  // namespace
+
 double Star::min_sine(const Vec2& p, double stop_at) const {
   double s = 1.0;
   for (const Face& F : faces) {
     if (s <= stop_at) return s;
-    std::array<Vec2, 4> x = F.x;
-    x[F.self] = p;
-    const int k = F.k;
     s = std::min(s, F.fixed_sine);
-    for (int i = 0; i < k; ++i) {
-      if (k == 4 && i == (F.self + 2) % 4) continue;  // fixed_sine
-      s = std::min(
-          s, metric_corner_sine_sd(*F.M[i], F.sdet[i], x[(i + 1) % k] - x[i], x[(i + k - 1) % k] - x[i]));
-    }
+    s = std::min(s, F.k == 4 ? moving_min_sine<4>(F, p) : moving_min_sine<3>(F, p));
   }
   return s;
 }

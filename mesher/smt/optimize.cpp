@@ -11,6 +11,26 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The corner terms of face F (K corners) with its node at p, added to r in corner order.
+template <int K>
+void add_face_terms(const Star::Face& F, const Vec2& p, StarEval& r) {
+  std::array<Vec2, 4> x = F.x;
+  x[F.self] = p;
+  constexpr double target = K == 4 ? 0.0 : 0.5;
+  const int op = K == 4 ? (F.self + 2) % 4 : -1;  // a quad's corner opposite the node: fixed
+  for (int i = 0; i < K; ++i) {
+    if (i == op) {
+      r.energy += F.fixed_cos2;
+      r.min_sine = std::min(r.min_sine, F.fixed_sn);
+      continue;
+    }
+    const Vec2 a = x[i + 1 < K ? i + 1 : 0] - x[i], b = x[i > 0 ? i - 1 : K - 1] - x[i];
+    const CornerCosSin t = corner_cos_sin(*F.M[i], F.sdet[i], a, b);
+    r.energy += (t.cs - target) * (t.cs - target);
+    r.min_sine = std::min(r.min_sine, t.sn);
+  }
+}
+
 // E and the smallest corner sine of a gathered star with its node at p, in the node metric Mn.
 // The terms of E are never negative and the sine only falls: once E ≥ loses_at or the sine is
 // below floor the candidate has lost, and the partial values, which say so too, are returned.
@@ -24,22 +44,10 @@ StarEval evaluate(const Star& st, const Mat2& Mn, const Vec2& p, double w_len, d
     r.energy += w_len * ll * ll;
     if (st.edge_face[e] < 0) continue;
     const Star::Face& F = st.faces[static_cast<std::size_t>(st.edge_face[e])];
-    std::array<Vec2, 4> x = F.x;
-    x[F.self] = p;
-    const int k = F.k;
-    const double target = k == 4 ? 0.0 : 0.5;
-    const int op = k == 4 ? (F.self + 2) % 4 : -1;  // a quad's corner opposite the node: fixed
-    for (int i = 0; i < k; ++i) {
-      if (i == op) {
-        r.energy += F.fixed_cos2;
-        r.min_sine = std::min(r.min_sine, F.fixed_sn);
-        continue;
-      }
-      const Vec2 a = x[(i + 1) % k] - x[i], b = x[(i + k - 1) % k] - x[i];
-      const CornerCosSin t = corner_cos_sin(*F.M[i], F.sdet[i], a, b);
-      r.energy += (t.cs - target) * (t.cs - target);
-      r.min_sine = std::min(r.min_sine, t.sn);
-    }
+    if (F.k == 4)
+      add_face_terms<4>(F, p, r);
+    else
+      add_face_terms<3>(F, p, r);
   }
   return r;
 }

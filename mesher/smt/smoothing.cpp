@@ -200,7 +200,7 @@ class SmoothStar {
           F.uv[i] = m.uv(ns[i]);
           F.t[i] = S_ * F.uv[i];
         }
-        if (F.k == 4) fixed_ = std::min(fixed_, corner(F.t, 4, (F.self + 2) % 4));
+        if (F.k == 4) fixed_ = std::min(fixed_, corner<4>(F.t, (F.self + 2) % 4));
       }
       h = m.ccw_rotated(h);
     } while (h != h0);
@@ -221,8 +221,12 @@ class SmoothStar {
       const Face& F = faces_[f];
       std::array<Vec2, 4> t = F.t;
       t[F.self] = sp;
-      for (int i = 0; i < F.k; ++i)
-        if (F.k != 4 || i != (F.self + 2) % 4) q = std::min(q, corner(t, F.k, i));
+      if (F.k == 4) {
+        for (int i = 0; i < 4; ++i)
+          if (i != (F.self + 2) % 4) q = std::min(q, corner<4>(t, i));
+      } else {
+        for (int i = 0; i < 3; ++i) q = std::min(q, corner<3>(t, i));
+      }
     }
     return q;
   }
@@ -235,8 +239,9 @@ class SmoothStar {
     std::array<Vec2, 4> uv;
     std::array<Vec2, 4> t;
   };
-  static double corner(const std::array<Vec2, 4>& t, int k, int i) {
-    const Vec2 a = t[(i + 1) % k] - t[i], b = t[(i + k - 1) % k] - t[i];
+  template <int K>
+  static double corner(const std::array<Vec2, 4>& t, int i) {
+    const Vec2 a = t[i + 1 < K ? i + 1 : 0] - t[i], b = t[i > 0 ? i - 1 : K - 1] - t[i];
     return cross(a, b) / std::max(a.norm() * b.norm(), 1e-300);
   }
   Mat2 S_;
