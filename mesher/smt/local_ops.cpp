@@ -97,6 +97,15 @@ void Star::gather(const Mesh& m, NodeH n) {
   } while (h != h0);
 }
 
+void Star::refresh_node(const Mesh& m, NodeH n) {
+  const Mat2& M = m.metric(n);
+  const double sd = std::sqrt(std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0));
+  for (Face& F : faces) {
+    F.x[F.self] = m.uv(n);
+    F.sdet[F.self] = sd;  // F.M[self] points at the node's metric; the far corner has no n
+  }
+}
+
 namespace {
 
 // The smallest corner sine of face F (K corners) with its node at p, but its fixed corner.

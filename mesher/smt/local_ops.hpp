@@ -51,6 +51,9 @@ struct Star {
   std::vector<const Mat2*> nbr_M;
   std::vector<int> edge_face;  ///< per edge: the index in faces of the face left of it, or −1
   void gather(const Mesh& m, NodeH n);
+  /// After n moved (its uv and metric changed, nothing else): what gather(m, n) would give
+  /// now, without walking the star again (the node's corners' uv and √det).
+  void refresh_node(const Mesh& m, NodeH n);
   /// Smallest metric corner sine of the star with the node at p (star_min_sine's value). With
   /// stop_at, a value ≤ stop_at may be returned as soon as the sine is known to be that low.
   [[nodiscard]] double min_sine(const Vec2& p, double stop_at = -2.0) const;

@@ -116,7 +116,7 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
   // An evaluator gives the node a new metric at its new place: the guard must hold in it too,
   // or the mesh's worst element could get worse after all.
   if (!c.pm) return true;
-  star.gather(m, n);  // again: the node's metric is the one at its new place
+  star.refresh_node(m, n);  // the node's metric is the one at its new place
   if (evaluate(star, m.metric(n), cand[bi], 0.0).min_sine < floor) {
     m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
     return false;

@@ -84,7 +84,7 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
   // With a metric evaluator the node's metric changes with its position: keep the move only
   // when the star is still better than before in the new metric.
   if (!c.pm) return true;
-  star.gather(m, n);  // again: the node's metric is the one at its new place
+  star.refresh_node(m, n);  // the node's metric is the one at its new place
   if (star.min_sine(p) <= f0) {
     m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
     return false;

@@ -54,5 +54,37 @@ TEST(SmtOptimize, NeverLowersTheWorstCorner) {
     }
 }
 
+// A gathered star refreshed after its node moved (new uv, new metric) answers exactly as a star
+// gathered afresh: the optimiser and the untangle rely on it instead of walking it again.
+TEST(SmtOptimize, RefreshedStarEqualsAFreshOne) {
+  Mesh m = test::metric_grid(0.1, Vec2(0.02, -0.05), 5);
+  // A mixed star: split one of node 5's quads into two triangles.
+  const HalfedgeH h = m.halfedge(NodeH(5));
+  const FaceH q = m.face(h).is_valid() ? m.face(h) : m.face(m.ccw_rotated(h));
+  const auto qn = m.face_nodes(q);
+  int i5 = 0;
+  while (qn[i5] != NodeH(5)) ++i5;
+  const std::array<FaceH, 1> old{q};
+  const std::vector<std::vector<NodeH>> tris{{qn[i5], qn[(i5 + 1) % 4], qn[(i5 + 2) % 4]},
+                                             {qn[i5], qn[(i5 + 2) % 4], qn[(i5 + 3) % 4]}};
+  m.replace_faces(old, tris);
+  smt::Star st;
+  st.gather(m, NodeH(5));
+  ASSERT_EQ(st.faces.size(), 5U);
+  m.set_uv(NodeH(5), m.uv(NodeH(5)) + Vec2(-0.01, 0.03));
+  m.set_metric(NodeH(5), metric::from_sizes(Vec2(1, 1), 0.05, 0.2));
+  st.refresh_node(m, NodeH(5));
+  smt::Star fresh;
+  fresh.gather(m, NodeH(5));
+  for (const Vec2& p : {m.uv(NodeH(5)), Vec2(0.12, 0.35), Vec2(0.09, 0.45), Vec2(0.3, 0.1)})
+    EXPECT_EQ(st.min_sine(p), fresh.min_sine(p)) << p.transpose();
+  for (std::size_t f = 0; f < st.faces.size(); ++f) {
+    EXPECT_EQ(st.faces[f].x, fresh.faces[f].x) << f;
+    EXPECT_EQ(st.faces[f].sdet, fresh.faces[f].sdet) << f;
+    EXPECT_EQ(st.faces[f].fixed_sine, fresh.faces[f].fixed_sine) << f;
+    EXPECT_EQ(st.faces[f].fixed_cos2, fresh.faces[f].fixed_cos2) << f;
+  }
+}
+
 }  // namespace
 }  // namespace aniquad
