@@ -104,15 +104,19 @@ Vec2 area_target(const Mesh& m, NodeH n) {
     if (f.is_valid()) {
       const auto ns = m.face_nodes(f);
       const int k = m.face_size(f);
+      std::array<Vec2, 4> x;
       Vec2 cen = Vec2::Zero();
       Mat2 M = Mat2::Zero();
       for (int i = 0; i < k; ++i) {
-        cen += m.uv(ns[i]);
+        x[i] = m.uv(ns[i]);
+        cen += x[i];
         M += m.metric(ns[i]);
       }
       cen /= k;
-      const double a = std::abs(face_area_uv(m, f)) *
-                       std::sqrt(std::max((M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) / (k * k), 0.0));
+      double area = signed_area(x[0], x[1], x[2]);  // face_area_uv's fan
+      if (k == 4) area += signed_area(x[0], x[2], x[3]);
+      const double a =
+          std::abs(area) * std::sqrt(std::max((M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) / (k * k), 0.0));
       s += a * cen;
       sa += a;
     }
