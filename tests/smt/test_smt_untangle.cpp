@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "mesher/background/background.hpp"
@@ -18,6 +19,14 @@
 
 namespace aniquad {
 namespace {
+
+// Random family case `seed` converted to all quads without the global post-processing.
+bool quads_before_post(std::uint64_t seed, Mesh& m) {
+  m = test::random_trimesh(seed, test::random_tri_family(seed));
+  SmtOptions o;
+  o.post = false;
+  return convert_to_quads(m, o).status == SmtStatus::Done;
+}
 
 double min_sj(const Mesh& m, bool interior_only = false) {
   double s = 1.0;
@@ -70,11 +79,9 @@ TEST(SmtUntangle, StarMinSineNeverFalls) {
 TEST(SmtUntangle, RandomFamilyNeverWorse) {
   for (std::uint64_t seed = 1; seed <= 30; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    Mesh m = test::random_trimesh(seed, test::random_tri_family(seed));
-    SmtOptions o;
-    o.post = false;
-    ASSERT_EQ(convert_to_quads(m, o).status, SmtStatus::Done);
-    const PostResult pr = post_process(m, o.post_options);
+    Mesh m;
+    ASSERT_TRUE(quads_before_post(seed, m));
+    const PostResult pr = post_process(m, PostOptions{});
     EXPECT_GE(pr.min_sine_after_untangle, pr.min_sine_before_untangle);
     EXPECT_NEAR(pr.min_sine_after_untangle, min_sj(m), 1e-12);
     EXPECT_TRUE(validate(m).ok());
@@ -87,10 +94,8 @@ TEST(SmtUntangle, RandomFamilyNeverWorse) {
 TEST(SmtPost, SmoothingRevisitsOnlyMovingStars) {
   for (std::uint64_t seed = 3; seed <= 6; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    Mesh base = test::random_trimesh(seed, test::random_tri_family(seed));
-    SmtOptions o;
-    o.post = false;
-    ASSERT_EQ(convert_to_quads(base, o).status, SmtStatus::Done);
+    Mesh base;
+    ASSERT_TRUE(quads_before_post(seed, base));
     PostOptions po;
     po.remove_doublets = po.collapse_diamonds = po.rotate_edges = po.untangle = false;
     po.smoothing_passes = 5;
