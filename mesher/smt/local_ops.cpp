@@ -97,6 +97,15 @@ void Star::gather(const Mesh& m, NodeH n) {
   } while (h != h0);
 }
 
+bool Star::valid_with(const Vec2& p) const {
+  for (const Face& F : faces) {
+    std::array<Vec2, 4> x = F.x;
+    x[F.self] = p;
+    if (!is_convex(x.data(), F.k)) return false;
+  }
+  return true;
+}
+
 void Star::refresh_node(const Mesh& m, NodeH n) {
   const Mat2& M = m.metric(n);
   const double sd = std::sqrt(std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0));

@@ -54,6 +54,8 @@ struct Star {
   /// After n moved (its uv and metric changed, nothing else): what gather(m, n) would give
   /// now, without walking the star again (the node's corners' uv and √det).
   void refresh_node(const Mesh& m, NodeH n);
+  /// star_valid_with(m, n, p) from the gathered corners.
+  [[nodiscard]] bool valid_with(const Vec2& p) const;
   /// Smallest metric corner sine of the star with the node at p (star_min_sine's value). With
   /// stop_at, a value ≤ stop_at may be returned as soon as the sine is known to be that low.
   [[nodiscard]] double min_sine(const Vec2& p, double stop_at = -2.0) const;

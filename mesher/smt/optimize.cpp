@@ -106,7 +106,7 @@ bool optimize_node(Ctx& c, NodeH n, const OptimizeOptions& o) {
     if (!cand[i].allFinite()) continue;
     const StarEval e = evaluate(star, Mn, cand[i], o.w_len, best, floor);
     // The validity check (the costlier one) only for a candidate that would win.
-    if (e.min_sine < floor || e.energy >= best || !star_valid_with(m, n, cand[i])) continue;
+    if (e.min_sine < floor || e.energy >= best || !star.valid_with(cand[i])) continue;
     best = e.energy, bi = i;
   }
   if (bi < 0) return false;

@@ -69,7 +69,7 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
       if (fk > fb) fb = fk, best = k;
     }
     // Strict convexity (the mesh's validity rule) is checked only for the winner.
-    if (best >= 0 && fb > f + 1e-12 && star_valid_with(m, n, p + step * dir[best])) {
+    if (best >= 0 && fb > f + 1e-12 && star.valid_with(p + step * dir[best])) {
       p += step * dir[best];
       f = fb;
     } else {

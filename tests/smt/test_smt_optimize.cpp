@@ -55,7 +55,8 @@ TEST(SmtOptimize, NeverLowersTheWorstCorner) {
 }
 
 // A gathered star refreshed after its node moved (new uv, new metric) answers exactly as a star
-// gathered afresh: the optimiser and the untangle rely on it instead of walking it again.
+// gathered afresh, and its validity test as star_valid_with: the optimiser and the untangle
+// rely on both instead of walking the mesh again.
 TEST(SmtOptimize, RefreshedStarEqualsAFreshOne) {
   Mesh m = test::metric_grid(0.1, Vec2(0.02, -0.05), 5);
   // A mixed star: split one of node 5's quads into two triangles.
@@ -76,8 +77,14 @@ TEST(SmtOptimize, RefreshedStarEqualsAFreshOne) {
   st.refresh_node(m, NodeH(5));
   smt::Star fresh;
   fresh.gather(m, NodeH(5));
-  for (const Vec2& p : {m.uv(NodeH(5)), Vec2(0.12, 0.35), Vec2(0.09, 0.45), Vec2(0.3, 0.1)})
+  int valid = 0;
+  for (const Vec2& p : {m.uv(NodeH(5)), Vec2(0.12, 0.35), Vec2(0.09, 0.45), Vec2(0.3, 0.1)}) {
     EXPECT_EQ(st.min_sine(p), fresh.min_sine(p)) << p.transpose();
+    EXPECT_EQ(st.valid_with(p), smt::star_valid_with(m, NodeH(5), p)) << p.transpose();
+    valid += st.valid_with(p) ? 1 : 0;
+  }
+  EXPECT_GT(valid, 0);
+  EXPECT_LT(valid, 4) << "(0.3, 0.1) lies outside the star";
   for (std::size_t f = 0; f < st.faces.size(); ++f) {
     EXPECT_EQ(st.faces[f].x, fresh.faces[f].x) << f;
     EXPECT_EQ(st.faces[f].sdet, fresh.faces[f].sdet) << f;
