@@ -261,28 +261,40 @@ Mat3 interpolate(std::span<const Mat3> Ms, std::span<const double> w) {
 
 // ---- lengths, angles ---------------------------------------------------------------------
 
-double angle(const Mat2& M, const Vec2& du, const Vec2& dv) {
-  // eq. A5 written as atan2(sin, cos): in the transformed space ξ = M^(1/2) x the cross
-  // product is det(M^(1/2)) (du × dv) = sqrt(det M) (du × dv), the dot product duᵀ M dv.
-  // Same value as acos(cos) / 2π − acos(cos), without acos' loss of accuracy near 0 and π.
+namespace {
+
+// eq. A5's sine and cosine, unnormalised: in the transformed space ξ = M^(1/2) x the cross
+// product is det(M^(1/2)) (du × dv) = sqrt(det M) (du × dv), the dot product duᵀ M dv.
+struct AngleTerms {
+  double sin, cos;
+};
+AngleTerms angle_terms(const Mat2& M, const Vec2& du, const Vec2& dv) {
   const Sym2 s(M);
   const double det = std::max(0.0, s.a * s.c - s.b * s.b);
   const double cross = du.x() * dv.y() - du.y() * dv.x();
   const double dot = du.x() * (s.a * dv.x() + s.b * dv.y()) + du.y() * (s.b * dv.x() + s.c * dv.y());
-  double t = std::atan2(std::sqrt(det) * cross, dot);
+  return {std::sqrt(det) * cross, dot};
+}
+
+double angle_of(const AngleTerms& a) {
+  double t = std::atan2(a.sin, a.cos);
   if (t < 0.0) t += 2.0 * std::numbers::pi;
   return t + 0.0;  // turns −0 into +0
 }
 
+}  // namespace
+
+double angle(const Mat2& M, const Vec2& du, const Vec2& dv) {
+  // eq. A5 written as atan2(sin, cos): same value as acos(cos) / 2π − acos(cos), without
+  // acos' loss of accuracy near 0 and π.
+  return angle_of(angle_terms(M, du, dv));
+}
+
 bool angle_exceeds(const Mat2& M, const Vec2& du, const Vec2& dv, double t) {
-  if (t >= 1.6) {  // atan2 of a non-negative sine and cosine is at most π/2 + rounding < 1.6
-    const Sym2 s(M);
-    const double det = std::max(0.0, s.a * s.c - s.b * s.b);
-    const double cross = du.x() * dv.y() - du.y() * dv.x();
-    const double dot = du.x() * (s.a * dv.x() + s.b * dv.y()) + du.y() * (s.b * dv.x() + s.c * dv.y());
-    if (dot >= 0.0 && !(std::sqrt(det) * cross < 0.0)) return false;
-  }
-  return angle(M, du, dv) > t;
+  const AngleTerms a = angle_terms(M, du, dv);
+  // atan2 of a non-negative sine and cosine is at most π/2 + rounding < 1.6.
+  if (t >= 1.6 && a.cos >= 0.0 && !(a.sin < 0.0)) return false;
+  return angle_of(a) > t;
 }
 
 // ---- surface metric, H-value, Voigt ------------------------------------------------------

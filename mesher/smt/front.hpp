@@ -4,7 +4,7 @@
 // the patch boundary on its right; its left/right neighbours are found by circulating through
 // the triangles at its ends (O(valence)), so the doubly linked loops follow every mesh edit
 // without bookkeeping, and a front that pinches splits into two loops by itself.
-// FrontQueue is the lazily invalidated heap of base segments (§3.3).
+// FrontQueue is the indexed heap of base segments (§3.3), re-keyed as the front moves.
 #include <cstdint>
 #include <vector>
 

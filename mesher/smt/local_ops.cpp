@@ -83,14 +83,13 @@ void Star::gather(const Mesh& m, NodeH n) {
         F.sdet[i] = std::sqrt(std::max(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0), 0.0));
       }
       F.fixed_sine = 1.0;
+      F.fixed_cos2 = 0.0;
       if (F.k == 4) {
         const int op = (F.self + 2) % 4;
-        F.fixed_sine = metric_corner_sine_sd(*F.M[op], F.sdet[op], F.x[(op + 1) % 4] - F.x[op],
-                                             F.x[(op + 3) % 4] - F.x[op]);
         const CornerCosSin t =
             corner_cos_sin(*F.M[op], F.sdet[op], F.x[(op + 1) % 4] - F.x[op], F.x[(op + 3) % 4] - F.x[op]);
+        F.fixed_sine = t.sn;  // metric_corner_sine_sd's value: the same expression
         F.fixed_cos2 = t.cs * t.cs;
-        F.fixed_sn = t.sn;
       }
     }
     h = m.ccw_rotated(h);

@@ -40,11 +40,10 @@ struct Star {
     std::array<Vec2, 4> x;
     std::array<const Mat2*, 4> M{};
     std::array<double, 4> sdet{};
-    /// A quad's corner opposite the node does not move with it: its sine, once (1 for a triangle).
+    /// A quad's corner opposite the node does not move with it: its metric sine and squared
+    /// cosine, once (1 and 0 for a triangle).
     double fixed_sine = 1.0;
-    /// The same corner's terms as the optimiser computes them (cosine², sine; quads only).
     double fixed_cos2 = 0.0;
-    double fixed_sn = 1.0;
   };
   std::vector<Face> faces;  ///< in the node's counter-clockwise order, as the mesh walks them
   std::vector<Vec2> nbr;    ///< the other ends of the node's edges, same order

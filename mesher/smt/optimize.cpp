@@ -21,7 +21,7 @@ void add_face_terms(const Star::Face& F, const Vec2& p, StarEval& r) {
   for (int i = 0; i < K; ++i) {
     if (i == op) {
       r.energy += F.fixed_cos2;
-      r.min_sine = std::min(r.min_sine, F.fixed_sn);
+      r.min_sine = std::min(r.min_sine, F.fixed_sine);
       continue;
     }
     const Vec2 a = x[i + 1 < K ? i + 1 : 0] - x[i], b = x[i > 0 ? i - 1 : K - 1] - x[i];

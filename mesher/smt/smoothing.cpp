@@ -153,6 +153,17 @@ RoleInfo node_role(const Mesh& m, NodeH n) {
   return r;
 }
 
+namespace {
+
+// The sine of corner i of a face of K corners already mapped into a metric space (t).
+template <int K>
+double mapped_corner_sine(const std::array<Vec2, 4>& t, int i) {
+  const Vec2 a = t[i + 1 < K ? i + 1 : 0] - t[i], b = t[i > 0 ? i - 1 : K - 1] - t[i];
+  return cross(a, b) / std::max(a.norm() * b.norm(), 1e-300);
+}
+
+}  // namespace
+
 double star_quality(const Mesh& m, NodeH n, const Vec2& p) {
   // The smallest corner sine over the faces around n with n at p, all in the metric at n
   // (one M^(1/2) for the whole star keeps it cheap).
@@ -167,10 +178,8 @@ double star_quality(const Mesh& m, NodeH n, const Vec2& p) {
       const int k = m.face_size(f);
       std::array<Vec2, 4> t;
       for (int i = 0; i < k; ++i) t[i] = S * (ns[i] == n ? p : m.uv(ns[i]));
-      for (int i = 0; i < k; ++i) {
-        const Vec2 a = t[(i + 1) % k] - t[i], b = t[(i + k - 1) % k] - t[i];
-        q = std::min(q, cross(a, b) / std::max(a.norm() * b.norm(), 1e-300));
-      }
+      for (int i = 0; i < k; ++i)
+        q = std::min(q, k == 4 ? mapped_corner_sine<4>(t, i) : mapped_corner_sine<3>(t, i));
     }
     h = m.ccw_rotated(h);
   } while (h != h0);
@@ -204,7 +213,7 @@ class SmoothStar {
           F.uv[i] = m.uv(ns[i]);
           F.t[i] = S_ * F.uv[i];
         }
-        if (F.k == 4) fixed_ = std::min(fixed_, corner<4>(F.t, (F.self + 2) % 4));
+        if (F.k == 4) fixed_ = std::min(fixed_, mapped_corner_sine<4>(F.t, (F.self + 2) % 4));
       }
       h = m.ccw_rotated(h);
     } while (h != h0);
@@ -227,9 +236,9 @@ class SmoothStar {
       t[F.self] = sp;
       if (F.k == 4) {
         for (int i = 0; i < 4; ++i)
-          if (i != (F.self + 2) % 4) q = std::min(q, corner<4>(t, i));
+          if (i != (F.self + 2) % 4) q = std::min(q, mapped_corner_sine<4>(t, i));
       } else {
-        for (int i = 0; i < 3; ++i) q = std::min(q, corner<3>(t, i));
+        for (int i = 0; i < 3; ++i) q = std::min(q, mapped_corner_sine<3>(t, i));
       }
     }
     return q;
@@ -243,11 +252,6 @@ class SmoothStar {
     std::array<Vec2, 4> uv;
     std::array<Vec2, 4> t;
   };
-  template <int K>
-  static double corner(const std::array<Vec2, 4>& t, int i) {
-    const Vec2 a = t[i + 1 < K ? i + 1 : 0] - t[i], b = t[i > 0 ? i - 1 : K - 1] - t[i];
-    return cross(a, b) / std::max(a.norm() * b.norm(), 1e-300);
-  }
   Mat2 S_;
   int nf_ = 0;
   double fixed_ = 1.0;
