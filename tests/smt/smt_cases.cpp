@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <string>
 #include <vector>
@@ -181,10 +182,25 @@ int main(int argc, char** argv) {
         opt.side_length_weights.push_back(std::strtod(q, &end));
         q = *end ? end + 1 : end;
       }
-    } else
+    } else if (argv[i][0] == '-') {
+      std::fprintf(
+          stderr,
+          "usage: smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] "
+          "[--post-passes N] [--settle L] [--post-every-run] [--digest] [--w-len W] [--floor S] "
+          "[--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ...%s%s\n",
+          std::strcmp(argv[i], "--help") != 0 ? "\nunknown option " : "",
+          std::strcmp(argv[i], "--help") != 0 ? argv[i] : "");
+      return std::strcmp(argv[i], "--help") != 0 ? 2 : 0;
+    } else {
       cases.emplace_back(argv[i]);
+    }
   }
   if (cases.empty()) cases = {"plate", "nozzle", "cylinder:c=0.35", "wing"};
-  for (const std::string& s : cases) run_case(s, opt, repeat, verbose, worst, dig);
+  try {
+    for (const std::string& s : cases) run_case(s, opt, repeat, verbose, worst, dig);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "smt_cases: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }
