@@ -148,6 +148,7 @@ BenchResult run_bench(const BenchOptions& opt, const std::function<void(std::str
     if (name == "cylinder") params["c"] = opt.cylinder_c;
     const Case c = make_case(name, params);
     SmtOptions smt;
+    if (opt.fast) use_fast_preset(smt);
     if (name == "plate") {
       runs.push_back(run_case("plate/HValue", c, opt, smt, progress));
       smt.selection = BaseSelection::Level;
@@ -167,6 +168,7 @@ BenchResult run_bench(const BenchOptions& opt, const std::function<void(std::str
     so.with_gmsh = opt.with_gmsh;
     so.gmsh0_max_triangles = opt.sweep_gmsh_max_triangles;
     so.gmsh1_max_triangles = opt.gmsh_max_triangles;
+    so.fast = opt.fast;
     const auto rows = bench_detail::run_sweep(so, progress);
     r.table += (r.table.empty() ? "" : "\n") + bench_detail::format_sweep(rows);
     r.json["sweep"] = bench_detail::sweep_json(rows);

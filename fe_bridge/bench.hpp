@@ -30,6 +30,7 @@ struct BenchOptions {
   /// (algorithm 0) on the same triangles, Blossom (1) up to gmsh_max_triangles. Bounded so that
   /// Gmsh's memory stays below aniquad's in the largest rows, whose peak RSS is reported.
   long sweep_gmsh_max_triangles = 300000;
+  bool fast = false;  ///< aniquad with use_fast_preset (smt.hpp), in the table and the sweep
 };
 
 struct BenchResult {
@@ -105,6 +106,7 @@ struct SweepOptions {
   bool with_gmsh = true;
   long gmsh0_max_triangles = 300000;  ///< whole row
   long gmsh1_max_triangles = 25000;   ///< per patch (Blossom is super-linear)
+  bool fast = false;                  ///< use_fast_preset
 };
 
 /// c of sweep row k: 2^(−k/2) for the paper's 8 rows (k ≤ 7), then 2^(−3.5 − 0.6 (k − 7)).

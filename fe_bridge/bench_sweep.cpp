@@ -85,7 +85,9 @@ SweepRow sweep_row(int k, const SweepOptions& opt) {
     }
     const SurfaceMetric sm(*p.surface, *c.metric);
     t0 = cpu_now();
-    convert_to_quads(m, SmtOptions{}, &sm);
+    SmtOptions smt;
+    if (opt.fast) use_fast_preset(smt);
+    convert_to_quads(m, smt, &sm);
     row.s_conversion += cpu_now() - t0;
     row.nq += m.n_quads();
     row.triangles_left += m.n_triangles();

@@ -43,6 +43,9 @@ void add_smt_flags(CLI::App* app, SmtFlags& f) {
   app->add_flag("--post-every-run", f.post_every_run,
                 "post-process both side-edge weight runs and keep the better (default: pick the better "
                 "run first, post-process it alone)");
+  app->add_flag("--fast", f.fast,
+                "about twice as fast: one front run (side-edge weight 1.5) and area-weighted global "
+                "smoothing instead of the energy optimiser (figures in README.md)");
 }
 
 /// Metric options shared by mesh, convert and adapt.
@@ -210,6 +213,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
   bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
   bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
+  bench->add_flag("--fast", ba.fast, "aniquad's rows with the --fast preset of mesh/convert/adapt");
   bench->add_flag(
       "--mpi", ba.mpi,
       "only the MPI speedup model (4x4 squares) at P = 1 and P = size (mpirun -np 2 aniquad bench --mpi)");

@@ -27,6 +27,7 @@ int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm 
   if (opt.cases.size() == 1 && opt.cases[0] == "none") opt.cases.clear();  // the sweep alone
   opt.sweep_steps = args.sweep;
   opt.with_gmsh = !args.no_gmsh;
+  opt.fast = args.fast;
   const BenchResult r = run_bench(opt, progress);
   std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
   return Done;

@@ -21,7 +21,9 @@ struct SmtFlags {
   bool no_transition_seams = false;  ///< seams only between segments of similar length
   bool front_splitting = false;      ///< merging-front splitting at narrow regions (Fig. 11)
   bool post_every_run = false;       ///< post-process every side-weight run before picking
+  bool fast = false;                 ///< use_fast_preset: one front run, area-weighted global smoothing
   void apply(SmtOptions& o) const {
+    if (fast) use_fast_preset(o);
     if (level) o.selection = BaseSelection::Level;
     if (no_transition_seams) o.transition_seams = false;
     if (front_splitting) o.front_splitting = true;
@@ -56,7 +58,8 @@ struct BenchArgs {
   std::vector<std::string> cases;
   int sweep = 0;
   bool no_gmsh = false;
-  bool mpi = false;  ///< only the MPI speedup model (run under mpirun)
+  bool fast = false;  ///< aniquad's rows with use_fast_preset
+  bool mpi = false;   ///< only the MPI speedup model (run under mpirun)
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

@@ -126,6 +126,16 @@ struct SmtOptions {
   std::function<void(const Mesh&, int n_quads)> snapshot;
 };
 
+/// The faster preset (`aniquad mesh --fast`): the front runs once, with side_length_weights
+/// {1.5}, and the global smoothing moves each node to its guarded area-weighted centroid
+/// instead of the energy optimiser (PostOptions::optimize off). The guarantees are the same
+/// (all quads, none inverted, boundary untouched, deterministic); the figures (smt_cases
+/// --fast, smt_bench --fast) are in README.md. Leaves every other option as it is.
+inline void use_fast_preset(SmtOptions& o) {
+  o.side_length_weights = {1.5};
+  o.post_options.optimize = false;
+}
+
 enum class SmtStatus : std::uint8_t { Done, Partial, InvalidInput };
 
 /// Counts of every operation done (for reports and tests).

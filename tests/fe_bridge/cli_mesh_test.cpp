@@ -165,5 +165,34 @@ TEST(CliMesh, BackgroundStageThenConvert) {
   }
 }
 
+// --fast (use_fast_preset): an all-quad, valid plate with the boundary of the default run, and
+// not the default's mesh (one front run and area-weighted global smoothing move the nodes
+// elsewhere).
+TEST(CliMesh, FastPresetPlate) {
+  const auto dir = test_dir();
+  for (const char* args : {"-q mesh --case plate -o default.h5", "-q mesh --case plate --fast -o fast.h5"}) {
+    const CliResult r = run_aniquad(args, dir);
+    ASSERT_EQ(r.rc, 0) << args << ": " << r.err;
+  }
+  const OutputMesh d = io::read_h5_mesh((dir / "default.h5").string());
+  const OutputMesh f = io::read_h5_mesh((dir / "fast.h5").string());
+  ASSERT_GT(f.quads.size(), 50u);
+  EXPECT_TRUE(f.triangles.empty());
+  expect_valid_ids(f);
+  for (std::size_t q = 0; q < f.quads.size(); ++q)
+    ASSERT_GT(signed_area_xy(f, f.quads[q]), 0.0) << "quad " << q;
+  auto boundary = [](const OutputMesh& m) {
+    std::set<std::array<long long, 2>> s;
+    for (const auto& e : m.boundary_edges)
+      for (std::int64_t v : e) {
+        const Vec3& p = m.nodes[static_cast<std::size_t>(v)];
+        s.insert({std::llround(p.x() * 1e9), std::llround(p.y() * 1e9)});
+      }
+    return s;
+  };
+  EXPECT_EQ(boundary(f), boundary(d));
+  EXPECT_FALSE(f.nodes == d.nodes);
+}
+
 }  // namespace
 }  // namespace aniquad::test

@@ -1,6 +1,6 @@
 // smt_bench: robustness over seeded random cases and a size sweep of the SMT.
 //   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose] [--worst] [--passes N] [--nopost]
-//             [--unguarded] [--no-transition] [--front-split]
+//             [--unguarded] [--no-transition] [--front-split] [--fast]
 // Prints: all-quad %, inverted, failures over the random family; then for the graded
 // (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
 // exponent k of t ∝ NQ^k, the process's peak RSS (input mesh included; sizes grow, so the
@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
       worst = true;
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
       opt.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--fast"))
+      use_fast_preset(opt);
     else if (!std::strcmp(argv[i], "--nopost"))
       opt.post = false;
     else if (!std::strcmp(argv[i], "--unguarded"))

@@ -1,8 +1,8 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
 //   [--settle L] [--post-every-run] [--digest]
-//             [--w-len W] [--floor S] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ... e.g.
-//             smt_cases plate nozzle cylinder:c=0.35 wing
+//             [--w-len W] [--floor S] [--fast] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...]
+//             ... e.g. smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
 // the conversion rate (quads/s, best of N repeats on fresh copies of the background).
@@ -171,6 +171,8 @@ int main(int argc, char** argv) {
       opt.post_options.untangle = false;
     else if (!std::strcmp(argv[i], "--no-rotate"))
       opt.post_options.rotate_edges = false;
+    else if (!std::strcmp(argv[i], "--fast"))
+      use_fast_preset(opt);
     else if (!std::strcmp(argv[i], "--no-optimize"))
       opt.post_options.optimize = false;
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
@@ -187,7 +189,7 @@ int main(int argc, char** argv) {
           stderr,
           "usage: smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] "
           "[--post-passes N] [--settle L] [--post-every-run] [--digest] [--w-len W] [--floor S] "
-          "[--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ...%s%s\n",
+          "[--fast] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ...%s%s\n",
           std::strcmp(argv[i], "--help") != 0 ? "\nunknown option " : "",
           std::strcmp(argv[i], "--help") != 0 ? argv[i] : "");
       return std::strcmp(argv[i], "--help") != 0 ? 2 : 0;

@@ -105,5 +105,31 @@ TEST(SmtRandom, SideWeightRunsPickOneCompleteRun) {
   }
 }
 
+// The fast preset keeps the guarantees (all quads, valid, boundary untouched, deterministic)
+// and only the options it names: a Level selection stays.
+TEST(SmtRandom, FastPresetAllQuadDeterministic) {
+  SmtOptions o;
+  o.selection = BaseSelection::Level;
+  use_fast_preset(o);
+  EXPECT_EQ(o.selection, BaseSelection::Level);
+  EXPECT_EQ(o.side_length_weights, std::vector<double>{1.5});
+  EXPECT_FALSE(o.post_options.optimize);
+  SmtOptions fast;
+  use_fast_preset(fast);
+  const std::uint64_t n = quick() ? 20 : 100;
+  for (std::uint64_t seed = 2000; seed < 2000 + n; ++seed) check_case(seed, fast);
+  for (std::uint64_t seed = 2000; seed < 2005; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Mesh a = test::random_trimesh(seed, test::random_tri_family(seed));
+    Mesh b = test::random_trimesh(seed, test::random_tri_family(seed));
+    Mesh c = test::random_trimesh(seed, test::random_tri_family(seed));
+    convert_to_quads(a, fast);
+    convert_to_quads(b, fast);
+    convert_to_quads(c);
+    EXPECT_EQ(test::mesh_signature(a), test::mesh_signature(b));
+    EXPECT_NE(test::mesh_signature(a), test::mesh_signature(c));  // the preset changes the result
+  }
+}
+
 }  // namespace
 }  // namespace aniquad
