@@ -43,6 +43,16 @@ std::size_t distinct_points(const std::vector<Vec3>& pts, double tol) {
   return s.size();
 }
 
+/// A plate written by the command line: more than 50 quads, no triangle, ids in range, every
+/// quad positive in the (x, y) plane.
+void expect_plate_quads(const OutputMesh& m) {
+  ASSERT_GT(m.quads.size(), 50u);
+  EXPECT_TRUE(m.triangles.empty());
+  expect_valid_ids(m);
+  for (std::size_t q = 0; q < m.quads.size(); ++q)
+    ASSERT_GT(signed_area_xy(m, m.quads[q]), 0.0) << "quad " << q;
+}
+
 TEST(CliMesh, PlateFilesAndReadBack) {
   const auto dir = test_dir();
   const CliResult r = run_aniquad("mesh --case plate --picture -o plate.h5", dir);
@@ -50,11 +60,7 @@ TEST(CliMesh, PlateFilesAndReadBack) {
   for (const char* f : {"plate.h5", "plate.xdmf", "plate.quality.json", "plate.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   const OutputMesh m = io::read_h5_mesh((dir / "plate.h5").string());
-  ASSERT_GT(m.quads.size(), 50u);
-  EXPECT_TRUE(m.triangles.empty());
-  expect_valid_ids(m);
-  for (std::size_t q = 0; q < m.quads.size(); ++q)
-    ASSERT_GT(signed_area_xy(m, m.quads[q]), 0.0) << "quad " << q;
+  expect_plate_quads(m);
   // The boundary edges lie on the four sides of the unit square, one curve tag per side.
   ASSERT_EQ(m.boundary_edges.size(), m.edge_curve.size());
   std::map<int, std::set<int>> sides_of_curve;
@@ -176,11 +182,7 @@ TEST(CliMesh, FastPresetPlate) {
   }
   const OutputMesh d = io::read_h5_mesh((dir / "default.h5").string());
   const OutputMesh f = io::read_h5_mesh((dir / "fast.h5").string());
-  ASSERT_GT(f.quads.size(), 50u);
-  EXPECT_TRUE(f.triangles.empty());
-  expect_valid_ids(f);
-  for (std::size_t q = 0; q < f.quads.size(); ++q)
-    ASSERT_GT(signed_area_xy(f, f.quads[q]), 0.0) << "quad " << q;
+  expect_plate_quads(f);
   auto boundary = [](const OutputMesh& m) {
     std::set<std::array<long long, 2>> s;
     for (const auto& e : m.boundary_edges)
