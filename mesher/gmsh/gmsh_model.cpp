@@ -1,6 +1,7 @@
 #include "mesher/gmsh/gmsh_model.hpp"
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "mesher/gmsh/detail.hpp"
@@ -31,8 +32,15 @@ ModelHandle::~ModelHandle() {
 }
 
 void ModelHandle::make_current() const {
+  // setCurrent searches the model list by name and resets every model's visibility; it is
+  // skipped when this model is current already (the smoothers evaluate one point per call:
+  // 1.6 % of a conversion's instructions went there).
   guarded_lazy([&] { return source_ + ": selecting Gmsh model " + name_; },
-               [&] { gmsh::model::setCurrent(name_); });
+               [&] {
+                 thread_local std::string current;
+                 gmsh::model::getCurrent(current);
+                 if (current != name_) gmsh::model::setCurrent(name_);
+               });
 }
 
 }  // namespace aniquad::gmsh_detail
