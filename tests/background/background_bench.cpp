@@ -3,7 +3,7 @@
 //   background_bench [k_max=14] [k_min=0] [repeats=3]   (k_min > 0: only the sweep k_min..k_max)
 // Every sweep size runs `repeats` times (round the sizes); the row shows the run with the median CPU time,
 // and the exponent k of time ∝ NT^k is fitted on the medians, both for CPU and for wall time (CPU seconds are
-// robust to a loaded machine, wall seconds are what a user waits).
+// robust to a loaded machine, wall seconds are what a user waits), and on the fastest CPU run per size.
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
     print_header();
     if (k_min == 0)
       for (const char* name : {"plate", "wing", "nozzle"}) print(run(name, make_case(name)));
-    std::vector<double> nts, cpus, walls;
+    std::vector<double> nts, cpus, walls, cpu_mins;
     // Repetitions go round the sizes (all sizes, then all again): the machine's speed drifts
     // over minutes, and consecutive repeats of one size put the drift into the exponent.
     std::vector<Case> cases;
@@ -174,6 +174,7 @@ int main(int argc, char** argv) {
       if (med.nt >= 20000) {
         nts.push_back(static_cast<double>(med.nt));
         cpus.push_back(med.cpu);
+        cpu_mins.push_back(rs.front().cpu);
         walls.push_back(wall[wall.size() / 2]);
       }
       if (i + 1 == cases.size()) {
@@ -193,6 +194,12 @@ int main(int argc, char** argv) {
                   cpus.back() / (nts.back() * 1e-6), fit_exponent(nts, cpus));
       std::printf("  wall: %.2f s per million triangles at the largest size, fitted k (time ∝ NT^k) %.3f\n",
                   walls.back() / (nts.back() * 1e-6), fit_exponent(nts, walls));
+      // A loaded or throttled machine only ever adds time: the fastest of the runs is the
+      // estimate least disturbed by it (the medians above include the drift).
+      std::printf(
+          "  cpu, fastest of the %d runs per size: %.2f s per million triangles at the largest size, "
+          "fitted k %.3f\n",
+          repeats, cpu_mins.back() / (nts.back() * 1e-6), fit_exponent(nts, cpu_mins));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
