@@ -283,6 +283,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
     stats->n_swap += st.n_swap;
     stats->n_moved += st.n_moved;
     stats->n_passes += st.n_passes;
+    stats->n_renumbers += st.n_renumbers;
   }
   t0 = Clock::now();
   Mesh m = to_mesh(s);

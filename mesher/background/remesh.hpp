@@ -22,6 +22,10 @@ struct RemeshOptions {
   double collapse_lmax = 1.4;  ///< a collapse may not create an edge longer than this
   double swap_gain = 1.01;     ///< swap when the pair's min quality grows by this factor
   int max_refine_passes = 80;
+  /// From this many triangles the refinement renumbers its store (Morton order) after every
+  /// 1.5× of growth, between a split pass and its swaps, so that the swaps read neighbours
+  /// close in memory (remesh.cpp has the measurements). Below it the store fits the caches.
+  int locality_min_triangles = 150000;
   int improve_cycles = 3;
   int smooth_sweeps = 2;
 };
@@ -32,6 +36,7 @@ struct RemeshStats {
   long n_swap = 0;
   long n_moved = 0;
   int n_passes = 0;
+  int n_renumbers = 0;          ///< refinement renumberings for locality (locality_min_triangles)
   double seconds_refine = 0.0;  ///< CPU seconds of the calling thread
   double seconds_improve = 0.0;
 };

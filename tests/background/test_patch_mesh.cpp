@@ -187,6 +187,32 @@ TEST(BackgroundPatch, Deterministic) {
   ma.for_each_face([&](FaceH f) { EXPECT_EQ(ma.face_nodes(f), mb.face_nodes(f)); });
 }
 
+// The refinement's locality renumbering (RemeshOptions::locality_min_triangles, on from 150k
+// triangles by default) forced on a small patch: the mesh is as valid and as metric-conforming
+// as without it, about as many triangles, and deterministic.
+TEST(BackgroundPatch, LocalityRenumberingKeepsTheMesh) {
+  const CadModel model = test::unit_square();
+  const auto field = test::rotated_metric(0.02, 0.004, 0.7);
+  BackgroundOptions forced;
+  forced.remesh.locality_min_triangles = 200;
+  auto run = [&](const BackgroundOptions& opt, bg::RemeshStats& st) {
+    const CurveSet curves = discretise_curves(model, *field, opt);
+    return mesh_patch(model, model.patches[0].tag, curves, *field, opt, &st);
+  };
+  bg::RemeshStats s_default, s_forced, s_again;
+  const Mesh d = run(BackgroundOptions{}, s_default);
+  const Mesh f = run(forced, s_forced);
+  const Mesh g = run(forced, s_again);
+  EXPECT_EQ(s_default.n_renumbers, 0);
+  EXPECT_GE(s_forced.n_renumbers, 3);
+  EXPECT_TRUE(validate(f).ok()) << validate(f).summary();
+  EXPECT_EQ(n_inverted(f), 0);
+  EXPECT_GE(edge_stats(f).frac_in, 0.95);
+  EXPECT_NEAR(static_cast<double>(f.n_triangles()) / d.n_triangles(), 1.0, 0.03);
+  ASSERT_EQ(f.n_nodes(), g.n_nodes());
+  f.for_each_node([&](NodeH n) { EXPECT_EQ(f.uv(n), g.uv(n)); });
+}
+
 // A layer along x + y = 1 stretched up to 80:1 across it (the adaptive loop's tanh layer at
 // δ = 0.01): sizes h0 across at the line, growing with the distance to 0.05, 0.05 along.
 class LayerMetric final : public MetricField {
