@@ -34,7 +34,7 @@ ModelHandle::~ModelHandle() {
 void ModelHandle::make_current() const {
   // setCurrent searches the model list by name and resets every model's visibility; it is
   // skipped when this model is current already (the smoothers evaluate one point per call:
-  // 1.6 % of a conversion's instructions went there).
+  // setCurrent took 1.6 % of a conversion's instructions, getCurrent takes a third of that).
   guarded_lazy([&] { return source_ + ": selecting Gmsh model " + name_; },
                [&] {
                  thread_local std::string current;
