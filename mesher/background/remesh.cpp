@@ -256,7 +256,7 @@ RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const Reme
     // waited on those loads: from opt.locality_min_triangles on, the store is renumbered after
     // every 1.5× of growth, between the splits and their swaps (background_bench 14 8 3:
     // refinement at 2.8M triangles 1.5 → 1.15 CPU s per million, fitted k 1.04–1.06 →
-    // 1.02–1.03). Smaller stores keep the rule above only (their refinement time per triangle
+    // 0.99–1.03). Smaller stores keep the rule above only (their refinement time per triangle
     // grows little: 0.8 → 0.9 s per million from 44k to 176k), and so their meshes.
     bool renumbered = false;
     if (s.n_live_tris >= opt.locality_min_triangles && 2 * s.n_live_tris > 3 * n_sorted) {
