@@ -265,16 +265,24 @@ RemeshStats remesh(TriStore& s, const BatchEval& eval, int patch_tag, const Reme
       renumbered = true;
       ++r.st.n_renumbers;
     }
-    // Seeds of the swaps: what the split pass stamped (the first sweep after a full pass or
-    // a renumbering scans everything — the stamps, not the ids, say what was touched).
-    work = touched;
-    sorted_live(work);
-    r.swap_all(full || renumbered ? nullptr : &work);
     ++r.st.n_passes;
-    work.swap(touched);
-    work.insert(work.end(), retry.begin(), retry.end());
-    sorted_live(work);
-    full = renumbered;  // the work lists hold ids from before the renumbering
+    if (renumbered) {
+      // touched and retry hold ids from before the renumbering: the swaps seed from the
+      // stamps (a full scan), and the next split pass scans everything.
+      r.swap_all(nullptr);
+      work.clear();
+      full = true;
+    } else {
+      // Seeds of the swaps: what the split pass stamped (the first sweep after a full pass
+      // scans everything, as before).
+      work = touched;
+      sorted_live(work);
+      r.swap_all(full ? nullptr : &work);
+      work.swap(touched);
+      work.insert(work.end(), retry.begin(), retry.end());
+      sorted_live(work);
+      full = false;
+    }
     if (ns == 0) break;
   }
   s.touched = nullptr;
