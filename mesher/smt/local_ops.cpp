@@ -97,12 +97,7 @@ void Star::gather(const Mesh& m, NodeH n) {
 }
 
 bool Star::valid_with(const Vec2& p) const {
-  for (const Face& F : faces) {
-    std::array<Vec2, 4> x = F.x;
-    x[F.self] = p;
-    if (!is_convex(x.data(), F.k)) return false;
-  }
-  return true;
+  return faces_valid_with(faces, p);
 }
 
 void Star::refresh_node(const Mesh& m, NodeH n) {

@@ -14,14 +14,8 @@
 
 namespace aniquad::smt {
 
-/// metric_corner_sine with √det M given (the same arithmetic: the same bits).
-[[nodiscard]] inline double metric_corner_sine_sd(const Mat2& M, double sdet, const Vec2& a, const Vec2& b) {
-  const double aa = a.dot(M * a), bb = b.dot(M * b);
-  return (a.x() * b.y() - a.y() * b.x()) * sdet / std::sqrt(std::max(aa * bb, 1e-300));
-}
-
-/// The metric cosine and sine of the corner between a and b (the star optimiser's corner terms:
-/// one shared denominator).
+/// The metric cosine and sine of the corner between a and b, √det M given (the star
+/// optimiser's corner terms: one shared denominator).
 struct CornerCosSin {
   double cs;
   double sn;
@@ -29,6 +23,36 @@ struct CornerCosSin {
 [[nodiscard]] inline CornerCosSin corner_cos_sin(const Mat2& M, double sdet, const Vec2& a, const Vec2& b) {
   const double d = std::sqrt(std::max(a.dot(M * a) * b.dot(M * b), 1e-300));
   return {a.dot(M * b) / d, (a.x() * b.y() - a.y() * b.x()) * sdet / d};
+}
+
+/// metric_corner_sine with √det M given (the same arithmetic: the same bits).
+[[nodiscard]] inline double metric_corner_sine_sd(const Mat2& M, double sdet, const Vec2& a, const Vec2& b) {
+  return corner_cos_sin(M, sdet, a, b).sn;
+}
+
+/// Corners flatter than this (sine of the turn) count as not convex.
+inline constexpr double kMinTurnSine = 1e-9;
+
+/// No edge of a face shorter than this fraction of its nodes' largest (u,v) coordinate
+/// magnitude: the floating-point floor of the turn test (turns are then exact to ~1e-7). 1e-7
+/// was too coarse: on the cylinder at 1.3M quads, where the (u,v) coordinates are large
+/// against the elements, it blocked the fallback (18 triangles left).
+inline constexpr double kMinEdgeRel = 1e-9;
+
+/// Strictly convex polygon of k (3 or 4) positions: every corner turns left, by more than kMinTurnSine,
+/// and no edge is shorter than kMinEdgeRel of the largest coordinate magnitude.
+[[nodiscard]] bool is_convex(const Vec2* p, int k);
+
+/// star_valid_with over gathered faces (each with k corners x in (u,v), the node at x[self]):
+/// every face stays strictly convex with the node at p.
+template <class Face>
+[[nodiscard]] bool faces_valid_with(const std::vector<Face>& faces, const Vec2& p) {
+  for (const Face& F : faces) {
+    std::array<Vec2, 4> x = F.x;
+    x[F.self] = p;
+    if (!is_convex(x.data(), F.k)) return false;
+  }
+  return true;
 }
 
 /// A node's star gathered once (positions, metrics, √det of the corner metrics), for the
@@ -60,6 +84,27 @@ struct Star {
   [[nodiscard]] double min_sine(const Vec2& p, double stop_at = -2.0) const;
 };
 
+/// A node's star read once for the smoothing guard's tests of a few candidate positions: the
+/// uv corners (validity: star_valid_with's) and the corners mapped by M^(1/2) at the node
+/// (quality: star_quality's values), the quads' corners opposite the node evaluated once.
+class GuardStar {
+ public:
+  void gather(const Mesh& m, NodeH n);
+  [[nodiscard]] bool valid_with(const Vec2& p) const { return faces_valid_with(faces_, p); }
+  [[nodiscard]] double quality(const Vec2& p) const;
+
+ private:
+  struct Face {
+    int k = 0;
+    int self = 0;
+    std::array<Vec2, 4> x;  ///< (u,v)
+    std::array<Vec2, 4> t;  ///< M^(1/2) x, M the node's metric
+  };
+  Mat2 S_;
+  double fixed_ = 1.0;
+  std::vector<Face> faces_;
+};
+
 struct Ctx {
   Mesh& m;
   const SmtOptions& opt;
@@ -71,6 +116,7 @@ struct Ctx {
   std::vector<std::array<NodeH, 2>> pairs;
   double side_length_weight = 0.5;  ///< the weight of this run (SmtOptions::side_length_weights)
   Star star{};                      ///< scratch of the node searches (untangle, optimize)
+  GuardStar guard{};                ///< scratch of the local smoothing's guard
 };
 
 [[nodiscard]] inline bool is_fixed(const Mesh& m, NodeH n) {
@@ -96,19 +142,6 @@ struct Ctx {
 [[nodiscard]] inline bool mangle_exceeds(const Mesh& m, NodeH o, NodeH a, NodeH b, double t) {
   return metric::angle_exceeds(m.metric(o), m.uv(a) - m.uv(o), m.uv(b) - m.uv(o), t);
 }
-
-/// Corners flatter than this (sine of the turn) count as not convex.
-inline constexpr double kMinTurnSine = 1e-9;
-
-/// No edge of a face shorter than this fraction of its nodes' largest (u,v) coordinate
-/// magnitude: the floating-point floor of the turn test (turns are then exact to ~1e-7). 1e-7
-/// was too coarse: on the cylinder at 1.3M quads, where the (u,v) coordinates are large
-/// against the elements, it blocked the fallback (18 triangles left).
-inline constexpr double kMinEdgeRel = 1e-9;
-
-/// Strictly convex polygon of k (3 or 4) positions: every corner turns left, by more than kMinTurnSine,
-/// and no edge is shorter than kMinEdgeRel of the largest coordinate magnitude.
-[[nodiscard]] bool is_convex(const Vec2* p, int k);
 
 /// Face f stays valid (positive triangle / strictly convex quad) when node n sits at p.
 [[nodiscard]] bool face_valid_with(const Mesh& m, FaceH f, NodeH n, const Vec2& p);

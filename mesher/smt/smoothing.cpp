@@ -186,79 +186,44 @@ double star_quality(const Mesh& m, NodeH n, const Vec2& p) {
   return q;
 }
 
-namespace {
-
-// A node's star read once for the smoothing's tests of a few candidate positions: the uv
-// corners (validity, as star_valid_with) and the corners mapped by M^(1/2) at the node
-// (quality, as star_quality), with the quads' corners opposite the node evaluated once.
-// Same values as those two functions.
-class SmoothStar {
- public:
-  /// False (and unusable) for a star of more than kMaxFaces faces.
-  bool gather(const Mesh& m, NodeH n) {
-    S_ = metric::sqrt(m.metric(n));
-    nf_ = 0;
-    fixed_ = 1.0;
-    const HalfedgeH h0 = m.halfedge(n);
-    HalfedgeH h = h0;
-    do {
-      const FaceH f = m.face(h);
-      if (f.is_valid()) {
-        if (nf_ == kMaxFaces) return false;
-        Face& F = faces_[nf_++];
-        const auto ns = m.face_nodes(f);
-        F.k = m.face_size(f);
-        for (int i = 0; i < F.k; ++i) {
-          if (ns[i] == n) F.self = i;
-          F.uv[i] = m.uv(ns[i]);
-          F.t[i] = S_ * F.uv[i];
-        }
-        if (F.k == 4) fixed_ = std::min(fixed_, mapped_corner_sine<4>(F.t, (F.self + 2) % 4));
+void GuardStar::gather(const Mesh& m, NodeH n) {
+  S_ = metric::sqrt(m.metric(n));
+  faces_.clear();
+  fixed_ = 1.0;
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const FaceH f = m.face(h);
+    if (f.is_valid()) {
+      Face& F = faces_.emplace_back();
+      const auto ns = m.face_nodes(f);
+      F.k = m.face_size(f);
+      for (int i = 0; i < F.k; ++i) {
+        if (ns[i] == n) F.self = i;
+        F.x[i] = m.uv(ns[i]);
+        F.t[i] = S_ * F.x[i];
       }
-      h = m.ccw_rotated(h);
-    } while (h != h0);
-    return true;
-  }
-  [[nodiscard]] bool valid_with(const Vec2& p) const {
-    for (int f = 0; f < nf_; ++f) {
-      std::array<Vec2, 4> q = faces_[f].uv;
-      q[faces_[f].self] = p;
-      if (!is_convex(q.data(), faces_[f].k)) return false;
+      if (F.k == 4) fixed_ = std::min(fixed_, mapped_corner_sine<4>(F.t, (F.self + 2) % 4));
     }
-    return true;
-  }
-  [[nodiscard]] double quality(const Vec2& p) const {
-    double q = fixed_;
-    const Vec2 sp = S_ * p;
-    for (int f = 0; f < nf_; ++f) {
-      const Face& F = faces_[f];
-      std::array<Vec2, 4> t = F.t;
-      t[F.self] = sp;
-      if (F.k == 4) {
-        for (int i = 0; i < 4; ++i)
-          if (i != (F.self + 2) % 4) q = std::min(q, mapped_corner_sine<4>(t, i));
-      } else {
-        for (int i = 0; i < 3; ++i) q = std::min(q, mapped_corner_sine<3>(t, i));
-      }
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+}
+
+double GuardStar::quality(const Vec2& p) const {
+  double q = fixed_;
+  const Vec2 sp = S_ * p;
+  for (const Face& F : faces_) {
+    std::array<Vec2, 4> t = F.t;
+    t[F.self] = sp;
+    if (F.k == 4) {
+      for (int i = 0; i < 4; ++i)
+        if (i != (F.self + 2) % 4) q = std::min(q, mapped_corner_sine<4>(t, i));
+    } else {
+      for (int i = 0; i < 3; ++i) q = std::min(q, mapped_corner_sine<3>(t, i));
     }
-    return q;
   }
-
- private:
-  static constexpr int kMaxFaces = 32;
-  struct Face {
-    int k = 0;
-    int self = 0;
-    std::array<Vec2, 4> uv;
-    std::array<Vec2, 4> t;
-  };
-  Mat2 S_;
-  int nf_ = 0;
-  double fixed_ = 1.0;
-  std::array<Face, kMaxFaces> faces_;
-};
-
-}  // namespace
+  return q;
+}
 
 bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   Mesh& m = c.m;
@@ -276,15 +241,11 @@ bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   // A move must keep every element valid and, when opt.guarded_smoothing, must not lower the
   // worst corner of the star (in the metric): otherwise the area-weighted move is tried, then
   // the node stays (§3.5.2 (4)).
-  SmoothStar st;
-  const bool cached = st.gather(m, n);
-  const double q0 = !c.opt.guarded_smoothing ? -2.0
-                    : cached                 ? st.quality(m.uv(n))
-                                             : star_quality(m, n, m.uv(n));
+  GuardStar& st = c.guard;
+  st.gather(m, n);
+  const double q0 = c.opt.guarded_smoothing ? st.quality(m.uv(n)) : -2.0;
   auto good = [&](const Vec2& x) {
-    if (!x.allFinite()) return false;
-    if (!cached) return star_valid_with(m, n, x) && (q0 < -1.0 || star_quality(m, n, x) >= q0);
-    return st.valid_with(x) && (q0 < -1.0 || st.quality(x) >= q0);
+    return x.allFinite() && st.valid_with(x) && (q0 < -1.0 || st.quality(x) >= q0);
   };
   if (as != NodeRole::Other && !good(p)) {
     ++c.cnt.smooth_rejected;

@@ -96,9 +96,9 @@ TEST(SmtSmoothing, InvertingMoveRefused) {
   EXPECT_GE(cnt.smooth_rejected, 1);
 }
 
-// The guarded move on fans of 6 and of 40 triangles (past the 32 faces that smooth_node reads
-// once): the displaced centre moves towards the middle, every element stays valid and the
-// star's worst metric corner does not get worse.
+// The guarded move (smooth_node's GuardStar) on fans of 6 and of 40 triangles: the displaced
+// centre moves towards the middle, every element stays valid and the star's worst metric
+// corner (star_quality, walked afresh) does not get worse.
 TEST(SmtSmoothing, GuardedMoveOnSmallAndLargeStars) {
   for (const int n : {6, 40}) {
     std::vector<Vec2> p{Vec2(0.12, 0.05)};
