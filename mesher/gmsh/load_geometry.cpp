@@ -9,6 +9,38 @@
 #include "mesher/gmsh/gmsh_model.hpp"
 
 namespace aniquad {
+namespace {
+
+/// Gmsh's OpenCASCADE healing options on (when `on`) for the object's lifetime; they are
+/// Gmsh-global, so the previous values come back afterwards.
+class HealingOptions {
+ public:
+  explicit HealingOptions(bool on) : on_(on) {
+    if (!on_) return;
+    for (int i = 0; i < kN; ++i) {
+      gmsh::option::getNumber(kNames[i], saved_[i]);
+      gmsh::option::setNumber(kNames[i], 1);
+    }
+  }
+  ~HealingOptions() {
+    if (!on_) return;
+    try {
+      for (int i = 0; i < kN; ++i) gmsh::option::setNumber(kNames[i], saved_[i]);
+    } catch (...) {  // nothing sensible to report from a destructor
+    }
+  }
+  HealingOptions(const HealingOptions&) = delete;
+  HealingOptions& operator=(const HealingOptions&) = delete;
+
+ private:
+  static constexpr int kN = 3;
+  static constexpr const char* kNames[kN] = {"Geometry.OCCSewFaces", "Geometry.OCCFixDegenerated",
+                                             "Geometry.OCCFixSmallEdges"};
+  bool on_;
+  double saved_[kN] = {};
+};
+
+}  // namespace
 
 CadModel load_geometry(const std::string& path) {
   namespace fs = std::filesystem;
@@ -25,6 +57,12 @@ CadModel load_geometry(const std::string& path) {
   // merge (not open) loads into the fresh current model and throws on failure.
   gmsh_detail::guarded(path + ": reading", [&] {
     model->make_current();
+    // IGES carries faces without their shared topology, and its curves meet within the file's
+    // tolerance only: OpenCASCADE sews the faces and repairs degenerate and tiny edges on
+    // import (OCC's sample hammer.iges left a surface whose boundary did not close in (u,v)
+    // without it, and meshes with it).
+    const bool iges = ext == ".iges" || ext == ".igs";
+    const HealingOptions healing(iges);
     gmsh::merge(path);
     if (ext == ".geo") gmsh::model::geo::synchronize();
   });

@@ -171,6 +171,23 @@ TEST(CliMesh, BackgroundStageThenConvert) {
   }
 }
 
+// An IGES file end to end: OpenCASCADE's sample hammer (package occt-misc, which Gmsh's
+// OpenCASCADE libraries depend on; Gmsh 4.8 cannot write IGES). IGES has no shared topology:
+// without the import's healing a surface's boundary did not close in (u,v).
+TEST(CliMesh, IgesHammerAllQuads) {
+  const std::string hammer = "/usr/share/opencascade/data/iges/hammer.iges";
+  ASSERT_TRUE(std::filesystem::exists(hammer)) << hammer << " (package occt-misc)";
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("-q mesh " + hammer + " --metric-iso 100 -o hammer.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "hammer.h5").string());
+  ASSERT_GT(m.quads.size(), 1000u);
+  EXPECT_TRUE(m.triangles.empty());
+  expect_valid_ids(m);
+  std::set<int> patches(m.quad_patch.begin(), m.quad_patch.end());
+  EXPECT_GT(patches.size(), 10u);
+}
+
 // --fast (use_fast_preset): an all-quad, valid plate with the boundary of the default run, and
 // not the default's mesh (one front run and area-weighted global smoothing move the nodes
 // elsewhere).
