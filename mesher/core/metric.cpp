@@ -85,7 +85,19 @@ Eig2 eig(const Mat2& M) {
   const double m = s.mean();
   const double r = s.radius();
   Eig2 e;
-  e.values = Vec2(m - r, m + r);
+  // mean ∓ radius cancels for the eigenvalue of smaller magnitude (an ill-conditioned metric:
+  // a surface metric near a pole gives λ₁/λ₂ ~ 1e-14, and m − r came out 0 there). Only the one
+  // of larger magnitude is mean ± radius; the other is det / it, with the determinant computed
+  // to a few ulps (Kahan's fma form of a·c − b²), so both have full relative accuracy.
+  const double bb = s.b * s.b;
+  const double det = std::fma(s.a, s.c, -bb) - std::fma(s.b, s.b, -bb);
+  if (m >= 0.0) {
+    const double big = m + r;
+    e.values = Vec2(big > 0.0 ? std::min(det / big, big) : 0.0, big);
+  } else {
+    const double small = m - r;
+    e.values = Vec2(small, std::max(det / small, small));
+  }
   // Repeated eigenvalue (to round-off): any basis will do, take the canonical one.
   if (r <= 1e-15 * (std::abs(s.a) + std::abs(s.c))) {
     e.vectors.setIdentity();
@@ -93,7 +105,7 @@ Eig2 eig(const Mat2& M) {
   }
   // Eigenvector of the larger eigenvalue from the row of (M − λ₂I) that does not cancel:
   // λ₂ − c = (a−c)/2 + r ≥ r when a ≥ c, λ₂ − a = (c−a)/2 + r ≥ r otherwise.
-  Vec2 v = s.a >= s.c ? Vec2(e.values(1) - s.c, s.b) : Vec2(s.b, e.values(1) - s.a);
+  Vec2 v = s.a >= s.c ? Vec2(m + r - s.c, s.b) : Vec2(s.b, m + r - s.a);
   v.normalize();
   e.vectors.col(0) = Vec2(v.y(), -v.x());  // a rotation: det = +1
   e.vectors.col(1) = v;

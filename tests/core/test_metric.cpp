@@ -68,6 +68,29 @@ TEST(Metric, Eig2DecomposesRandomSymmetric) {
   EXPECT_NEAR(std::abs(d.vectors(0, 1)), 1.0, 1e-15);
 }
 
+// An ill-conditioned metric (a surface metric near a pole): [1 1; 1 1+2⁻ᵏ] has the exact
+// determinant 2⁻ᵏ, so λ₁ = 2⁻ᵏ / λ₂ to an ulp or two. mean − radius loses it (relative error
+// ~2⁻⁵²⁺ᵏ: it gave 0 at k = 52, and metric::log threw "not SPD" on a valid metric).
+TEST(Metric, Eig2SmallEigenvalueOfIllConditionedMetricIsAccurate) {
+  for (int k = 10; k <= 52; ++k) {
+    SCOPED_TRACE("k " + std::to_string(k));
+    const double eps = std::ldexp(1.0, -k);
+    const Mat2 M{{1.0, 1.0}, {1.0, 1.0 + eps}};
+    const metric::Eig2 e = metric::eig(M);
+    const double big = 0.5 * ((2.0 + eps) + std::sqrt(4.0 + eps * eps));
+    EXPECT_NEAR(e.values(1), big, 4e-16 * big);
+    EXPECT_NEAR(e.values(0), eps / big, 4e-16 * (eps / big));
+    EXPECT_LT((M * e.vectors - e.vectors * e.values.asDiagonal()).norm(), 1e-15 * M.norm());
+    EXPECT_TRUE(metric::is_spd(M));
+    const Mat2 L = metric::log(M);  // threw at k = 52
+    EXPECT_LT(rel_diff(Mat2(metric::exp(L)), M), 1e-12);
+  }
+  // The same for a negative definite matrix (the larger magnitude is mean − radius).
+  const metric::Eig2 n = metric::eig(Mat2{{-1.0, -1.0}, {-1.0, -1.0 - 0x1p-52}});
+  EXPECT_NEAR(n.values(1), -0x1p-52 / 2.0, 4e-16 * 0x1p-53);
+  EXPECT_FALSE(metric::is_spd(Mat2{{-1.0, -1.0}, {-1.0, -1.0 - 0x1p-52}}));
+}
+
 TEST(Metric, Eig3DecomposesRandomSymmetric) {
   const unsigned seed = 777;
   SCOPED_TRACE("seed " + std::to_string(seed));
