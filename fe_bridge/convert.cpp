@@ -105,12 +105,12 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     auto t0 = std::chrono::steady_clock::now();
     PatchReport rep;
     rep.patch = tag;
-    Charted ch = chart(tag, in, faces, metric, opt);
+    Charted ch = on_patch(tag, [&] { return chart(tag, in, faces, metric, opt); });
     say(chart_event(rep, ch, seconds_since(t0)));
     ChartedPatch& cp = ch.cp;
     t0 = std::chrono::steady_clock::now();
     rep.n_background_triangles = cp.mesh.n_triangles();
-    rep.smt = convert_to_quads(cp.mesh, opt.smt, ch.pm.get());
+    rep.smt = on_patch(tag, [&] { return convert_to_quads(cp.mesh, opt.smt, ch.pm.get()); });
     if (rep.smt.status == SmtStatus::InvalidInput)
       throw std::invalid_argument("patch " + std::to_string(tag) + ": " + rep.smt.message);
     rep.seconds_quads = seconds_since(t0);

@@ -5,6 +5,7 @@
 // InternalError.
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace aniquad {
 
@@ -12,5 +13,17 @@ class InternalError : public std::logic_error {
  public:
   explicit InternalError(const std::string& what) : std::logic_error(what) {}
 };
+
+/// Runs f() on one patch; a metric failure inside (std::domain_error from metric::, which
+/// knows no patch) comes out naming the patch: "patch 12: metric::log: …". Other errors pass
+/// unchanged (they name their entity themselves).
+template <class F>
+decltype(auto) on_patch(int patch, F&& f) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const std::domain_error& e) {
+    throw std::domain_error("patch " + std::to_string(patch) + ": " + e.what());
+  }
+}
 
 }  // namespace aniquad

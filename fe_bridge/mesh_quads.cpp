@@ -20,7 +20,7 @@ std::string version_string() {
 void finish_patch_report(PatchReport& r, const Mesh& mesh) {
   QualityOptions qo;
   qo.keep_values = false;
-  r.quality = measure_quality(mesh, qo);
+  r.quality = on_patch(r.patch, [&] { return measure_quality(mesh, qo); });
   r.n_surface_nodes = count_patch(mesh).surface_nodes;
   if (r.smt.status == SmtStatus::InvalidInput)
     throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);

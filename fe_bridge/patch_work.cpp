@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "fe_bridge/errors.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
 
@@ -89,7 +90,7 @@ PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet&
   w.patch = patch_tag;
   w.report.patch = patch_tag;
   const auto t0 = std::chrono::steady_clock::now();
-  w.mesh = mesh_patch(model, patch_tag, curves, metric, opt);
+  w.mesh = on_patch(patch_tag, [&] { return mesh_patch(model, patch_tag, curves, metric, opt); });
   w.report.n_background_triangles = w.mesh.n_triangles();
   w.report.seconds_background = since(t0);
   return w;
@@ -99,7 +100,7 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
   if (opt.stage == Stage::Quads) {
     const auto t0 = std::chrono::steady_clock::now();
     SurfaceMetric sm(*model.patch(w.patch).surface, metric);
-    w.report.smt = convert_to_quads(w.mesh, opt.smt, &sm);
+    w.report.smt = on_patch(w.patch, [&] { return convert_to_quads(w.mesh, opt.smt, &sm); });
     w.report.seconds_quads = since(t0);
   }
   w.mesh.compact();

@@ -265,7 +265,10 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
       Mat2 M;
       sm.eval(b.uv, nullptr, &M);
       const int v = s.add_vertex(b.uv, M, b.xyz, b.cls, true);
-      if (b.pole_free >= 0) s.set_pole(v, b.pole_free);
+      const int free = b.pole_free >= 0
+                           ? b.pole_free
+                           : bg::collapsed_side(*patch.surface, patch.uv_min, patch.uv_max, b.uv, M, what);
+      if (free >= 0) s.set_pole(v, free);
       ids.push_back(v);
     }
     loops.push_back(std::move(ids));

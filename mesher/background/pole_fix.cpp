@@ -1,7 +1,12 @@
 #include "mesher/background/pole_fix.hpp"
 
 #include <Eigen/Geometry>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "mesher/core/metric.hpp"
 
 namespace aniquad::bg {
 namespace {
@@ -49,6 +54,34 @@ int unfold_at_poles(TriStore& s, const Surface& surface) {
     if (left == 0) break;
   }
   return left;
+}
+
+int collapsed_side(const Surface& surface, const Vec2& uv_min, const Vec2& uv_max, const Vec2& uv,
+                   const Mat2& M, const std::string& what) {
+  const metric::Eig2 e = metric::eig(M);
+  if (e.values(0) > 1e-14 * e.values(1)) return -1;  // regular (the common case: no evaluation)
+  Vec3 x, ru, rv;
+  surface.evaluate({&uv, 1}, {&x, 1}, {&ru, 1}, {&rv, 1});
+  const Vec2 span = (uv_max - uv_min).cwiseMax(Vec2(1e-300, 1e-300));
+  const Vec2 extent(ru.norm() * span.x(), rv.norm() * span.y());  // ~ the patch's size along u, v
+  const double size = extent.maxCoeff();
+  for (int f = 0; f < 2 && size > 0.0; ++f) {
+    if (extent[f] > 1e-7 * size) continue;
+    bool collapses = true;
+    for (int k = 0; k <= 4 && collapses; ++k) {
+      Vec2 q = uv;
+      q[f] = uv_min[f] + 0.25 * k * (uv_max[f] - uv_min[f]);
+      collapses = (surface.point(q) - x).norm() <= 1e-6 * size;
+    }
+    if (collapses) return f;
+  }
+  char buf[400];
+  std::snprintf(
+      buf, sizeof buf,
+      ": the surface is singular at (u,v) = (%.9g, %.9g), xyz (%.6g, %.6g, %.6g) (metric eigenvalue "
+      "%.3g), and no side of its (u,v) rectangle collapses there",
+      uv.x(), uv.y(), x.x(), x.y(), x.z(), e.values(0));
+  throw std::runtime_error(what + buf);
 }
 
 }  // namespace aniquad::bg

@@ -10,11 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <set>
+#include <span>
 
 #include "mesher/background/background.hpp"
+#include "mesher/background/pole_fix.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/validate.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
@@ -125,6 +128,64 @@ void expect_good(const CadModel& model, const BackgroundResult& r, const MetricF
     EXPECT_LE(f.pole_len_max, 2.0);
     EXPECT_GE(f.frac_in, frac);
     EXPECT_EQ(f.n_boundary % 2, 0);
+  }
+}
+
+// A surface given by a function r(u,v), derivatives by central differences.
+class FunctionSurface final : public Surface {
+ public:
+  explicit FunctionSurface(std::function<Vec3(const Vec2&)> r) : r_(std::move(r)) {}
+  void evaluate(std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Vec3> ru,
+                std::span<Vec3> rv) const override {
+    constexpr double d = 1e-6;
+    for (std::size_t i = 0; i < uv.size(); ++i) {
+      if (!xyz.empty()) xyz[i] = r_(uv[i]);
+      if (!ru.empty()) ru[i] = (r_(uv[i] + Vec2(d, 0)) - r_(uv[i] - Vec2(d, 0))) / (2 * d);
+      if (!rv.empty()) rv[i] = (r_(uv[i] + Vec2(0, d)) - r_(uv[i] - Vec2(0, d))) / (2 * d);
+    }
+  }
+  /// The pull-back of the identity metric, Jᵀ J.
+  [[nodiscard]] Mat2 metric(const Vec2& uv) const {
+    Vec3 x, ru, rv;
+    evaluate({&uv, 1}, {&x, 1}, {&ru, 1}, {&rv, 1});
+    Mat2 M;
+    M << ru.dot(ru), ru.dot(rv), ru.dot(rv), rv.dot(rv);
+    return M;
+  }
+
+ private:
+  std::function<Vec3(const Vec2&)> r_;
+};
+
+// IGES and healed OCC models can leave out the degenerate edge of a collapsed (u,v) side: the
+// patch's curves then meet at one (u,v) point of that side, and only the metric there shows
+// it (singular). collapsed_side finds the side, so mesh_patch makes the node a pole.
+TEST(BackgroundDegenerate, CollapsedSideWithoutDegenerateCurve) {
+  const Vec2 lo(0, 0), hi(1, 1);
+  // A triangle sheet: the side v = 0 is the origin (r_u = 0 along it).
+  const FunctionSurface sheet([](const Vec2& q) { return Vec3((q.x() - 0.5) * q.y(), q.y(), 0.0); });
+  for (double u : {0.5, 0.3, 1.0}) {
+    const Vec2 uv(u, 0.0);
+    EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, uv, sheet.metric(uv), "t"), 0) << u;
+  }
+  EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, Vec2(0.5, 0.5), sheet.metric(Vec2(0.5, 0.5)), "t"), -1);
+  // The same with u and v exchanged and the collapse at u = 1, in a scaled parameter range.
+  const FunctionSurface turned(
+      [](const Vec2& q) { return Vec3(3.0 - q.x(), (q.y() - 5.0) * (3.0 - q.x()), 1.0); });
+  const Vec2 lo2(2, 0), hi2(3, 10);
+  EXPECT_EQ(bg::collapsed_side(turned, lo2, hi2, Vec2(3, 5), turned.metric(Vec2(3, 5)), "t"), 1);
+  // A metric that is only nearly singular (λ₁/λ₂ = 1e-13, an anisotropic but regular chart)
+  // is left alone: it is the metric that decides, before any evaluation.
+  EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, Vec2(0.5, 0.5), Mat2(Vec2(1e-13, 1.0).asDiagonal()), "t"), -1);
+  // r_u = 0 along the interior line u = 0.5, which is no collapsed side: an error naming the point.
+  const FunctionSurface fold([](const Vec2& q) { return Vec3(std::pow(q.x() - 0.5, 3), q.y(), 0.0); });
+  try {
+    (void)bg::collapsed_side(fold, lo, hi, Vec2(0.5, 0.25), fold.metric(Vec2(0.5, 0.25)), "model: patch 7");
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("model: patch 7: the surface is singular at (u,v) = (0.5, 0.25)"), std::string::npos)
+        << what;
   }
 }
 

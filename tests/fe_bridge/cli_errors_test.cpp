@@ -8,8 +8,10 @@
 #include <limits>
 #include <sstream>
 
+#include "fe_bridge/errors.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "io/write_h5.hpp"
+#include "mesher/core/metric.hpp"
 #include "tests/fe_bridge/cli_util.hpp"
 
 namespace aniquad::test {
@@ -129,6 +131,24 @@ TEST(CliErrors, ConvertOddBoundary) {
   }
   io::write_h5(m, (dir / "tri.h5").string());
   expect_bad_input("convert tri.h5 --metric-iso 0.2 -o quads.h5", {"9"}, {"tri.h5", "tri.xdmf"}, dir);
+}
+
+// A metric failure inside a patch's work (metric:: knows no patch) names the patch; other
+// errors, which name their entity themselves, pass unchanged; a result passes through.
+TEST(CliErrors, MetricFailureNamesThePatch) {
+  try {
+    (void)on_patch(42, [] { return metric::log(Mat2{{1.0, 2.0}, {2.0, 1.0}}); });
+    FAIL() << "no throw";
+  } catch (const std::domain_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("patch 42: metric::log: matrix is not SPD", 0), 0u) << e.what();
+  }
+  try {
+    on_patch(42, [] { throw std::runtime_error("curve 3: broken"); });
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "curve 3: broken");
+  }
+  EXPECT_EQ(on_patch(42, [] { return 7; }), 7);
 }
 
 }  // namespace

@@ -188,6 +188,33 @@ TEST(CliMesh, IgesHammerAllQuads) {
   EXPECT_GT(patches.size(), 10u);
 }
 
+// OpenCASCADE's sample bearing: 213 patches, tiny curves, and patches whose (u,v) side v = 0
+// collapses to one point without a degenerate edge in the model (patch 69's corner at
+// (0.0021271, −0.0010498, 0.018351)). That point's pulled-back metric is singular: the quality
+// report failed on it ("metric::log: matrix is not SPD", naming no patch); now the corner is a
+// pole, as a degenerate curve's node is, and the whole model is quads.
+TEST(CliMesh, IgesBearingAllQuads) {
+  const std::string bearing = "/usr/share/opencascade/data/iges/bearing.iges";
+  ASSERT_TRUE(std::filesystem::exists(bearing)) << bearing << " (package occt-misc)";
+  const auto dir = test_dir();
+  for (const char* h : {"5", "0.002"}) {  // 5: one or two segments per curve; 0.002: ~3600 quads
+    SCOPED_TRACE(h);
+    const CliResult r = run_aniquad("-q mesh " + bearing + " --metric-iso " + h + " -o bearing.h5", dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const OutputMesh m = io::read_h5_mesh((dir / "bearing.h5").string());
+    ASSERT_GT(m.quads.size(), 400u);
+    EXPECT_TRUE(m.triangles.empty());
+    expect_valid_ids(m);
+    EXPECT_EQ(std::set<int>(m.quad_patch.begin(), m.quad_patch.end()).size(), 213u);
+    ASSERT_EQ(m.quad_quality.size(), m.quads.size());
+    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+    const Vec3 corner(0.00212707, -0.00104981, 0.0183513);
+    int at_corner = 0;
+    for (const Vec3& x : m.nodes) at_corner += (x - corner).norm() < 1e-6 ? 1 : 0;
+    EXPECT_EQ(at_corner, 1);
+  }
+}
+
 // --fast (use_fast_preset): an all-quad, valid plate with the boundary of the default run, and
 // not the default's mesh (one front run and area-weighted global smoothing move the nodes
 // elsewhere).
