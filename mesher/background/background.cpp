@@ -73,7 +73,10 @@ Mesh to_mesh(const bg::TriStore& s) {
 /// Consecutive curve uses of a loop must meet in (u,v): the end of one is the start of the next.
 void check_closed(const CadModel& model, const PatchInfo& patch, const std::vector<CurveUse>& loop,
                   const std::string& what) {
-  const double tol = 1e-7 * std::max(1.0, (patch.uv_max - patch.uv_min).norm());
+  // The loops were chained (mesher/gmsh/boundary_loops.cpp) with (u,v) ends within 1e-6 of
+  // the box: accept the same here (an absolute 1e-7 floor for boxes under 1).
+  const double extent = (patch.uv_max - patch.uv_min).norm();
+  const double tol = std::max(1e-6 * extent, 1e-7 * std::max(1.0, extent));
   auto end_uv = [&](const CurveUse& u, bool at_end) {
     const CurveInfo& ci = model.curve(u.curve);
     const auto [t0, t1] = ci.geom->range();
@@ -179,17 +182,20 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     tables[c] = curve_length_table(ci, field, opt.curves);
     n[c] = default_segments(ci, tables[c].length());
   }
-  // Parity: A[p][c] = uses of c in p mod 2, b[p] = boundary segments of p mod 2.
+  // Parity: A[l][c] = uses of c in loop l mod 2, b[l] = segments of loop l mod 2.
   ParityProblem pb;
   for (const CurveInfo& ci : model.curves) {
     pb.curve_tags.push_back(ci.tag);
     const int c = col_of.at(ci.tag);
     pb.cost.push_back(ci.is_degenerate ? kDegenerateCost : one_more_segment_cost(tables[c].length(), n[c]));
   }
-  for (const PatchInfo& p : model.patches) {
-    std::map<int, int> uses;
-    long segs = 0;
-    for (const auto& loop : p.loops)
+  // One row per boundary loop, not per patch: the SMT's fronts start from every loop and need
+  // each of them even (a patch whose outer loop and hole were both odd, an even total, failed
+  // in convert_to_quads: OCC's sample face.brep, MODERN_Exhaust_1.brep).
+  for (const PatchInfo& p : model.patches)
+    for (const auto& loop : p.loops) {
+      std::map<int, int> uses;
+      long segs = 0;
       for (const CurveUse& u : loop) {
         auto it = col_of.find(u.curve);
         if (it == col_of.end())
@@ -200,13 +206,13 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
         ++uses[it->second];
         segs += n[it->second];
       }
-    std::vector<int> odd;
-    for (const auto& [c, k] : uses)
-      if (k % 2 == 1) odd.push_back(c);
-    pb.patch_tags.push_back(p.tag);
-    pb.patch_curves.push_back(odd);
-    pb.patch_odd.push_back(segs % 2 == 1);
-  }
+      std::vector<int> odd;
+      for (const auto& [c, k] : uses)
+        if (k % 2 == 1) odd.push_back(c);
+      pb.patch_tags.push_back(p.tag);
+      pb.patch_curves.push_back(odd);
+      pb.patch_odd.push_back(segs % 2 == 1);
+    }
   const auto t_parity = Clock::now();
   if (opt.solve_parity) {
     const ParityResult pr = solve_parity(pb, opt.parity);

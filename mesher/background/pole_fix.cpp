@@ -66,12 +66,12 @@ int collapsed_side(const Surface& surface, const Vec2& uv_min, const Vec2& uv_ma
   const Vec2 extent(ru.norm() * span.x(), rv.norm() * span.y());  // ~ the patch's size along u, v
   const double size = extent.maxCoeff();
   for (int f = 0; f < 2 && size > 0.0; ++f) {
-    if (extent[f] > 1e-7 * size) continue;
+    if (extent[f] > 1e-5 * size) continue;
     bool collapses = true;
     for (int k = 0; k <= 4 && collapses; ++k) {
       Vec2 q = uv;
       q[f] = uv_min[f] + 0.25 * k * (uv_max[f] - uv_min[f]);
-      collapses = (surface.point(q) - x).norm() <= 1e-6 * size;
+      collapses = (surface.point(q) - x).norm() <= 1e-5 * size;
     }
     if (collapses) return f;
   }

@@ -55,8 +55,11 @@ struct PatchInfo {
   std::vector<std::vector<CurveUse>> loops;
   Vec2 uv_min = Vec2::Zero();
   Vec2 uv_max = Vec2::Zero();
-  bool periodic_u = false;
+  bool periodic_u = false;  ///< the patch spans the surface's whole period in u (a seam)
   bool periodic_v = false;
+  /// The surface's period in u and v (0: none), also where the patch covers a part of it only
+  /// (its curves may then be given one period apart: the loops are chained modulo it).
+  Vec2 period = Vec2::Zero();
   /// The patch's outward side: +1 when the outward normal is r_u × r_v, −1 otherwise.
   int orientation = 1;
 };

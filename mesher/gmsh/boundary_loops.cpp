@@ -15,6 +15,21 @@ constexpr int kSamples = 17;  // per curve: enough for the sign of the loop area
 struct Piece {
   CurveUse use;
   std::vector<Vec2> uv;
+  GmshCurve* curve = nullptr;
+  CurveOnPatch info;     ///< set on the curve once the loops are chained
+  Vec3 x_front, x_back;  ///< 3D ends of uv.front(), uv.back()
+
+  void reverse() {
+    std::reverse(uv.begin(), uv.end());
+    std::swap(x_front, x_back);
+    use.forward = !use.forward;
+  }
+  /// Moves the (u,v) end at the loop's front (back) by d, recorded as the shift of that end of
+  /// the curve (t_min when the use runs forward).
+  void snap(bool front, const Vec2& d) {
+    (front ? uv.front() : uv.back()) += d;
+    (front == use.forward ? info.start_shift : info.end_shift) += d;
+  }
 };
 
 /// Makes a polyline continuous across the period, starting from its middle sample (an end
@@ -33,11 +48,14 @@ void unwrap(std::vector<Vec2>& uv, const Vec2& period) {
 }
 
 Piece sample_piece(const PatchInfo& patch, GmshCurve& curve, bool is_seam, int gmsh_which, const Vec2& period,
-                   CurveOnPatch& info) {
+                   const CurveOnPatch& seam_info) {
   const auto [t0, t1] = curve.range();
   std::vector<double> ts(kSamples);
   for (int k = 0; k < kSamples; ++k) ts[static_cast<std::size_t>(k)] = t0 + (t1 - t0) * k / (kSamples - 1);
   Piece p;
+  p.curve = &curve;
+  p.info = seam_info;
+  CurveOnPatch& info = p.info;
   p.uv = curve.raw_uv(patch.tag, ts, gmsh_which);
   const Vec2 raw_start = p.uv.front(), raw_end = p.uv.back();
   unwrap(p.uv, period);
@@ -47,6 +65,11 @@ Piece sample_piece(const PatchInfo& patch, GmshCurve& curve, bool is_seam, int g
   }
   p.use.curve = curve.tag();
   p.use.forward = true;
+  const std::vector<double> ends{t0, t1};
+  Vec3 x[2];
+  curve.evaluate(ends, x, {});
+  p.x_front = x[0];
+  p.x_back = x[1];
   p.use.which = is_seam ? ((gmsh_which != 0) != info.swap_which ? 1 : 0) : 0;
   return p;
 }
@@ -74,41 +97,91 @@ double signed_area(const std::vector<Vec2>& poly) {
 struct Loop {
   std::vector<CurveUse> uses;
   std::vector<Vec2> poly;
+  std::vector<std::size_t> pieces;
 };
 
-/// Greedy chaining by (u,v) end points; ties break on the piece index.
-std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const std::string& ctx) {
+/// d reduced to the period in each periodic coordinate (period 0: not periodic).
+Vec2 wrapped(Vec2 d, const Vec2& period) {
+  for (int k = 0; k < 2; ++k)
+    if (period[k] > 0.0) d[k] -= period[k] * std::round(d[k] / period[k]);
+  return d;
+}
+
+/// Greedy chaining by (u,v) end points; ties break on the piece index. Where no piece starts
+/// or ends at the loop's end, one (not a seam) that does so a whole period away is moved by
+/// that period (Gmsh gives such curves of periodic patches: OCC's Pump_Nut.brep, Top.brep,
+/// Motor-c.brep).
+std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& period, double gap3d,
+                        const std::string& ctx) {
   std::vector<bool> used(pieces.size(), false);
   std::vector<Loop> loops;
+  // Moves piece p by the whole periods that bring its end (front or back) nearest to `to`.
+  auto move_by_periods = [&](Piece& p, bool front, const Vec2& to) {
+    const Vec2 off = to - (front ? p.uv.front() : p.uv.back());
+    const Vec2 shift = off - wrapped(off, period);
+    if (shift == Vec2::Zero()) return;
+    for (Vec2& q : p.uv) q += shift;
+    p.info.shift += shift;
+  };
   for (std::size_t first = 0; first < pieces.size(); ++first) {
     if (used[first]) continue;
     Loop loop;
     used[first] = true;
     loop.uses.push_back(pieces[first].use);
+    loop.pieces.push_back(first);
     loop.poly.assign(pieces[first].uv.begin(), pieces[first].uv.end() - 1);
     const Vec2 start = pieces[first].uv.front();
     Vec2 end = pieces[first].uv.back();
+    std::size_t last = first;
     while ((end - start).norm() > tol) {
       std::size_t best = pieces.size();
       bool best_forward = true;
       double best_d = tol;
-      for (std::size_t j = 0; j < pieces.size(); ++j) {
-        if (used[j]) continue;
-        const double df = (pieces[j].uv.front() - end).norm();
-        const double db = (pieces[j].uv.back() - end).norm();
+      auto consider = [&](std::size_t j, double df, double db) {
         if (df <= best_d) best = j, best_forward = true, best_d = df;
         if (db < best_d) best = j, best_forward = false, best_d = db;
+      };
+      // 1. (u,v) ends that meet.
+      for (std::size_t j = 0; j < pieces.size(); ++j)
+        if (!used[j]) consider(j, (pieces[j].uv.front() - end).norm(), (pieces[j].uv.back() - end).norm());
+      // 2. Ends a whole period apart (not a seam's): the piece moves by it.
+      if (best == pieces.size() && period.maxCoeff() > 0.0) {
+        for (std::size_t j = 0; j < pieces.size(); ++j)
+          if (!used[j] && !pieces[j].info.is_seam)
+            consider(j, wrapped(pieces[j].uv.front() - end, period).norm(),
+                     wrapped(pieces[j].uv.back() - end, period).norm());
+        if (best < pieces.size()) move_by_periods(pieces[best], best_forward, end);
+      }
+      // 3. 3D ends within the model's tolerance (not a seam's): the piece's (u,v) end is
+      //    snapped onto the loop's end. The loop's own start competes: it may close here.
+      if (best == pieces.size()) {
+        const Vec3& x_end = pieces[last].x_back;
+        best_d = std::min(gap3d, (pieces[first].x_front - x_end).norm());
+        const bool can_close = (pieces[first].x_front - x_end).norm() <= gap3d;
+        for (std::size_t j = 0; j < pieces.size(); ++j)
+          if (!used[j] && !pieces[j].info.is_seam)
+            consider(j, (pieces[j].x_front - x_end).norm(), (pieces[j].x_back - x_end).norm());
+        if (best < pieces.size()) {
+          move_by_periods(pieces[best], best_forward, end);
+          Piece& p = pieces[best];
+          p.snap(best_forward, end - (best_forward ? p.uv.front() : p.uv.back()));
+        } else if (can_close && !pieces[last].info.is_seam) {
+          pieces[last].snap(false, start - end);
+          end = start;
+          break;
+        }
       }
       if (best == pieces.size())
         throw GmshError(ctx + ": boundary curves do not close in (u,v) at (" + std::to_string(end.x()) +
                         ", " + std::to_string(end.y()) + ")");
       used[best] = true;
       Piece& p = pieces[best];
-      if (!best_forward) std::reverse(p.uv.begin(), p.uv.end());
-      p.use.forward = best_forward;
+      if (!best_forward) p.reverse();
       loop.uses.push_back(p.use);
+      loop.pieces.push_back(best);
       loop.poly.insert(loop.poly.end(), p.uv.begin(), p.uv.end() - 1);
       end = p.uv.back();
+      last = best;
     }
     loops.push_back(std::move(loop));
   }
@@ -118,7 +191,8 @@ std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const std::strin
 }  // namespace
 
 std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const PatchInfo& patch,
-                                                const std::map<int, std::shared_ptr<GmshCurve>>& curves) {
+                                                const std::map<int, std::shared_ptr<GmshCurve>>& curves,
+                                                double gap3d) {
   const std::string ctx = model.source() + ": surface " + entity(2, patch.tag);
   gmsh::vectorpair boundary;
   model.make_current();
@@ -128,7 +202,7 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
   std::map<int, int> n_uses;
   for (const auto& [dim, tag] : boundary) ++n_uses[std::abs(tag)];
   const Vec2 extent = patch.uv_max - patch.uv_min;
-  const Vec2 period(patch.periodic_u ? extent.x() : 0.0, patch.periodic_v ? extent.y() : 0.0);
+  const Vec2 period = patch.period;
 
   std::vector<Piece> pieces;
   std::map<int, int> seen;
@@ -144,12 +218,25 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
     if (is_seam) info.swap_which = seam_swapped(curve, patch);
     const int gmsh_which = is_seam ? seen[c]++ : 0;
     pieces.push_back(sample_piece(patch, curve, is_seam, gmsh_which, period, info));
-    curve.set_on_patch(patch.tag, info);
   }
   if (pieces.empty()) throw GmshError(ctx + ": has no boundary curve");
 
   const double tol = 1e-6 * std::max({extent.norm(), 1e-12});
-  std::vector<Loop> loops = chain(pieces, tol, ctx);
+  std::vector<Loop> loops = chain(pieces, tol, period, gap3d, ctx);
+  // A loop chained from a curve given one period off lies off the patch's (u,v) box: move it
+  // back by whole periods (not a loop with a seam, which spans the period).
+  for (Loop& l : loops) {
+    if (std::any_of(l.pieces.begin(), l.pieces.end(), [&](std::size_t j) { return pieces[j].info.is_seam; }))
+      continue;
+    Vec2 lo = l.poly.front(), hi = l.poly.front();
+    for (const Vec2& q : l.poly) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    const Vec2 off = 0.5 * (patch.uv_min + patch.uv_max) - 0.5 * (lo + hi);
+    const Vec2 shift = off - wrapped(off, period);
+    if (shift == Vec2::Zero()) continue;
+    for (Vec2& q : l.poly) q += shift;
+    for (std::size_t j : l.pieces) pieces[j].info.shift += shift;
+  }
+  for (const Piece& p : pieces) p.curve->set_on_patch(patch.tag, p.info);
   std::vector<double> area(loops.size());
   for (std::size_t l = 0; l < loops.size(); ++l) area[l] = signed_area(loops[l].poly);
   // The outer loop encloses the largest area; ties break on the loop order (curve order).

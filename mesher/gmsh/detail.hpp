@@ -1,21 +1,49 @@
 #pragma once
 // Internal helpers of the Gmsh adapter (include only from mesher/gmsh/*.cpp, after gmsh.h).
+#include <cxxabi.h>
 #include <gmsh.h>
 
+#include <cstdlib>
+#include <exception>
+#include <memory>
 #include <string>
+#include <typeinfo>
 #include <utility>
 
 #include "mesher/gmsh/gmsh_error.hpp"
 
 namespace aniquad::gmsh_detail {
 
-/// Runs f(); a std::string thrown by Gmsh becomes a GmshError "<context>: <gmsh text>".
+/// The type of the exception being handled, demangled ("Standard_ConstructionError"): what
+/// is known of an OpenCASCADE exception (Standard_Failure, not a std::exception) that Gmsh
+/// lets through. Call only inside a catch block.
+inline std::string current_exception_type() {
+  const std::type_info* t = abi::__cxa_current_exception_type();
+  if (t == nullptr) return "unknown";
+  int status = 0;
+  const std::unique_ptr<char, decltype(&std::free)> name(
+      abi::__cxa_demangle(t->name(), nullptr, nullptr, &status), &std::free);
+  return status == 0 && name ? std::string(name.get()) : std::string(t->name());
+}
+
+/// The message of a foreign exception (neither a Gmsh string nor a std::exception).
+inline std::string foreign_exception_text() {
+  return "Gmsh failed with an OpenCASCADE exception (" + current_exception_type() + ")";
+}
+
+/// Runs f(); a std::string thrown by Gmsh becomes a GmshError "<context>: <gmsh text>", and so
+/// does an exception of another library (OpenCASCADE's escape Gmsh 4.8's API: without this
+/// they ended the process through std::terminate). std::exceptions pass unchanged.
 template <class F>
 decltype(auto) guarded(const std::string& context, F&& f) {
   try {
     return std::forward<F>(f)();
   } catch (const std::string& e) {
     throw GmshError(context + ": " + e);
+  } catch (const std::exception&) {
+    throw;
+  } catch (...) {
+    throw GmshError(context + ": " + foreign_exception_text());
   }
 }
 
@@ -27,6 +55,10 @@ decltype(auto) guarded_lazy(C&& context, F&& f) {
     return std::forward<F>(f)();
   } catch (const std::string& e) {
     throw GmshError(std::forward<C>(context)() + ": " + e);
+  } catch (const std::exception&) {
+    throw;
+  } catch (...) {
+    throw GmshError(std::forward<C>(context)() + ": " + foreign_exception_text());
   }
 }
 

@@ -1,6 +1,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "mesher/gmsh/boundary_loops.hpp"
 #include "mesher/gmsh/detail.hpp"
@@ -65,7 +67,7 @@ CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo
   double length = 0.0;
   for (int k = 1; k < n; ++k)
     length += (x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(k - 1)]).norm();
-  c.is_degenerate = length <= 1e-9 * size;
+  c.is_degenerate = length <= 1e-7 * size;
   c.start_point = match_point(points, down, x.front(), 1e-6 * size);
   c.end_point = match_point(points, down, x.back(), 1e-6 * size);
   return c;
@@ -86,6 +88,27 @@ bool is_periodic(const Surface& s, const Vec2& lo, const Vec2& hi, int d, double
   for (std::size_t k = 0; k < xa.size(); ++k)
     if ((xa[k] - xb[k]).norm() > tol) return false;
   return true;
+}
+
+/// The surface's period along d: the patch's extent where the patch spans it (is_periodic),
+/// else 2π where r(u + 2π e_d) = r(u) inside the patch (the angle of OCC's cylinders, cones,
+/// spheres, tori and surfaces of revolution, trimmed to a part of the turn), else 0.
+double surface_period(const Surface& s, const Vec2& lo, const Vec2& hi, int d, bool spans, double tol) {
+  if (spans) return hi[d] - lo[d];
+  constexpr double kTurn = 2.0 * std::numbers::pi;
+  std::vector<Vec2> a, b;
+  for (int k = 0; k < 5; ++k) {
+    const Vec2 p = lo + (hi - lo) * (0.1 + 0.2 * k);
+    Vec2 q = p;
+    q[d] += kTurn;
+    a.push_back(p), b.push_back(q);
+  }
+  std::vector<Vec3> xa(a.size()), xb(b.size());
+  s.evaluate(a, xa, {}, {});
+  s.evaluate(b, xb, {}, {});
+  for (std::size_t k = 0; k < xa.size(); ++k)
+    if (!((xa[k] - xb[k]).norm() <= tol)) return 0.0;
+  return kTurn;
 }
 
 int orientation(const ModelHandle& model, const Surface& s, int tag, const Vec2& lo, const Vec2& hi) {
@@ -139,9 +162,13 @@ CadModel extract_model(const ModelPtr& model) {
     auto surface = std::make_shared<GmshSurface>(model, tag);
     p.periodic_u = is_periodic(*surface, p.uv_min, p.uv_max, 0, 1e-9 * size);
     p.periodic_v = is_periodic(*surface, p.uv_min, p.uv_max, 1, 1e-9 * size);
+    for (int d = 0; d < 2; ++d)
+      p.period[d] =
+          surface_period(*surface, p.uv_min, p.uv_max, d, d == 0 ? p.periodic_u : p.periodic_v, 1e-9 * size);
     p.orientation = orientation(*model, *surface, tag, p.uv_min, p.uv_max);
     p.surface = surface;
-    p.loops = derive_loops(*model, p, curves);
+    // 1e-5 of the model: OCC's sample Bottom.brep has edges 1e-3 apart at a vertex (5e-6 of it).
+    p.loops = derive_loops(*model, p, curves, 1e-5 * size);
     out.patches.push_back(std::move(p));
   }
   // The evaluators are complete (seam sides recorded): share them read-only.

@@ -93,6 +93,7 @@ Vec2 GmshCurve::uv_on(int patch, double t, int which) const {
   if (!info.is_seam) {
     if (std::abs(t - range_.first) <= 1e-12 * std::max(1.0, std::abs(span))) uv += info.start_shift;
     if (std::abs(t - range_.second) <= 1e-12 * std::max(1.0, std::abs(span))) uv += info.end_shift;
+    uv += info.shift;
   }
   return uv;
 }

@@ -31,6 +31,9 @@ struct CurveOnPatch {
   /// where Gmsh returns an end point on the wrong side of the period (0 mostly).
   Vec2 start_shift = Vec2::Zero();
   Vec2 end_shift = Vec2::Zero();
+  /// Whole periods added to all of the curve's (u,v) (not a seam's): where Gmsh gives the
+  /// curve one period away from the curves it joins in the patch's loop.
+  Vec2 shift = Vec2::Zero();
 };
 
 class GmshCurve final : public CurveGeometry {

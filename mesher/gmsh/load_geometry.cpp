@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -62,7 +63,7 @@ CadModel load_geometry(const std::string& path) {
     // import (OCC's sample hammer.iges left a surface whose boundary did not close in (u,v)
     // without it, and meshes with it).
     const bool iges = ext == ".iges" || ext == ".igs";
-    const HealingOptions healing(iges);
+    const HealingOptions healing(iges || std::getenv("ANIQUAD_HEAL_ALL") != nullptr);
     gmsh::merge(path);
     if (ext == ".geo") gmsh::model::geo::synchronize();
   });

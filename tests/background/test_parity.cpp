@@ -3,6 +3,8 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "mesher/background/background.hpp"
 #include "mesher/background/parity.hpp"
@@ -66,6 +68,43 @@ TEST(Parity, ChainsRingsHolesAndThreePatchCurvesEndEven) {
     total_odd += odd;
   }
   EXPECT_GE(total_odd, 3) << "the metric should leave several patches odd before the solve";
+}
+
+/// Segments per boundary loop, in patch and loop order.
+std::vector<long> loop_segments(const CadModel& model, const CurveSet& cs) {
+  std::map<int, int> n;
+  for (const auto& d : cs.curves) n[d.curve] = d.n_segments();
+  std::vector<long> out;
+  for (const auto& p : model.patches)
+    for (const auto& loop : p.loops) {
+      long k = 0;
+      for (const auto& u : loop) k += n.at(u.curve);
+      out.push_back(k);
+    }
+  return out;
+}
+
+// The SMT's fronts start from every boundary loop and need each of them even: a holed patch
+// whose outer loop and hole are both odd (an even total) gets one more segment on each.
+TEST(Parity, EveryLoopOfAHoledPatchEndsEven) {
+  const CadModel model = test::rectangle(1.0, 0.7, true);
+  BackgroundOptions no_parity;
+  no_parity.solve_parity = false;
+  int found = 0;
+  for (int k = 0; k < 40; ++k) {
+    const auto field = graded(0.04 + 0.002 * k, 1.3);
+    const std::vector<long> before = loop_segments(model, discretise_curves(model, *field, no_parity));
+    ASSERT_EQ(before.size(), 2U);
+    if (before[0] % 2 == 0 || before[1] % 2 == 0) continue;  // want both odd
+    ++found;
+    const CurveSet cs = discretise_curves(model, *field);
+    const std::vector<long> after = loop_segments(model, cs);
+    SCOPED_TRACE("h0 index " + std::to_string(k));
+    EXPECT_EQ(after[0] % 2, 0);
+    EXPECT_EQ(after[1] % 2, 0);
+    EXPECT_EQ(cs.parity_added.size(), 2U);  // one per loop: they share no curve
+  }
+  EXPECT_GE(found, 3) << "the sizes should leave both loops odd several times";
 }
 
 TEST(Parity, ThreePatchCurveFixesAllThreeAtOnce) {

@@ -133,6 +133,16 @@ TEST(CliErrors, ConvertOddBoundary) {
   expect_bad_input("convert tri.h5 --metric-iso 0.2 -o quads.h5", {"9"}, {"tri.h5", "tri.xdmf"}, dir);
 }
 
+// An OpenCASCADE exception inside Gmsh's reader (Gmsh 4.8 lets Standard_Failure through its
+// API) is a one-line error naming the file and the exception, not std::terminate (it was:
+// OCC's sample Axis_of_bearing.brep, Standard_ConstructionError in OCCRegion::bounds).
+TEST(CliErrors, OpenCascadeExceptionInTheReader) {
+  const std::string f = "/usr/share/opencascade/data/occ/Axis_of_bearing.brep";
+  ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
+  expect_bad_input("mesh " + f + " --metric-iso 5 -o out.h5",
+                   {"Axis_of_bearing.brep", "Standard_ConstructionError"});
+}
+
 // A metric failure inside a patch's work (metric:: knows no patch) names the patch; other
 // errors, which name their entity themselves, pass unchanged; a result passes through.
 TEST(CliErrors, MetricFailureNamesThePatch) {

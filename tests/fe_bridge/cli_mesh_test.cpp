@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "io/read_mesh.hpp"
@@ -212,6 +215,44 @@ TEST(CliMesh, IgesBearingAllQuads) {
     int at_corner = 0;
     for (const Vec3& x : m.nodes) at_corner += (x - corner).norm() < 1e-6 ? 1 : 0;
     EXPECT_EQ(at_corner, 1);
+  }
+}
+
+// OpenCASCADE's sample BREP files that failed before (`load`: the loops did not close in (u,v);
+// `quads`: an odd loop in an even patch): curves of partial periodic faces given one period
+// off (fuse, Pump_Nut), edges that meet within the file's tolerance only (Bottom: 1e-3 at a
+// vertex), a loop and a hole both odd (face: the parity rows are loops now), a near-degenerate
+// edge along a collapsed side (shell1). Every one is all quads, none inverted; the solids are
+// closed (every edge in two quads).
+TEST(CliMesh, OccSampleBrepsAllQuads) {
+  struct Case {
+    const char* file;
+    const char* h;
+    bool closed;
+  };
+  for (const Case& c :
+       {Case{"fuse.brep", "0.045", true}, Case{"Pump_Nut.brep", "2", true}, Case{"Bottom.brep", "5.2", true},
+        Case{"face.brep", "5", false}, Case{"shell1.brep", "1", false}}) {
+    SCOPED_TRACE(c.file);
+    const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
+    ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
+    const auto dir = test_dir();
+    const CliResult r = run_aniquad("-q mesh " + f + " --metric-iso " + c.h + " -o out.h5", dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
+    ASSERT_GT(m.quads.size(), 500u);
+    EXPECT_TRUE(m.triangles.empty());
+    expect_valid_ids(m);
+    ASSERT_EQ(m.quad_quality.size(), m.quads.size());
+    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+    if (c.closed) {
+      std::map<std::array<std::int64_t, 2>, int> uses;
+      for (const auto& q : m.quads)
+        for (int k = 0; k < 4; ++k) ++uses[{std::min(q[k], q[(k + 1) % 4]), std::max(q[k], q[(k + 1) % 4])}];
+      long open = 0;
+      for (const auto& [e, n] : uses) open += n == 1 ? 1 : 0;
+      EXPECT_EQ(open, 0);
+    }
   }
 }
 
