@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
@@ -61,9 +60,10 @@ CadModel load_geometry(const std::string& path) {
     // IGES carries faces without their shared topology, and its curves meet within the file's
     // tolerance only: OpenCASCADE sews the faces and repairs degenerate and tiny edges on
     // import (OCC's sample hammer.iges left a surface whose boundary did not close in (u,v)
-    // without it, and meshes with it).
+    // without it, and meshes with it). Not for BREP/STEP, which carry their topology: healing
+    // made OCC's sample BREP files worse (Motor-c, Pump_Nut, Top, fuse then failed to close).
     const bool iges = ext == ".iges" || ext == ".igs";
-    const HealingOptions healing(iges || std::getenv("ANIQUAD_HEAL_ALL") != nullptr);
+    const HealingOptions healing(iges);
     gmsh::merge(path);
     if (ext == ".geo") gmsh::model::geo::synchronize();
   });
