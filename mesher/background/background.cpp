@@ -166,6 +166,79 @@ std::vector<BoundaryNode> loop_nodes(const CadModel& model, const PatchInfo& pat
   if (after_pole && !out.empty() && out.front().pole_free < 0) out.erase(out.begin());
   return out;
 }
+
+/// One chord of a patch boundary in (u,v), with the curve (column) it discretises.
+struct Chord {
+  Vec2 a, b;
+  int curve;
+  int loop, pos;  ///< loop index and position in it (neighbours share an end)
+};
+
+double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+/// The curves (columns) with a chord that crosses another chord of the same patch in (u,v),
+/// for n[c] segments per curve. A thin region meshed coarsely gives them: the chord of a
+/// curved side cuts through the side opposite (OCC's sample MODERN_Sink_1.brep, Motor-c.brep at
+/// sizes ≥ 3.6 and 7.4), and the initial triangulation cannot recover such a boundary.
+/// Sweep over the chords sorted by their smallest u: O(S log S + crossings-candidates).
+std::vector<int> crossing_curves(const CadModel& model, const PatchInfo& p, const std::map<int, int>& col_of,
+                                 const std::vector<CurveLengthTable>& tables, const std::vector<int>& n) {
+  std::vector<Chord> chords;
+  std::vector<int> loop_size;
+  for (const auto& loop : p.loops) {
+    const int l = static_cast<int>(loop_size.size());
+    int pos = 0;
+    for (const CurveUse& u : loop) {
+      const int c = col_of.at(u.curve);
+      const CurveInfo& ci = model.curves[static_cast<std::size_t>(c)];
+      if (ci.is_degenerate) continue;
+      const std::vector<double> t = equal_length_params(tables[static_cast<std::size_t>(c)], n[c]);
+      Vec2 prev = ci.geom->uv_on(p.tag, t.front(), u.which);
+      for (std::size_t k = 1; k < t.size(); ++k) {
+        const Vec2 q = ci.geom->uv_on(p.tag, t[k], u.which);
+        chords.push_back({prev, q, c, l, pos++});
+        prev = q;
+      }
+    }
+    loop_size.push_back(pos);
+  }
+  std::sort(chords.begin(), chords.end(), [](const Chord& x, const Chord& y) {
+    return std::min(x.a.x(), x.b.x()) < std::min(y.a.x(), y.b.x());
+  });
+  std::vector<int> out;
+  for (std::size_t i = 0; i < chords.size(); ++i) {
+    const Chord& s = chords[i];
+    const double xmax = std::max(s.a.x(), s.b.x());
+    for (std::size_t j = i + 1; j < chords.size(); ++j) {
+      const Chord& r = chords[j];
+      if (std::min(r.a.x(), r.b.x()) > xmax) break;
+      if (std::max(r.a.y(), r.b.y()) < std::min(s.a.y(), s.b.y()) ||
+          std::min(r.a.y(), r.b.y()) > std::max(s.a.y(), s.b.y()))
+        continue;
+      // Neighbours in a loop share an end (to the curves' tolerance, not exactly): they touch.
+      if (s.loop == r.loop) {
+        const int d = std::abs(s.pos - r.pos);
+        if (d == 1 || d == loop_size[static_cast<std::size_t>(s.loop)] - 1) continue;
+      }
+      const double o1 = orient(s.a, s.b, r.a), o2 = orient(s.a, s.b, r.b);
+      const double o3 = orient(r.a, r.b, s.a), o4 = orient(r.a, r.b, s.b);
+      // A proper crossing, inside both chords: ends that touch (a neighbour, or a curve of
+      // zero length in between) are no crossing.
+      if (!(o1 * o2 < 0.0 && o3 * o4 < 0.0)) continue;
+      const double ts = o3 / (o3 - o4), tr = o1 / (o1 - o2);
+      constexpr double kEnd = 1e-6;
+      if (ts > kEnd && ts < 1.0 - kEnd && tr > kEnd && tr < 1.0 - kEnd) {
+        out.push_back(s.curve);
+        out.push_back(r.curve);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 }  // namespace
 
 CurveSet discretise_curves(const CadModel& model, const MetricField& field, const BackgroundOptions& opt,
@@ -181,6 +254,20 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     col_of[ci.tag] = static_cast<int>(c);
     tables[c] = curve_length_table(ci, field, opt.curves);
     n[c] = default_segments(ci, tables[c].length());
+  }
+  // Chords that cross the patch boundary elsewhere: their curves get twice the segments until
+  // none do (before the parity solve, which then sees the final counts).
+  for (int round = 0; round < 8; ++round) {
+    bool changed = false;
+    for (const PatchInfo& p : model.patches)
+      for (int c : crossing_curves(model, p, col_of, tables, n)) {
+        n[c] *= 2;
+        changed = true;
+        out.warnings.push_back("patch " + std::to_string(p.tag) + ": chords of curve " +
+                               std::to_string(model.curves[static_cast<std::size_t>(c)].tag) +
+                               " crossed the boundary in (u,v); " + std::to_string(n[c]) + " segments");
+      }
+    if (!changed) break;
   }
   // Parity: A[l][c] = uses of c in loop l mod 2, b[l] = segments of loop l mod 2.
   ParityProblem pb;
@@ -270,10 +357,11 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
     for (const BoundaryNode& b : loop_nodes(model, patch, loop, curves, what)) {
       Mat2 M;
       sm.eval(b.uv, nullptr, &M);
-      const int v = s.add_vertex(b.uv, M, b.xyz, b.cls, true);
       const int free = b.pole_free >= 0
                            ? b.pole_free
-                           : bg::collapsed_side(*patch.surface, patch.uv_min, patch.uv_max, b.uv, M, what);
+                           : bg::collapsed_side(*patch.surface, patch.uv_min, patch.uv_max, b.uv, M);
+      if (free == bg::kSingularCorner) M = bg::regularised_corner_metric(M);
+      const int v = s.add_vertex(b.uv, M, b.xyz, b.cls, true);
       if (free >= 0) s.set_pole(v, free);
       ids.push_back(v);
     }

@@ -1,9 +1,7 @@
 #include "mesher/background/pole_fix.hpp"
 
 #include <Eigen/Geometry>
-#include <cstdio>
-#include <stdexcept>
-#include <string>
+#include <algorithm>
 #include <vector>
 
 #include "mesher/core/metric.hpp"
@@ -57,7 +55,7 @@ int unfold_at_poles(TriStore& s, const Surface& surface) {
 }
 
 int collapsed_side(const Surface& surface, const Vec2& uv_min, const Vec2& uv_max, const Vec2& uv,
-                   const Mat2& M, const std::string& what) {
+                   const Mat2& M) {
   const metric::Eig2 e = metric::eig(M);
   if (e.values(0) > 1e-14 * e.values(1)) return -1;  // regular (the common case: no evaluation)
   Vec3 x, ru, rv;
@@ -75,13 +73,12 @@ int collapsed_side(const Surface& surface, const Vec2& uv_min, const Vec2& uv_ma
     }
     if (collapses) return f;
   }
-  char buf[400];
-  std::snprintf(
-      buf, sizeof buf,
-      ": the surface is singular at (u,v) = (%.9g, %.9g), xyz (%.6g, %.6g, %.6g) (metric eigenvalue "
-      "%.3g), and no side of its (u,v) rectangle collapses there",
-      uv.x(), uv.y(), x.x(), x.y(), x.z(), e.values(0));
-  throw std::runtime_error(what + buf);
+  return kSingularCorner;
+}
+
+Mat2 regularised_corner_metric(const Mat2& M) {
+  const double big = metric::eig(M).values(1);
+  return M + 1e-10 * std::max(big, 0.0) * Mat2::Identity();
 }
 
 }  // namespace aniquad::bg

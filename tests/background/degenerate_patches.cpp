@@ -18,6 +18,7 @@
 
 #include "mesher/background/background.hpp"
 #include "mesher/background/pole_fix.hpp"
+#include "mesher/core/metric.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/validate.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
@@ -166,27 +167,26 @@ TEST(BackgroundDegenerate, CollapsedSideWithoutDegenerateCurve) {
   const FunctionSurface sheet([](const Vec2& q) { return Vec3((q.x() - 0.5) * q.y(), q.y(), 0.0); });
   for (double u : {0.5, 0.3, 1.0}) {
     const Vec2 uv(u, 0.0);
-    EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, uv, sheet.metric(uv), "t"), 0) << u;
+    EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, uv, sheet.metric(uv)), 0) << u;
   }
-  EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, Vec2(0.5, 0.5), sheet.metric(Vec2(0.5, 0.5)), "t"), -1);
+  EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, Vec2(0.5, 0.5), sheet.metric(Vec2(0.5, 0.5))), -1);
   // The same with u and v exchanged and the collapse at u = 1, in a scaled parameter range.
   const FunctionSurface turned(
       [](const Vec2& q) { return Vec3(3.0 - q.x(), (q.y() - 5.0) * (3.0 - q.x()), 1.0); });
   const Vec2 lo2(2, 0), hi2(3, 10);
-  EXPECT_EQ(bg::collapsed_side(turned, lo2, hi2, Vec2(3, 5), turned.metric(Vec2(3, 5)), "t"), 1);
+  EXPECT_EQ(bg::collapsed_side(turned, lo2, hi2, Vec2(3, 5), turned.metric(Vec2(3, 5))), 1);
   // A metric that is only nearly singular (λ₁/λ₂ = 1e-13, an anisotropic but regular chart)
   // is left alone: it is the metric that decides, before any evaluation.
-  EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, Vec2(0.5, 0.5), Mat2(Vec2(1e-13, 1.0).asDiagonal()), "t"), -1);
-  // r_u = 0 along the interior line u = 0.5, which is no collapsed side: an error naming the point.
+  EXPECT_EQ(bg::collapsed_side(sheet, lo, hi, Vec2(0.5, 0.5), Mat2(Vec2(1e-13, 1.0).asDiagonal())), -1);
+  // r_u = 0 along the interior line u = 0.5, which is no collapsed side: a singular corner,
+  // whose metric is regularised to an SPD one of the same size along the regular direction.
   const FunctionSurface fold([](const Vec2& q) { return Vec3(std::pow(q.x() - 0.5, 3), q.y(), 0.0); });
-  try {
-    (void)bg::collapsed_side(fold, lo, hi, Vec2(0.5, 0.25), fold.metric(Vec2(0.5, 0.25)), "model: patch 7");
-    FAIL() << "no throw";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("model: patch 7: the surface is singular at (u,v) = (0.5, 0.25)"), std::string::npos)
-        << what;
-  }
+  const Mat2 Mf = fold.metric(Vec2(0.5, 0.25));
+  EXPECT_EQ(bg::collapsed_side(fold, lo, hi, Vec2(0.5, 0.25), Mf), bg::kSingularCorner);
+  const Mat2 R = bg::regularised_corner_metric(Mf);
+  EXPECT_TRUE(metric::is_spd(R));
+  EXPECT_NEAR(R(1, 1), Mf(1, 1), 1e-9 * Mf(1, 1));
+  EXPECT_NO_THROW((void)metric::log(R));
 }
 
 TEST(BackgroundDegenerate, ModelsHaveADegenerateCurve) {

@@ -222,7 +222,10 @@ TEST(CliMesh, IgesBearingAllQuads) {
 // `quads`: an odd loop in an even patch): curves of partial periodic faces given one period
 // off (fuse, Pump_Nut), edges that meet within the file's tolerance only (Bottom: 1e-3 at a
 // vertex), a loop and a hole both odd (face: the parity rows are loops now), a near-degenerate
-// edge along a collapsed side (shell1). Every one is all quads, none inverted; the solids are
+// edge along a collapsed side (shell1), chords of a thin curved face that cut through its
+// other side at a coarse size (MODERN_Sink_1: "boundary segment 0 was not recovered"; such
+// curves get more segments now), a corner where r_u ∥ r_v (Motor-c: the metric there is
+// singular and no side collapses; it is regularised). Every one is all quads, none inverted; the solids are
 // closed (every edge in two quads).
 TEST(CliMesh, OccSampleBrepsAllQuads) {
   struct Case {
@@ -232,7 +235,8 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
   };
   for (const Case& c :
        {Case{"fuse.brep", "0.045", true}, Case{"Pump_Nut.brep", "2", true}, Case{"Bottom.brep", "5.2", true},
-        Case{"face.brep", "5", false}, Case{"shell1.brep", "1", false}}) {
+        Case{"face.brep", "5", false}, Case{"shell1.brep", "1", false},
+        Case{"MODERN_Sink_1.brep", "7.4", true}, Case{"Motor-c.brep", "3.6", true}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
     ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
