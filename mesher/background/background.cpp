@@ -256,11 +256,14 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     n[c] = default_segments(ci, tables[c].length());
   }
   // Chords that cross the patch boundary elsewhere: their curves get twice the segments until
-  // none do (before the parity solve, which then sees the final counts).
+  // none do (before the parity solve, which then sees the final counts), down to segments of
+  // 1/8 of the metric's unit: curves that still cross then (pcurves that really intersect)
+  // are left to the triangulation's error.
   for (int round = 0; round < 8; ++round) {
     bool changed = false;
     for (const PatchInfo& p : model.patches)
       for (int c : crossing_curves(model, p, col_of, tables, n)) {
+        if (tables[static_cast<std::size_t>(c)].length() < 0.25 * n[c]) continue;
         n[c] *= 2;
         changed = true;
         out.warnings.push_back("patch " + std::to_string(p.tag) + ": chords of curve " +
