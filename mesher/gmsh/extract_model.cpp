@@ -67,9 +67,13 @@ CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo
   double length = 0.0;
   for (int k = 1; k < n; ++k)
     length += (x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(k - 1)]).norm();
-  c.is_degenerate = length <= 1e-7 * size;
   c.start_point = match_point(points, down, x.front(), 1e-6 * size);
   c.end_point = match_point(points, down, x.back(), 1e-6 * size);
+  // Degenerate: no length (1e-9 of the model), or under 1e-7 of it from a CAD point back to
+  // the same point (shell1.brep: 1.5e-6 along a collapsed side, model 40). A tiny curve between
+  // two CAD points stays a curve: making it one pole would give those points one node in this
+  // patch and two in the patches that meet them through other curves.
+  c.is_degenerate = length <= 1e-9 * size || (length <= 1e-7 * size && c.start_point == c.end_point);
   return c;
 }
 
