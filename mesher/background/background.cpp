@@ -73,10 +73,7 @@ Mesh to_mesh(const bg::TriStore& s) {
 /// Consecutive curve uses of a loop must meet in (u,v): the end of one is the start of the next.
 void check_closed(const CadModel& model, const PatchInfo& patch, const std::vector<CurveUse>& loop,
                   const std::string& what) {
-  // The loops were chained (mesher/gmsh/boundary_loops.cpp) with (u,v) ends within 1e-6 of
-  // the box: accept the same here (an absolute 1e-7 floor for boxes under 1).
-  const double extent = (patch.uv_max - patch.uv_min).norm();
-  const double tol = std::max(1e-6 * extent, 1e-7 * std::max(1.0, extent));
+  const double tol = loop_closure_tolerance(patch);  // the one the loops were chained with
   auto end_uv = [&](const CurveUse& u, bool at_end) {
     const CurveInfo& ci = model.curve(u.curve);
     const auto [t0, t1] = ci.geom->range();
@@ -259,18 +256,29 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
   // none do (before the parity solve, which then sees the final counts), down to segments of
   // 1/8 of the metric's unit: curves that still cross then (pcurves that really intersect)
   // are left to the triangulation's error.
-  for (int round = 0; round < 8; ++round) {
-    bool changed = false;
-    for (const PatchInfo& p : model.patches)
-      for (int c : crossing_curves(model, p, col_of, tables, n)) {
-        if (tables[static_cast<std::size_t>(c)].length() < 0.25 * n[c]) continue;
+  {
+    std::vector<bool> recheck(model.patches.size(), true);
+    for (int round = 0; round < 8; ++round) {
+      std::map<int, int> doubled;  // curve column → a patch where it crossed (for the warning)
+      for (std::size_t k = 0; k < model.patches.size(); ++k) {
+        if (!recheck[k]) continue;
+        const PatchInfo& p = model.patches[k];
+        for (int c : crossing_curves(model, p, col_of, tables, n))
+          if (tables[static_cast<std::size_t>(c)].length() >= 0.25 * n[c]) doubled.emplace(c, p.tag);
+      }
+      if (doubled.empty()) break;
+      for (const auto& [c, patch] : doubled) {
         n[c] *= 2;
-        changed = true;
-        out.warnings.push_back("patch " + std::to_string(p.tag) + ": chords of curve " +
+        out.warnings.push_back("patch " + std::to_string(patch) + ": chords of curve " +
                                std::to_string(model.curves[static_cast<std::size_t>(c)].tag) +
                                " crossed the boundary in (u,v); " + std::to_string(n[c]) + " segments");
       }
-    if (!changed) break;
+      for (std::size_t k = 0; k < model.patches.size(); ++k) {
+        recheck[k] = false;
+        for (const auto& loop : model.patches[k].loops)
+          for (const CurveUse& u : loop) recheck[k] = recheck[k] || doubled.count(col_of.at(u.curve)) > 0;
+      }
+    }
   }
   // Parity: A[l][c] = uses of c in loop l mod 2, b[l] = segments of loop l mod 2.
   ParityProblem pb;

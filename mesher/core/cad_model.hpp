@@ -2,6 +2,7 @@
 // The CAD model as the meshing stages see it: points, curves and surface patches with their
 // topology and geometry evaluators. The Gmsh adapter (mesher/gmsh) builds it from a file or
 // a built-in case; tests build it from analytic curves and surfaces. Tags are Gmsh's.
+#include <algorithm>
 #include <memory>
 #include <span>
 #include <string>
@@ -63,6 +64,12 @@ struct PatchInfo {
   /// The patch's outward side: +1 when the outward normal is r_u × r_v, −1 otherwise.
   int orientation = 1;
 };
+
+/// How far apart in (u,v) two consecutive curve uses of a loop may end and still join: 1e-6
+/// of the patch's (u,v) box (the loader chains the loops with it, the background checks them).
+[[nodiscard]] inline double loop_closure_tolerance(const PatchInfo& p) {
+  return 1e-6 * std::max((p.uv_max - p.uv_min).norm(), 1e-12);
+}
 
 struct CadModel {
   std::string source;  ///< file name or case name

@@ -156,8 +156,9 @@ std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& peri
       //    snapped onto the loop's end. The loop's own start competes: it may close here.
       if (best == pieces.size()) {
         const Vec3& x_end = pieces[last].x_back;
-        best_d = std::min(gap3d, (pieces[first].x_front - x_end).norm());
-        const bool can_close = (pieces[first].x_front - x_end).norm() <= gap3d;
+        const double d_close = (pieces[first].x_front - x_end).norm();
+        const bool can_close = d_close <= gap3d;
+        best_d = std::min(gap3d, d_close);
         for (std::size_t j = 0; j < pieces.size(); ++j)
           if (!used[j] && !pieces[j].info.is_seam)
             consider(j, (pieces[j].x_front - x_end).norm(), (pieces[j].x_back - x_end).norm());
@@ -221,7 +222,7 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
   }
   if (pieces.empty()) throw GmshError(ctx + ": has no boundary curve");
 
-  const double tol = 1e-6 * std::max({extent.norm(), 1e-12});
+  const double tol = loop_closure_tolerance(patch);
   std::vector<Loop> loops = chain(pieces, tol, period, gap3d, ctx);
   // A loop chained from a curve given one period off lies off the patch's (u,v) box: move it
   // back by whole periods (not a loop with a seam, which spans the period).

@@ -77,6 +77,16 @@ CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo
   return c;
 }
 
+/// Whether r(a[k]) = r(b[k]) within tol at every k.
+bool same_points(const Surface& s, const std::vector<Vec2>& a, const std::vector<Vec2>& b, double tol) {
+  std::vector<Vec3> xa(a.size()), xb(b.size());
+  s.evaluate(a, xa, {}, {});
+  s.evaluate(b, xb, {}, {});
+  for (std::size_t k = 0; k < xa.size(); ++k)
+    if (!((xa[k] - xb[k]).norm() <= tol)) return false;
+  return true;
+}
+
 bool is_periodic(const Surface& s, const Vec2& lo, const Vec2& hi, int d, double tol) {
   if (!(hi[d] > lo[d])) return false;
   std::vector<Vec2> a, b;
@@ -86,12 +96,7 @@ bool is_periodic(const Surface& s, const Vec2& lo, const Vec2& hi, int d, double
     p[d] = lo[d], q[d] = hi[d], p[1 - d] = q[1 - d] = other;
     a.push_back(p), b.push_back(q);
   }
-  std::vector<Vec3> xa(a.size()), xb(b.size());
-  s.evaluate(a, xa, {}, {});
-  s.evaluate(b, xb, {}, {});
-  for (std::size_t k = 0; k < xa.size(); ++k)
-    if ((xa[k] - xb[k]).norm() > tol) return false;
-  return true;
+  return same_points(s, a, b, tol);
 }
 
 /// The surface's period along d: the patch's extent where the patch spans it (is_periodic),
@@ -107,12 +112,7 @@ double surface_period(const Surface& s, const Vec2& lo, const Vec2& hi, int d, b
     q[d] += kTurn;
     a.push_back(p), b.push_back(q);
   }
-  std::vector<Vec3> xa(a.size()), xb(b.size());
-  s.evaluate(a, xa, {}, {});
-  s.evaluate(b, xb, {}, {});
-  for (std::size_t k = 0; k < xa.size(); ++k)
-    if (!((xa[k] - xb[k]).norm() <= tol)) return 0.0;
-  return kTurn;
+  return same_points(s, a, b, tol) ? kTurn : 0.0;
 }
 
 int orientation(const ModelHandle& model, const Surface& s, int tag, const Vec2& lo, const Vec2& hi) {
