@@ -23,6 +23,7 @@
 #include "mesher/core/metric_field.hpp"
 #include "mesher/core/output_mesh.hpp"
 #include "mesher/core/quality.hpp"
+#include "mesher/core/surface_check.hpp"
 #include "mesher/smt/smt.hpp"
 
 namespace aniquad {
@@ -75,6 +76,10 @@ struct PatchReport {
   double seconds_background = 0.0;
   double seconds_quads = 0.0;
   QualityReport quality;  ///< of the patch's final mesh
+  /// The final mesh checked on the surface (surface_check.hpp); face indices are the compacted
+  /// patch mesh's. A defect left after the repairs makes the run Partial.
+  SurfaceCheck surface;
+  int repairs = 0;  ///< conversions re-run because the one before failed the surface check
 };
 
 struct MeshReport {

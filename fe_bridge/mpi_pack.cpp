@@ -95,6 +95,19 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.seconds_quads);
   visit_quality(
       r.quality, [&](const auto& v) { pk.put(v); }, [&](const Histogram& h) { put_hist(pk, h); });
+  pk.put(static_cast<std::uint64_t>(r.surface.defects.size()));
+  for (const FaceDefect& d : r.surface.defects) {
+    pk.put(d.face);
+    pk.put(d.what);
+    pk.put(d.at);
+    pk.put(d.value);
+  }
+  pk.put(r.surface.n_by_kind);
+  pk.put(r.surface.n_faces);
+  pk.put(r.surface.n_short_geometry_edges);
+  pk.put(r.surface.min_sj);
+  pk.put(r.surface.p5_sj);
+  pk.put(r.repairs);
 }
 
 PatchReport unpack_report(Unpacker& up) {
@@ -117,6 +130,19 @@ PatchReport unpack_report(Unpacker& up) {
   visit_quality(
       r.quality, [&](auto& v) { v = up.get<std::decay_t<decltype(v)>>(); },
       [&](Histogram& h) { h = get_hist(up); });
+  r.surface.defects.resize(up.get<std::uint64_t>());
+  for (FaceDefect& d : r.surface.defects) {
+    d.face = up.get<int>();
+    d.what = up.get<Defect>();
+    d.at = up.get<Vec3>();
+    d.value = up.get<double>();
+  }
+  r.surface.n_by_kind = up.get<decltype(r.surface.n_by_kind)>();
+  r.surface.n_faces = up.get<int>();
+  r.surface.n_short_geometry_edges = up.get<int>();
+  r.surface.min_sj = up.get<double>();
+  r.surface.p5_sj = up.get<double>();
+  r.repairs = up.get<int>();
   return r;
 }
 

@@ -104,6 +104,7 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
     w.report.seconds_quads = since(t0);
   }
   w.mesh.compact();
+  if (opt.stage == Stage::Quads) w.report.surface = check_on_surface(w.mesh, model.patch(w.patch).surface.get());
 }
 
 }  // namespace aniquad

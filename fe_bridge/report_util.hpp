@@ -16,6 +16,9 @@ namespace aniquad {
 void finish_patch_report(PatchReport& r, const Mesh& mesh);
 /// Totals the patches' quality and sets the status (Partial when any patch is) and message.
 void finish_report(MeshReport& report);
+/// One line per face invalid on the surface, "patch 3 face 17 at (x, y, z): folded (-0.42)",
+/// the first `max_lines` of them and a line counting the rest; empty when every patch is valid.
+[[nodiscard]] std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t max_lines = 20);
 /// One progress line for a finished patch.
 [[nodiscard]] std::string patch_line(const PatchReport& r, Stage stage);
 

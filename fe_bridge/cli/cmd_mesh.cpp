@@ -8,6 +8,7 @@
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/mpi_util.hpp"
 #include "fe_bridge/output_quality.hpp"
+#include "fe_bridge/report_util.hpp"
 #include "io/pictures.hpp"
 #include "io/quality_report.hpp"
 #include "io/read_mesh.hpp"
@@ -44,6 +45,7 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
       report.seconds_write, report.seconds_total, report.n_ranks, report.n_ranks > 1 ? "s" : "");
   for (const std::string& f : report.files) std::cout << "wrote " << f << "\n";
   if (report.status == MeshStatus::Partial) std::cout << "PARTIAL: " << report.message << "\n";
+  std::cout << defect_lines(report.patches);
 }
 
 ProgressFn progress_printer(const CommonArgs& common, MPI_Comm comm) {

@@ -62,13 +62,16 @@ void Star::gather(const Mesh& m, NodeH n) {
   faces.clear();
   nbr.clear();
   nbr_M.clear();
+  nbr_len.clear();
   edge_face.clear();
+  self_M = &m.metric(n);
   const HalfedgeH h0 = m.halfedge(n);
   HalfedgeH h = h0;
   do {
     const NodeH o = m.to_node(h);
     nbr.push_back(m.uv(o));
     nbr_M.push_back(&m.metric(o));
+    nbr_len.push_back(metric::length(m.uv(n), m.uv(o), m.metric(n), m.metric(o)));
     const FaceH f = m.face(h);
     edge_face.push_back(f.is_valid() ? static_cast<int>(faces.size()) : -1);
     if (f.is_valid()) {
@@ -97,7 +100,15 @@ void Star::gather(const Mesh& m, NodeH n) {
 }
 
 bool Star::valid_with(const Vec2& p) const {
-  return faces_valid_with(faces, p);
+  return faces_valid_with(faces, p) && keeps_lengths(p);
+}
+
+bool Star::keeps_lengths(const Vec2& p) const {
+  for (std::size_t e = 0; e < nbr.size(); ++e) {
+    const double l = metric::length(p, nbr[e], *self_M, *nbr_M[e]);
+    if (l < kMinEdgeMetricLength && l < nbr_len[e]) return false;
+  }
+  return true;
 }
 
 void Star::refresh_node(const Mesh& m, NodeH n) {
@@ -107,6 +118,7 @@ void Star::refresh_node(const Mesh& m, NodeH n) {
     F.x[F.self] = m.uv(n);
     F.sdet[F.self] = sd;  // F.M[self] points at the node's metric; the far corner has no n
   }
+  for (std::size_t e = 0; e < nbr.size(); ++e) nbr_len[e] = metric::length(m.uv(n), nbr[e], M, *nbr_M[e]);
 }
 
 namespace {
@@ -151,6 +163,18 @@ bool star_valid_with(const Mesh& m, NodeH n, const Vec2& p) {
   do {
     const FaceH f = m.face(h);
     if (f.is_valid() && !face_valid_with(m, f, n, p)) return false;
+    h = m.ccw_rotated(h);
+  } while (h != h0);
+  return true;
+}
+
+bool star_keeps_lengths(const Mesh& m, NodeH n, const Vec2& p) {
+  const HalfedgeH h0 = m.halfedge(n);
+  HalfedgeH h = h0;
+  do {
+    const NodeH o = m.to_node(h);
+    const double l = metric::length(p, m.uv(o), m.metric(n), m.metric(o));
+    if (l < kMinEdgeMetricLength && l < metric::length(m.uv(n), m.uv(o), m.metric(n), m.metric(o))) return false;
     h = m.ccw_rotated(h);
   } while (h != h0);
   return true;

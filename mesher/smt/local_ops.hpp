@@ -10,6 +10,7 @@
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/metric.hpp"
 #include "mesher/core/patch_metric.hpp"
+#include "mesher/core/surface_check.hpp"
 #include "mesher/smt/smt.hpp"
 
 namespace aniquad::smt {
@@ -73,12 +74,17 @@ struct Star {
   std::vector<Vec2> nbr;    ///< the other ends of the node's edges, same order
   std::vector<const Mat2*> nbr_M;
   std::vector<int> edge_face;  ///< per edge: the index in faces of the face left of it, or −1
+  std::vector<double> nbr_len;  ///< per edge: its metric length with the node where it was gathered
+  const Mat2* self_M = nullptr;  ///< the node's metric
   void gather(const Mesh& m, NodeH n);
   /// After n moved (its uv and metric changed, nothing else): what gather(m, n) would give
   /// now, without walking the star again (the node's corners' uv and √det).
   void refresh_node(const Mesh& m, NodeH n);
-  /// star_valid_with(m, n, p) from the gathered corners.
+  /// star_valid_with(m, n, p) from the gathered corners, and keeps_lengths(p).
   [[nodiscard]] bool valid_with(const Vec2& p) const;
+  /// No edge of the node becomes shorter than kMinEdgeMetricLength with the node at p, unless
+  /// it is no shorter than it was (star_keeps_lengths' rule).
+  [[nodiscard]] bool keeps_lengths(const Vec2& p) const;
   /// Smallest metric corner sine of the star with the node at p (star_min_sine's value). With
   /// stop_at, a value ≤ stop_at may be returned as soon as the sine is known to be that low.
   [[nodiscard]] double min_sine(const Vec2& p, double stop_at = -2.0) const;
@@ -147,6 +153,10 @@ struct Ctx {
 [[nodiscard]] bool face_valid_with(const Mesh& m, FaceH f, NodeH n, const Vec2& p);
 /// Every face around n stays valid when n sits at p.
 [[nodiscard]] bool star_valid_with(const Mesh& m, NodeH n, const Vec2& p);
+/// No edge at n becomes shorter than kMinEdgeMetricLength in the metric with n at p, unless it
+/// gets no shorter than it is: the guard of every node move (smoothing, optimisation, repair)
+/// beside star_valid_with, since a quad with a collapsed edge keeps good corner sines.
+[[nodiscard]] bool star_keeps_lengths(const Mesh& m, NodeH n, const Vec2& p);
 
 /// Moves node n to p (no check), updating xyz and M: through the evaluator when given, else M
 /// kept and xyz moved by an affine fit of its neighbours.

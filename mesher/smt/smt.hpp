@@ -184,7 +184,8 @@ struct PostResult {
   int moves = 0;
   int rejected_moves = 0;
   int untangle_moves = 0;
-  double min_sine_before_untangle = 1.0;  ///< smallest metric corner sine over all faces
+  /// Smallest face score over all faces (corner sine, or edge metric length / 0.4: untangle.cpp)
+  double min_sine_before_untangle = 1.0;
   double min_sine_after_untangle = 1.0;
   double seconds = 0.0;
 };

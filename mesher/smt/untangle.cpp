@@ -9,15 +9,30 @@
 namespace aniquad::smt {
 namespace {
 
-double face_min_sine(const Mesh& m, FaceH f) {
+// An edge of metric length l counts as a corner of sine l / kLengthScale: an edge of twice the
+// floor (kMinEdgeMetricLength) is as bad as a corner of 30°. The corner sines alone do not see
+// a collapsing edge (a quad with a vanishing side keeps good corners), and maximising them
+// once drove edges to 1e-5 of the unit.
+constexpr double kLengthScale = 4.0 * kMinEdgeMetricLength;
+
+double face_score(const Mesh& m, FaceH f) {
   const auto ns = m.face_nodes(f);
   const int k = m.face_size(f);
   double s = 1.0;
   for (int i = 0; i < k; ++i) {
     const Vec2& p = m.uv(ns[i]);
-    s = std::min(
-        s, metric_corner_sine(m.metric(ns[i]), m.uv(ns[(i + 1) % k]) - p, m.uv(ns[(i + k - 1) % k]) - p));
+    const NodeH b = ns[(i + 1) % k];
+    s = std::min(s, metric_corner_sine(m.metric(ns[i]), m.uv(b) - p, m.uv(ns[(i + k - 1) % k]) - p));
+    s = std::min(s, mlen(m, ns[i], b) / kLengthScale);
   }
+  return s;
+}
+
+// face_score's terms over n's star with n at p (stop_at: Star::min_sine's).
+double star_score(const Star& star, const Vec2& p, double stop_at = -2.0) {
+  double s = star.min_sine(p, stop_at);
+  for (std::size_t e = 0; e < star.nbr.size() && s > stop_at; ++e)
+    s = std::min(s, metric::length(p, star.nbr[e], *star.self_M, *star.nbr_M[e]) / kLengthScale);
   return s;
 }
 
@@ -58,14 +73,14 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
   Vec2 p = p0;
   Star& star = c.star;
   star.gather(m, n);
-  double f = star.min_sine(p);
+  double f = star_score(star, p);
   double step = 0.2 * lsum / ne;
   const double step_min = 1e-3 * step;
   for (int it = 0; it < max_steps && step > step_min && f < cap; ++it) {
     int best = -1;
     double fb = f;
     for (int k = 0; k < 16; ++k) {
-      const double fk = star.min_sine(p + step * dir[k], fb);  // only a value above fb counts
+      const double fk = star_score(star, p + step * dir[k], fb);  // only a value above fb counts
       if (fk > fb) fb = fk, best = k;
     }
     // Strict convexity (the mesh's validity rule) is checked only for the winner.
@@ -79,13 +94,13 @@ bool maximise_min_sine(Ctx& c, NodeH n, int max_steps, double cap) {
   if (p == p0) return false;
   const Vec3 x0 = m.xyz(n);
   const Mat2 M0 = m.metric(n);
-  const double f0 = star.min_sine(p0);
+  const double f0 = star_score(star, p0);
   move_node(c, n, p);
   // With a metric evaluator the node's metric changes with its position: keep the move only
   // when the star is still better than before in the new metric.
   if (!c.pm) return true;
   star.refresh_node(m, n);  // the node's metric is the one at its new place
-  if (star.min_sine(p) <= f0) {
+  if (star_score(star, p) <= f0) {
     m.set_uv(n, p0), m.set_xyz(n, x0), m.set_metric(n, M0);
     return false;
   }
@@ -100,7 +115,7 @@ UntangleResult untangle(Ctx& c, const UntangleOptions& opt) {
     bad.clear();
     double mn = 1.0;
     m.for_each_face([&](FaceH f) {
-      const double s = face_min_sine(m, f);
+      const double s = face_score(m, f);
       mn = std::min(mn, s);
       if (s < opt.target) bad.emplace_back(s, f.idx);
     });

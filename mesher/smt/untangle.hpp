@@ -1,8 +1,9 @@
 #pragma once
 // Worst-element repair of a mixed or all-quad mesh (beyond the paper's §3.6): the free nodes of
-// the faces whose metric scaled Jacobian (smallest corner sine, quality.hpp) is below a target
-// are moved to maximise the smallest corner sine of their star, by a compass search in the
-// node's metric space. The objective never decreases, so the mesh's worst element never gets
+// the faces whose score — the smallest of their metric corner sines (quality.hpp's scaled
+// Jacobian) and of their edges' metric lengths / 0.4 — is below a target are moved to maximise
+// the smallest score of their star, by a compass search in the node's metric space (the length
+// term keeps an edge from collapsing, which the corner sines alone do not see). The objective never decreases, so the mesh's worst element never gets
 // worse; each step keeps every face strictly convex. Boundary nodes never move.
 #include "mesher/smt/local_ops.hpp"
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mesher/core/quality.hpp"
+#include "mesher/core/surface_check.hpp"
 #include "mesher/core/validate.hpp"
 #include "mesher/smt/smt.hpp"
 #include "tests/support/random_trimesh_gmsh.hpp"
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
   if (!pos.empty()) n_random = std::atoi(pos[0].c_str());
   if (pos.size() > 1) max_quads = std::atoi(pos[1].c_str());
 
-  int all_quad = 0, inverted = 0, failures = 0, invalid = 0;
+  int all_quad = 0, inverted = 0, failures = 0, invalid = 0, off_surface = 0;
   long total_quads = 0;
   SmtCounts sum;
   double q_len = 0, q_ang = 0, q_sj = 0, q_irr = 0;
@@ -116,6 +117,9 @@ int main(int argc, char** argv) {
     m.for_each_face([&](FaceH f) { inv += is_face_valid_uv(m, f) ? 0 : 1; });
     const ValidationReport vr = validate(m);
     const bool ok_valid = vr.ok();
+    const SurfaceCheck sc = check_on_surface(m, nullptr);  // the plane: folds and collapsed edges
+    off_surface += sc.ok() ? 0 : 1;
+    if (verbose && !sc.ok()) std::printf("  seed %d: invalid on the surface: %s\n", s, sc.summary().c_str());
     inverted += inv;
     invalid += ok_valid ? 0 : 1;
     total_quads += m.n_quads();
@@ -146,8 +150,10 @@ int main(int argc, char** argv) {
       std::printf("  seed %d: %s, inverted %d, valid %d %s\n", s, r.message.c_str(), inv, ok_valid ? 1 : 0,
                   vr.summary().substr(0, 300).c_str());
   }
-  std::printf("random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, failures %d, quads %ld\n",
-              n_random, 100.0 * all_quad / std::max(1, n_random), inverted, invalid, failures, total_quads);
+  std::printf(
+      "random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, invalid on the surface %d, failures %d, "
+      "quads %ld\n",
+      n_random, 100.0 * all_quad / std::max(1, n_random), inverted, invalid, off_surface, failures, total_quads);
   std::printf(
       "  quads by front %d, closing %d, pairing %d; fallback rings %d (in %.2f%% of quads), moves %d; "
       "seams %d (transition %d), divisions %d, front splits %d\n",

@@ -1,7 +1,7 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
 //   [--settle L] [--post-every-run] [--digest]
-//             [--w-len W] [--floor S] [--fast] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...]
+//             [--w-len W] [--floor S] [--fast] [--no-optimize] [--no-untangle] [--no-rotate] [--no-post] CASE[:k=v,...]
 //             ... e.g. smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
@@ -24,6 +24,7 @@
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/core/quality.hpp"
+#include "mesher/core/surface_check.hpp"
 #include "mesher/smt/smt.hpp"
 
 using namespace aniquad;
@@ -93,7 +94,8 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
   QualityOptions qo;
   qo.keep_values = false;
   double seconds = 0.0;
-  long quads = 0, left = 0;
+  long quads = 0, left = 0, bad = 0;
+  std::string defects;
   std::uint64_t hash = 1469598103934665603ULL;
   for (const PatchMesh& pm : bg.patches) {
     const PatchInfo* info = nullptr;
@@ -116,6 +118,9 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
     quads += out.n_quads();
     left += out.n_triangles();
     combine(total, measure_quality(out, qo));
+    const SurfaceCheck sc = check_on_surface(out, info->surface.get());
+    bad += sc.n_bad_faces();
+    if (!sc.ok()) defects += " [patch " + std::to_string(pm.patch) + ": " + sc.summary() + "]";
     if (dig) hash = digest(out, hash);
     if (worst > 0) print_worst(out, worst, pm.patch);
     if (verbose)
@@ -129,11 +134,11 @@ void run_case(const std::string& spec, const SmtOptions& opt, int repeat, bool v
   }
   std::printf(
       "%-16s quads %6ld  L[.71,1.41] %5.1f%%  ang[45,135] %5.1f%%  minSJ %6.3f  irregular %5lld (%4.1f%%)  "
-      "inverted %lld  tris %ld  %8.0f quads/s\n",
+      "inverted %lld  tris %ld  %8.0f quads/s  invalid on the surface %ld%s\n",
       spec.c_str(), quads, 100.0 * total.fraction_length_in_sqrt2(), 100.0 * total.fraction_quads_45_135(),
       total.min_scaled_jacobian(), static_cast<long long>(total.n_irregular_interior),
       100.0 * total.fraction_irregular_interior(), static_cast<long long>(total.n_inverted), left,
-      quads / std::max(seconds, 1e-12));
+      quads / std::max(seconds, 1e-12), bad, defects.c_str());
   if (dig) std::printf("%-16s digest %016llx\n", spec.c_str(), static_cast<unsigned long long>(hash));
 }
 
@@ -169,6 +174,8 @@ int main(int argc, char** argv) {
       opt.post_options.sine_floor = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-untangle"))
       opt.post_options.untangle = false;
+    else if (!std::strcmp(argv[i], "--no-post"))
+      opt.post = false;
     else if (!std::strcmp(argv[i], "--no-rotate"))
       opt.post_options.rotate_edges = false;
     else if (!std::strcmp(argv[i], "--fast"))
@@ -189,7 +196,7 @@ int main(int argc, char** argv) {
           stderr,
           "usage: smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] "
           "[--post-passes N] [--settle L] [--post-every-run] [--digest] [--w-len W] [--floor S] "
-          "[--fast] [--no-optimize] [--no-untangle] [--no-rotate] CASE[:k=v,...] ...%s%s\n",
+          "[--fast] [--no-optimize] [--no-untangle] [--no-rotate] [--no-post] CASE[:k=v,...] ...%s%s\n",
           std::strcmp(argv[i], "--help") != 0 ? "\nunknown option " : "",
           std::strcmp(argv[i], "--help") != 0 ? argv[i] : "");
       return std::strcmp(argv[i], "--help") != 0 ? 2 : 0;

@@ -28,6 +28,17 @@ bool quads_before_post(std::uint64_t seed, Mesh& m) {
   return convert_to_quads(m, o).status == SmtStatus::Done;
 }
 
+// The smallest metric length of an edge off the boundary.
+double min_interior_length(const Mesh& m) {
+  double l = 1e300;
+  m.for_each_edge([&](EdgeH e) {
+    if (m.is_boundary(e)) return;
+    const HalfedgeH h = Mesh::halfedge(e, 0);
+    l = std::min(l, smt::mlen(m, m.from_node(h), m.to_node(h)));
+  });
+  return l;
+}
+
 double min_sj(const Mesh& m, bool interior_only = false) {
   double s = 1.0;
   m.for_each_face([&](FaceH f) {
@@ -81,9 +92,12 @@ TEST(SmtUntangle, RandomFamilyNeverWorse) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     Mesh m;
     ASSERT_TRUE(quads_before_post(seed, m));
+    const double shortest = min_interior_length(m);
     const PostResult pr = post_process(m, PostOptions{});
     EXPECT_GE(pr.min_sine_after_untangle, pr.min_sine_before_untangle);
-    EXPECT_NEAR(pr.min_sine_after_untangle, min_sj(m), 1e-12);
+    // The repair's score is the smaller of the corner sines and the edge lengths / 0.4.
+    EXPECT_LE(pr.min_sine_after_untangle, min_sj(m) + 1e-12);
+    EXPECT_GE(min_interior_length(m), std::min(shortest, kMinEdgeMetricLength)) << "an edge collapsed";
     EXPECT_TRUE(validate(m).ok());
   }
 }
