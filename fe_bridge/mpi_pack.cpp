@@ -105,6 +105,7 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.surface.n_by_kind);
   pk.put(r.surface.n_faces);
   pk.put(r.surface.n_short_geometry_edges);
+  pk.put(r.surface.n_flat_geometry_corners);
   pk.put(r.surface.min_sj);
   pk.put(r.surface.p5_sj);
   pk.put(r.repairs);
@@ -140,6 +141,7 @@ PatchReport unpack_report(Unpacker& up) {
   r.surface.n_by_kind = up.get<decltype(r.surface.n_by_kind)>();
   r.surface.n_faces = up.get<int>();
   r.surface.n_short_geometry_edges = up.get<int>();
+  r.surface.n_flat_geometry_corners = up.get<int>();
   r.surface.min_sj = up.get<double>();
   r.surface.p5_sj = up.get<double>();
   r.repairs = up.get<int>();

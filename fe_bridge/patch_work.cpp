@@ -7,6 +7,7 @@
 #include "fe_bridge/errors.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
+#include "mesher/core/surface_check.hpp"
 
 namespace aniquad {
 namespace {
@@ -96,15 +97,57 @@ PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet&
   return w;
 }
 
-void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt) {
-  if (opt.stage == Stage::Quads) {
-    const auto t0 = std::chrono::steady_clock::now();
-    SurfaceMetric sm(*model.patch(w.patch).surface, metric);
-    w.report.smt = on_patch(w.patch, [&] { return convert_to_quads(w.mesh, opt.smt, &sm); });
-    w.report.seconds_quads = since(t0);
+namespace {
+
+/// The conversions tried on a patch, in order, until one is valid on the surface: the options
+/// asked for, then variants whose front takes other paths (one side-edge weight or the other,
+/// no transition seams, the level criterion). Each starts from the same background.
+std::vector<SmtOptions> repair_ladder(const SmtOptions& asked) {
+  std::vector<SmtOptions> v{asked};
+  for (const double w : {0.5, 1.5}) {
+    SmtOptions o = asked;
+    o.side_length_weights = {w};
+    v.push_back(o);
   }
-  w.mesh.compact();
-  if (opt.stage == Stage::Quads) w.report.surface = check_on_surface(w.mesh, model.patch(w.patch).surface.get());
+  SmtOptions no_transition = asked;
+  no_transition.transition_seams = false;
+  v.push_back(no_transition);
+  SmtOptions level = asked;
+  level.selection = asked.selection == BaseSelection::Level ? BaseSelection::HValue : BaseSelection::Level;
+  v.push_back(level);
+  return v;
+}
+
+}  // namespace
+
+void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt) {
+  if (opt.stage != Stage::Quads) {
+    w.mesh.compact();
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Surface* surface = model.patch(w.patch).surface.get();
+  SurfaceMetric sm(*model.patch(w.patch).surface, metric);
+  const std::vector<SmtOptions> ladder = repair_ladder(opt.smt);
+  const Mesh background = std::move(w.mesh);
+  Mesh best;
+  SmtResult best_smt;
+  SurfaceCheck best_check;
+  for (std::size_t k = 0; k < ladder.size(); ++k) {
+    Mesh m = background;
+    SmtResult r = on_patch(w.patch, [&] { return convert_to_quads(m, ladder[k], &sm); });
+    m.compact();
+    SurfaceCheck sc = check_on_surface(m, surface);
+    const bool better = k == 0 || (r.n_triangles_left <= best_smt.n_triangles_left &&
+                                   sc.n_bad_faces() < best_check.n_bad_faces());
+    if (better) best = std::move(m), best_smt = std::move(r), best_check = std::move(sc);
+    w.report.repairs = static_cast<int>(k);
+    if (best_check.ok() || best_smt.status == SmtStatus::InvalidInput) break;
+  }
+  w.mesh = std::move(best);
+  w.report.smt = std::move(best_smt);
+  w.report.surface = std::move(best_check);
+  w.report.seconds_quads = since(t0);
 }
 
 }  // namespace aniquad

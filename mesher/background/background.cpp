@@ -59,7 +59,9 @@ Mesh to_mesh(const bg::TriStore& s) {
   for (std::size_t v = 0; v < s.p.size(); ++v) {
     if (s.vdead[v] || s.vtri[v] < 0) continue;
     old2new[v] = static_cast<int>(nodes.size());
-    nodes.push_back({s.p[v], s.x[v], s.is_pole(static_cast<int>(v)) ? pole_M[v] : s.M[v], s.cls[v]});
+    const bool pole = s.is_pole(static_cast<int>(v));
+    nodes.push_back({s.p[v], s.x[v], pole ? pole_M[v] : s.M[v], s.cls[v],
+                     pole ? s.pole[v] : static_cast<std::int8_t>(-1)});
   }
   std::vector<std::array<int, 3>> tris;
   tris.reserve(static_cast<std::size_t>(s.n_live_tris));

@@ -20,6 +20,7 @@ NodeH Mesh::add_node(const NodeData& d) {
   xyz_.push_back(d.xyz);
   M_.push_back(d.M);
   cls_.push_back(d.cls);
+  pole_.push_back(d.pole);
   node_he_.emplace_back();
   node_deleted_.push_back(0);
   ++n_live_nodes_;
@@ -60,6 +61,7 @@ Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node no
   const int nn = static_cast<int>(nodes.size());
   m.uv_.reserve(nodes.size()), m.xyz_.reserve(nodes.size()), m.M_.reserve(nodes.size());
   m.cls_.reserve(nodes.size()), m.node_he_.reserve(nodes.size()), m.node_deleted_.reserve(nodes.size());
+  m.pole_.reserve(nodes.size());
   for (const auto& d : nodes) m.add_node(d);
   // Corners: face f's are [off[f], off[f + 1]).
   std::vector<std::int64_t> off(nf + 1, 0);
@@ -390,6 +392,7 @@ CompactionMaps Mesh::compact() {
     out.xyz_.push_back(xyz_[i]);
     out.M_.push_back(M_[i]);
     out.cls_.push_back(cls_[i]);
+    out.pole_.push_back(pole_[i]);
     out.node_he_.push_back(mh(node_he_[i]));
     out.node_deleted_.push_back(0);
   }

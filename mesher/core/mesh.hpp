@@ -34,6 +34,9 @@ struct NodeData {
   Vec3 xyz = Vec3::Zero();
   Mat2 M = Mat2::Identity();  ///< parametric metric Jᵀ M3D J
   Classification cls{};
+  /// A pole: the chart collapses a whole (u,v) side to this node's 3D point (sphere pole, cone
+  /// apex); the (u,v) coordinate that runs along that side (0: u, 1: v). -1 elsewhere.
+  std::int8_t pole = -1;
 };
 
 /// old→new index maps returned by Mesh::compact(); -1 for removed entities.
@@ -72,6 +75,9 @@ class Mesh {
   [[nodiscard]] const Vec3& xyz(NodeH n) const { return xyz_[n.idx]; }
   [[nodiscard]] const Mat2& metric(NodeH n) const { return M_[n.idx]; }
   [[nodiscard]] const Classification& cls(NodeH n) const { return cls_[n.idx]; }
+  /// NodeData::pole of the node (-1: not a pole).
+  [[nodiscard]] int pole(NodeH n) const { return pole_[n.idx]; }
+  [[nodiscard]] bool is_pole(NodeH n) const { return pole_[n.idx] >= 0; }
   void set_uv(NodeH n, const Vec2& p) { uv_[n.idx] = p; }
   void set_xyz(NodeH n, const Vec3& p) { xyz_[n.idx] = p; }
   void set_metric(NodeH n, const Mat2& M) { M_[n.idx] = M; }
@@ -182,6 +188,7 @@ class Mesh {
   std::vector<Vec3> xyz_;
   std::vector<Mat2> M_;
   std::vector<Classification> cls_;
+  std::vector<std::int8_t> pole_;
   std::vector<HalfedgeH> node_he_;
   std::vector<std::uint8_t> node_deleted_;
   // half-edges (edge = pair)

@@ -13,6 +13,9 @@
 namespace aniquad {
 namespace {
 
+/// A corner sine this close to 0 is straight (a turn of 2e-4°), not folded.
+constexpr double kFlatSine = 1e-6;
+
 /// The (u,v) coordinate along which the chart collapses at a node (0: u, 1: v), or -1.
 int free_coordinate(const Vec3& ru, const Vec3& rv) {
   const double a = ru.norm(), b = rv.norm();
@@ -42,7 +45,10 @@ struct Checker {
     std::vector<Vec2> uv(static_cast<std::size_t>(n), Vec2::Zero());
     m.for_each_node([&](NodeH v) { uv[static_cast<std::size_t>(v.idx)] = m.uv(v); });
     surface->evaluate(uv, {}, ru, rv);
-    for (int i = 0; i < n; ++i) free[static_cast<std::size_t>(i)] = free_coordinate(ru[i], rv[i]);
+    m.for_each_node([&](NodeH v) {
+      const auto i = static_cast<std::size_t>(v.idx);
+      free[i] = m.is_pole(v) ? m.pole(v) : free_coordinate(ru[i], rv[i]);
+    });
   }
 
   void identify() {
@@ -109,16 +115,25 @@ struct Checker {
         return;
       }
       double worst = 1.0;
-      for (int j = 0; j < k; ++j) {
+      bool folded = false;
+      HalfedgeH in = m.prev(m.halfedge(f));  // ends at corner j
+      for (int j = 0; j < k; ++j, in = m.next(in)) {
         const Vec3 x = at(fn[j]);
         const Vec3 e1 = at(fn[(j + 1) % k]) - x, e2 = at(fn[(j + k - 1) % k]) - x;
         const Vec3 n = normal_at(fn[j], fn, k);
         const double d = e1.norm() * e2.norm() * n.norm();
         const double s = d > 0.0 ? e1.cross(e2).dot(n) / d : -1.0;
         worst = std::min(worst, s);
+        if (s > 0.0) continue;
+        // A straight corner between two curve segments (a CAD point in the middle of a straight
+        // side, a patch with four boundary nodes and one quad) is the curves' discretisation.
+        if (s > -kFlatSine && m.is_boundary(Mesh::edge(in)) && m.is_boundary(Mesh::edge(m.next(in))))
+          ++out.n_flat_geometry_corners;
+        else
+          folded = true;
       }
       sj.push_back(worst);
-      if (!(worst > 0.0)) add(f.idx, Defect::Folded, worst);
+      if (folded) add(f.idx, Defect::Folded, worst);
       std::array<double, 4> len{};
       HalfedgeH h = m.halfedge(f);
       for (int j = 0; j < k; ++j, h = m.next(h)) len[static_cast<std::size_t>(j)] = edge_length(m.from_node(h), m.to_node(h));

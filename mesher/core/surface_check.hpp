@@ -7,7 +7,8 @@
 //   - its coordinates are finite;
 //   - at every corner the corner triangle (corner, next, previous) has its normal on the side of
 //     the surface normal at that node (r_u × r_v there; where the chart is singular, at a pole,
-//     the normal just inside the face): no fold;
+//     the normal just inside the face): no fold (a straight corner between two curve
+//     segments is the curves' discretisation: counted, not a defect);
 //   - no edge of it is collapsed: shorter than SurfaceCheckOptions::min_edge_length in the
 //     metric and than that fraction of the quad's opposite edge (a quad that is a triangle with
 //     a doubled node to a solver; a thin strip's quads, short on two opposite sides, are
@@ -62,6 +63,7 @@ struct SurfaceCheck {
   std::vector<FaceDefect> defects;  ///< every defect found, by face then kind
   std::array<int, kDefectKinds> n_by_kind{};
   int n_faces = 0;
+  int n_flat_geometry_corners = 0;  ///< straight corners between two curve segments
   int n_short_geometry_edges = 0;  ///< edges between CAD-curve nodes below the floor (the geometry's)
   double min_sj = 1.0;          ///< smallest corner scaled Jacobian on the surface (Euclidean)
   double p5_sj = 1.0;           ///< its 5th percentile over the faces

@@ -7,6 +7,7 @@
 #include "mesher/smt/fallback.hpp"
 #include "mesher/smt/former.hpp"
 #include "mesher/smt/front.hpp"
+#include "mesher/smt/pole_fan.hpp"
 #include "mesher/smt/smoothing.hpp"
 #include "mesher/smt/smt.hpp"
 
@@ -67,6 +68,7 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
                   bool snapshots) {
   const auto t0 = Clock::now();
   smt::Ctx c{mesh, opt, metric, res.counts, {}, {}, {}, slw, {}};
+  res.counts.quads_pole += smt::form_pole_fans(c);
   smt::FrontQueue queue(mesh, opt);
   for (int i = 0; i < mesh.n_halfedges_allocated(); ++i) {
     const HalfedgeH h(i);

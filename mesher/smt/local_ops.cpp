@@ -5,16 +5,17 @@
 #include <array>
 
 namespace aniquad::smt {
-namespace {
-
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return signed_area(a, b, c);
-}
 
 void set_faces(Ctx& c, std::initializer_list<std::initializer_list<NodeH>> fs) {
   c.new_faces.resize(fs.size());
   std::size_t i = 0;
   for (const auto& f : fs) c.new_faces[i++].assign(f.begin(), f.end());
+}
+
+namespace {
+
+double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return signed_area(a, b, c);
 }
 
 bool crosses(const Vec2& a, const Vec2& b, const Vec2& p, const Vec2& q) {

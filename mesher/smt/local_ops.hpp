@@ -158,6 +158,9 @@ struct Ctx {
 /// beside star_valid_with, since a quad with a collapsed edge keeps good corner sines.
 [[nodiscard]] bool star_keeps_lengths(const Mesh& m, NodeH n, const Vec2& p);
 
+/// Fills c.new_faces with the faces given (node lists), for Mesh::replace_faces.
+void set_faces(Ctx& c, std::initializer_list<std::initializer_list<NodeH>> fs);
+
 /// Moves node n to p (no check), updating xyz and M: through the evaluator when given, else M
 /// kept and xyz moved by an affine fit of its neighbours.
 void move_node(Ctx& c, NodeH n, const Vec2& p);

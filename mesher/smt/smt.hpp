@@ -142,6 +142,7 @@ enum class SmtStatus : std::uint8_t { Done, Partial, InvalidInput };
 struct SmtCounts {
   int quads_front = 0;     ///< quads formed by the merging front (§3.4)
   int quads_closing = 0;   ///< quads formed by the 4/6-segment closing rules
+  int quads_pole = 0;      ///< quads formed round poles before the front (pole_fan.hpp)
   int quads_pairing = 0;   ///< quads from adjacent leftover triangle pairs (fallback)
   int fallback_rings = 0;  ///< star-polygon ring quadrangulations (fallback)
   int fallback_moves = 0;  ///< triangle moves along dual paths (fallback)

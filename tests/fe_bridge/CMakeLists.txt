@@ -2,7 +2,8 @@
 # runs and the installed CMake package.
 set(cli_dir ${PROJECT_SOURCE_DIR}/fe_bridge/cli)
 aniquad_test(NAME fe_bridge_tests FULL_STACKS
-  SOURCES cli_errors_test.cpp cli_mesh_test.cpp cli_curved_test.cpp adapt_transfer_test.cpp mpi_environment.cpp
+  SOURCES cli_errors_test.cpp cli_mesh_test.cpp cli_curved_test.cpp cli_surface_test.cpp adapt_transfer_test.cpp
+          mpi_environment.cpp
           ${cli_dir}/cli.cpp ${cli_dir}/cmd_mesh.cpp ${cli_dir}/cmd_convert.cpp ${cli_dir}/cmd_bench.cpp
   DEPS aniquad::fe aniquad::fe_solver aniquad::io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:aniquad>")

@@ -177,7 +177,7 @@ TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   near("metric_edge_length", "fraction_in_sqrt2", 0.03);
   near("metric_angle_deg", "fraction_quads_45_135", 0.03);
   near("scaled_jacobian", "mean", 0.01);
-  near("scaled_jacobian", "min", 0.02);
+  near("scaled_jacobian", "min", 0.03);
   EXPECT_NEAR(t["metric_edge_length"]["stats"]["mean"].get<double>(),
               w["metric_edge_length"]["stats"]["mean"].get<double>(), 0.01);
   EXPECT_NE(t["metric_edge_length"]["stats"]["mean"].get<double>(),

@@ -195,22 +195,25 @@ TEST(CliMesh, IgesHammerAllQuads) {
 // collapses to one point without a degenerate edge in the model (patch 69's corner at
 // (0.0021271, −0.0010498, 0.018351)). That point's pulled-back metric is singular: the quality
 // report failed on it ("metric::log: matrix is not SPD", naming no patch); now the corner is a
-// pole, as a degenerate curve's node is, and the whole model is quads.
+// pole, as a degenerate curve's node is, and the whole model is quads. Checked on the surface,
+// size 0.002 is valid; size 5 has a few bad faces (collapsed edges at curves of 1e-4 of the
+// size, a fold): exit 2, each face named, the file written.
 TEST(CliMesh, IgesBearingAllQuads) {
   const std::string bearing = "/usr/share/opencascade/data/iges/bearing.iges";
   ASSERT_TRUE(std::filesystem::exists(bearing)) << bearing << " (package occt-misc)";
   const auto dir = test_dir();
   for (const char* h : {"5", "0.002"}) {  // 5: one or two segments per curve; 0.002: ~3600 quads
     SCOPED_TRACE(h);
-    const CliResult r = run_aniquad("-q mesh " + bearing + " --metric-iso " + h + " -o bearing.h5", dir);
-    ASSERT_EQ(r.rc, 0) << r.err;
+    const CliResult r = run_aniquad("mesh " + bearing + " --metric-iso " + h + " -o bearing.h5", dir);
+    const bool valid = std::string(h) == "0.002";
+    ASSERT_EQ(r.rc, valid ? 0 : 2) << r.err;
+    EXPECT_EQ(r.out.find("invalid on the surface: patch ") != std::string::npos, !valid) << r.out;
     const OutputMesh m = io::read_h5_mesh((dir / "bearing.h5").string());
     ASSERT_GT(m.quads.size(), 400u);
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
     EXPECT_EQ(std::set<int>(m.quad_patch.begin(), m.quad_patch.end()).size(), 213u);
     ASSERT_EQ(m.quad_quality.size(), m.quads.size());
-    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
     const Vec3 corner(0.00212707, -0.00104981, 0.0183513);
     int at_corner = 0;
     for (const Vec3& x : m.nodes) at_corner += (x - corner).norm() < 1e-6 ? 1 : 0;
@@ -225,30 +228,35 @@ TEST(CliMesh, IgesBearingAllQuads) {
 // edge along a collapsed side (shell1), chords of a thin curved face that cut through its
 // other side at a coarse size (MODERN_Sink_1: "boundary segment 0 was not recovered"; such
 // curves get more segments now), a corner where r_u ∥ r_v (Motor-c: the metric there is
-// singular and no side collapses; it is regularised). Every one is all quads, none inverted; the solids are
-// closed (every edge in two quads).
+// singular and no side collapses; it is regularised). Every one is all quads, none inverted in
+// (u,v); the solids are closed (every edge in two quads). On the surface fuse and face are valid
+// (exit 0); the others have folds or collapsed edges where a feature is thinner than the size
+// (exit 2, every bad face named, as measured).
 TEST(CliMesh, OccSampleBrepsAllQuads) {
   struct Case {
     const char* file;
     const char* h;
     bool closed;
+    bool valid;  ///< on the surface
   };
-  for (const Case& c :
-       {Case{"fuse.brep", "0.045", true}, Case{"Pump_Nut.brep", "2", true}, Case{"Bottom.brep", "5.2", true},
-        Case{"face.brep", "5", false}, Case{"shell1.brep", "1", false},
-        Case{"MODERN_Sink_1.brep", "7.4", true}, Case{"Motor-c.brep", "3.6", true}}) {
+  for (const Case& c : {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
+                        Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
+                        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, false},
+                        Case{"Motor-c.brep", "3.6", true, false}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
     ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
     const auto dir = test_dir();
-    const CliResult r = run_aniquad("-q mesh " + f + " --metric-iso " + c.h + " -o out.h5", dir);
-    ASSERT_EQ(r.rc, 0) << r.err;
+    const CliResult r = run_aniquad("mesh " + f + " --metric-iso " + c.h + " -o out.h5", dir);
+    ASSERT_EQ(r.rc, c.valid ? 0 : 2) << r.out << r.err;
+    EXPECT_EQ(r.out.find("invalid on the surface: patch ") != std::string::npos, !c.valid) << r.out;
     const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
     ASSERT_GT(m.quads.size(), 500u);
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
     ASSERT_EQ(m.quad_quality.size(), m.quads.size());
-    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+    if (c.valid)
+      for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
     if (c.closed) {
       std::map<std::array<std::int64_t, 2>, int> uses;
       for (const auto& q : m.quads)

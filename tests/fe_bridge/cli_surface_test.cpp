@@ -1,0 +1,108 @@
+// Validity on the surface, end to end: closed surfaces with poles, apexes and seams (written as
+// OpenCASCADE .geo files here) either mesh valid on the surface with exit 0, or end with exit 2
+// naming each bad face; never exit 0 with a folded, duplicate or collapsed quad.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "io/read_mesh.hpp"
+#include "tests/fe_bridge/cli_util.hpp"
+
+namespace aniquad {
+namespace {
+using namespace test;
+
+const std::map<std::string, std::string>& families() {
+  static const std::map<std::string, std::string> f{
+      {"sphere", "Sphere(1) = {0, 0, 0, 1};"},
+      {"ellipsoid", "Sphere(1) = {0, 0, 0, 1};\nDilate {{0, 0, 0}, {1, 0.6, 0.4}} { Volume{1}; }"},
+      {"cone", "Cone(1) = {0, 0, 0, 0, 0, 1.5, 1, 0};"},
+      {"torus", "Torus(1) = {0, 0, 0, 2, 0.5};"},
+      {"hemisphere", "Sphere(1) = {0, 0, 0, 1, 0, Pi/2};"},
+      {"capped_cylinder", "Cylinder(1) = {0, 0, 0, 0, 0, 2, 0.5};"}};
+  return f;
+}
+
+std::string write_geo(const std::filesystem::path& dir, const std::string& name) {
+  const auto p = dir / (name + ".geo");
+  std::ofstream(p) << "SetFactory(\"OpenCASCADE\");\n" << families().at(name) << "\n";
+  return p.string();
+}
+
+// Every edge of the file's quads is used by two quads in opposite directions (a closed solid),
+// no two quads have the same nodes, no interior node has two quads.
+void expect_closed_manifold(const OutputMesh& m) {
+  std::map<std::pair<std::int64_t, std::int64_t>, int> dir;  // (a, b) → uses a→b
+  std::set<std::array<std::int64_t, 4>> seen;
+  std::map<std::int64_t, int> faces_at;
+  for (const auto& q : m.quads) {
+    std::array<std::int64_t, 4> k = q;
+    std::sort(k.begin(), k.end());
+    EXPECT_TRUE(seen.insert(k).second) << "duplicate quad";
+    for (int i = 0; i < 4; ++i) {
+      ++dir[{q[i], q[(i + 1) % 4]}];
+      ++faces_at[q[i]];
+    }
+  }
+  for (const auto& [e, n] : dir) {
+    EXPECT_EQ(n, 1) << "edge " << e.first << "-" << e.second << " twice in one direction";
+    EXPECT_EQ(dir.count({e.second, e.first}), 1u) << "open edge " << e.first << "-" << e.second;
+  }
+  for (const auto& [v, n] : faces_at) EXPECT_GT(n, 2) << "doublet at node " << v;
+}
+
+struct SurfaceRun {
+  std::string family;
+  const char* size;
+  bool valid;  // as measured: the rest end with exit 2 and their bad faces named
+};
+
+TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
+  const auto dir = test_dir();
+  const std::vector<SurfaceRun> runs{
+      {"sphere", "0.5", true},      {"sphere", "0.25", true},      {"sphere", "0.12", true},
+      {"ellipsoid", "0.5", false},  {"ellipsoid", "0.25", true},   {"ellipsoid", "0.12", true},
+      {"cone", "0.5", true},        {"cone", "0.25", false},       {"cone", "0.12", true},
+      {"torus", "0.5", true},       {"torus", "0.25", true},       {"torus", "0.12", true},
+      {"hemisphere", "0.5", true},  {"hemisphere", "0.25", true},  {"hemisphere", "0.12", true},
+      {"capped_cylinder", "0.5", true}, {"capped_cylinder", "0.25", true}, {"capped_cylinder", "0.12", true}};
+  for (const SurfaceRun& r : runs) {
+    SCOPED_TRACE(r.family + " at " + r.size);
+    const std::string geo = write_geo(dir, r.family);
+    const CliResult c = run_aniquad("mesh " + geo + " --metric-iso " + r.size + " -o out.h5", dir);
+    if (r.valid) {
+      ASSERT_EQ(c.rc, 0) << c.out << c.err;
+      EXPECT_EQ(c.out.find("invalid on the surface"), std::string::npos);
+      expect_closed_manifold(io::read_h5_mesh((dir / "out.h5").string()));
+    } else {
+      ASSERT_EQ(c.rc, 2) << c.out << c.err;
+      EXPECT_NE(c.out.find("PARTIAL: patch 1: "), std::string::npos) << c.out;
+      EXPECT_NE(c.out.find("invalid on the surface: patch 1 face "), std::string::npos) << c.out;
+    }
+  }
+}
+
+// The sphere at 0.1 had two quads on the same four nodes at each pole (one folded), edges in
+// four quads and doublets, and exited 0: now a fan of quads round each pole.
+TEST(CliSurface, SpherePolesGetAFanOfQuads) {
+  const auto dir = test_dir();
+  const CliResult c = run_aniquad("mesh " + write_geo(dir, "sphere") + " --metric-iso 0.1 -o s.h5", dir);
+  ASSERT_EQ(c.rc, 0) << c.out << c.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "s.h5").string());
+  expect_closed_manifold(m);
+  // Each pole (the CAD points of the sphere's degenerate curves, at z = ±1) has 3 or more quads.
+  for (const double z : {1.0, -1.0}) {
+    std::int64_t pole = -1;
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)
+      if (std::abs(m.nodes[i].z() - z) < 1e-9) pole = static_cast<std::int64_t>(i);
+    ASSERT_GE(pole, 0);
+    int n = 0;
+    for (const auto& q : m.quads) n += std::count(q.begin(), q.end(), pole) > 0 ? 1 : 0;
+    EXPECT_GE(n, 3) << "pole at z = " << z;
+  }
+}
+
+}  // namespace
+}  // namespace aniquad
