@@ -35,8 +35,8 @@ void finish_report(MeshReport& report) {
       left +=
           (left.empty() ? "" : "; ") + std::string("patch ") + std::to_string(p.patch) + ": " + p.smt.message;
     if (!p.surface.ok())
-      left += fmt::format("{}patch {}: {} faces invalid on the surface ({})", left.empty() ? "" : "; ", p.patch,
-                          p.surface.n_bad_faces(), p.surface.summary());
+      left += fmt::format("{}patch {}: {} faces invalid on the surface ({})", left.empty() ? "" : "; ",
+                          p.patch, p.surface.n_bad_faces(), p.surface.summary());
   }
   report.status = left.empty() ? MeshStatus::Done : MeshStatus::Partial;
   report.message = left;

@@ -16,7 +16,8 @@ std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t ma
                          ds[i].face, ds[i].at.x(), ds[i].at.y(), ds[i].at.z());
       if (n > max_lines) continue;
       s += fmt::format("{} {}", first ? "" : ",", to_string(ds[i].what));
-      if (ds[i].what == Defect::Folded || ds[i].what == Defect::CollapsedEdge) s += fmt::format(" ({:.3g})", ds[i].value);
+      if (ds[i].what == Defect::Folded || ds[i].what == Defect::CollapsedEdge)
+        s += fmt::format(" ({:.3g})", ds[i].value);
       if (i + 1 == ds.size() || ds[i + 1].face != ds[i].face) s += "\n";
     }
   }

@@ -30,8 +30,8 @@ struct Checker {
   const SurfaceCheckOptions& opt;
   SurfaceCheck out;
   std::vector<Vec3> ru, rv;
-  std::vector<int> free;   // per node: free_coordinate
-  std::vector<int> ident;  // per node: its identity on the surface
+  std::vector<int> free;          // per node: free_coordinate
+  std::vector<int> ident;         // per node: its identity on the surface
   std::vector<FaceDefect> found;  // `at` filled at the end
 
   void add(int face, Defect d, double value = 0.0) { found.push_back({face, d, Vec3::Zero(), value}); }
@@ -136,7 +136,8 @@ struct Checker {
       if (folded) add(f.idx, Defect::Folded, worst);
       std::array<double, 4> len{};
       HalfedgeH h = m.halfedge(f);
-      for (int j = 0; j < k; ++j, h = m.next(h)) len[static_cast<std::size_t>(j)] = edge_length(m.from_node(h), m.to_node(h));
+      for (int j = 0; j < k; ++j, h = m.next(h))
+        len[static_cast<std::size_t>(j)] = edge_length(m.from_node(h), m.to_node(h));
       h = m.halfedge(f);
       for (int j = 0; j < k; ++j, h = m.next(h)) {
         const double l = len[static_cast<std::size_t>(j)];
@@ -221,7 +222,8 @@ struct Checker {
       return std::tie(a.face, a.what, a.value) < std::tie(b.face, b.what, b.value);
     });
     for (const FaceDefect& d : found) {
-      if (!out.defects.empty() && out.defects.back().face == d.face && out.defects.back().what == d.what) continue;
+      if (!out.defects.empty() && out.defects.back().face == d.face && out.defects.back().what == d.what)
+        continue;
       FaceDefect fd = d;
       const auto fn = m.face_nodes(FaceH(d.face));
       const int k = m.face_size(FaceH(d.face));
@@ -241,13 +243,20 @@ struct Checker {
 
 const char* to_string(Defect d) {
   switch (d) {
-    case Defect::NonFinite: return "non-finite";
-    case Defect::Folded: return "folded";
-    case Defect::CollapsedEdge: return "collapsed edge";
-    case Defect::DuplicateFace: return "duplicate";
-    case Defect::SharedEdges: return "shares two edges";
-    case Defect::NonManifoldEdge: return "non-manifold edge";
-    case Defect::Doublet: return "doublet";
+    case Defect::NonFinite:
+      return "non-finite";
+    case Defect::Folded:
+      return "folded";
+    case Defect::CollapsedEdge:
+      return "collapsed edge";
+    case Defect::DuplicateFace:
+      return "duplicate";
+    case Defect::SharedEdges:
+      return "shares two edges";
+    case Defect::NonManifoldEdge:
+      return "non-manifold edge";
+    case Defect::Doublet:
+      return "doublet";
   }
   return "?";
 }

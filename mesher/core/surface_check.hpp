@@ -64,9 +64,9 @@ struct SurfaceCheck {
   std::array<int, kDefectKinds> n_by_kind{};
   int n_faces = 0;
   int n_flat_geometry_corners = 0;  ///< straight corners between two curve segments
-  int n_short_geometry_edges = 0;  ///< edges between CAD-curve nodes below the floor (the geometry's)
-  double min_sj = 1.0;          ///< smallest corner scaled Jacobian on the surface (Euclidean)
-  double p5_sj = 1.0;           ///< its 5th percentile over the faces
+  int n_short_geometry_edges = 0;   ///< edges between CAD-curve nodes below the floor (the geometry's)
+  double min_sj = 1.0;              ///< smallest corner scaled Jacobian on the surface (Euclidean)
+  double p5_sj = 1.0;               ///< its 5th percentile over the faces
   [[nodiscard]] bool ok() const { return defects.empty(); }
   [[nodiscard]] int count(Defect d) const { return n_by_kind[static_cast<std::size_t>(d)]; }
   /// Distinct faces with a defect.
@@ -76,9 +76,9 @@ struct SurfaceCheck {
 };
 
 /// Checks every live face of a patch mesh on its surface. `surface` gives the normals (null:
-/// the plane of the (u,v) chart, the nodes at (u, v, 0), normal +z). Node metrics (Mat2 in (u,v)) give the edge
-/// lengths; an edge at a pole is measured from the pole seen along its own (u,v) line.
-/// O(faces log faces) plus one surface evaluation per node.
+/// the plane of the (u,v) chart, the nodes at (u, v, 0), normal +z). Node metrics (Mat2 in (u,v)) give the
+/// edge lengths; an edge at a pole is measured from the pole seen along its own (u,v) line. O(faces log
+/// faces) plus one surface evaluation per node.
 [[nodiscard]] SurfaceCheck check_on_surface(const Mesh& m, const Surface* surface,
                                             const SurfaceCheckOptions& opt = {});
 

@@ -175,7 +175,8 @@ bool star_keeps_lengths(const Mesh& m, NodeH n, const Vec2& p) {
   do {
     const NodeH o = m.to_node(h);
     const double l = metric::length(p, m.uv(o), m.metric(n), m.metric(o));
-    if (l < kMinEdgeMetricLength && l < metric::length(m.uv(n), m.uv(o), m.metric(n), m.metric(o))) return false;
+    if (l < kMinEdgeMetricLength && l < metric::length(m.uv(n), m.uv(o), m.metric(n), m.metric(o)))
+      return false;
     h = m.ccw_rotated(h);
   } while (h != h0);
   return true;

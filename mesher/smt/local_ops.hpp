@@ -73,8 +73,8 @@ struct Star {
   std::vector<Face> faces;  ///< in the node's counter-clockwise order, as the mesh walks them
   std::vector<Vec2> nbr;    ///< the other ends of the node's edges, same order
   std::vector<const Mat2*> nbr_M;
-  std::vector<int> edge_face;  ///< per edge: the index in faces of the face left of it, or −1
-  std::vector<double> nbr_len;  ///< per edge: its metric length with the node where it was gathered
+  std::vector<int> edge_face;    ///< per edge: the index in faces of the face left of it, or −1
+  std::vector<double> nbr_len;   ///< per edge: its metric length with the node where it was gathered
   const Mat2* self_M = nullptr;  ///< the node's metric
   void gather(const Mesh& m, NodeH n);
   /// After n moved (its uv and metric changed, nothing else): what gather(m, n) would give

@@ -82,7 +82,8 @@ bool pole_fan(Ctx& c, NodeH p) {
   Mesh& m = c.m;
   Fan f = fan_at(m, p);
   if (f.tri.empty()) return false;
-  const bool closed = m.cls(f.ring.front()) == m.cls(f.ring.back()) && m.cls(f.ring.front()).kind != NodeKind::Surface;
+  const bool closed =
+      m.cls(f.ring.front()) == m.cls(f.ring.back()) && m.cls(f.ring.front()).kind != NodeKind::Surface;
   double theta = 0.0;
   for (std::size_t i = 0; i < f.tri.size(); ++i) theta += angle3(m, p, f.ring[i], f.ring[i + 1]);
   const long k = std::max(closed ? 3L : 1L, std::lround(theta / (0.5 * std::numbers::pi)));
@@ -98,7 +99,8 @@ bool pole_fan(Ctx& c, NodeH p) {
         if ((done = swap_spoke(c, p, f, j))) break;
     } else {  // split the rim of the widest triangle
       std::vector<std::pair<double, std::size_t>> by;
-      for (std::size_t i = 0; i < f.tri.size(); ++i) by.emplace_back(-angle3(m, p, f.ring[i], f.ring[i + 1]), i);
+      for (std::size_t i = 0; i < f.tri.size(); ++i)
+        by.emplace_back(-angle3(m, p, f.ring[i], f.ring[i + 1]), i);
       std::sort(by.begin(), by.end());
       for (const auto& [a, i] : by)
         if ((done = split_rim(c, p, f, i))) break;

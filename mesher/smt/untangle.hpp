@@ -3,8 +3,9 @@
 // the faces whose score — the smallest of their metric corner sines (quality.hpp's scaled
 // Jacobian) and of their edges' metric lengths / 0.4 — is below a target are moved to maximise
 // the smallest score of their star, by a compass search in the node's metric space (the length
-// term keeps an edge from collapsing, which the corner sines alone do not see). The objective never decreases, so the mesh's worst element never gets
-// worse; each step keeps every face strictly convex. Boundary nodes never move.
+// term keeps an edge from collapsing, which the corner sines alone do not see). The objective never
+// decreases, so the mesh's worst element never gets worse; each step keeps every face strictly convex.
+// Boundary nodes never move.
 #include "mesher/smt/local_ops.hpp"
 
 namespace aniquad::smt {

@@ -239,10 +239,11 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     bool closed;
     bool valid;  ///< on the surface
   };
-  for (const Case& c : {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
-                        Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
-                        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, false},
-                        Case{"Motor-c.brep", "3.6", true, false}}) {
+  for (const Case& c :
+       {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
+        Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
+        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, false},
+        Case{"Motor-c.brep", "3.6", true, false}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
     ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";

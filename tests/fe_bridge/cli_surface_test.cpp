@@ -61,13 +61,24 @@ struct SurfaceRun {
 
 TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
   const auto dir = test_dir();
-  const std::vector<SurfaceRun> runs{
-      {"sphere", "0.5", true},      {"sphere", "0.25", true},      {"sphere", "0.12", true},
-      {"ellipsoid", "0.5", false},  {"ellipsoid", "0.25", true},   {"ellipsoid", "0.12", true},
-      {"cone", "0.5", true},        {"cone", "0.25", false},       {"cone", "0.12", true},
-      {"torus", "0.5", true},       {"torus", "0.25", true},       {"torus", "0.12", true},
-      {"hemisphere", "0.5", true},  {"hemisphere", "0.25", true},  {"hemisphere", "0.12", true},
-      {"capped_cylinder", "0.5", true}, {"capped_cylinder", "0.25", true}, {"capped_cylinder", "0.12", true}};
+  const std::vector<SurfaceRun> runs{{"sphere", "0.5", true},
+                                     {"sphere", "0.25", true},
+                                     {"sphere", "0.12", true},
+                                     {"ellipsoid", "0.5", false},
+                                     {"ellipsoid", "0.25", true},
+                                     {"ellipsoid", "0.12", true},
+                                     {"cone", "0.5", true},
+                                     {"cone", "0.25", false},
+                                     {"cone", "0.12", true},
+                                     {"torus", "0.5", true},
+                                     {"torus", "0.25", true},
+                                     {"torus", "0.12", true},
+                                     {"hemisphere", "0.5", true},
+                                     {"hemisphere", "0.25", true},
+                                     {"hemisphere", "0.12", true},
+                                     {"capped_cylinder", "0.5", true},
+                                     {"capped_cylinder", "0.25", true},
+                                     {"capped_cylinder", "0.12", true}};
   for (const SurfaceRun& r : runs) {
     SCOPED_TRACE(r.family + " at " + r.size);
     const std::string geo = write_geo(dir, r.family);

@@ -151,9 +151,11 @@ int main(int argc, char** argv) {
                   vr.summary().substr(0, 300).c_str());
   }
   std::printf(
-      "random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, invalid on the surface %d, failures %d, "
+      "random family: %d cases, all-quad %.2f%%, inverted %d, invalid %d, invalid on the surface %d, "
+      "failures %d, "
       "quads %ld\n",
-      n_random, 100.0 * all_quad / std::max(1, n_random), inverted, invalid, off_surface, failures, total_quads);
+      n_random, 100.0 * all_quad / std::max(1, n_random), inverted, invalid, off_surface, failures,
+      total_quads);
   std::printf(
       "  quads by front %d, closing %d, pairing %d; fallback rings %d (in %.2f%% of quads), moves %d; "
       "seams %d (transition %d), divisions %d, front splits %d\n",

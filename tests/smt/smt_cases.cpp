@@ -1,7 +1,8 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
 //   [--settle L] [--post-every-run] [--digest]
-//             [--w-len W] [--floor S] [--fast] [--no-optimize] [--no-untangle] [--no-rotate] [--no-post] CASE[:k=v,...]
+//             [--w-len W] [--floor S] [--fast] [--no-optimize] [--no-untangle] [--no-rotate] [--no-post]
+//             CASE[:k=v,...]
 //             ... e.g. smt_cases plate nozzle cylinder:c=0.35 wing
 // Prints per case: quads, lengths in [1/√2,√2], quads with all angles in [45°,135°], min
 // scaled Jacobian, irregular interior nodes (count and %), inverted faces, triangles left and
