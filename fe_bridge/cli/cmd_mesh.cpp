@@ -31,6 +31,14 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                     {"background", report.seconds_background}, {"quads", report.seconds_quads},
                     {"write", report.seconds_write},           {"total", report.seconds_total}};
     j["parity_added"] = report.parity_added;
+    j["invalid_on_surface"] = nlohmann::json::array();
+    for (const PatchReport& p : report.patches)
+      for (const FaceDefect& d : p.surface.defects)
+        j["invalid_on_surface"].push_back({{"patch", p.patch},
+                                           {"face", d.face},
+                                           {"at", {d.at.x(), d.at.y(), d.at.z()}},
+                                           {"defect", to_string(d.what)},
+                                           {"value", d.value}});
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
     return;

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "io/read_mesh.hpp"
@@ -91,6 +92,12 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
       ASSERT_EQ(c.rc, 2) << c.out << c.err;
       EXPECT_NE(c.out.find("PARTIAL: patch 1: "), std::string::npos) << c.out;
       EXPECT_NE(c.out.find("invalid on the surface: patch 1 face "), std::string::npos) << c.out;
+      const CliResult j = run_aniquad("--json mesh " + geo + " --metric-iso " + r.size + " -o out.h5", dir);
+      ASSERT_EQ(j.rc, 2);
+      const nlohmann::json rep = nlohmann::json::parse(j.out);
+      EXPECT_EQ(rep["status"], "partial");
+      ASSERT_FALSE(rep["invalid_on_surface"].empty());
+      EXPECT_EQ(rep["invalid_on_surface"][0]["patch"], 1);
     }
   }
 }
