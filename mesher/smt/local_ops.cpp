@@ -169,19 +169,6 @@ bool star_valid_with(const Mesh& m, NodeH n, const Vec2& p) {
   return true;
 }
 
-bool star_keeps_lengths(const Mesh& m, NodeH n, const Vec2& p) {
-  const HalfedgeH h0 = m.halfedge(n);
-  HalfedgeH h = h0;
-  do {
-    const NodeH o = m.to_node(h);
-    const double l = metric::length(p, m.uv(o), m.metric(n), m.metric(o));
-    if (l < kMinEdgeMetricLength && l < metric::length(m.uv(n), m.uv(o), m.metric(n), m.metric(o)))
-      return false;
-    h = m.ccw_rotated(h);
-  } while (h != h0);
-  return true;
-}
-
 void move_node(Ctx& c, NodeH n, const Vec2& p) {
   Mesh& m = c.m;
   const Vec2 old = m.uv(n);

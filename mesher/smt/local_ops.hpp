@@ -83,7 +83,8 @@ struct Star {
   /// star_valid_with(m, n, p) from the gathered corners, and keeps_lengths(p).
   [[nodiscard]] bool valid_with(const Vec2& p) const;
   /// No edge of the node becomes shorter than kMinEdgeMetricLength with the node at p, unless
-  /// it is no shorter than it was (star_keeps_lengths' rule).
+  /// it gets no shorter than it was: with faces_valid_with, the guard of the global node moves
+  /// (smoothing, optimiser, repair), since a quad with a collapsing edge keeps good corner sines.
   [[nodiscard]] bool keeps_lengths(const Vec2& p) const;
   /// Smallest metric corner sine of the star with the node at p (star_min_sine's value). With
   /// stop_at, a value ≤ stop_at may be returned as soon as the sine is known to be that low.
@@ -153,10 +154,6 @@ struct Ctx {
 [[nodiscard]] bool face_valid_with(const Mesh& m, FaceH f, NodeH n, const Vec2& p);
 /// Every face around n stays valid when n sits at p.
 [[nodiscard]] bool star_valid_with(const Mesh& m, NodeH n, const Vec2& p);
-/// No edge at n becomes shorter than kMinEdgeMetricLength in the metric with n at p, unless it
-/// gets no shorter than it is: the guard of every node move (smoothing, optimisation, repair)
-/// beside star_valid_with, since a quad with a collapsed edge keeps good corner sines.
-[[nodiscard]] bool star_keeps_lengths(const Mesh& m, NodeH n, const Vec2& p);
 
 /// Fills c.new_faces with the faces given (node lists), for Mesh::replace_faces.
 void set_faces(Ctx& c, std::initializer_list<std::initializer_list<NodeH>> fs);

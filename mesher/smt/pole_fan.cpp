@@ -65,11 +65,10 @@ bool split_rim(Ctx& c, NodeH p, const Fan& f, std::size_t i) {
   const HalfedgeH ba = m.find_halfedge(b, a);
   if (!ba.is_valid() || !m.face(ba).is_valid() || !m.is_triangle(m.face(ba))) return false;
   const NodeH o = m.to_node(m.next(ba));
+  if (!positive_uv(m, b, a, o)) return false;  // then the four halves are positive too
   const std::array<NodeH, 2> parents{a, b};
   const std::array<double, 2> w{0.5, 0.5};
-  const Vec2 mid = 0.5 * (m.uv(a) + m.uv(b));
-  if (!positive_uv(m, b, a, o)) return false;
-  const NodeH y = new_node(c, mid, parents.data(), w.data(), 2);
+  const NodeH y = new_node(c, 0.5 * (m.uv(a) + m.uv(b)), parents.data(), w.data(), 2);
   const std::array<FaceH, 2> old{f.tri[i], m.face(ba)};
   set_faces(c, {{p, a, y}, {p, y, b}, {b, y, o}, {y, a, o}});
   m.replace_faces(old, c.new_faces);

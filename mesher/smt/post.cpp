@@ -118,7 +118,8 @@ void smooth_passes(Ctx& c, const PostOptions& opt, int passes, PostResult& res) 
         moved = smt::optimize_node(c, n, oo);
       } else {
         const Vec2 p = smt::area_target(mesh, n);
-        moved = p.allFinite() && smt::star_valid_with(mesh, n, p) && smt::star_keeps_lengths(mesh, n, p);
+        c.star.gather(mesh, n);
+        moved = p.allFinite() && c.star.valid_with(p);
         if (moved) smt::move_node(c, n, p);
       }
       if (!moved) {
