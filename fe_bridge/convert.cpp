@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "fe_bridge/errors.hpp"
+#include "fe_bridge/patch_work.hpp"
 #include "fe_bridge/planar.hpp"
 #include "fe_bridge/progress.hpp"
 #include "fe_bridge/report_util.hpp"
@@ -110,18 +111,21 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     ChartedPatch& cp = ch.cp;
     t0 = std::chrono::steady_clock::now();
     rep.n_background_triangles = cp.mesh.n_triangles();
-    rep.smt = on_patch(tag, [&] { return convert_to_quads(cp.mesh, opt.smt, ch.pm.get()); });
+    const Surface* surface = opt.model != nullptr ? model_patch(*opt.model, tag).surface.get() : nullptr;
+    CheckedConversion cc = on_patch(
+        tag, [&] { return convert_checked(cp.mesh, opt.smt, ch.pm.get(), surface, cp.local2global); });
+    rep.smt = std::move(cc.smt);
+    rep.surface = std::move(cc.surface);
+    rep.repairs = cc.repairs;
     if (rep.smt.status == SmtStatus::InvalidInput)
       throw std::invalid_argument("patch " + std::to_string(tag) + ": " + rep.smt.message);
     rep.seconds_quads = seconds_since(t0);
-    // Node ids of the boundary before compaction renumbers the mesh: boundary nodes never move
-    // and are never deleted, so their local2global entry stays valid.
-    std::vector<std::int64_t> old_global(static_cast<std::size_t>(cp.mesh.n_nodes_allocated()), -1);
-    for (std::size_t i = 0; i < cp.local2global.size(); ++i) old_global[i] = cp.local2global[i];
-    const CompactionMaps maps = cp.mesh.compact();
+    // Node ids of the boundary: boundary nodes never move and are never deleted, so their
+    // local2global entry follows them through the compaction.
+    cp.mesh = std::move(cc.mesh);
     std::vector<std::int64_t> l2g(static_cast<std::size_t>(cp.mesh.n_nodes()), -1);
-    for (std::size_t i = 0; i < maps.node_old2new.size(); ++i)
-      if (maps.node_old2new[i] >= 0) l2g[static_cast<std::size_t>(maps.node_old2new[i])] = old_global[i];
+    for (std::size_t i = 0; i < cc.maps.node_old2new.size() && i < cp.local2global.size(); ++i)
+      if (cc.maps.node_old2new[i] >= 0) l2g[static_cast<std::size_t>(cc.maps.node_old2new[i])] = cp.local2global[i];
     cp.local2global = std::move(l2g);
     cp.mesh.for_each_node([&](NodeH n) {
       if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);

@@ -120,33 +120,46 @@ std::vector<SmtOptions> repair_ladder(const SmtOptions& asked) {
 
 }  // namespace
 
+CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt, const PatchMetric* pm,
+                                  const Surface* surface, std::span<const std::int64_t> ids) {
+  const std::vector<SmtOptions> ladder = repair_ladder(opt);
+  CheckedConversion best;
+  std::vector<std::int64_t> ids_after;
+  for (std::size_t k = 0; k < ladder.size(); ++k) {
+    CheckedConversion t;
+    t.mesh = background;
+    t.smt = convert_to_quads(t.mesh, ladder[k], pm);
+    t.maps = t.mesh.compact();
+    if (!ids.empty()) {
+      ids_after.assign(static_cast<std::size_t>(t.mesh.n_nodes()), -1);
+      for (std::size_t i = 0; i < t.maps.node_old2new.size() && i < ids.size(); ++i)
+        if (t.maps.node_old2new[i] >= 0) ids_after[static_cast<std::size_t>(t.maps.node_old2new[i])] = ids[i];
+    }
+    t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
+    t.repairs = static_cast<int>(k);
+    const bool better = k == 0 || (t.smt.n_triangles_left <= best.smt.n_triangles_left &&
+                                   t.surface.n_bad_faces() < best.surface.n_bad_faces());
+    if (better) best = std::move(t);
+    best.repairs = static_cast<int>(k);
+    if (best.surface.ok() || best.smt.status == SmtStatus::InvalidInput) break;
+  }
+  return best;
+}
+
 void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt) {
   if (opt.stage != Stage::Quads) {
     w.mesh.compact();
     return;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const Surface* surface = model.patch(w.patch).surface.get();
-  SurfaceMetric sm(*model.patch(w.patch).surface, metric);
-  const std::vector<SmtOptions> ladder = repair_ladder(opt.smt);
-  const Mesh background = std::move(w.mesh);
-  Mesh best;
-  SmtResult best_smt;
-  SurfaceCheck best_check;
-  for (std::size_t k = 0; k < ladder.size(); ++k) {
-    Mesh m = background;
-    SmtResult r = on_patch(w.patch, [&] { return convert_to_quads(m, ladder[k], &sm); });
-    m.compact();
-    SurfaceCheck sc = check_on_surface(m, surface);
-    const bool better = k == 0 || (r.n_triangles_left <= best_smt.n_triangles_left &&
-                                   sc.n_bad_faces() < best_check.n_bad_faces());
-    if (better) best = std::move(m), best_smt = std::move(r), best_check = std::move(sc);
-    w.report.repairs = static_cast<int>(k);
-    if (best_check.ok() || best_smt.status == SmtStatus::InvalidInput) break;
-  }
-  w.mesh = std::move(best);
-  w.report.smt = std::move(best_smt);
-  w.report.surface = std::move(best_check);
+  const PatchInfo& p = model.patch(w.patch);
+  SurfaceMetric sm(*p.surface, metric);
+  CheckedConversion c =
+      on_patch(w.patch, [&] { return convert_checked(w.mesh, opt.smt, &sm, p.surface.get(), {}); });
+  w.mesh = std::move(c.mesh);
+  w.report.smt = std::move(c.smt);
+  w.report.surface = std::move(c.surface);
+  w.report.repairs = c.repairs;
   w.report.seconds_quads = since(t0);
 }
 

@@ -1,7 +1,10 @@
 #pragma once
 // The rank-local work on one patch: background triangles, then SMT + post-processing.
+#include <span>
+
 #include "fe_bridge/api.hpp"
 #include "mesher/core/mesh.hpp"
+#include "mesher/core/surface_check.hpp"
 
 namespace aniquad {
 
@@ -16,6 +19,24 @@ struct PatchWork {
 /// input.
 [[nodiscard]] PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
                                          const MetricField& metric, const BackgroundOptions& opt);
+
+/// A conversion checked on the surface (surface_check.hpp), compacted.
+struct CheckedConversion {
+  Mesh mesh;
+  SmtResult smt;
+  SurfaceCheck surface;
+  int repairs = 0;      ///< conversions re-run because the one before failed the check
+  CompactionMaps maps;  ///< background node → mesh node of the kept conversion
+};
+
+/// convert_to_quads on a copy of `background`, checked on the surface; when the check fails,
+/// again with other front options (the other side-edge weight alone, no transition seams, the
+/// other base selection), each on a fresh copy, until one is valid; the valid one, else the one
+/// with the fewest bad faces (and no more triangles), is kept. `ids`: check_on_surface's node
+/// ids, per background node (empty: from the classification). Cost: one background copy more.
+[[nodiscard]] CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt,
+                                                const PatchMetric* pm, const Surface* surface,
+                                                std::span<const std::int64_t> ids);
 
 /// Stage 2 on a patch after background_patch: SMT + post-processing when opt.stage is Quads,
 /// then compaction. Never throws for a patch that could not be finished (status Partial in

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <span>
 #include <tuple>
 
 #include "mesher/core/metric.hpp"
@@ -51,13 +52,24 @@ struct Checker {
     });
   }
 
-  void identify() {
+  void identify(std::span<const std::int64_t> ids) {
     ident.assign(static_cast<std::size_t>(m.n_nodes_allocated()), -1);
     std::map<Classification, int> cad;
+    std::map<std::int64_t, int> given;
     int next = 0;
     m.for_each_node([&](NodeH v) {
       const Classification& c = m.cls(v);
-      if (c.kind == NodeKind::Surface) {
+      const auto i = static_cast<std::size_t>(v.idx);
+      if (!ids.empty()) {
+        const std::int64_t g = i < ids.size() ? ids[i] : -1;
+        if (g < 0) {
+          ident[i] = next++;
+        } else {
+          const auto [it, is_new] = given.emplace(g, next);
+          if (is_new) ++next;
+          ident[i] = it->second;
+        }
+      } else if (c.kind == NodeKind::Surface) {
         ident[static_cast<std::size_t>(v.idx)] = next++;
       } else {
         const auto [it, is_new] = cad.emplace(c, next);
@@ -276,10 +288,11 @@ std::string SurfaceCheck::summary() const {
   return s;
 }
 
-SurfaceCheck check_on_surface(const Mesh& m, const Surface* surface, const SurfaceCheckOptions& opt) {
+SurfaceCheck check_on_surface(const Mesh& m, const Surface* surface, const SurfaceCheckOptions& opt,
+                              std::span<const std::int64_t> node_ids) {
   Checker c{m, surface, opt, {}, {}, {}, {}, {}, {}};
   c.evaluate();
-  c.identify();
+  c.identify(node_ids);
   std::vector<double> sj;
   c.geometry(sj);
   c.topology();

@@ -22,6 +22,7 @@
 //     edge with any other face, each of its edges is used by at most two faces in opposite
 //     directions, and none of its nodes is an interior node of valence 2 (a doublet).
 #include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -76,10 +77,15 @@ struct SurfaceCheck {
 };
 
 /// Checks every live face of a patch mesh on its surface. `surface` gives the normals (null:
-/// the plane of the (u,v) chart, the nodes at (u, v, 0), normal +z). Node metrics (Mat2 in (u,v)) give the
-/// edge lengths; an edge at a pole is measured from the pole seen along its own (u,v) line. O(faces log
-/// faces) plus one surface evaluation per node.
+/// the plane of the (u,v) chart, the nodes at (u, v, 0), normal +z). Node metrics (Mat2 in
+/// (u,v)) give the edge lengths; an edge at a pole is measured from the pole seen along its own
+/// (u,v) line. node_ids, when given (per allocated node, -1 for a node of its own), say which
+/// nodes are one point of the surface (a plain mesh charted onto its CAD: a seam node's two
+/// copies share its global id); without them the CAD classification says it (curve tag and t,
+/// point tag), as the background stage classifies its nodes.
+/// O(faces log faces) plus one surface evaluation per node.
 [[nodiscard]] SurfaceCheck check_on_surface(const Mesh& m, const Surface* surface,
-                                            const SurfaceCheckOptions& opt = {});
+                                            const SurfaceCheckOptions& opt = {},
+                                            std::span<const std::int64_t> node_ids = {});
 
 }  // namespace aniquad
