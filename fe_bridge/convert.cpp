@@ -125,7 +125,8 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     cp.mesh = std::move(cc.mesh);
     std::vector<std::int64_t> l2g(static_cast<std::size_t>(cp.mesh.n_nodes()), -1);
     for (std::size_t i = 0; i < cc.maps.node_old2new.size() && i < cp.local2global.size(); ++i)
-      if (cc.maps.node_old2new[i] >= 0) l2g[static_cast<std::size_t>(cc.maps.node_old2new[i])] = cp.local2global[i];
+      if (cc.maps.node_old2new[i] >= 0)
+        l2g[static_cast<std::size_t>(cc.maps.node_old2new[i])] = cp.local2global[i];
     cp.local2global = std::move(l2g);
     cp.mesh.for_each_node([&](NodeH n) {
       if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);

@@ -136,6 +136,13 @@ CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt,
         if (t.maps.node_old2new[i] >= 0) ids_after[static_cast<std::size_t>(t.maps.node_old2new[i])] = ids[i];
     }
     t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
+    if (surface != nullptr && t.surface.count(Defect::Folded) + t.surface.count(Defect::CollapsedEdge) > 0) {
+      std::vector<int> bad;  // unfold and open them on the surface, then look again
+      for (const FaceDefect& d : t.surface.defects)
+        if (d.what == Defect::Folded || d.what == Defect::CollapsedEdge) bad.push_back(d.face);
+      if (repair_folds_on_surface(t.mesh, *surface, pm, bad) > 0)
+        t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
+    }
     t.repairs = static_cast<int>(k);
     const bool better = k == 0 || (t.smt.n_triangles_left <= best.smt.n_triangles_left &&
                                    t.surface.n_bad_faces() < best.surface.n_bad_faces());

@@ -88,19 +88,10 @@ struct Checker {
     return p;
   }
 
-  [[nodiscard]] Vec3 normal_at(NodeH v, const std::array<NodeH, 4>& fn, int k) const {
+  [[nodiscard]] Vec3 normal_at(NodeH v, FaceH f) const {
     const auto i = static_cast<std::size_t>(v.idx);
     if (free[i] < 0) return ru[i].cross(rv[i]);
-    Vec2 c = Vec2::Zero();
-    int n = 0;
-    for (int j = 0; j < k; ++j)
-      if (fn[j] != v) c += m.uv(fn[j]), ++n;
-    c /= std::max(n, 1);
-    const Vec2 p = seen_from(v, c);
-    const Vec2 q = p + 1e-3 * (c - p);
-    Vec3 a, b;
-    surface->evaluate({&q, 1}, {}, {&a, 1}, {&b, 1});
-    return a.cross(b);
+    return normal_inside(m, *surface, f, v, free[i]);
   }
 
   [[nodiscard]] double edge_length(NodeH a, NodeH b) const {
@@ -132,7 +123,7 @@ struct Checker {
       for (int j = 0; j < k; ++j, in = m.next(in)) {
         const Vec3 x = at(fn[j]);
         const Vec3 e1 = at(fn[(j + 1) % k]) - x, e2 = at(fn[(j + k - 1) % k]) - x;
-        const Vec3 n = normal_at(fn[j], fn, k);
+        const Vec3 n = normal_at(fn[j], f);
         const double d = e1.norm() * e2.norm() * n.norm();
         const double s = d > 0.0 ? e1.cross(e2).dot(n) / d : -1.0;
         worst = std::min(worst, s);
@@ -252,6 +243,30 @@ struct Checker {
 };
 
 }  // namespace
+
+Vec3 normal_inside(const Mesh& m, const Surface& s, FaceH f, NodeH v, int free) {
+  const auto fn = m.face_nodes(f);
+  const int k = m.face_size(f);
+  Vec2 c = Vec2::Zero();
+  int n = 0;
+  for (int j = 0; j < k; ++j)
+    if (fn[j] != v) c += m.uv(fn[j]), ++n;
+  c /= std::max(n, 1);
+  Vec2 p = m.uv(v);
+  p[free] = c[free];  // the pole seen along its collapsed line from the face
+  const Vec2 q = p + 1e-3 * (c - p);
+  Vec3 a, b;
+  s.evaluate({&q, 1}, {}, {&a, 1}, {&b, 1});
+  return a.cross(b);
+}
+
+Vec3 corner_normal(const Mesh& m, const Surface& s, FaceH f, NodeH v) {
+  const Vec2 uv = m.uv(v);
+  Vec3 a, b;
+  s.evaluate({&uv, 1}, {}, {&a, 1}, {&b, 1});
+  const int free = m.is_pole(v) ? m.pole(v) : free_coordinate(a, b);
+  return free < 0 ? Vec3(a.cross(b)) : normal_inside(m, s, f, v, free);
+}
 
 const char* to_string(Defect d) {
   switch (d) {

@@ -76,6 +76,12 @@ struct SurfaceCheck {
   [[nodiscard]] std::string summary() const;
 };
 
+/// The surface normal r_u × r_v (not normalised) that face f's corner at node v must agree
+/// with: at v, or where the chart collapses there (a pole), just inside the face.
+[[nodiscard]] Vec3 corner_normal(const Mesh& m, const Surface& s, FaceH f, NodeH v);
+/// corner_normal at a node where the chart collapses along (u,v) coordinate `free`.
+[[nodiscard]] Vec3 normal_inside(const Mesh& m, const Surface& s, FaceH f, NodeH v, int free);
+
 /// Checks every live face of a patch mesh on its surface. `surface` gives the normals (null:
 /// the plane of the (u,v) chart, the nodes at (u, v, 0), normal +z). Node metrics (Mat2 in
 /// (u,v)) give the edge lengths; an edge at a pole is measured from the pole seen along its own

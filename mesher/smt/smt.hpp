@@ -3,11 +3,13 @@
 // converts the triangles of one patch into quads, measuring every length and angle in the
 // node metrics (eqs. A4, A5), then cleans up and smooths the all-quad mesh.
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/patch_metric.hpp"
+#include "mesher/core/surface.hpp"
 
 namespace aniquad {
 
@@ -190,6 +192,13 @@ struct PostResult {
   double min_sine_after_untangle = 1.0;
   double seconds = 0.0;
 };
+
+/// Moves the free nodes of the faces listed (indices into the mesh) to unfold them on the
+/// surface (surface_untangle.hpp): each face convex in (u,v) and no edge collapsing, as every
+/// move of the SMT. For a mesh that convert_to_quads left folded on the surface where the (u,v)
+/// chart is distorted (near a pole, a face more curved than the size). Returns the moves.
+int repair_folds_on_surface(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
+                            std::span<const int> faces);
 
 /// Global post-processing (§3.6) of a mixed or all-quad mesh: topological clean-up, then
 /// smoothing in metric space. Boundary nodes never move; no element is ever inverted.

@@ -56,34 +56,28 @@ void expect_closed_manifold(const OutputMesh& m) {
 
 struct SurfaceRun {
   std::string family;
-  const char* size;
-  bool valid;  // as measured: the rest end with exit 2 and their bad faces named
+  std::string metric;  // the metric options
+  bool valid;          // as measured: the others end with exit 2 and their bad faces named
 };
 
+// Each family at four sizes, from about six segments round its smallest circle (the torus tube
+// at 0.5) to fine, and
+// with two anisotropic constant metrics (sizes 0.25 / 0.5 / 0.125 and half that along x, y, z).
 TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
   const auto dir = test_dir();
-  const std::vector<SurfaceRun> runs{{"sphere", "0.5", true},
-                                     {"sphere", "0.25", true},
-                                     {"sphere", "0.12", true},
-                                     {"ellipsoid", "0.5", false},
-                                     {"ellipsoid", "0.25", true},
-                                     {"ellipsoid", "0.12", true},
-                                     {"cone", "0.5", true},
-                                     {"cone", "0.25", false},
-                                     {"cone", "0.12", true},
-                                     {"torus", "0.5", true},
-                                     {"torus", "0.25", true},
-                                     {"torus", "0.12", true},
-                                     {"hemisphere", "0.5", true},
-                                     {"hemisphere", "0.25", true},
-                                     {"hemisphere", "0.12", true},
-                                     {"capped_cylinder", "0.5", true},
-                                     {"capped_cylinder", "0.25", true},
-                                     {"capped_cylinder", "0.12", true}};
+  std::vector<SurfaceRun> runs;
+  for (const auto& [family, geo] : families())
+    for (const char* m : {"--metric-iso 0.5", "--metric-iso 0.25", "--metric-iso 0.12", "--metric-iso 0.06",
+                          "--metric-const 16,4,64,0,0,0", "--metric-const 64,16,256,0,0,0"})
+      runs.push_back({family, m, true});
+  for (SurfaceRun& r : runs)
+    if (r.family == "cone" &&
+        (r.metric == "--metric-iso 0.25" || r.metric == "--metric-const 64,16,256,0,0,0"))
+      r.valid = false;  // a doublet next to the apex; folds at the apex under the anisotropic metric
   for (const SurfaceRun& r : runs) {
-    SCOPED_TRACE(r.family + " at " + r.size);
+    SCOPED_TRACE(r.family + " " + r.metric);
     const std::string geo = write_geo(dir, r.family);
-    const CliResult c = run_aniquad("mesh " + geo + " --metric-iso " + r.size + " -o out.h5", dir);
+    const CliResult c = run_aniquad("mesh " + geo + " " + r.metric + " -o out.h5", dir);
     if (r.valid) {
       ASSERT_EQ(c.rc, 0) << c.out << c.err;
       EXPECT_EQ(c.out.find("invalid on the surface"), std::string::npos);
@@ -92,7 +86,7 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
       ASSERT_EQ(c.rc, 2) << c.out << c.err;
       EXPECT_NE(c.out.find("PARTIAL: patch 1: "), std::string::npos) << c.out;
       EXPECT_NE(c.out.find("invalid on the surface: patch 1 face "), std::string::npos) << c.out;
-      const CliResult j = run_aniquad("--json mesh " + geo + " --metric-iso " + r.size + " -o out.h5", dir);
+      const CliResult j = run_aniquad("--json mesh " + geo + " " + r.metric + " -o out.h5", dir);
       ASSERT_EQ(j.rc, 2);
       const nlohmann::json rep = nlohmann::json::parse(j.out);
       EXPECT_EQ(rep["status"], "partial");
