@@ -7,7 +7,7 @@ pkgs=(build-essential cmake ninja-build pkg-config
       libhdf5-openmpi-dev hdf5-tools
       libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev libnanoflann-dev
       libcairo2-dev libbenchmark-dev libpugixml-dev
-      python3-h5py python3-meshio python3-numpy)
+      python3-h5py python3-meshio python3-numpy python3-dolfinx)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -98,7 +98,7 @@ void print_cycles(const AdaptiveLoopResult& r) {
         "%6.2f%s\n",
         c.target, c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1,
         c.interp_l2, c.transfer_l2, c.seconds_metric, c.seconds_mesh, c.seconds_transfer, c.seconds_solve,
-        c.partial ? "  (partial)" : "");
+        c.partial ? ("  (partial: " + c.message + ")").c_str() : "");
 }
 
 /// log e at log n, piecewise linear in log–log through the uniform points (the end segments

@@ -123,6 +123,7 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   const QuadMesh qm = o.pipeline_progress ? mesh_quads(square, *metric, o.pipeline, o.pipeline_progress)
                                           : mesh_quads(square, *metric, o.pipeline);
   r.partial = qm.report.status == MeshStatus::Partial;
+  r.message = qm.report.message;
   FeMesh next = to_fe_mesh(qm.mesh);
   r.seconds_mesh = seconds_since(t0);
   r.n_nodes = static_cast<long>(next.n_nodes());

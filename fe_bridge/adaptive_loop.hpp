@@ -63,6 +63,7 @@ struct CycleRecord {
   double interp_l2 = 0.0;            ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh
   long n_nonconvex = 0;              ///< quads with a corner cross product ≤ 0 (Q1 Jacobian not > 0)
   bool partial = false;              ///< mesh_quads returned MeshStatus::Partial
+  std::string message;               ///< what is left when partial (MeshReport::message)
   double seconds_metric = 0.0;       ///< Hessian recovery, Lp metric, gradation, field
   double seconds_mesh = 0.0;         ///< mesh_quads (curves, background, SMT, post) + to_fe_mesh
   double seconds_transfer = 0.0;     ///< transfer of the previous solution and its error

@@ -131,7 +131,7 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     cp.mesh.for_each_node([&](NodeH n) {
       if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);
     });
-    finish_patch_report(rep, cp.mesh);
+    finish_patch_report(rep, cp.mesh, metric, cp.local2global);
     say(quads_event(rep));
     say(post_event(rep));
     out.report.patches.push_back(rep);

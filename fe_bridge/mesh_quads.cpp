@@ -7,6 +7,7 @@
 #include "fe_bridge/api.hpp"
 #include "fe_bridge/assemble.hpp"
 #include "fe_bridge/errors.hpp"
+#include "fe_bridge/output_quality.hpp"
 #include "fe_bridge/patch_work.hpp"
 #include "fe_bridge/progress.hpp"
 #include "fe_bridge/report_util.hpp"
@@ -17,10 +18,9 @@ std::string version_string() {
   return "aniquad 0.1.0";
 }
 
-void finish_patch_report(PatchReport& r, const Mesh& mesh) {
-  QualityOptions qo;
-  qo.keep_values = false;
-  r.quality = on_patch(r.patch, [&] { return measure_quality(mesh, qo); });
+void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& metric,
+                         std::span<const std::int64_t> node_ids) {
+  r.quality = on_patch(r.patch, [&] { return patch_quality_on_surface(mesh, r.patch, metric, node_ids); });
   r.n_surface_nodes = count_patch(mesh).surface_nodes;
   if (r.smt.status == SmtStatus::InvalidInput)
     throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);
@@ -76,7 +76,7 @@ QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const Pipe
   double seconds_post = 0.0;
   for (PatchWork& w : works) {
     quads_patch(w, model, metric, opt);
-    finish_patch_report(w.report, w.mesh);
+    finish_patch_report(w.report, w.mesh, metric);
     report.seconds_quads += w.report.seconds_quads;
     seconds_post += w.report.smt.seconds_post;
     if (opt.stage == Stage::Quads) {

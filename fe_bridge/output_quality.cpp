@@ -46,6 +46,39 @@ QualityReport without_cad(const OutputMesh& m, int patch, const std::vector<std:
 
 }  // namespace
 
+QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const MetricField& metric,
+                                       std::span<const std::int64_t> node_ids) {
+  OutputMesh om;
+  std::vector<std::int64_t> id(static_cast<std::size_t>(mesh.n_nodes_allocated()), -1);
+  std::map<Classification, std::int64_t> cad;
+  std::map<std::int64_t, std::int64_t> given;
+  mesh.for_each_node([&](NodeH n) {
+    const auto i = static_cast<std::size_t>(n.idx);
+    const std::int64_t next = static_cast<std::int64_t>(om.nodes.size());
+    std::int64_t k = next;
+    if (!node_ids.empty() && i < node_ids.size() && node_ids[i] >= 0)
+      k = given.emplace(node_ids[i], next).first->second;
+    else if (node_ids.empty() && mesh.cls(n).kind != NodeKind::Surface)
+      k = cad.emplace(mesh.cls(n), next).first->second;
+    id[i] = k;
+    if (k == next) {
+      om.nodes.push_back(mesh.xyz(n));
+      om.node_metric.push_back(metric::to_voigt(metric.at(mesh.xyz(n))));
+    }
+  });
+  std::vector<std::vector<std::int64_t>> faces;
+  mesh.for_each_face([&](FaceH f) {
+    std::vector<std::int64_t> g;
+    for (int j = 0; j < mesh.face_size(f); ++j)
+      g.push_back(id[static_cast<std::size_t>(mesh.face_nodes(f)[j].idx)]);
+    faces.push_back(std::move(g));
+  });
+  QualityOptions qo;
+  qo.keep_values = false;
+  if (faces.empty()) return measure_quality(Mesh(), qo);
+  return without_cad(om, patch, faces, qo);
+}
+
 std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadModel* model) {
   if (m.node_metric.size() != m.nodes.size())
     throw std::invalid_argument("the mesh file has no per-node metric");

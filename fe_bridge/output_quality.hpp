@@ -2,8 +2,11 @@
 // The quality report of a mesh file (`aniquad quality`): the measures of mesher/core/quality
 // in the metric stored at the nodes, patch by patch, in the (u,v) space the mesh was made in.
 #include <map>
+#include <span>
 
 #include "mesher/core/cad_model.hpp"
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/metric_field.hpp"
 #include "mesher/core/output_mesh.hpp"
 #include "mesher/core/quality.hpp"
 
@@ -19,5 +22,13 @@ namespace aniquad {
 /// the model lacks, a node off its surface; also for a file without a per-node metric.
 [[nodiscard]] std::map<int, QualityReport> quality_of_output(const OutputMesh& m,
                                                              const CadModel* model = nullptr);
+
+/// The report `aniquad quality OUT.h5` (no geometry) gives for one patch of the file, from the
+/// patch's own mesh before it is written: nodes joined as the file joins them (by node_ids, one
+/// per node, where given; else by their CAD classification), each node's metric metric.at(xyz),
+/// a planar patch in its best-fit plane, a curved one in its tangent planes. What the mesh
+/// command's table prints, so it and the file's report are the same figures.
+[[nodiscard]] QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const MetricField& metric,
+                                                     std::span<const std::int64_t> node_ids = {});
 
 }  // namespace aniquad

@@ -163,7 +163,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   collective(comm, [&] {
     for (PatchWork& w : mine) {
       quads_patch(w, mm.model, *mm.metric, job.pipeline);
-      finish_patch_report(w.report, w.mesh);
+      finish_patch_report(w.report, w.mesh, *mm.metric);
       if (quads) {
         say(quads_event(w.report));
         say(post_event(w.report));

@@ -22,3 +22,12 @@ add_test(NAME fe_install_consumer
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work ${CMAKE_COMMAND})
 set_tests_properties(fe_install_consumer PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "PASS" RUN_SERIAL TRUE)
 aniquad_full_stacks(fe_mpi_identical_np124 fe_install_consumer)
+
+# A real FE client: dolfinx 0.5 (Debian's python3-dolfinx) reads the files of closed-surface
+# families and OpenCASCADE sample CAD files and integrates their area.
+add_test(NAME fe_dolfinx_reads_surfaces
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dolfinx_area.py $<TARGET_FILE:aniquad>
+          ${CMAKE_CURRENT_BINARY_DIR}/dolfinx_area)
+set_tests_properties(fe_dolfinx_reads_surfaces PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS"
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+aniquad_full_stacks(fe_dolfinx_reads_surfaces)

@@ -153,22 +153,23 @@ void expect_same_json(const nlohmann::json& got, const nlohmann::json& want, con
   }
 }
 
+// The mesh command's report is measured on the surface as `aniquad quality OUT.h5` measures the
+// file (tangent planes, no geometry): the same figures. With the geometry `quality` measures in
+// the CAD's (u,v): the same counts, the measures to first order in h·curvature (here h ≈ 0.1 to
+// 0.2 on R = 1).
 TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   const auto dir = test_dir();
   ASSERT_EQ(run_in_process({"-q", "mesh", "--case", "cylinder", "--param", "c=0.7", "-o", "out.h5"}, dir).rc,
             0);
+  const nlohmann::json want = nlohmann::json::parse(slurp(dir / "out.quality.json"));
+  ASSERT_GT(want["total"]["counts"]["quads"].get<int>(), 50);
+  const CliResult tp = run_in_process({"--json", "quality", "out.h5"}, dir);
+  ASSERT_EQ(tp.rc, 0) << tp.err;
+  expect_same_json(nlohmann::json::parse(tp.out), want, "");
   const CliResult r =
       run_in_process({"--json", "quality", "out.h5", "--case", "cylinder", "--param", "c=0.7"}, dir);
   ASSERT_EQ(r.rc, 0) << r.err;
-  const nlohmann::json got = nlohmann::json::parse(r.out);
-  const nlohmann::json want = nlohmann::json::parse(slurp(dir / "out.quality.json"));
-  ASSERT_GT(want["total"]["counts"]["quads"].get<int>(), 50);
-  expect_same_json(got, want, "");
-  // Without the geometry, in the tangent planes: the same counts, the measures to first order
-  // in h·curvature (here h ≈ 0.1 to 0.2 on R = 1).
-  const CliResult tp = run_in_process({"--json", "quality", "out.h5"}, dir);
-  ASSERT_EQ(tp.rc, 0) << tp.err;
-  const nlohmann::json t = nlohmann::json::parse(tp.out)["total"];
+  const nlohmann::json t = nlohmann::json::parse(r.out)["total"];
   const nlohmann::json& w = want["total"];
   EXPECT_EQ(t["counts"], w["counts"]);
   auto near = [&](const char* a, const char* b, double tol) {
@@ -181,13 +182,13 @@ TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   EXPECT_NEAR(t["metric_edge_length"]["stats"]["mean"].get<double>(),
               w["metric_edge_length"]["stats"]["mean"].get<double>(), 0.01);
   EXPECT_NE(t["metric_edge_length"]["stats"]["mean"].get<double>(),
-            w["metric_edge_length"]["stats"]["mean"].get<double>());  // not the CAD path by accident
+            w["metric_edge_length"]["stats"]["mean"].get<double>());  // not the same path by accident
 }
 
 TEST(CliQualityCurved, NozzleReportEqualsTheMeshCommands) {
   const auto dir = test_dir();
   ASSERT_EQ(run_in_process({"-q", "mesh", "--case", "nozzle", "-o", "out.h5"}, dir).rc, 0);
-  const CliResult r = run_in_process({"--json", "quality", "out.h5", "--case", "nozzle"}, dir);
+  const CliResult r = run_in_process({"--json", "quality", "out.h5"}, dir);
   ASSERT_EQ(r.rc, 0) << r.err;
   expect_same_json(nlohmann::json::parse(r.out), nlohmann::json::parse(slurp(dir / "out.quality.json")), "");
 }
