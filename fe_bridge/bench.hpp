@@ -42,6 +42,25 @@ struct BenchResult {
 [[nodiscard]] BenchResult run_bench(const BenchOptions& opt,
                                     const std::function<void(std::string_view)>& progress = {});
 
+struct SurfaceBenchOptions {
+  bool families = true;  ///< sphere, ellipsoid, cone, torus, hemisphere, capped cylinder (.geo)
+  /// CAD files (.step/.stp/.iges/.igs/.brep) of these folders, each at --metric-iso = its
+  /// bounding-box diagonal / each of corpus_divisions.
+  std::vector<std::string> corpus_dirs{"/usr/share/opencascade/data/step", "/usr/share/opencascade/data/iges",
+                                       "/usr/share/opencascade/data/occ"};
+  std::vector<double> corpus_divisions{40, 80};
+  bool fast = false;
+};
+
+/// Validity on the surface (surface_check.hpp) over the closed-surface families at four sizes
+/// and two anisotropic constant metrics, and over a CAD corpus: per run patches, quads, faces
+/// folded / duplicate / non-manifold / with a collapsed edge / at a doublet, watertight, the
+/// smallest and 5th-percentile scaled Jacobian on the surface, the area (against the exact one
+/// for the families), seconds, and the run's outcome; then the totals (silent failures: exit 0
+/// with a defect or a leak that the independent edge count sees).
+[[nodiscard]] BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
+                                             const std::function<void(std::string_view)>& progress = {});
+
 struct MpiBenchOptions {
   int grid = 4;      ///< grid × grid unit squares (≥ 16 patches at 4)
   double h = 0.012;  ///< isotropic size

@@ -108,6 +108,7 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.surface.n_flat_geometry_corners);
   pk.put(r.surface.min_sj);
   pk.put(r.surface.p5_sj);
+  pk.put(r.surface.sj_hist);
   pk.put(r.repairs);
 }
 
@@ -144,6 +145,7 @@ PatchReport unpack_report(Unpacker& up) {
   r.surface.n_flat_geometry_corners = up.get<int>();
   r.surface.min_sj = up.get<double>();
   r.surface.p5_sj = up.get<double>();
+  r.surface.sj_hist = up.get<decltype(r.surface.sj_hist)>();
   r.repairs = up.get<int>();
   return r;
 }

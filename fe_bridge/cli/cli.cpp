@@ -209,7 +209,9 @@ int run(int argc, char** argv, MPI_Comm comm) {
   BenchArgs ba;
   auto* bench = app.add_subcommand(
       "bench", "benchmark table: cases, stages, quality, Gmsh's recombination on the same triangles");
-  bench->footer("Examples:\n  aniquad bench\n  aniquad bench --sweep 12 --case cylinder");
+  bench->footer(
+      "Examples:\n  aniquad bench\n  aniquad bench --sweep 12 --case cylinder\n  aniquad bench --surfaces\n"
+      "  aniquad bench --surfaces --corpus none");
   bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
   bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
   bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
@@ -217,6 +219,13 @@ int run(int argc, char** argv, MPI_Comm comm) {
   bench->add_flag(
       "--mpi", ba.mpi,
       "only the MPI speedup model (4x4 squares) at P = 1 and P = size (mpirun -np 2 aniquad bench --mpi)");
+  bench->add_flag(
+      "--surfaces", ba.surfaces,
+      "validity on the surface: closed-surface families and a CAD corpus at 1/40 and 1/80 of each "
+      "diagonal");
+  bench->add_option(
+      "--corpus", ba.corpus,
+      "with --surfaces: folders of CAD files (default: OpenCASCADE's samples; none: families only)");
 
   try {
     try {

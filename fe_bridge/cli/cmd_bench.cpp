@@ -1,5 +1,6 @@
 // aniquad bench: the cases through the whole pipeline next to Gmsh's recombination of the same
-// triangles, the cylinder sweep (--sweep K), or the MPI speedup row (--mpi, every rank).
+// triangles, the cylinder sweep (--sweep K), the MPI speedup row (--mpi, every rank), or the
+// validity on the surface over families and a CAD corpus (--surfaces).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -22,6 +23,15 @@ int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm 
     return Done;
   }
   if (!root) return Done;
+  if (args.surfaces) {
+    SurfaceBenchOptions so;
+    if (!args.corpus.empty()) so.corpus_dirs = args.corpus;
+    if (so.corpus_dirs.size() == 1 && so.corpus_dirs[0] == "none") so.corpus_dirs.clear();
+    so.fast = args.fast;
+    const BenchResult r = run_bench_surfaces(so, progress);
+    std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
+    return Done;
+  }
   BenchOptions opt;
   if (!args.cases.empty()) opt.cases = args.cases;
   if (opt.cases.size() == 1 && opt.cases[0] == "none") opt.cases.clear();  // the sweep alone

@@ -58,8 +58,10 @@ struct BenchArgs {
   std::vector<std::string> cases;
   int sweep = 0;
   bool no_gmsh = false;
-  bool fast = false;  ///< aniquad's rows with use_fast_preset
-  bool mpi = false;   ///< only the MPI speedup model (run under mpirun)
+  bool fast = false;                ///< aniquad's rows with use_fast_preset
+  bool mpi = false;                 ///< only the MPI speedup model (run under mpirun)
+  bool surfaces = false;            ///< validity on the surface: families and CAD corpus
+  std::vector<std::string> corpus;  ///< with surfaces: CAD folders (default: OpenCASCADE's samples; none)
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

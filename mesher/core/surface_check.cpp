@@ -234,6 +234,8 @@ struct Checker {
       out.defects.push_back(fd);
       ++out.n_by_kind[static_cast<std::size_t>(d.what)];
     }
+    for (const double v : sj)
+      ++out.sj_hist[static_cast<std::size_t>(std::clamp(static_cast<int>((v + 1.0) * 50.0), 0, 99))];
     if (!sj.empty()) {
       std::sort(sj.begin(), sj.end());
       out.min_sj = sj.front();

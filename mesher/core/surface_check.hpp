@@ -68,6 +68,9 @@ struct SurfaceCheck {
   int n_short_geometry_edges = 0;   ///< edges between CAD-curve nodes below the floor (the geometry's)
   double min_sj = 1.0;              ///< smallest corner scaled Jacobian on the surface (Euclidean)
   double p5_sj = 1.0;               ///< its 5th percentile over the faces
+  /// Faces by their smallest corner scaled Jacobian on the surface: bin i holds [−1 + i/50,
+  /// −1 + (i+1)/50) (the last one with 1), so reports over many patches combine.
+  std::array<int, 100> sj_hist{};
   [[nodiscard]] bool ok() const { return defects.empty(); }
   [[nodiscard]] int count(Defect d) const { return n_by_kind[static_cast<std::size_t>(d)]; }
   /// Distinct faces with a defect.
