@@ -30,7 +30,7 @@ namespace aniquad {
 
 /// Where the metric comes from.
 struct MetricSpec {
-  enum class Kind { Case, Isotropic, Constant, FromSolution };
+  enum class Kind { Case, Isotropic, Constant, FromSolution, Geometry };
   Kind kind = Kind::Case;
   double h = 0.1;                   ///< Isotropic: the size
   std::array<double, 6> voigt{};    ///< Constant: M3D as xx yy zz xy yz xz
@@ -40,7 +40,12 @@ struct MetricSpec {
   double p = 2.0;                   ///< FromSolution: Lp norm (1, 2 or inf)
   double h_min = 0.0, h_max = 0.0;  ///< FromSolution: size bounds (0 = automatic)
   double max_anisotropy = 1e3;
-  double gradation = 1.3;  ///< FromSolution: size gradation (≤ 0: none)
+  double gradation = 1.3;  ///< FromSolution, Geometry: size gradation (≤ 0: none)
+  /// Chord tolerance of the geometry's own curvature metric (fe_bridge/geometry_metric.hpp),
+  /// bounded by h_min / h_max: with Kind::Geometry the metric (0: 1e-3 of the model's
+  /// diagonal), with another kind intersected with it (0: not used). A geometry file with no
+  /// metric given is meshed with Kind::Geometry.
+  double hausd = 0.0;
 };
 
 enum class Stage { Background, Quads };

@@ -49,6 +49,7 @@ struct SurfaceBenchOptions {
   std::vector<std::string> corpus_dirs{"/usr/share/opencascade/data/step", "/usr/share/opencascade/data/iges",
                                        "/usr/share/opencascade/data/occ"};
   std::vector<double> corpus_divisions{40, 80};
+  bool geometry_metric = true;  ///< each CAD file also with no metric: the geometry's default one
   bool fast = false;
 };
 

@@ -16,6 +16,7 @@
 
 #include "fe_bridge/api.hpp"
 #include "fe_bridge/bench.hpp"
+#include "fe_bridge/geometry_metric.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"
 
@@ -144,22 +145,10 @@ Row run_one(const std::string& label, const std::string& size, const MeshJob& jo
   return r;
 }
 
-/// The model's bounding-box diagonal (Gmsh's box of the whole model).
+/// The model's bounding-box diagonal (geometry_metric.hpp's, the default sizes' reference).
 double diagonal(const std::string& file) {
   GmshSession session;
-  const CadModel m = load_geometry(file);
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (const PointInfo& p : m.points) lo = lo.cwiseMin(p.xyz), hi = hi.cwiseMax(p.xyz);
-  for (const CurveInfo& c : m.curves) {
-    const auto [t0, t1] = c.geom->range();
-    for (int k = 0; k <= 8; ++k) {
-      const double t = t0 + (t1 - t0) * k / 8.0;
-      Vec3 x;
-      c.geom->evaluate({&t, 1}, {&x, 1}, {});
-      lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-    }
-  }
-  return (hi - lo).norm();
+  return model_diagonal(load_geometry(file));
 }
 
 std::string format_rows(const std::vector<Row>& rows) {
@@ -267,6 +256,9 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
       job.metric.kind = MetricSpec::Kind::Isotropic;
       job.metric.h = diag / div;
       add(run_one(fs::path(f).filename().string(), fmt::format("d/{:g}", div), job, 0.0));
+    }
+    if (opt.geometry_metric) {  // no metric option: the geometry's (its default tolerance)
+      add(run_one(fs::path(f).filename().string(), "geometry", job_for(f), 0.0));
     }
   }
   BenchResult res;

@@ -4,6 +4,7 @@
 
 #include "adapt/adapt.hpp"
 #include "fe_bridge/api.hpp"
+#include "fe_bridge/geometry_metric.hpp"
 #include "fe_bridge/solution_source.hpp"
 #include "mesher/cases/basic_metrics.hpp"
 #include "mesher/cases/case.hpp"
@@ -41,6 +42,7 @@ MetricFieldPtr make_metric(const MetricSpec& spec) {
       return metric_from_solution(prior.mesh, chosen, spec);
     }
     case MetricSpec::Kind::Case:
+    case MetricSpec::Kind::Geometry:
       break;
   }
   throw std::invalid_argument("the metric of a built-in case needs the case (--case NAME)");
@@ -59,15 +61,32 @@ ModelAndMetric load_model(const MeshJob& job) {
     out.description = "case " + job.case_name;
   } else if (!job.geometry.empty()) {
     if (!job.params.empty()) throw std::invalid_argument("--param applies to built-in cases only");
-    if (job.metric.kind == MetricSpec::Kind::Case)
-      throw std::invalid_argument(
-          job.geometry + ": a geometry file needs a metric (--metric-iso, --metric-const or --metric-from)");
     out.model = load_geometry(job.geometry);
     out.description = "geometry " + std::filesystem::path(job.geometry).filename().string();
   } else {
     throw std::invalid_argument("no input: give --case NAME or a geometry file");
   }
-  if (job.metric.kind != MetricSpec::Kind::Case) out.metric = make_metric(job.metric);
+  const MetricSpec& spec = job.metric;
+  const bool from_geometry =
+      spec.kind == MetricSpec::Kind::Geometry || spec.hausd != 0.0 ||
+      (spec.kind == MetricSpec::Kind::Case && job.case_name.empty());  // a file with no metric
+  MetricFieldPtr geometric;
+  if (from_geometry) {
+    GeometryMetricOptions go;
+    go.hausd = spec.hausd;
+    go.h_min = spec.h_min;
+    go.h_max = spec.h_max;
+    go.gradation = spec.gradation;
+    geometric = geometry_metric(out.model, go);
+  }
+  if (spec.kind != MetricSpec::Kind::Case && spec.kind != MetricSpec::Kind::Geometry) {
+    out.metric = make_metric(spec);
+    if (geometric) out.metric = intersect_fields(out.metric, geometric);
+  } else if (geometric) {
+    out.metric = spec.kind == MetricSpec::Kind::Case && !job.case_name.empty()
+                     ? intersect_fields(out.metric, geometric)
+                     : geometric;
+  }
   return out;
 }
 

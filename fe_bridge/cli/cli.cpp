@@ -56,7 +56,7 @@ struct MetricArgs {
   std::vector<std::string> fields;
   double complexity = 1000.0;
   std::string p = "2";
-  double h_min = 0.0, h_max = 0.0, max_aniso = 1e3, gradation = 1.3;
+  double h_min = 0.0, h_max = 0.0, max_aniso = 1e3, gradation = 1.3, hausd = 0.0;
 
   void add_to(CLI::App& app, bool with_from) {
     app.add_option("--metric-iso", iso, "isotropic metric of size H")->check(CLI::PositiveNumber);
@@ -72,6 +72,11 @@ struct MetricArgs {
     app.add_option("--hmax", h_max, "largest size (0: automatic)");
     app.add_option("--max-anisotropy", max_aniso, "largest size ratio at a node");
     app.add_option("--gradation", gradation, "size gradation (0: none)");
+    app.add_option(
+        "--hausd", hausd,
+        "chord tolerance D: sizes from the geometry's principal curvatures, h = sqrt(8 D / |k|) "
+        "in [--hmin, --hmax] (intersected with any other metric; a CAD file with no metric uses it "
+        "with D = 1e-3 of the model's diagonal)");
   }
   MetricSpec spec() const {
     MetricSpec m;
@@ -98,6 +103,7 @@ struct MetricArgs {
     m.h_max = h_max;
     m.max_anisotropy = max_aniso;
     m.gradation = gradation;
+    m.hausd = hausd;
     return m;
   }
 };

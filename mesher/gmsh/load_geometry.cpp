@@ -1,8 +1,13 @@
 #include "mesher/gmsh/load_geometry.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 
 #include "mesher/gmsh/detail.hpp"
@@ -40,6 +45,34 @@ class HealingOptions {
   double saved_[kN] = {};
 };
 
+/// Standard output sent to /dev/null for the object's lifetime: OpenCASCADE's IGES reader
+/// prints its entity count there itself ("Total number of loaded entities 2932."), past Gmsh's
+/// General.Terminal option, into the tables and JSON that aniquad prints.
+class QuietStdout {
+ public:
+  QuietStdout() {
+    std::cout.flush();
+    std::fflush(stdout);
+    saved_ = ::dup(1);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 1);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStdout() {
+    std::cout.flush();
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 1);
+      ::close(saved_);
+    }
+  }
+  QuietStdout(const QuietStdout&) = delete;
+  QuietStdout& operator=(const QuietStdout&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 }  // namespace
 
 CadModel load_geometry(const std::string& path) {
@@ -64,6 +97,7 @@ CadModel load_geometry(const std::string& path) {
     // made OCC's sample BREP files worse (Motor-c, Pump_Nut, Top, fuse then failed to close).
     const bool iges = ext == ".iges" || ext == ".igs";
     const HealingOptions healing(iges);
+    const std::unique_ptr<QuietStdout> quiet = iges ? std::make_unique<QuietStdout>() : nullptr;
     gmsh::merge(path);
     if (ext == ".geo") gmsh::model::geo::synchronize();
   });

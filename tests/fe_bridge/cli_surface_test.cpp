@@ -3,12 +3,14 @@
 // naming each bad face; never exit 0 with a folded, duplicate or collapsed quad.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "io/read_mesh.hpp"
+#include "mesher/core/metric.hpp"
 #include "tests/fe_bridge/cli_util.hpp"
 
 namespace aniquad {
@@ -113,6 +115,63 @@ TEST(CliSurface, SpherePolesGetAFanOfQuads) {
     int n = 0;
     for (const auto& q : m.quads) n += std::count(q.begin(), q.end(), pole) > 0 ? 1 : 0;
     EXPECT_GE(n, 3) << "pole at z = " << z;
+  }
+}
+
+// Distance of each quad edge's midpoint from the unit sphere (the chord's sagitta), sorted.
+std::vector<double> sagittas(const OutputMesh& m) {
+  std::vector<double> d;
+  for (const auto& q : m.quads)
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 mid =
+          0.5 * (m.nodes[static_cast<std::size_t>(q[i])] + m.nodes[static_cast<std::size_t>(q[(i + 1) % 4])]);
+      d.push_back(std::abs(1.0 - mid.norm()));
+    }
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+// A CAD file with no metric gets the geometry's own: sizes from curvature under a chord
+// tolerance (--hausd D), so the quads' chords stay within a few D of the surface; a smaller D
+// gives more quads; with another metric the two are intersected; bad values are refused.
+TEST(CliGeometryMetric, SphereFollowsTheChordTolerance) {
+  const auto dir = test_dir();
+  const std::string geo = write_geo(dir, "sphere");
+  const CliResult none = run_aniquad("mesh " + geo + " -o a.h5", dir);
+  ASSERT_EQ(none.rc, 0) << none.out << none.err;
+  EXPECT_NE(none.err.find("metric: PointMetricField 'geometry: hausd"), std::string::npos) << none.err;
+  long n_quads[2] = {0, 0};
+  int k = 0;
+  for (const double D : {0.002, 0.0005}) {
+    SCOPED_TRACE(D);
+    const CliResult r = run_aniquad("mesh " + geo + " --hausd " + std::to_string(D) + " -o b.h5", dir);
+    ASSERT_EQ(r.rc, 0) << r.out << r.err;
+    const OutputMesh m = io::read_h5_mesh((dir / "b.h5").string());
+    expect_closed_manifold(m);
+    // The metric: both tangent sizes √(8 D / κ) everywhere (κ = 1, below h_max = diagonal / 20).
+    ASSERT_EQ(m.node_metric.size(), m.nodes.size());
+    for (const auto& v : m.node_metric) {
+      const Eigen::SelfAdjointEigenSolver<Mat3> es(metric::from_voigt(v));
+      for (int i = 1; i < 3; ++i)
+        EXPECT_NEAR(1.0 / std::sqrt(es.eigenvalues()(i)), std::sqrt(8 * D), 0.02 * std::sqrt(8 * D));
+    }
+    // The chords: as far from the sphere as the quads' metric edge lengths allow (D at length
+    // 1, 4 D at length 2). The SMT leaves a few edges up to 4 units long next to the poles (as
+    // with an isotropic metric of the same size): the tail is not bounded here.
+    const std::vector<double> s = sagittas(m);
+    EXPECT_LE(s[s.size() / 2], 1.3 * D);
+    EXPECT_LE(s[static_cast<std::size_t>(0.95 * static_cast<double>(s.size() - 1))], 6.0 * D);
+    n_quads[k++] = static_cast<long>(m.quads.size());
+  }
+  EXPECT_GT(n_quads[1], 3 * n_quads[0]);  // sizes ∝ √D: four times the quads for D / 4
+  const CliResult both = run_aniquad("mesh " + geo + " --hausd 0.002 --metric-iso 0.05 -o c.h5", dir);
+  ASSERT_EQ(both.rc, 0) << both.out << both.err;
+  EXPECT_GT(io::read_h5_mesh((dir / "c.h5").string()).quads.size(), static_cast<std::size_t>(2 * n_quads[0]));
+  for (const char* bad : {"nan", "-1", "inf"}) {
+    const CliResult r = run_aniquad("mesh " + geo + " --hausd " + bad + " -o d.h5", dir);
+    EXPECT_EQ(r.rc, 1) << bad;
+    EXPECT_NE(r.err.find("--hausd"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "d.h5")) << bad;
   }
 }
 
