@@ -3,29 +3,14 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <nanoflann.hpp>
 
 #include "adapt/adapt_error.hpp"
 #include "adapt/mesh_graph.hpp"
+#include "adapt/point_cloud_tree.hpp"
 #include "mesher/core/metric.hpp"
 
 namespace aniquad::adapt {
 namespace {
-
-struct Cloud {
-  const std::vector<Vec3>* pts;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return (*pts)[i][static_cast<Eigen::Index>(d)];
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-
-using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::size_t>;
 
 // Weights on the edge a→b (cell positions ka, kb) at the point closest to x; its distance.
 double closest_on_edge(const Vec3& x, const Vec3& a, const Vec3& b, double& t) {
@@ -52,8 +37,8 @@ struct MeshMetricField::Impl {
   std::string name;
   MeshGraph graph;
   std::vector<CellGeo> geo;
-  Cloud cloud;
-  std::unique_ptr<KdTree> tree;
+  PointCloud cloud;
+  std::unique_ptr<PointTree> tree;
 
   void build_geo() {
     geo.resize(mesh.n_cells());
@@ -207,7 +192,7 @@ MeshMetricField::MeshMetricField(FeMesh mesh, std::vector<Mat3> metrics, std::st
   m.name = std::move(name);
   m.build_geo();
   m.cloud.pts = &m.mesh.nodes;
-  m.tree = std::make_unique<KdTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  m.tree = std::make_unique<PointTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
 }
 
 MeshMetricField::~MeshMetricField() = default;

@@ -3,37 +3,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <nanoflann.hpp>
 #include <stdexcept>
 
+#include "adapt/point_cloud_tree.hpp"
 #include "mesher/core/metric.hpp"
 
 namespace aniquad::adapt {
-namespace {
-
-struct Cloud {
-  const std::vector<Vec3>* pts;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return (*pts)[i][static_cast<Eigen::Index>(d)];
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::size_t>;
-
-}  // namespace
 
 struct PointMetricField::Impl {
   std::vector<Vec3> points;
   std::vector<Mat3> metrics, logs;
   std::string name;
   int k = 8;
-  Cloud cloud{nullptr};
-  std::unique_ptr<KdTree> tree;
+  PointCloud cloud{nullptr};
+  std::unique_ptr<PointTree> tree;
 };
 
 PointMetricField::PointMetricField(std::vector<Vec3> points, std::vector<Mat3> metrics, std::string name,
@@ -54,7 +37,7 @@ PointMetricField::PointMetricField(std::vector<Vec3> points, std::vector<Mat3> m
     m.logs.push_back(metric::log(m.metrics[i]));
   }
   m.cloud.pts = &m.points;
-  m.tree = std::make_unique<KdTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  m.tree = std::make_unique<PointTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
 }
 
 PointMetricField::~PointMetricField() = default;
