@@ -50,6 +50,8 @@ bool remove_doublet(Ctx& c, NodeH n) {
   const NodeH y = n2[(j + 2) % 4];
   const std::array<Vec2, 4> p{m.uv(a), m.uv(x), m.uv(b), m.uv(y)};
   if (x == y || !smt::is_convex(p.data(), 4)) return false;
+  // Merging two of a pole's quads (a or b the pole) would leave it fewer than pole_fan.hpp gave.
+  if (m.is_pole(a) || m.is_pole(b)) return false;
   const std::array<FaceH, 2> old{q1, q2};
   c.new_faces.assign(1, {a, x, b, y});
   m.replace_faces(old, c.new_faces);
@@ -65,6 +67,7 @@ bool collapse_diamond(Ctx& c, FaceH q) {
     const NodeH p = ns[i], s = ns[i + 2];
     int vp = 0, vs = 0;
     if (smt::is_fixed(m, p) || smt::is_fixed(m, s)) continue;
+    if (m.is_pole(ns[(i + 1) % 4]) || m.is_pole(ns[(i + 3) % 4])) continue;  // a pole's quad stays
     if (!all_quads_around(m, p, &vp) || !all_quads_around(m, s, &vs) || vp != 3 || vs != 3) continue;
     std::vector<FaceH> region;
     for (NodeH n : {p, s}) {

@@ -43,6 +43,10 @@ bool try_rotate(Ctx& c, HalfedgeH g, const RotateOptions& opt) {
   for (int i = 0; i < 6; ++i)
     for (int j = i + 1; j < 6; ++j)
       if (H[i] == H[j]) return false;
+  // A pole's fan stays as pole_fan.hpp made it: its (u,v) valence says nothing of its quads
+  // on the surface (a rotation there left two quads round a cone's apex).
+  for (const NodeH n : H)
+    if (m.is_pole(n)) return false;
   std::array<int, 6> val, want;
   for (int i = 0; i < 6; ++i) val[i] = m.valence(H[i]), want[i] = ideal_valence(m, H[i]);
   // a and b each lose an edge: an interior node keeps at least 3, a boundary one 2.

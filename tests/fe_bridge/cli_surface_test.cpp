@@ -73,9 +73,8 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
                           "--metric-const 16,4,64,0,0,0", "--metric-const 64,16,256,0,0,0"})
       runs.push_back({family, m, true});
   for (SurfaceRun& r : runs)
-    if (r.family == "cone" &&
-        (r.metric == "--metric-iso 0.25" || r.metric == "--metric-const 64,16,256,0,0,0"))
-      r.valid = false;  // a doublet next to the apex; folds at the apex under the anisotropic metric
+    if (r.family == "cone" && r.metric == "--metric-const 64,16,256,0,0,0")
+      r.valid = false;  // folds at the apex under the stronger anisotropy
   for (const SurfaceRun& r : runs) {
     SCOPED_TRACE(r.family + " " + r.metric);
     const std::string geo = write_geo(dir, r.family);
