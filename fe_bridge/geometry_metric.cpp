@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -18,6 +20,8 @@
 namespace aniquad {
 namespace {
 
+constexpr double kMaxAnisotropy = 30.0;
+
 class IntersectionField final : public MetricField {
  public:
   IntersectionField(MetricFieldPtr a, MetricFieldPtr b) : a_(std::move(a)), b_(std::move(b)) {}
@@ -27,6 +31,60 @@ class IntersectionField final : public MetricField {
  private:
   MetricFieldPtr a_, b_;
 };
+
+/// The CAD curves a boundary node lies on (a CAD point: every curve from or to it).
+std::vector<int> curves_at(const CadModel& model, const Classification& c) {
+  std::vector<int> out;
+  if (c.kind == NodeKind::Curve) out.push_back(c.tag);
+  if (c.kind == NodeKind::Vertex)
+    for (const CurveInfo& ci : model.curves)
+      if (ci.start_point == c.tag || ci.end_point == c.tag) out.push_back(ci.tag);
+  return out;
+}
+
+/// Thin features: a boundary node of a patch whose nearest boundary node across the patch (on
+/// a curve that neither shares nor touches one of its own: not round a corner) is w away gets
+/// sizes of at most w in that direction, so no quad spans the face's width (a strip narrower
+/// than the curvature's size gets elements across it; along it the curvature's sizes stay).
+/// O(boundary nodes²) per patch.
+void thin_features(const CadModel& model, const Mesh& m, const std::vector<std::int64_t>& id, double h_max,
+                   std::vector<Mat3>& M) {
+  struct B {
+    NodeH n;
+    std::vector<int> curves, touching;  // its curves; the curves sharing a CAD point with them
+  };
+  std::vector<B> bs;
+  m.for_each_node([&](NodeH n) {
+    if (m.cls(n).kind == NodeKind::Surface) return;
+    B b{n, curves_at(model, m.cls(n)), {}};
+    for (const int c : b.curves) {
+      const CurveInfo& ci = model.curve(c);
+      for (const int pt : {ci.start_point, ci.end_point})
+        if (pt >= 0)
+          for (const int t : curves_at(model, {NodeKind::Vertex, pt, 0.0})) b.touching.push_back(t);
+      b.touching.push_back(c);
+    }
+    bs.push_back(std::move(b));
+  });
+  for (const B& b : bs) {
+    double best = h_max;
+    Vec3 dir = Vec3::Zero();
+    for (const B& c : bs) {
+      bool near = false;  // c on a curve of b's or of a curve touching them
+      for (const int t : c.curves)
+        near = near || std::find(b.touching.begin(), b.touching.end(), t) != b.touching.end();
+      if (near) continue;
+      const Vec3 d = m.xyz(c.n) - m.xyz(b.n);
+      if (d.norm() < best) best = d.norm(), dir = d;
+    }
+    if (!(best < h_max) || !(best > 0.0)) continue;
+    const Vec3 u = dir.normalized();
+    const Mat3 cap =
+        u * u.transpose() / (best * best) + (Mat3::Identity() - u * u.transpose()) / (h_max * h_max);
+    const auto k = static_cast<std::size_t>(id[static_cast<std::size_t>(b.n.idx)]);
+    M[k] = metric::intersect(M[k], cap);
+  }
+}
 
 /// The curvature metric at the nodes of a triangulation of every patch made at `sample`'s
 /// sizes: nodes shared by patches (on curves, at CAD points) take the intersection.
@@ -60,6 +118,7 @@ std::shared_ptr<adapt::PointMetricField> sampled(const CadModel& model, const Me
       M[k] = set[k] ? metric::intersect(M[k], Mn) : Mn;
       set[k] = true;
     });
+    thin_features(model, m, id, co.h_max, M);
     m.for_each_face([&](FaceH f) {
       const auto fn = m.face_nodes(f);
       const Vec3 a = (m.xyz(fn[1]) - m.xyz(fn[0])).cross(m.xyz(fn[2]) - m.xyz(fn[0]));
@@ -76,6 +135,15 @@ std::shared_ptr<adapt::PointMetricField> sampled(const CadModel& model, const Me
     adapt::GradationOptions go;
     go.beta = beta;
     (void)adapt::gradate(fe, g, M, go);
+  }
+  // At most kMaxAnisotropy between the sizes at a node: the curvature of a thin cylinder and a
+  // thin face's width ask for more, which the background's (u,v) point location did not
+  // survive (OCC's MODERN_Chair_1).
+  for (Mat3& Mi : M) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> es(Mi);
+    const Vec3 lam =
+        es.eigenvalues().cwiseMax(es.eigenvalues().maxCoeff() / (kMaxAnisotropy * kMaxAnisotropy));
+    Mi = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
   }
   return std::make_shared<adapt::PointMetricField>(std::move(fe.nodes), std::move(M), name);
 }

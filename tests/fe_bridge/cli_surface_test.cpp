@@ -174,5 +174,25 @@ TEST(CliGeometryMetric, SphereFollowsTheChordTolerance) {
   }
 }
 
+// Thin features: a strip 10 long and 0.05 wide, narrower than the geometry metric's largest
+// size (0.5): the metric across it is the width (so no quad spans it with a size it does not
+// fit), along it the largest size; the quads are unit quads of that metric.
+TEST(CliGeometryMetric, ThinStripGetsItsWidthAcross) {
+  const auto dir = test_dir();
+  const auto geo = dir / "strip.geo";
+  std::ofstream(geo) << "SetFactory(\"OpenCASCADE\");\nRectangle(1) = {0, 0, 0, 10, 0.05};\n";
+  const CliResult r = run_aniquad("--json mesh " + geo.string() + " -o s.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "s.h5").string());
+  ASSERT_EQ(m.node_metric.size(), m.nodes.size());
+  for (const auto& v : m.node_metric) {
+    const Mat3 M = metric::from_voigt(v);
+    EXPECT_LE(1.0 / std::sqrt(M(1, 1)), 1.3 * 0.05);   // across: the width (graded between samples)
+    EXPECT_NEAR(1.0 / std::sqrt(M(0, 0)), 0.5, 0.01);  // along: h_max = diagonal / 20
+  }
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["quality"]["total"]["metric_edge_length"]["fraction_in_sqrt2"].get<double>(), 0.9);
+}
+
 }  // namespace
 }  // namespace aniquad
