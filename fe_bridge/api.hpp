@@ -66,6 +66,7 @@ struct MeshJob {
   PipelineOptions pipeline;
   std::string output;        ///< OUT.h5 (also .msh); empty: nothing written
   bool picture = false;      ///< OUT.png (+ histograms) beside the output
+  bool trust_geo = false;    ///< run a .geo's commands that reach the system (load_geometry)
   std::string command_line;  ///< provenance
 };
 

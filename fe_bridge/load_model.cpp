@@ -61,7 +61,7 @@ ModelAndMetric load_model(const MeshJob& job) {
     out.description = "case " + job.case_name;
   } else if (!job.geometry.empty()) {
     if (!job.params.empty()) throw std::invalid_argument("--param applies to built-in cases only");
-    out.model = load_geometry(job.geometry);
+    out.model = load_geometry(job.geometry, job.trust_geo);
     out.description = "geometry " + std::filesystem::path(job.geometry).filename().string();
   } else {
     throw std::invalid_argument("no input: give --case NAME or a geometry file");

@@ -29,6 +29,7 @@ std::map<std::string, double> parse_params(const std::vector<std::string>& kv) {
     }
     if (used != value.size() || value.empty())
       throw std::invalid_argument("--param '" + s + "': '" + value + "' is not a number");
+    if (!std::isfinite(v)) throw std::invalid_argument("--param '" + s + "': '" + value + "' is not finite");
     out[s.substr(0, eq)] = v;
   }
   return out;
@@ -79,6 +80,19 @@ struct MetricArgs {
         "with D = 1e-3 of the model's diagonal)");
   }
   MetricSpec spec() const {
+    // CLI11 takes "nan" and "inf" for numbers (and --metric-iso nan was then silently not given).
+    auto finite = [](const char* name, double v) {
+      if (!std::isfinite(v))
+        throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " is not a finite number");
+    };
+    finite("--metric-iso", iso);
+    for (const double v : constant) finite("--metric-const", v);
+    finite("--complexity", complexity);
+    finite("--hmin", h_min);
+    finite("--hmax", h_max);
+    finite("--max-anisotropy", max_aniso);
+    finite("--gradation", gradation);
+    finite("--hausd", hausd);
     MetricSpec m;
     int given = (iso > 0) + !constant.empty() + !from.empty();
     if (given > 1) throw std::invalid_argument("give one of --metric-iso, --metric-const, --metric-from");
@@ -107,6 +121,9 @@ struct MetricArgs {
     return m;
   }
 };
+
+constexpr const char* kTrustGeo =
+    "run a .geo file's commands that reach the system (SystemCall, Exit, OnelabRun; refused by default)";
 
 }  // namespace
 
@@ -157,6 +174,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   add_smt_flags(mesh, smt);
   mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
   mesh->add_flag("--picture", job.picture, "also OUT.png and the histograms of Fig. 23");
+  mesh->add_flag("--trust-geo", job.trust_geo, kTrustGeo);
 
   // ---- convert ----
   ConvertArgs conv;
@@ -181,6 +199,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   add_smt_flags(convert, conv.smt);
   convert->add_option("-o,--output", conv.output, "output OUT.h5")->required();
   convert->add_flag("--picture", conv.picture, "also OUT.png");
+  convert->add_flag("--trust-geo", conv.trust_geo, kTrustGeo);
 
   // ---- adapt ----
   AdaptArgs ad;
@@ -195,6 +214,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   add_smt_flags(adapt, ad.smt);
   adapt->add_option("-o,--output", ad.output, "output OUT.h5")->required();
   adapt->add_flag("--picture", ad.picture, "also OUT.png");
+  adapt->add_flag("--trust-geo", ad.trust_geo, kTrustGeo);
 
   // ---- quality ----
   QualityArgs qa;
@@ -209,6 +229,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   quality->add_option("--param", qa.params, "case parameter NAME=VALUE");
   quality->add_option("--geometry", qa.geometry,
                       "the geometry file the mesh was made on (curved patches measured in their CAD (u,v))");
+  quality->add_flag("--trust-geo", qa.trust_geo, kTrustGeo);
   quality->add_flag("--picture", qa.picture, "also MESH.png");
 
   // ---- bench ----
@@ -244,6 +265,10 @@ int run(int argc, char** argv, MPI_Comm comm) {
       if (root) std::cerr << "error: " << e.what() << "\n";
       return BadInput;
     }
+    for (const auto& [cmd, out] :
+         {std::pair{mesh, &job.output}, {convert, &conv.output}, {adapt, &ad.output}})
+      if (cmd->parsed() && out->empty())
+        throw std::invalid_argument("-o/--output: the file name is empty (nothing would be written)");
     if (mesh->parsed()) {
       job.geometry = geometry;
       job.params = parse_params(params);

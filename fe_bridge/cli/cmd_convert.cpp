@@ -66,7 +66,7 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
     throw std::invalid_argument("give --case or --geometry, not both");
   CadModel model;
   if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
-  if (!args.geometry.empty()) model = load_geometry(args.geometry);
+  if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
   const FeMesh tris = read_triangles(args.input);
   ConvertOptions opt;
   args.smt.apply(opt.smt);
@@ -113,7 +113,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   ModelAndMetric mm;
   collective(comm, [&] {
     mm.metric = metric_from_solution(prior.mesh, chosen, spec);
-    mm.model = args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry);
+    mm.model = args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry, args.trust_geo);
     mm.description = args.geometry.empty() ? "domain of " + args.prior : "geometry " + args.geometry;
   });
   MeshJob job;

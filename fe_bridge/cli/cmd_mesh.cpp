@@ -85,7 +85,7 @@ int run_quality_command(const QualityArgs& args, const CommonArgs& common, MPI_C
   if (!args.case_name.empty() && !args.geometry.empty())
     throw std::invalid_argument("give --case or --geometry, not both");
   if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
-  if (!args.geometry.empty()) model = load_geometry(args.geometry);
+  if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
   const bool with_model = !model.patches.empty();
   const OutputMesh m = io::read_h5_mesh(args.mesh);
   std::vector<io::PatchQuality> pq;

@@ -33,6 +33,7 @@ struct SmtFlags {
 
 struct ConvertArgs {
   std::string input, output, case_name, geometry;
+  bool trust_geo = false;
   std::vector<std::string> params;
   std::map<std::string, double> case_params;
   MetricSpec metric;
@@ -45,10 +46,12 @@ struct AdaptArgs {
   MetricSpec metric;  ///< kind is set to FromSolution with prior as the solution
   SmtFlags smt;
   bool picture = false;
+  bool trust_geo = false;
 };
 
 struct QualityArgs {
   std::string mesh, case_name, geometry;
+  bool trust_geo = false;
   std::vector<std::string> params;
   std::map<std::string, double> case_params;
   bool picture = false;

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "mesher/gmsh/detail.hpp"
+#include "mesher/gmsh/geo_guard.hpp"
 #include "mesher/gmsh/gmsh_model.hpp"
 
 namespace aniquad {
@@ -75,7 +76,7 @@ class QuietStdout {
 
 }  // namespace
 
-CadModel load_geometry(const std::string& path) {
+CadModel load_geometry(const std::string& path, bool trust_geo) {
   namespace fs = std::filesystem;
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -86,6 +87,7 @@ CadModel load_geometry(const std::string& path) {
                     "' (expected .step, .stp, .brep, .iges, .igs or .geo)");
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw GmshError(path + ": no such file");
+  if (ext == ".geo" && !trust_geo) check_geo_commands(path);
   auto model = std::make_shared<gmsh_detail::ModelHandle>(path);
   // merge (not open) loads into the fresh current model and throws on failure.
   gmsh_detail::guarded(path + ": reading", [&] {

@@ -12,6 +12,8 @@ namespace aniquad {
 /// loops (outer CCW, holes CW, seams used twice); every curve lists its patches.
 /// Throws GmshError naming the file (and the entity): missing file, unknown extension,
 /// Gmsh failure, no surface, curves that do not close into loops. Not thread-safe (Gmsh).
-[[nodiscard]] CadModel load_geometry(const std::string& path);
+/// A .geo file is a program: without trust_geo its commands that reach the system (SystemCall,
+/// Exit, OnelabRun, in it or its Includes) are refused before Gmsh runs it (geo_guard.hpp).
+[[nodiscard]] CadModel load_geometry(const std::string& path, bool trust_geo = false);
 
 }  // namespace aniquad

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -159,6 +160,57 @@ TEST(CliErrors, MetricFailureNamesThePatch) {
     EXPECT_STREQ(e.what(), "curve 3: broken");
   }
   EXPECT_EQ(on_patch(42, [] { return 7; }), 7);
+}
+
+}  // namespace
+}  // namespace aniquad::test
+
+namespace aniquad::test {
+namespace {
+
+// NaN and infinities are refused by name for every numeric option (CLI11 reads them as numbers:
+// --metric-iso nan used to be ignored, the case's own metric taken); an empty output name too.
+TEST(CliErrors, NonFiniteNumbersAndEmptyOutputAreRefused) {
+  expect_bad_input("mesh --case plate --metric-iso nan -o x.h5", {"--metric-iso", "nan"});
+  expect_bad_input("mesh --case plate --metric-const 1,1,nan,0,0,0 -o x.h5", {"--metric-const", "nan"});
+  expect_bad_input("mesh --case plate --hausd inf -o x.h5", {"--hausd", "inf"});
+  expect_bad_input("mesh --case plate --hmax nan -o x.h5", {"--hmax"});
+  expect_bad_input("mesh --case plate --gradation -inf -o x.h5", {"--gradation"});
+  expect_bad_input("mesh --case plate --param s=nan -o x.h5", {"--param", "s=nan"});
+  expect_bad_input("adapt prior.xdmf --field u --complexity nan -o x.h5", {"--complexity"});
+  const auto dir = test_dir();
+  const CliResult r = run_in_process({"mesh", "--case", "plate", "-o", ""}, dir);
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.err.find("-o/--output: the file name is empty"), std::string::npos) << r.err;
+}
+
+// A .geo file is a program: its commands that reach the system are refused unless trusted,
+// in the file and in what it Includes; comments do not count.
+TEST(CliErrors, GeoCommandsThatReachTheSystemAreRefused) {
+  const auto dir = test_dir();
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string flag = (dir / "ran").string();
+  const std::string evil = write("evil.geo", "SetFactory(\"OpenCASCADE\");\nSystemCall \"touch " + flag +
+                                                 "\";\nSphere(1) = {0,0,0,1};\n");
+  const std::string ends = write(
+      "ends.geo", "SetFactory(\"OpenCASCADE\");\n// Exit; (a comment)\nSphere(1) = {0,0,0,1};\nExit;\n");
+  const std::string inc = write("inc.geo", "Include \"evil.geo\";\n");
+  expect_bad_input("mesh " + evil + " --metric-iso 0.3 -o x.h5", {"evil.geo:2", "SystemCall", "--trust-geo"},
+                   {"evil.geo", "ends.geo", "inc.geo"}, dir);
+  expect_bad_input("mesh " + ends + " --metric-iso 0.3 -o x.h5", {"ends.geo:4", "Exit"},
+                   {"evil.geo", "ends.geo", "inc.geo"}, dir);
+  expect_bad_input("mesh " + inc + " --metric-iso 0.3 -o x.h5", {"evil.geo:2", "SystemCall"},
+                   {"evil.geo", "ends.geo", "inc.geo"}, dir);
+  expect_bad_input("quality x.h5 --geometry " + evil, {"SystemCall"}, {"evil.geo", "ends.geo", "inc.geo"},
+                   dir);
+  EXPECT_FALSE(std::filesystem::exists(flag)) << "the command ran";
+  // Trusted, it runs (as Gmsh would).
+  const CliResult r = run_aniquad("-q mesh " + evil + " --metric-iso 0.3 --trust-geo -o t.h5", dir);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(flag));
 }
 
 }  // namespace
