@@ -63,6 +63,30 @@ void write_report_and_pictures(const MeshJob& job, const MeshReport& report, Out
 
 }  // namespace
 
+void check_output_target(const std::string& output, const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(output).extension().string();
+  if (ext != ".h5" && ext != ".msh")
+    throw std::invalid_argument(output + ": unsupported output format '" + ext + "' (expected .h5 or .msh)");
+  const std::string stem = stem_of(output);
+  std::vector<std::string> targets{output, stem + ".quality.json", stem + ".png"};
+  if (ext == ".h5") targets.push_back(stem + ".xdmf");
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ea, eb;
+    const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+    return ea || eb ? fs::path(a).lexically_normal() == fs::path(b).lexically_normal() : ca == cb;
+  };
+  for (const std::string& t : targets) {
+    for (const std::string& in : inputs)
+      if (!in.empty() && same(t, in))
+        throw std::invalid_argument(t + ": the output would overwrite the input " + in);
+    std::error_code ec;
+    const auto st = fs::status(t, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+      throw std::invalid_argument(t + ": exists and is not a regular file (an output replaces only files)");
+  }
+}
+
 std::vector<std::string> output_files(const MeshJob& job) {
   std::vector<std::string> f{job.output};
   const std::string stem = stem_of(job.output);

@@ -9,6 +9,7 @@
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/mpi_util.hpp"
+#include "fe_bridge/outputs.hpp"
 
 namespace aniquad::cli {
 namespace {
@@ -269,6 +270,9 @@ int run(int argc, char** argv, MPI_Comm comm) {
          {std::pair{mesh, &job.output}, {convert, &conv.output}, {adapt, &ad.output}})
       if (cmd->parsed() && out->empty())
         throw std::invalid_argument("-o/--output: the file name is empty (nothing would be written)");
+    if (mesh->parsed()) check_output_target(job.output, {geometry, metric.from});
+    if (convert->parsed()) check_output_target(conv.output, {conv.input, conv.geometry, conv_metric.from});
+    if (adapt->parsed()) check_output_target(ad.output, {ad.prior, ad.geometry});
     if (mesh->parsed()) {
       job.geometry = geometry;
       job.params = parse_params(params);

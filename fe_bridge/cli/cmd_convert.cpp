@@ -20,6 +20,7 @@
 #include "io/write_h5.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
+#include "mesher/gmsh/msh_io.hpp"
 #include "mesher/gmsh/session.hpp"
 
 namespace aniquad::cli {
@@ -83,11 +84,17 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   r.mesh.attributes = {{"program", version_string()}, {"input", args.input}, {"metric", metric->describe()}};
   if (opt.model != nullptr)
     r.mesh.attributes["geometry"] = args.geometry.empty() ? "case " + args.case_name : args.geometry;
-  io::write_h5(r.mesh, args.output);
+  if (std::filesystem::path(args.output).extension() == ".msh")
+    write_msh(r.mesh, args.output);
+  else
+    io::write_h5(r.mesh, args.output);
   std::vector<io::PatchQuality> pq;
   for (const PatchReport& p : r.report.patches) pq.push_back({p.patch, p.quality});
   io::write_quality_json(pq, stem(args.output) + ".quality.json");
-  r.report.files = {args.output, io::xdmf_path_for(args.output), stem(args.output) + ".quality.json"};
+  r.report.files = {args.output};
+  if (std::filesystem::path(args.output).extension() != ".msh")
+    r.report.files.push_back(io::xdmf_path_for(args.output));
+  r.report.files.push_back(stem(args.output) + ".quality.json");
   if (args.picture) {
     io::draw_mesh_quality(r.mesh, {}, stem(args.output) + ".png");
     r.report.files.push_back(stem(args.output) + ".png");
@@ -113,7 +120,8 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   ModelAndMetric mm;
   collective(comm, [&] {
     mm.metric = metric_from_solution(prior.mesh, chosen, spec);
-    mm.model = args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry, args.trust_geo);
+    mm.model =
+        args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry, args.trust_geo);
     mm.description = args.geometry.empty() ? "domain of " + args.prior : "geometry " + args.geometry;
   });
   MeshJob job;

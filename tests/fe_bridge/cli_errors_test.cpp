@@ -2,6 +2,7 @@
 // last; progress lines may precede it) naming the thing and the value, and no output file
 // left behind.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -211,6 +212,33 @@ TEST(CliErrors, GeoCommandsThatReachTheSystemAreRefused) {
   const CliResult r = run_aniquad("-q mesh " + evil + " --metric-iso 0.3 --trust-geo -o t.h5", dir);
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(flag));
+}
+
+// The output is checked before any work: its extension decides the format (.h5 + .xdmf, or
+// .msh) and anything else is refused; an output that is an input, or a target that exists and
+// is not a regular file (a directory, a FIFO), is refused and left as it was.
+TEST(CliErrors, OutputTargetsThatCannotBeWrittenAreRefused) {
+  const auto dir = test_dir();
+  expect_bad_input("mesh --case plate -o x.vtk", {"x.vtk", "'.vtk'", ".h5 or .msh"}, {}, dir);
+  expect_bad_input("mesh --case plate -o x", {"unsupported output format"}, {}, dir);
+  ASSERT_EQ(run_aniquad("-q mesh --case plate --stage background -o tri.msh", dir).rc, 0);
+  const std::string before = slurp(dir / "tri.msh");
+  expect_bad_input("convert " + (dir / "tri.msh").string() + " --case plate -o " + (dir / "tri.msh").string(),
+                   {"tri.msh", "overwrite the input"}, {"tri.msh", "tri.quality.json"}, dir);
+  EXPECT_EQ(slurp(dir / "tri.msh"), before) << "the input was changed";
+  std::filesystem::create_directories(dir / "d.xdmf");
+  expect_bad_input("mesh --case plate -o " + (dir / "d.h5").string(), {"d.xdmf", "not a regular file"},
+                   {"tri.msh", "tri.quality.json", "d.xdmf"}, dir);
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "d.xdmf"));
+  ASSERT_EQ(::mkfifo((dir / "f.h5").c_str(), 0600), 0);
+  expect_bad_input("mesh --case plate -o " + (dir / "f.h5").string(), {"f.h5", "not a regular file"},
+                   {"tri.msh", "tri.quality.json", "d.xdmf", "f.h5"}, dir);
+  EXPECT_TRUE(std::filesystem::is_fifo(dir / "f.h5"));
+  // convert writes the format its name says (it wrote HDF5 into x.msh).
+  const CliResult r = run_aniquad("-q convert tri.msh --case plate -o q.msh", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(slurp(dir / "q.msh").rfind("$MeshFormat", 0), 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.xdmf"));
 }
 
 }  // namespace
