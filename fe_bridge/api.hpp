@@ -55,7 +55,14 @@ struct PipelineOptions {
   BackgroundOptions background;
   SmtOptions smt;
   Stage stage = Stage::Quads;
+  /// A job whose metric asks for more quads or curve segments than this (estimate_job_size,
+  /// before anything is allocated) is refused; 0: from the machine's memory (default_max_quads).
+  double max_quads = 0.0;
 };
+
+/// The largest job this machine's memory holds: half of its physical memory at 1500 bytes a
+/// quad (the pipeline's peak, background and SMT together, measured at about 1 kB a quad).
+[[nodiscard]] double default_max_quads();
 
 /// One meshing job of the command line / batch runs.
 struct MeshJob {

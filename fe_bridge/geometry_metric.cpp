@@ -12,7 +12,9 @@
 #include "adapt/gradation.hpp"
 #include "adapt/mesh_graph.hpp"
 #include "adapt/point_metric_field.hpp"
+#include "fe_bridge/api.hpp"
 #include "fe_bridge/assemble.hpp"
+#include "fe_bridge/patch_work.hpp"
 #include "mesher/background/background.hpp"
 #include "mesher/cases/basic_metrics.hpp"
 #include "mesher/core/metric.hpp"
@@ -191,8 +193,18 @@ MetricFieldPtr geometry_metric(const CadModel& model, const GeometryMetricOption
   const std::string name =
       fmt::format("geometry: hausd {:.4g}, h in [{:.4g}, {:.4g}]", co.hausd, co.h_min, co.h_max);
   MetricFieldPtr field = std::make_shared<IsotropicMetric>(co.h_max);
-  for (int k = 0; k <= std::max(opt.refinements, 0); ++k)
+  const double limit = opt.max_quads > 0.0 ? opt.max_quads : default_max_quads();
+  for (int k = 0; k <= std::max(opt.refinements, 0); ++k) {
+    if (k > 0) {  // the samples follow the sizes found: refuse sizes no machine holds first
+      const JobSize js = estimate_job_size(model, *field);
+      if (!(js.quads <= limit) || !(js.curve_segments <= limit))
+        throw std::invalid_argument(fmt::format(
+            "{}: the geometry metric (--hausd {:.3g}, --hmin {:.3g}) asks for about {:.3g} quads, more than "
+            "--max-quads {:.3g}: give a larger --hausd or --hmin",
+            model.source, co.hausd, co.h_min, js.quads, limit));
+    }
     field = sampled(model, *field, co, opt.gradation, name);
+  }
   return field;
 }
 

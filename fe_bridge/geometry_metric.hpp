@@ -17,6 +17,9 @@ struct GeometryMetricOptions {
   /// Sample triangulations after the first (at h_max): each at the sizes of the metric before,
   /// so the samples follow the curvature.
   int refinements = 1;
+  /// Refuse (before sampling) a metric whose job would exceed this many quads or curve
+  /// segments (estimate_job_size; 0: default_max_quads()).
+  double max_quads = 0.0;
 };
 
 /// The diagonal of the box round the model's CAD points, curves (9 samples each) and surfaces

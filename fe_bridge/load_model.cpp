@@ -77,6 +77,7 @@ ModelAndMetric load_model(const MeshJob& job) {
     go.h_min = spec.h_min;
     go.h_max = spec.h_max;
     go.gradation = spec.gradation;
+    go.max_quads = job.pipeline.max_quads;
     geometric = geometry_metric(out.model, go);
   }
   if (spec.kind != MetricSpec::Kind::Case && spec.kind != MetricSpec::Kind::Geometry) {

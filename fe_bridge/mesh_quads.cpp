@@ -1,5 +1,6 @@
 // mesh_quads(): the whole pipeline, serial and in memory.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <stdexcept>
@@ -24,6 +25,12 @@ void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& me
   r.n_surface_nodes = count_patch(mesh).surface_nodes;
   if (r.smt.status == SmtStatus::InvalidInput)
     throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);
+}
+
+double default_max_quads() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+  return 0.5 * bytes / 1500.0;
 }
 
 void finish_report(MeshReport& report) {
@@ -51,6 +58,15 @@ QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const Pipe
   };
   QuadMesh out;
   MeshReport& report = out.report;
+  {
+    const double limit = opt.max_quads > 0.0 ? opt.max_quads : default_max_quads();
+    const JobSize js = estimate_job_size(model, metric);
+    if (!(js.quads <= limit) || !(js.curve_segments <= limit))
+      throw std::invalid_argument(
+          fmt::format("the metric asks for about {:.3g} quads and {:.3g} curve segments, "
+                      "more than max_quads {:.3g}",
+                      js.quads, js.curve_segments, limit));
+  }
   say(stage_start("curves", fmt::format("{} curves", model.curves.size())));
   auto t0 = Clock::now();
   const CurveSet curves = discretise_curves(model, metric, opt.background);

@@ -1,6 +1,7 @@
 #include "fe_bridge/mpi_util.hpp"
 
 #include <exception>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -28,6 +29,11 @@ void collective(MPI_Comm comm, const std::function<void()>& f) {
   } catch (const InternalError& e) {
     code = 3;
     msg = e.what();
+  } catch (const std::bad_alloc&) {
+    code = 1;
+    msg =
+        "out of memory: the job needs more than this machine has (give a coarser metric, or a smaller "
+        "--max-quads to be told before it starts)";
   } catch (const std::exception& e) {
     code = 1;
     msg = e.what();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include "fe_bridge/errors.hpp"
 #include "mesher/background/surface_metric.hpp"
@@ -22,14 +23,14 @@ const CurveDiscretisation& discretisation(const CurveSet& curves, int tag) {
   throw std::logic_error("curve " + std::to_string(tag) + " has no discretisation");
 }
 
-/// The patch boundary loops as (u,v) polygons through the curve nodes.
-std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const PatchInfo& p,
-                                                 const CurveSet& curves) {
+/// The patch boundary loops as (u,v) polygons through the curve parameters params(tag).
+template <class Params>
+std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const PatchInfo& p, Params&& params) {
   std::vector<std::vector<Vec2>> loops;
   for (const auto& loop : p.loops) {
     std::vector<Vec2> poly;
     for (const CurveUse& use : loop) {
-      const auto& t = discretisation(curves, use.curve).t;
+      const std::vector<double>& t = params(use.curve);
       const auto& geom = *model.curve(use.curve).geom;
       for (std::size_t k = 0; k + 1 < t.size(); ++k) {
         const double tk = use.forward ? t[k] : t[t.size() - 1 - k];
@@ -54,12 +55,9 @@ bool inside(const std::vector<std::vector<Vec2>>& loops, const Vec2& q) {
   return in;
 }
 
-}  // namespace
-
-double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves,
-                      const MetricField& metric) {
-  const PatchInfo& p = model.patch(patch_tag);
-  const auto loops = boundary_polygons(model, p, curves);
+/// ∫ √det M du dv over the patch's (u,v) domain bounded by `loops`, sampled on a 24 × 24 grid.
+double complexity(const PatchInfo& p, const std::vector<std::vector<Vec2>>& loops,
+                  const MetricField& metric) {
   Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
   for (const auto& poly : loops)
     for (const Vec2& q : poly) {
@@ -83,6 +81,45 @@ double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curv
   for (const Mat2& Mk : M) c += std::sqrt(std::max(0.0, Mk(0, 0) * Mk(1, 1) - Mk(0, 1) * Mk(1, 0)));
   // A unit quad has metric area 1: the complexity is the expected number of quads.
   return std::max(1.0, c * step.x() * step.y());
+}
+
+}  // namespace
+
+double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves,
+                      const MetricField& metric) {
+  const PatchInfo& p = model.patch(patch_tag);
+  return complexity(
+      p,
+      boundary_polygons(model, p,
+                        [&](int c) -> const std::vector<double>& { return discretisation(curves, c).t; }),
+      metric);
+}
+
+JobSize estimate_job_size(const CadModel& model, const MetricField& metric) {
+  JobSize js;
+  std::map<int, std::vector<double>> params;
+  for (const CurveInfo& c : model.curves) {
+    constexpr int n = 32;
+    const auto [t0, t1] = c.geom->range();
+    std::vector<double> t(n + 1);
+    for (int k = 0; k <= n; ++k) t[static_cast<std::size_t>(k)] = t0 + (t1 - t0) * k / n;
+    std::vector<Vec3> x(t.size());
+    c.geom->evaluate(t, x, {});
+    double L = 0.0;
+    if (!c.is_degenerate)
+      for (std::size_t k = 0; k + 1 < x.size(); ++k) {
+        const Vec3 d = x[k + 1] - x[k];
+        const Vec3 mid = 0.5 * (x[k] + x[k + 1]);
+        L += std::sqrt(std::max(0.0, d.dot(metric.at(mid) * d)));
+      }
+    js.curve_segments += std::ceil(L);
+    params.emplace(c.tag, std::move(t));
+  }
+  for (const PatchInfo& p : model.patches)
+    js.quads += complexity(
+        p, boundary_polygons(model, p, [&](int c) -> const std::vector<double>& { return params.at(c); }),
+        metric);
+  return js;
 }
 
 PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet& curves,

@@ -49,4 +49,14 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
 [[nodiscard]] double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves,
                                     const MetricField& metric);
 
+/// What a job would make, estimated from the metric alone before anything is allocated:
+/// the curves' segments (metric length on 32 chords each) and the quads (each patch's
+/// complexity on a 24 × 24 grid inside its CAD loops). Cheap: O(curves + patches) metric
+/// evaluations, whatever the sizes.
+struct JobSize {
+  double curve_segments = 0.0;
+  double quads = 0.0;
+};
+[[nodiscard]] JobSize estimate_job_size(const CadModel& model, const MetricField& metric);
+
 }  // namespace aniquad

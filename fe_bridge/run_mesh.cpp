@@ -23,6 +23,19 @@
 namespace aniquad {
 namespace {
 
+/// Refuses a job larger than job.max_quads (or the machine's memory) before it allocates.
+void check_job_size(const ModelAndMetric& mm, const PipelineOptions& opt) {
+  const double limit = opt.max_quads > 0.0 ? opt.max_quads : default_max_quads();
+  const JobSize js = estimate_job_size(mm.model, *mm.metric);
+  if (!(js.quads <= limit) || !(js.curve_segments <= limit))
+    throw std::invalid_argument(
+        fmt::format("the metric ({}) asks for about {:.3g} quads and {:.3g} curve segments, more than "
+                    "--max-quads {:.3g}{}: "
+                    "give a coarser metric or a larger --max-quads",
+                    mm.metric->describe(), js.quads, js.curve_segments, limit,
+                    opt.max_quads > 0.0 ? "" : " (half of this machine's memory at 1500 bytes a quad)"));
+}
+
 /// Largest expected work first, each to the least loaded rank; ties on patch order / rank.
 std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks) {
   std::vector<int> order(cost.size());
@@ -108,6 +121,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   GmshSession session;
   MeshReport report;
   report.n_ranks = size;
+  collective(comm, [&] { check_job_size(mm, job.pipeline); });
   say(stage_info("model",
                  fmt::format("{}: {} patches, {} curves, metric: {}", mm.description, mm.model.patches.size(),
                              mm.model.curves.size(), mm.metric->describe())));

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <new>
 
 #include "fe_bridge/api.hpp"
 #include "fe_bridge/cli/commands.hpp"
@@ -126,6 +127,10 @@ struct MetricArgs {
 constexpr const char* kTrustGeo =
     "run a .geo file's commands that reach the system (SystemCall, Exit, OnelabRun; refused by default)";
 
+constexpr const char* kMaxQuads =
+    "refuse a job estimated above this many quads or curve segments, before it allocates (0: half of the "
+    "machine's memory at 1500 bytes a quad)";
+
 }  // namespace
 
 int run(const std::vector<std::string>& args, MPI_Comm comm) {
@@ -176,6 +181,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
   mesh->add_flag("--picture", job.picture, "also OUT.png and the histograms of Fig. 23");
   mesh->add_flag("--trust-geo", job.trust_geo, kTrustGeo);
+  mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads);
 
   // ---- convert ----
   ConvertArgs conv;
@@ -216,6 +222,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   adapt->add_option("-o,--output", ad.output, "output OUT.h5")->required();
   adapt->add_flag("--picture", ad.picture, "also OUT.png");
   adapt->add_flag("--trust-geo", ad.trust_geo, kTrustGeo);
+  adapt->add_option("--max-quads", ad.max_quads, kMaxQuads);
 
   // ---- quality ----
   QualityArgs qa;
@@ -300,6 +307,12 @@ int run(int argc, char** argv, MPI_Comm comm) {
   } catch (const InternalError& e) {
     if (root) std::cerr << "error: internal error: " << e.what() << "\n";
     return Bug;
+  } catch (const std::bad_alloc&) {
+    if (root)
+      std::cerr
+          << "error: out of memory: the job needs more than this machine has (give a coarser metric, or a "
+             "smaller --max-quads to be told before it starts)\n";
+    return BadInput;
   } catch (const std::exception& e) {
     if (root) std::cerr << "error: " << e.what() << "\n";
     return BadInput;

@@ -128,6 +128,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   job.geometry = args.geometry.empty() ? args.prior : args.geometry;
   job.metric = spec;
   job.output = args.output;
+  job.pipeline.max_quads = args.max_quads;
   job.picture = args.picture;
   args.smt.apply(job.pipeline.smt);
   const FieldTransfer transfer(prior.mesh);

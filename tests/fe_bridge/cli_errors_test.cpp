@@ -241,5 +241,34 @@ TEST(CliErrors, OutputTargetsThatCannotBeWrittenAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir / "q.xdmf"));
 }
 
+// A job larger than the machine is refused from an estimate of the metric, before anything is
+// allocated (it grew to 8 GiB before): a named estimate and the option to change.
+TEST(CliErrors, HugeJobsAreRefusedBeforeTheyAllocate) {
+  expect_bad_input("mesh --case plate --metric-iso 1e-9 -o x.h5", {"1e+18 quads", "--max-quads"});
+  expect_bad_input("mesh --case plate --metric-const 1e12,1e12,1e12,0,0,0 -o x.h5", {"quads", "--max-quads"});
+  expect_bad_input("mesh --case cylinder --param c=1e-6 -o x.h5", {"quads", "--max-quads"});
+  expect_bad_input("mesh --case plate --max-quads 100 -o x.h5", {"756 quads", "--max-quads 100"});
+  const auto dir = test_dir();
+  std::ofstream(dir / "s.geo") << "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\n";
+  expect_bad_input("mesh " + (dir / "s.geo").string() + " --hausd 1e-9 -o x.h5",
+                   {"--hausd 1e-09", "--max-quads"}, {"s.geo"}, dir);
+  EXPECT_EQ(run_aniquad("-q mesh --case plate --max-quads 1000 -o ok.h5", dir).rc, 0);
+}
+
+// Memory that runs out all the same (a limit below the estimate's machine): one clear line,
+// exit 1, nothing written (it was a bare "error: std::bad_alloc").
+TEST(CliErrors, OutOfMemoryIsOneClearLine) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: ulimit -v cannot apply";
+#endif
+  const auto dir = test_dir();
+  const CliResult r = run_shell("sh -c 'ulimit -v 800000; exec " + std::string(ANIQUAD_EXE) +
+                                    " -q mesh --case plate --metric-iso 0.0006 --max-quads 1e9 -o big.h5'",
+                                dir);
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_NE(r.err.find("error: out of memory"), std::string::npos) << r.err;
+  EXPECT_EQ(outputs_in(dir), std::vector<std::string>{});
+}
+
 }  // namespace
 }  // namespace aniquad::test
