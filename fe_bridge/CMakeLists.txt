@@ -7,8 +7,14 @@ aniquad_library(NAME fe SOURCES ${fe_sources}
        aniquad::io aniquad::fe_solver MPI::MPI_CXX
   PRIVATE_DEPS fmt::fmt)
 
-# The `aniquad` command line (CLI11 kept in its own translation units).
-add_executable(aniquad cli/main.cpp cli/cli.cpp cli/cmd_mesh.cpp cli/cmd_convert.cpp cli/cmd_bench.cpp)
-target_link_libraries(aniquad PRIVATE aniquad::fe CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# The `aniquad` command line (CLI11 kept in its own translation units): a library the
+# executable and the in-process tests both link.
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(aniquad_cli STATIC ${cli_sources})
+target_link_libraries(aniquad_cli PUBLIC aniquad::fe CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+aniquad_warnings(aniquad_cli)
+add_executable(aniquad cli/main.cpp)
+target_link_libraries(aniquad PRIVATE aniquad_cli)
 aniquad_warnings(aniquad)
 install(TARGETS aniquad RUNTIME DESTINATION bin)

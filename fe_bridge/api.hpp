@@ -104,7 +104,8 @@ struct MeshReport {
   double seconds_model = 0.0, seconds_curves = 0.0, seconds_background = 0.0, seconds_quads = 0.0,
          seconds_write = 0.0, seconds_total = 0.0;
   int n_ranks = 1;
-  std::vector<std::string> files;  ///< written
+  std::vector<std::string> files;     ///< written
+  std::vector<std::string> warnings;  ///< e.g. the metric's (a constant field, N unreachable)
 };
 
 /// One step of a long run, for progress output: a stage starting or done as a whole
@@ -130,17 +131,22 @@ struct ModelAndMetric {
   MetricFieldPtr metric;
   std::map<std::string, double> params;  ///< effective case parameters
   std::string description;
+  std::vector<std::string> warnings;  ///< from building the metric; copied into the MeshReport
 };
 
 /// The metric of MetricSpec::Kind::FromSolution on a prior mesh: recovered Hessian of every
 /// component of every field (quadratic fit), Lp-optimal metric with the target complexity,
 /// intersection, complexity restored, gradation; stored on the prior mesh
-/// (adapt::MeshMetricField). Throws adapt::AdaptError on bad fields or options.
+/// (adapt::MeshMetricField). Throws adapt::AdaptError on bad fields or options. The
+/// estimator's warnings (a field whose Hessian vanishes, N unreachable within the bounds) are
+/// appended to `warnings` when given.
 [[nodiscard]] MetricFieldPtr metric_from_solution(const FeMesh& mesh, const std::vector<NodalField>& fields,
-                                                  const MetricSpec& spec);
+                                                  const MetricSpec& spec,
+                                                  std::vector<std::string>* warnings = nullptr);
 
 /// The metric of a spec that is not Kind::Case (isotropic, constant, from a solution file).
-[[nodiscard]] MetricFieldPtr make_metric(const MetricSpec& spec);
+[[nodiscard]] MetricFieldPtr make_metric(const MetricSpec& spec,
+                                         std::vector<std::string>* warnings = nullptr);
 
 /// Builds the model (built-in case or geometry file) and the metric of a job.
 /// Needs Gmsh (holds its own session). Throws on bad input, naming it.

@@ -4,10 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
 #include <stdexcept>
+#include <tuple>
 
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/patch_work.hpp"
@@ -79,6 +81,25 @@ ProgressEvent chart_event(const PatchReport& r, const Charted& c, double seconds
 
 }  // namespace
 
+void check_coincident_nodes(const FeMesh& in, const std::string& name) {
+  std::vector<std::int64_t> used(in.cell_nodes.begin(), in.cell_nodes.end());
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  auto at = [&](std::int64_t i) -> const Vec3& { return in.nodes[static_cast<std::size_t>(i)]; };
+  std::sort(used.begin(), used.end(), [&](std::int64_t a, std::int64_t b) {
+    const Vec3 &p = at(a), &q = at(b);
+    return std::tie(p.x(), p.y(), p.z(), a) < std::tie(q.x(), q.y(), q.z(), b);
+  });
+  for (std::size_t k = 1; k < used.size(); ++k)
+    if (at(used[k]) == at(used[k - 1])) {
+      const Vec3& p = at(used[k]);
+      throw std::invalid_argument(fmt::format(
+          "{}: nodes {} and {} (0-based, in file order) are at the same point ({:.6g}, {:.6g}, {:.6g}): "
+          "the triangulation overlaps itself or its patches do not share their boundary nodes",
+          name, std::min(used[k], used[k - 1]), std::max(used[k], used[k - 1]), p.x(), p.y(), p.z()));
+    }
+}
+
 ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const ConvertOptions& opt,
                                 const ProgressFn& progress) {
   auto say = [&](const ProgressEvent& e) {
@@ -97,6 +118,7 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     by_patch[tag].push_back(std::move(f));
   }
   if (by_patch.empty()) throw std::invalid_argument("the input has no triangle");
+  check_coincident_nodes(in, "the triangulation");
   // Boundary nodes of every patch keep one output id (shared between patches); surface nodes
   // of each patch follow, patch by patch.
   std::vector<ChartedPatch> charted;

@@ -19,6 +19,12 @@ struct ConvertResult {
   MeshReport report;
 };
 
+/// Refuses two distinct nodes of the cells of `in` at the same point (exactly): a triangulation
+/// stored twice on top of itself, or patches that do not share their boundary nodes, would give
+/// overlapping quads that no check on one patch sees. Throws std::invalid_argument
+/// "<name>: nodes A and B … are at the same point (x, y, z): …".
+void check_coincident_nodes(const FeMesh& in, const std::string& name);
+
 /// Converts the triangles of `in`, patch by patch (cell_tags; one patch when empty), with the
 /// SMT in the metric `metric`: in each patch's CAD (u,v) when opt.model is given (nodes
 /// recovered on the surface, periodic seams cut, see chart_on_cad), else in its best-fit
@@ -27,7 +33,7 @@ struct ConvertResult {
 /// patch they bound. `progress` gets a "chart", "quads" and "post" event per patch. Throws
 /// std::invalid_argument naming the patch for a curved patch without a model (with its
 /// deviation from a plane), a patch tag the model lacks, a node off its surface, a folded
-/// face, an odd boundary or a non-manifold patch.
+/// face, an odd boundary, a non-manifold patch or coincident nodes (check_coincident_nodes).
 [[nodiscard]] ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric,
                                               const ConvertOptions& opt = {},
                                               const ProgressFn& progress = {});

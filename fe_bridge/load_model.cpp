@@ -14,7 +14,7 @@
 namespace aniquad {
 
 MetricFieldPtr metric_from_solution(const FeMesh& mesh, const std::vector<NodalField>& fields,
-                                    const MetricSpec& spec) {
+                                    const MetricSpec& spec, std::vector<std::string>* warnings) {
   adapt::AdaptOptions opt;
   opt.metric.target_complexity = spec.complexity;
   opt.metric.p = spec.p;
@@ -23,10 +23,12 @@ MetricFieldPtr metric_from_solution(const FeMesh& mesh, const std::vector<NodalF
   opt.metric.max_anisotropy = spec.max_anisotropy;
   opt.gradation_on = spec.gradation > 0.0;
   if (opt.gradation_on) opt.gradation.beta = spec.gradation;
-  return adapt::build_metric(mesh, fields, opt).field;
+  adapt::AdaptResult r = adapt::build_metric(mesh, fields, opt);
+  if (warnings != nullptr) warnings->insert(warnings->end(), r.warnings.begin(), r.warnings.end());
+  return r.field;
 }
 
-MetricFieldPtr make_metric(const MetricSpec& spec) {
+MetricFieldPtr make_metric(const MetricSpec& spec, std::vector<std::string>* warnings) {
   switch (spec.kind) {
     case MetricSpec::Kind::Isotropic:
       return std::make_shared<IsotropicMetric>(spec.h);
@@ -39,7 +41,7 @@ MetricFieldPtr make_metric(const MetricSpec& spec) {
       const PriorSolution prior = read_prior_solution(spec.solution);
       std::vector<NodalField> chosen;
       for (const std::string& name : spec.fields) chosen.push_back(prior.field(name));
-      return metric_from_solution(prior.mesh, chosen, spec);
+      return metric_from_solution(prior.mesh, chosen, spec, warnings);
     }
     case MetricSpec::Kind::Case:
     case MetricSpec::Kind::Geometry:
@@ -81,7 +83,7 @@ ModelAndMetric load_model(const MeshJob& job) {
     geometric = geometry_metric(out.model, go);
   }
   if (spec.kind != MetricSpec::Kind::Case && spec.kind != MetricSpec::Kind::Geometry) {
-    out.metric = make_metric(spec);
+    out.metric = make_metric(spec, &out.warnings);
     if (geometric) out.metric = intersect_fields(out.metric, geometric);
   } else if (geometric) {
     out.metric = spec.kind == MetricSpec::Kind::Case && !job.case_name.empty()

@@ -8,6 +8,7 @@
 #include "fe_bridge/assemble.hpp"
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/mpi_util.hpp"
+#include "fe_bridge/staging.hpp"
 #include "io/pictures.hpp"
 #include "io/quality_report.hpp"
 #include "io/read_mesh.hpp"
@@ -42,15 +43,15 @@ std::map<std::string, std::string> provenance(const MeshJob& job, const ModelAnd
 
 void write_report_and_pictures(const MeshJob& job, const MeshReport& report, OutputMesh local,
                                const std::vector<double>& lengths, const std::vector<double>& min_angles,
-                               const std::vector<double>& max_angles, int n_ranks) {
-  const std::string stem = stem_of(job.output);
+                               const std::vector<double>& max_angles, int n_ranks, const OutputStage& stage) {
+  const std::string stem = stem_of(stage.path(job.output));
   const int size = n_ranks;
   std::vector<io::PatchQuality> pq;
   for (const PatchReport& p : report.patches) pq.push_back({p.patch, p.quality});
   io::write_quality_json(pq, stem + ".quality.json");
   if (!job.picture) return;
   // Under MPI rank 0 holds only its rows: it reads the file just written back.
-  OutputMesh whole = size == 1 ? std::move(local) : io::read_h5_mesh(job.output);
+  OutputMesh whole = size == 1 ? std::move(local) : io::read_h5_mesh(stage.path(job.output));
   io::MeshPictureOptions po;
   po.title = (job.case_name.empty() ? job.geometry : job.case_name) +
              fmt::format(": {} quads, {} triangles", report.quality.n_quads, report.quality.n_triangles);
@@ -145,21 +146,24 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet&
     local.attributes = provenance(job, mm);
     if (decorate) decorate(local);
   });
-  collective(comm, [&] {
+  // Every file into the stage; into place together once all are complete.
+  OutputStage stage(output_files(job), comm);
+  stage.write([&] {
     if (is_msh(job.output)) {
-      write_msh(local, job.output);
+      write_msh(local, stage.path(job.output));
     } else {
-      io::write_h5(local, job.output, comm);
+      io::write_h5(local, stage.path(job.output), comm);
     }
   });
   // The report and the pictures come from rank 0.
   lengths = gather_doubles(comm, lengths);
   min_angles = gather_doubles(comm, min_angles);
   max_angles = gather_doubles(comm, max_angles);
-  collective(comm, [&] {
+  stage.write([&] {
     if (rank == 0)
-      write_report_and_pictures(job, report, std::move(local), lengths, min_angles, max_angles, size);
+      write_report_and_pictures(job, report, std::move(local), lengths, min_angles, max_angles, size, stage);
   });
+  stage.commit();
 }
 
 }  // namespace aniquad

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 
 #include "fe_bridge/errors.hpp"
@@ -191,6 +192,12 @@ CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt,
 }
 
 void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt) {
+  // Test hook: ANIQUAD_TEST_FAIL_PATCH=TAG fails that patch's conversion, on the one rank
+  // that owns it (the MPI tests show every rank then stops with the same error, none hangs).
+  if (const char* fail = std::getenv("ANIQUAD_TEST_FAIL_PATCH");
+      fail != nullptr && std::atoi(fail) == w.patch)
+    throw std::runtime_error("patch " + std::to_string(w.patch) +
+                             ": failed on purpose (ANIQUAD_TEST_FAIL_PATCH)");
   if (opt.stage != Stage::Quads) {
     w.mesh.compact();
     return;

@@ -40,7 +40,7 @@ struct CheckedConversion {
 
 /// Stage 2 on a patch after background_patch: SMT + post-processing when opt.stage is Quads,
 /// then compaction. Never throws for a patch that could not be finished (status Partial in
-/// report.smt).
+/// report.smt). ANIQUAD_TEST_FAIL_PATCH=TAG (a test hook) makes patch TAG throw.
 void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
 
 /// The expected number of quads of a patch: the metric's complexity ∫ √det M du dv over the

@@ -121,6 +121,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   GmshSession session;
   MeshReport report;
   report.n_ranks = size;
+  report.warnings = mm.warnings;
   collective(comm, [&] { check_job_size(mm, job.pipeline); });
   say(stage_info("model",
                  fmt::format("{}: {} patches, {} curves, metric: {}", mm.description, mm.model.patches.size(),

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "io/read_mesh.hpp"
+#include "mesher/core/input_file.hpp"
 #include "mesher/gmsh/msh_io.hpp"
 #include "mesher/gmsh/session.hpp"
 
@@ -20,6 +21,8 @@ const NodalField& PriorSolution::field(const std::string& name) const {
 }
 
 PriorSolution read_prior_solution(const std::string& path) {
+  if (const std::string why = unreadable_reason(path); !why.empty())
+    throw std::invalid_argument(path + ": " + why);
   PriorSolution out;
   out.path = path;
   const std::string ext = std::filesystem::path(path).extension().string();

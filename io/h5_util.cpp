@@ -2,9 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <new>
+
+#include "mesher/core/input_file.hpp"
 
 namespace aniquad::io::h5 {
 
@@ -61,6 +64,15 @@ std::string last_error() {
   if (stack < 0) return desc;
   H5Ewalk2(stack, H5E_WALK_UPWARD, innermost, &desc);
   H5Eclose_stack(stack);
+  // The file drivers' messages span lines and carry buffers and offsets ("file write failed:
+  // time = …\n, filename = …, errno = 28, error message = 'No space left on device', …"): keep
+  // the system's words, on one line.
+  const std::string key = "error message = '";
+  if (const auto at = desc.find(key); at != std::string::npos) {
+    const auto end = desc.find('\'', at + key.size());
+    if (end != std::string::npos) desc = desc.substr(at + key.size(), end - at - key.size());
+  }
+  std::replace(desc.begin(), desc.end(), '\n', ' ');
   return desc;
 }
 
@@ -82,8 +94,8 @@ void check(herr_t status, const std::string& file, const std::string& what) {
 }
 
 Hid open_read(const std::string& path) {
-  if (!std::ifstream(path, std::ios::binary).good())
-    throw IoError(fmt::format("{}: cannot open: no such file or not readable", path));
+  if (const std::string why = unreadable_reason(path); !why.empty())
+    throw IoError(fmt::format("{}: {}", path, why));
   const htri_t is_h5 = H5Fis_hdf5(path.c_str());
   if (is_h5 == 0) throw IoError(fmt::format("{}: not an HDF5 file", path));
   if (is_h5 < 0) fail(path, "cannot open as HDF5");

@@ -29,6 +29,9 @@ class Hid {
   }
   ~Hid() { reset(); }
   void reset();
+  /// Gives the id up without closing it (after a close that failed: HDF5 1.10 crashes when a
+  /// file whose close failed is closed again).
+  hid_t release() { return std::exchange(id_, H5I_INVALID_HID); }
   [[nodiscard]] hid_t get() const { return id_; }
   [[nodiscard]] bool valid() const { return id_ >= 0; }
 

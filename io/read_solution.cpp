@@ -14,6 +14,7 @@
 
 #include "io/h5_util.hpp"
 #include "io/read_mesh.hpp"
+#include "mesher/core/input_file.hpp"
 
 namespace aniquad::io {
 
@@ -208,6 +209,7 @@ void XdmfReader::read_attributes(pugi::xml_node grid, Solution& s, bool is_mesh_
 }
 
 Solution XdmfReader::read() {
+  if (const std::string why = unreadable_reason(path_); !why.empty()) fail(why);
   pugi::xml_document doc;
   const pugi::xml_parse_result r = doc.load_file(path_.c_str());
   if (r.status == pugi::status_file_not_found || r.status == pugi::status_io_error)

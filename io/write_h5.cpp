@@ -3,8 +3,13 @@
 // failure on any rank makes all ranks clean up and throw the same message (no rank hangs).
 #include "io/write_h5.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <system_error>
@@ -212,6 +217,52 @@ void remove_quietly(const std::string& p) {
   fs::remove(p, ec);
 }
 
+/// About the bytes of the file (datasets, 8 % and 64 KiB for HDF5's own structures).
+double expected_bytes(const Layout& g) {
+  double per_node = 3 * 8 + (g.has_metric ? 6 * 8 : 0);
+  for (const auto& f : g.fields) per_node += 8.0 * f.n_components;
+  const double per_quad = 4 * 8 + 4 + (g.has_quality ? 8 : 0);
+  const double bytes = per_node * static_cast<double>(g.n_nodes) + per_quad * static_cast<double>(g.n_quads) +
+                       (3 * 8 + 4) * static_cast<double>(g.n_triangles) +
+                       (2 * 8 + 4) * static_cast<double>(g.n_edges);
+  return 1.08 * bytes + 65536.0;
+}
+
+/// Refuses a write the disk or the file-size limit cannot take, before the file is made (a
+/// full disk made HDF5 1.10 crash at MPI_Finalize after a failed close).
+void check_room(const std::string& name, const std::string& tmp, double bytes) {
+  std::error_code ec;
+  const fs::path dir = fs::absolute(tmp, ec).parent_path();
+  const fs::space_info s = fs::space(dir, ec);
+  if (!ec && static_cast<double>(s.available) < bytes)
+    throw IoError(fmt::format("{}: needs about {:.0f} KiB, the disk has {:.0f} KiB free", name,
+                              bytes / 1024.0, static_cast<double>(s.available) / 1024.0));
+  rlimit lim{};
+  if (getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY &&
+      static_cast<double>(lim.rlim_cur) < bytes)
+    throw IoError(fmt::format("{}: needs about {:.0f} KiB, the file-size limit (ulimit -f) is {:.0f} KiB",
+                              name, bytes / 1024.0, static_cast<double>(lim.rlim_cur) / 1024.0));
+}
+
+/// Writes `bytes` to `path` with every error checked (short writes, ENOSPC, EFBIG, fsync).
+void write_file(const std::string& name, const std::string& path, const std::vector<char>& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(fmt::format("{}: cannot create {}: {}", name, path, std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      throw IoError(fmt::format("{}: cannot write {}: {}", name, path, std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw IoError(fmt::format("{}: cannot write {}: {}", name, path, std::strerror(errno)));
+}
+
 void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, const WriteOptions& o) {
   h5::QuietErrors quiet;
   Layout g;
@@ -223,6 +274,9 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
   const std::string xdmf = xdmf_path_for(path), bg_xdmf = background_xdmf_path_for(path);
   const bool with_bg = o.write_xdmf && g.n_quads > 0 && g.n_triangles > 0;
   const std::string h5_name = fs::path(path).filename().string();
+  step(c, "room", [&] {
+    if (c.rank == 0) check_room(c.name, tmp, expected_bytes(g));
+  });
   try {
     {
       Hid fapl = check(H5Pcreate(H5P_FILE_ACCESS), c.name, "file access list");
@@ -231,7 +285,9 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
         check(H5Pset_fapl_mpio(fapl.get(), c.comm, MPI_INFO_NULL), c.name, "MPI-IO driver");
         check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), c.name, "collective transfer");
       } else {
-        check(H5Pset_fapl_sec2(fapl.get()), c.name, "sec2 driver");
+        // Serially the file is built in memory and written with every error checked: HDF5
+        // never meets a full disk (it crashed at exit after a failed close).
+        check(H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, false), c.name, "core driver");
       }
       Hid file;
       step(c, "create", [&] {
@@ -239,11 +295,21 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
                      "cannot create " + tmp);
       });
       write_datasets(Writer{c, file.get(), dxpl.get(), o}, m, g);
+      std::vector<char> image;
+      if (!c.parallel)
+        step(c, "image", [&] {
+          check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), c.name, "flush");
+          const ssize_t n = H5Fget_file_image(file.get(), nullptr, 0);
+          if (n < 0) check(static_cast<herr_t>(-1), c.name, "file image");
+          image.resize(static_cast<std::size_t>(n));
+          if (H5Fget_file_image(file.get(), image.data(), image.size()) != n)
+            check(static_cast<herr_t>(-1), c.name, "file image");
+        });
       step(c, "close", [&] {
-        const herr_t s = H5Fclose(file.get());
-        file = Hid();  // closed (or failed): never close twice
+        const herr_t s = H5Fclose(file.release());  // closed or failed: never close twice
         check(s, c.name, "cannot close " + tmp);
       });
+      if (!c.parallel) step(c, "write", [&] { write_file(c.name, tmp, image); });
     }
     step(c, "xdmf", [&] {
       if (c.rank != 0 || !o.write_xdmf) return;

@@ -37,7 +37,9 @@ struct WriteOptions {
 /// file. Every rank of `comm` must call it. Sizes are summed over the ranks; the row blocks
 /// must tile the global arrays. Writes `<path>.tmp` (+ `<xdmf>.tmp`) and renames on success;
 /// on any failure removes them and throws IoError on every rank, leaving an existing file
-/// untouched. Without MPI_Init (or with one rank) it writes serially with the sec2 driver.
+/// untouched. Without MPI_Init (or with one rank) it builds the file in memory (HDF5's core
+/// driver) and writes it with every error checked. A disk or a file-size limit (ulimit -f)
+/// without room for the file is refused before anything is written.
 void write_h5(const OutputMesh& local, const std::string& h5_path, MPI_Comm comm,
               const WriteOptions& opts = {});
 

@@ -3,39 +3,22 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
+#include <limits>
 #include <new>
+#include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "fe_bridge/api.hpp"
 #include "fe_bridge/cli/commands.hpp"
+#include "fe_bridge/cli/metric_args.hpp"
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/mpi_util.hpp"
 #include "fe_bridge/outputs.hpp"
 
 namespace aniquad::cli {
 namespace {
-
-std::map<std::string, double> parse_params(const std::vector<std::string>& kv) {
-  std::map<std::string, double> out;
-  for (const std::string& s : kv) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw std::invalid_argument("--param '" + s + "': expected NAME=VALUE");
-    const std::string value = s.substr(eq + 1);
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != value.size() || value.empty())
-      throw std::invalid_argument("--param '" + s + "': '" + value + "' is not a number");
-    if (!std::isfinite(v)) throw std::invalid_argument("--param '" + s + "': '" + value + "' is not finite");
-    out[s.substr(0, eq)] = v;
-  }
-  return out;
-}
 
 void add_smt_flags(CLI::App* app, SmtFlags& f) {
   app->add_flag("--level", f.level, "base segments by the level criterion (a boundary layer of quads first)");
@@ -51,79 +34,6 @@ void add_smt_flags(CLI::App* app, SmtFlags& f) {
                 "smoothing instead of the energy optimiser (figures in README.md)");
 }
 
-/// Metric options shared by mesh, convert and adapt.
-struct MetricArgs {
-  double iso = 0.0;
-  std::vector<double> constant;
-  std::string from;
-  std::vector<std::string> fields;
-  double complexity = 1000.0;
-  std::string p = "2";
-  double h_min = 0.0, h_max = 0.0, max_aniso = 1e3, gradation = 1.3, hausd = 0.0;
-
-  void add_to(CLI::App& app, bool with_from) {
-    app.add_option("--metric-iso", iso, "isotropic metric of size H")->check(CLI::PositiveNumber);
-    app.add_option("--metric-const", constant, "constant metric M3D: xx,yy,zz,xy,yz,xz")
-        ->expected(6)
-        ->delimiter(',');
-    if (with_from)
-      app.add_option("--metric-from", from, "prior solution (.xdmf/.h5/.msh) for the error estimator");
-    app.add_option("--field", fields, "solution field(s) the metric is built from (intersected)");
-    app.add_option("--complexity", complexity, "target complexity N (about the number of quads)");
-    app.add_option("--p", p, "Lp norm of the error: 1, 2 or inf");
-    app.add_option("--hmin", h_min, "smallest size (0: automatic)");
-    app.add_option("--hmax", h_max, "largest size (0: automatic)");
-    app.add_option("--max-anisotropy", max_aniso, "largest size ratio at a node");
-    app.add_option("--gradation", gradation, "size gradation (0: none)");
-    app.add_option(
-        "--hausd", hausd,
-        "chord tolerance D: sizes from the geometry's principal curvatures, h = sqrt(8 D / |k|) "
-        "in [--hmin, --hmax] (intersected with any other metric; a CAD file with no metric uses it "
-        "with D = 1e-3 of the model's diagonal)");
-  }
-  MetricSpec spec() const {
-    // CLI11 takes "nan" and "inf" for numbers (and --metric-iso nan was then silently not given).
-    auto finite = [](const char* name, double v) {
-      if (!std::isfinite(v))
-        throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " is not a finite number");
-    };
-    finite("--metric-iso", iso);
-    for (const double v : constant) finite("--metric-const", v);
-    finite("--complexity", complexity);
-    finite("--hmin", h_min);
-    finite("--hmax", h_max);
-    finite("--max-anisotropy", max_aniso);
-    finite("--gradation", gradation);
-    finite("--hausd", hausd);
-    MetricSpec m;
-    int given = (iso > 0) + !constant.empty() + !from.empty();
-    if (given > 1) throw std::invalid_argument("give one of --metric-iso, --metric-const, --metric-from");
-    if (iso > 0) {
-      m.kind = MetricSpec::Kind::Isotropic;
-      m.h = iso;
-    } else if (!constant.empty()) {
-      m.kind = MetricSpec::Kind::Constant;
-      for (int i = 0; i < 6; ++i)
-        m.voigt[static_cast<std::size_t>(i)] = constant[static_cast<std::size_t>(i)];
-    } else if (!from.empty()) {
-      m.kind = MetricSpec::Kind::FromSolution;
-      m.solution = from;
-    }
-    m.fields = fields;
-    m.complexity = complexity;
-    if (p == "inf" || p == "infinity")
-      m.p = std::numeric_limits<double>::infinity();
-    else
-      m.p = std::stod(p);
-    m.h_min = h_min;
-    m.h_max = h_max;
-    m.max_anisotropy = max_aniso;
-    m.gradation = gradation;
-    m.hausd = hausd;
-    return m;
-  }
-};
-
 constexpr const char* kTrustGeo =
     "run a .geo file's commands that reach the system (SystemCall, Exit, OnelabRun; refused by default)";
 
@@ -133,15 +43,15 @@ constexpr const char* kMaxQuads =
 
 }  // namespace
 
-int run(const std::vector<std::string>& args, MPI_Comm comm) {
+int run(const std::vector<std::string>& args, MPI_Comm comm, std::string* error) {
   std::vector<std::string> full{"aniquad"};
   full.insert(full.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& s : full) argv.push_back(s.data());
-  return run(static_cast<int>(argv.size()), argv.data(), comm);
+  return run(static_cast<int>(argv.size()), argv.data(), comm, error);
 }
 
-int run(int argc, char** argv, MPI_Comm comm) {
+int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   const bool root = mpi_rank(comm) == 0;
   CLI::App app{
       "aniquad: full-quad anisotropic surface meshes for finite element solvers.\n"
@@ -173,7 +83,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   mesh->add_option("geometry", geometry, "geometry file (.step/.stp/.brep/.iges/.igs/.geo)");
   mesh->add_option("--case", job.case_name, "built-in case: cylinder, nozzle, plate, wing");
   mesh->add_option("--param", params, "case parameter NAME=VALUE (repeatable)");
-  metric.add_to(*mesh, true);
+  metric.add_to(*mesh, MetricArgs::Options::All);
   mesh->add_option("--stage", stage, "stop after: background | quads")
       ->check(CLI::IsMember({"background", "quads"}));
   SmtFlags smt;
@@ -181,7 +91,8 @@ int run(int argc, char** argv, MPI_Comm comm) {
   mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
   mesh->add_flag("--picture", job.picture, "also OUT.png and the histograms of Fig. 23");
   mesh->add_flag("--trust-geo", job.trust_geo, kTrustGeo);
-  mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads);
+  mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads)
+      ->check(number_in(0.0, std::numeric_limits<double>::max()));
 
   // ---- convert ----
   ConvertArgs conv;
@@ -202,7 +113,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
   convert->add_option("--geometry", conv.geometry,
                       "the geometry file the triangles were made on (patch tags = its surface tags); "
                       "without --case or --geometry every patch must be planar");
-  conv_metric.add_to(*convert, true);
+  conv_metric.add_to(*convert, MetricArgs::Options::All);
   add_smt_flags(convert, conv.smt);
   convert->add_option("-o,--output", conv.output, "output OUT.h5")->required();
   convert->add_flag("--picture", conv.picture, "also OUT.png");
@@ -215,14 +126,15 @@ int run(int argc, char** argv, MPI_Comm comm) {
       "adapt", "one step of the adaptive loop: prior solution -> metric -> quads, fields transferred");
   adapt->footer("Example:\n  aniquad adapt prior.xdmf --field u --complexity 2000 -o next.h5");
   adapt->add_option("prior", ad.prior, "prior solution (.xdmf/.h5/.msh)")->required();
-  ad_metric.add_to(*adapt, false);
+  ad_metric.add_to(*adapt, MetricArgs::Options::EstimatorOnly);
   adapt->add_option("--geometry", ad.geometry,
                     "geometry file (default: the prior mesh's own boundary, planar)");
   add_smt_flags(adapt, ad.smt);
   adapt->add_option("-o,--output", ad.output, "output OUT.h5")->required();
   adapt->add_flag("--picture", ad.picture, "also OUT.png");
   adapt->add_flag("--trust-geo", ad.trust_geo, kTrustGeo);
-  adapt->add_option("--max-quads", ad.max_quads, kMaxQuads);
+  adapt->add_option("--max-quads", ad.max_quads, kMaxQuads)
+      ->check(number_in(0.0, std::numeric_limits<double>::max()));
 
   // ---- quality ----
   QualityArgs qa;
@@ -262,6 +174,25 @@ int run(int argc, char** argv, MPI_Comm comm) {
       "--corpus", ba.corpus,
       "with --surfaces: folders of CAD files (default: OpenCASCADE's samples; none: families only)");
 
+  // Every failure is one line "error: …" on stderr (rank 0); with --json also an object
+  // {"status": "error", "exit_code": N, "error": "…"} on stdout, so a script parsing stdout
+  // always gets one.
+  const bool json = common.json || std::any_of(argv, argv + argc,
+                                               [](const char* a) { return std::string_view(a) == "--json"; });
+  auto fail = [&](int code, std::string msg) {
+    std::replace(msg.begin(), msg.end(), '\n', ' ');  // one line, whatever the library said
+    if (error != nullptr) *error = msg;
+    if (!root) return code;
+    std::cerr << "error: " << msg << std::endl;
+    if (json) {
+      nlohmann::json j;
+      j["status"] = "error";
+      j["exit_code"] = code;
+      j["error"] = msg;
+      std::cout << j.dump() << std::endl;
+    }
+    return code;
+  };
   try {
     try {
       app.parse(argc, argv);
@@ -270,8 +201,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
         if (root) app.exit(e);
         return Done;
       }
-      if (root) std::cerr << "error: " << e.what() << "\n";
-      return BadInput;
+      return fail(BadInput, e.what());
     }
     for (const auto& [cmd, out] :
          {std::pair{mesh, &job.output}, {convert, &conv.output}, {adapt, &ad.output}})
@@ -295,7 +225,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
       return run_convert_command(conv, common, comm);
     }
     if (adapt->parsed()) {
-      ad.metric = ad_metric.spec();
+      ad.metric = ad_metric.spec(true);
       return run_adapt_command(ad, common, comm);
     }
     if (quality->parsed()) {
@@ -305,17 +235,13 @@ int run(int argc, char** argv, MPI_Comm comm) {
     if (bench->parsed()) return run_bench_command(ba, common, comm);
     return BadInput;
   } catch (const InternalError& e) {
-    if (root) std::cerr << "error: internal error: " << e.what() << "\n";
-    return Bug;
+    return fail(Bug, std::string("internal error: ") + e.what());
   } catch (const std::bad_alloc&) {
-    if (root)
-      std::cerr
-          << "error: out of memory: the job needs more than this machine has (give a coarser metric, or a "
-             "smaller --max-quads to be told before it starts)\n";
-    return BadInput;
+    return fail(BadInput,
+                "out of memory: the job needs more than this machine has (give a coarser metric, or a "
+                "smaller --max-quads to be told before it starts)");
   } catch (const std::exception& e) {
-    if (root) std::cerr << "error: " << e.what() << "\n";
-    return BadInput;
+    return fail(BadInput, e.what());
   }
 }
 

@@ -13,12 +13,14 @@
 #include "fe_bridge/progress.hpp"
 #include "fe_bridge/report_util.hpp"
 #include "fe_bridge/solution_source.hpp"
+#include "fe_bridge/staging.hpp"
 #include "fe_bridge/transfer.hpp"
 #include "io/pictures.hpp"
 #include "io/quality_report.hpp"
 #include "io/read_mesh.hpp"
 #include "io/write_h5.hpp"
 #include "mesher/cases/case.hpp"
+#include "mesher/core/input_file.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/msh_io.hpp"
 #include "mesher/gmsh/session.hpp"
@@ -33,6 +35,8 @@ std::string stem(const std::string& out) {
 
 /// Background triangles from a .msh (Gmsh) or an aniquad .h5 (its /Background triangles).
 FeMesh read_triangles(const std::string& path) {
+  if (const std::string why = unreadable_reason(path); !why.empty())
+    throw std::invalid_argument(path + ": " + why);
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".msh") return read_prior_solution(path).mesh;
   if (ext != ".h5")
@@ -55,13 +59,14 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
     throw std::invalid_argument("convert runs on one rank (use `aniquad mesh` under MPI)");
   GmshSession session;
   MetricFieldPtr metric;
+  std::vector<std::string> warnings;
   if (args.metric.kind == MetricSpec::Kind::Case) {
     if (args.case_name.empty())
       throw std::invalid_argument(
           "convert needs a metric: --case NAME, --metric-iso, --metric-const or --metric-from");
     metric = make_case(args.case_name, args.case_params).metric;
   } else {
-    metric = make_metric(args.metric);
+    metric = make_metric(args.metric, &warnings);
   }
   if (!args.case_name.empty() && !args.geometry.empty())
     throw std::invalid_argument("give --case or --geometry, not both");
@@ -69,6 +74,7 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
   if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
   const FeMesh tris = read_triangles(args.input);
+  check_coincident_nodes(tris, args.input);
   ConvertOptions opt;
   args.smt.apply(opt.smt);
   if (!model.patches.empty()) opt.model = &model;
@@ -78,27 +84,30 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   };
   const auto t_start = std::chrono::steady_clock::now();
   ConvertResult r = convert_triangles(tris, *metric, opt, progress);
+  r.report.warnings = warnings;
   const double seconds_convert = seconds_since(t_start);
   say(stage_start("write", args.output));
   const auto t_write = std::chrono::steady_clock::now();
   r.mesh.attributes = {{"program", version_string()}, {"input", args.input}, {"metric", metric->describe()}};
   if (opt.model != nullptr)
     r.mesh.attributes["geometry"] = args.geometry.empty() ? "case " + args.case_name : args.geometry;
-  if (std::filesystem::path(args.output).extension() == ".msh")
-    write_msh(r.mesh, args.output);
-  else
-    io::write_h5(r.mesh, args.output);
-  std::vector<io::PatchQuality> pq;
-  for (const PatchReport& p : r.report.patches) pq.push_back({p.patch, p.quality});
-  io::write_quality_json(pq, stem(args.output) + ".quality.json");
+  const bool msh = std::filesystem::path(args.output).extension() == ".msh";
   r.report.files = {args.output};
-  if (std::filesystem::path(args.output).extension() != ".msh")
-    r.report.files.push_back(io::xdmf_path_for(args.output));
+  if (!msh) r.report.files.push_back(io::xdmf_path_for(args.output));
   r.report.files.push_back(stem(args.output) + ".quality.json");
-  if (args.picture) {
-    io::draw_mesh_quality(r.mesh, {}, stem(args.output) + ".png");
-    r.report.files.push_back(stem(args.output) + ".png");
-  }
+  if (args.picture) r.report.files.push_back(stem(args.output) + ".png");
+  OutputStage stage(r.report.files, comm);  // all files, or none changed
+  stage.write([&] {
+    if (msh)
+      write_msh(r.mesh, stage.path(args.output));
+    else
+      io::write_h5(r.mesh, stage.path(args.output));
+    std::vector<io::PatchQuality> pq;
+    for (const PatchReport& p : r.report.patches) pq.push_back({p.patch, p.quality});
+    io::write_quality_json(pq, stage.path(stem(args.output) + ".quality.json"));
+    if (args.picture) io::draw_mesh_quality(r.mesh, {}, stage.path(stem(args.output) + ".png"));
+  });
+  stage.commit();
   for (const PatchReport& p : r.report.patches) r.report.seconds_quads += p.seconds_quads;
   r.report.seconds_write = seconds_since(t_write);
   r.report.seconds_total = seconds_convert + r.report.seconds_write;
@@ -119,7 +128,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   for (const std::string& f : spec.fields) chosen.push_back(prior.field(f));
   ModelAndMetric mm;
   collective(comm, [&] {
-    mm.metric = metric_from_solution(prior.mesh, chosen, spec);
+    mm.metric = metric_from_solution(prior.mesh, chosen, spec, &mm.warnings);
     mm.model =
         args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry, args.trust_geo);
     mm.description = args.geometry.empty() ? "domain of " + args.prior : "geometry " + args.geometry;

@@ -31,6 +31,7 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                     {"background", report.seconds_background}, {"quads", report.seconds_quads},
                     {"write", report.seconds_write},           {"total", report.seconds_total}};
     j["parity_added"] = report.parity_added;
+    j["warnings"] = report.warnings;
     j["invalid_on_surface"] = nlohmann::json::array();
     for (const PatchReport& p : report.patches)
       for (const FaceDefect& d : p.surface.defects)
@@ -43,6 +44,8 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
     std::cout << j.dump(2) << "\n";
     return;
   }
+  // Warnings go to stderr even with --quiet: a job that ran but did not do what was asked.
+  for (const std::string& w : report.warnings) std::cerr << "warning: " << w << std::endl;
   if (common.quiet) return;
   std::cout << io::quality_table(pq);
   std::cout << fmt::format(

@@ -202,7 +202,6 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
   });
   std::map<int, int> n_uses;
   for (const auto& [dim, tag] : boundary) ++n_uses[std::abs(tag)];
-  const Vec2 extent = patch.uv_max - patch.uv_min;
   const Vec2 period = patch.period;
 
   std::vector<Piece> pieces;

@@ -1,6 +1,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <vector>
 
@@ -144,7 +146,25 @@ CadModel extract_model(const ModelPtr& model) {
     gmsh::model::getEntities(surfaces, 2);
     gmsh::model::getEntities(curve_ents, 1);
   });
-  if (surfaces.empty()) throw GmshError(src + ": the model has no surface");
+  if (surfaces.empty()) {
+    gmsh::vectorpair any;
+    guarded(src + ": getEntities", [&] { gmsh::model::getEntities(any, -1); });
+    if (any.empty()) {
+      std::string ext = std::filesystem::path(src).extension().string();
+      if (!ext.empty()) ext.erase(0, 1);
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+      throw GmshError(src + ": no geometry could be read from it (not a valid " + ext +
+                      " file, or an empty one)");
+    }
+    const auto points = std::count_if(any.begin(), any.end(), [](const auto& e) { return e.first == 0; });
+    const auto curves = static_cast<std::ptrdiff_t>(any.size()) - points;
+    auto count = [](std::ptrdiff_t n, const std::string& what) {
+      return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+    };
+    throw GmshError(src + ": the model has no surface (" + count(points, "point") + ", " +
+                    count(curves, "curve") + ")");
+  }
   const double size = model_size(src);
   out.points = read_points(src);
   std::map<int, std::shared_ptr<GmshCurve>> curves;

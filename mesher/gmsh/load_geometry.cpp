@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "mesher/core/input_file.hpp"
 #include "mesher/gmsh/detail.hpp"
 #include "mesher/gmsh/geo_guard.hpp"
 #include "mesher/gmsh/gmsh_model.hpp"
@@ -78,6 +79,8 @@ class QuietStdout {
 
 CadModel load_geometry(const std::string& path, bool trust_geo) {
   namespace fs = std::filesystem;
+  const std::string unreadable = unreadable_reason(path);
+  if (fs::is_directory(path)) throw GmshError(path + ": " + unreadable);
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -85,8 +88,7 @@ CadModel load_geometry(const std::string& path, bool trust_geo) {
   if (std::find(std::begin(kExtensions), std::end(kExtensions), ext) == std::end(kExtensions))
     throw GmshError(path + ": unsupported geometry format '" + ext +
                     "' (expected .step, .stp, .brep, .iges, .igs or .geo)");
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw GmshError(path + ": no such file");
+  if (!unreadable.empty()) throw GmshError(path + ": " + unreadable);
   if (ext == ".geo" && !trust_geo) check_geo_commands(path);
   auto model = std::make_shared<gmsh_detail::ModelHandle>(path);
   // merge (not open) loads into the fresh current model and throws on failure.

@@ -1,5 +1,8 @@
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "mesher/gmsh/detail.hpp"
@@ -102,6 +105,29 @@ struct ViewGuard {
   }
 };
 
+/// Gmsh does not report a failed write (a full disk left a truncated file and no error):
+/// the file must end with the section just written, and have grown past `before` bytes.
+void check_written(const std::string& tmp, const std::string& path, const char* section,
+                   std::uintmax_t before) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(tmp, ec);
+  std::string tail;
+  if (!ec && size > before) {
+    std::ifstream in(tmp, std::ios::binary);
+    const std::uintmax_t n = std::min<std::uintmax_t>(size, 64);
+    in.seekg(static_cast<std::streamoff>(size - n));
+    tail.resize(static_cast<std::size_t>(n));
+    in.read(tail.data(), static_cast<std::streamsize>(n));
+  }
+  while (!tail.empty() && (tail.back() == '\n' || tail.back() == '\r')) tail.pop_back();
+  const std::string want = section;
+  if (ec || size <= before || tail.size() < want.size() ||
+      tail.compare(tail.size() - want.size(), want.size(), want) != 0)
+    throw GmshError(path + ": the file Gmsh wrote is incomplete (no " + want +
+                    " at its end: is the disk full or the file size limited?)");
+}
+
 }  // namespace
 
 void write_msh(const OutputMesh& m, const std::string& path) {
@@ -120,11 +146,15 @@ void write_msh(const OutputMesh& m, const std::string& path) {
       std::vector<std::size_t> node_tags;
       add_mesh(m, node_tags);
       gmsh::write(tmp);
+      check_written(tmp, path, "$EndElements", 0);
       auto add_view = [&](const std::string& name, int n_comp, const std::vector<double>& values) {
         const int v = gmsh::view::add(name);
         views.tags.push_back(v);
         gmsh::view::addHomogeneousModelData(v, 0, scratch.name(), "NodeData", node_tags, values, 0.0, n_comp);
+        std::error_code size_ec;
+        const std::uintmax_t before = fs::file_size(tmp, size_ec);
         gmsh::view::write(v, tmp, /*append=*/true);
+        check_written(tmp, path, "$EndNodeData", before);
       };
       for (const NodalField& f : m.node_fields) add_view(f.name, f.n_components, f.values);
       if (!m.node_metric.empty()) {

@@ -1,13 +1,21 @@
 # Tests of the public API, the `aniquad` command line (in process and as a subprocess), MPI
 # runs and the installed CMake package.
-set(cli_dir ${PROJECT_SOURCE_DIR}/fe_bridge/cli)
 aniquad_test(NAME fe_bridge_tests FULL_STACKS
-  SOURCES cli_errors_test.cpp cli_mesh_test.cpp cli_curved_test.cpp cli_surface_test.cpp adapt_transfer_test.cpp
+  SOURCES cli_errors_test.cpp bad_input_corpus_test.cpp staging_test.cpp cli_mesh_test.cpp cli_curved_test.cpp cli_surface_test.cpp adapt_transfer_test.cpp
           mpi_environment.cpp
-          ${cli_dir}/cli.cpp ${cli_dir}/cmd_mesh.cpp ${cli_dir}/cmd_convert.cpp ${cli_dir}/cmd_bench.cpp
-  DEPS aniquad::fe aniquad::fe_solver aniquad::io CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  DEPS aniquad_cli aniquad::fe aniquad::fe_solver aniquad::io fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:aniquad>")
 add_dependencies(fe_bridge_tests aniquad)
+
+# An error on one rank only: every rank stops with the same code and message, none hangs.
+add_executable(fe_mpi_errors mpi_errors_test.cpp)
+target_link_libraries(fe_mpi_errors PRIVATE aniquad_cli GTest::gtest MPI::MPI_CXX)
+aniquad_warnings(fe_mpi_errors)
+add_test(NAME fe_mpi_errors_np2 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
+         ${MPIEXEC_PREFLAGS} $<TARGET_FILE:fe_mpi_errors> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(fe_mpi_errors_np2 PROPERTIES PROCESSORS 2 TIMEOUT 120
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+aniquad_full_stacks(fe_mpi_errors_np2)
 
 # P = 1, 2, 4 give identical files; an error under MPI is reported once and nobody hangs.
 add_test(NAME fe_mpi_identical_np124

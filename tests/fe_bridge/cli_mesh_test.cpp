@@ -256,8 +256,9 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
     ASSERT_EQ(m.quad_quality.size(), m.quads.size());
-    if (c.valid)
+    if (c.valid) {
       for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+    }
     if (c.closed) {
       std::map<std::array<std::int64_t, 2>, int> uses;
       for (const auto& q : m.quads)

@@ -292,7 +292,7 @@ TEST(LoadGeometry, ErrorsNameTheFile) {
     (void)load_geometry(points);
     FAIL() << "no throw";
   } catch (const GmshError& e) {
-    EXPECT_EQ(std::string(e.what()), points + ": the model has no surface");
+    EXPECT_EQ(std::string(e.what()), points + ": the model has no surface (2 points, 1 curve)");
   }
   try {
     (void)load_geometry("model.stl");

@@ -42,9 +42,9 @@ std::string edited_file(const TempDir& dir, const std::string& name, const std::
 TEST(IoBadFiles, MissingFile) {
   TempDir dir("missing");
   const std::string p = dir.file("nope.h5");
-  EXPECT_EQ(error_of([&] { (void)read_h5_mesh(p); }), p + ": cannot open: no such file or not readable");
-  EXPECT_TRUE(contains(error_of([&] { (void)read_solution(dir.file("nope.xdmf")); }),
-                       "nope.xdmf: cannot open: no such file"));
+  EXPECT_EQ(error_of([&] { (void)read_h5_mesh(p); }), p + ": no such file");
+  EXPECT_TRUE(
+      contains(error_of([&] { (void)read_solution(dir.file("nope.xdmf")); }), "nope.xdmf: no such file"));
 }
 
 TEST(IoBadFiles, NotHdf5) {
