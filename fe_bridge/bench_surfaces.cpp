@@ -246,7 +246,7 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
     } catch (const std::exception& e) {
       Row r;
       r.label = fs::path(f).filename().string();
-      r.size = "-";
+      r.size.assign(1, '-');  // (= "-" trips GCC 12's -Wrestrict false positive)
       r.status = std::string("error: ") + e.what();
       add(r);
       continue;

@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +38,20 @@ class Hid {
 
  private:
   hid_t id_ = H5I_INVALID_HID;
+};
+
+/// While alive, a watchdog thread calls the handler of io::set_read_time_limit when the read
+/// of `path` outlives its limit (nothing when no handler is set).
+class ReadWatchdog {
+ public:
+  explicit ReadWatchdog(const std::string& path);
+  ReadWatchdog(const ReadWatchdog&) = delete;
+  ReadWatchdog& operator=(const ReadWatchdog&) = delete;
+  ~ReadWatchdog();
+
+ private:
+  struct State;
+  std::shared_ptr<State> state_;
 };
 
 /// Silences HDF5's automatic error-stack printing while alive, restoring the old handler.

@@ -60,6 +60,7 @@ void read_fields(hid_t f, const std::string& file, OutputMesh& m) {
 }  // namespace
 
 OutputMesh read_h5_mesh(const std::string& file) {
+  const h5::ReadWatchdog watchdog(file);
   h5::QuietErrors quiet;
   h5::Hid fh = h5::open_read(file);
   const hid_t f = fh.get();

@@ -2,6 +2,7 @@
 // Readers: our own HDF5 files back into an OutputMesh, and prior FE solutions (XDMF + HDF5
 // as written by aniquad, meshio or dolfinx) into a mesh with nodal fields. Every problem
 // with a file is one IoError naming the file, the dataset and what is wrong. Serial; no MPI.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,5 +28,13 @@ struct Solution {
 /// temporal collections), or an aniquad `.h5` (its /Fields). Cell patch tags fill
 /// mesh.cell_tags when present. Throws IoError.
 [[nodiscard]] Solution read_solution(const std::string& path);
+
+/// A damaged HDF5 file can make the HDF5 library loop forever (1.10.8 loops on a corrupt
+/// global heap behind a string attribute; h5dump does too). With a handler set, a read by
+/// read_h5_mesh or read_solution that takes longer than `base_seconds` plus one second per
+/// 20 MB of the file calls on_timeout("<file>: …") from a watchdog thread; the handler must
+/// end the process (the reading thread cannot be stopped). Off by default; the command line
+/// sets it.
+void set_read_time_limit(double base_seconds, std::function<void(const std::string&)> on_timeout);
 
 }  // namespace aniquad::io

@@ -258,6 +258,7 @@ Solution from_h5(const std::string& path) {
 }  // namespace
 
 Solution read_solution(const std::string& path) {
+  const h5::ReadWatchdog watchdog(path);
   h5::QuietErrors quiet;
   const std::string ext = fs::path(path).extension().string();
   if (iequals(ext, ".h5") || iequals(ext, ".hdf5")) return from_h5(path);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <new>
@@ -16,6 +17,7 @@
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/mpi_util.hpp"
 #include "fe_bridge/outputs.hpp"
+#include "io/read_mesh.hpp"
 
 namespace aniquad::cli {
 namespace {
@@ -193,6 +195,19 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
     }
     return code;
   };
+  // HDF5 can loop forever on a damaged file: a read that outlives 5 s (+ 1 s per 20 MB) ends
+  // the run with the usual line (nothing has been written then: outputs come last).
+  io::set_read_time_limit(5.0, [fail](const std::string& msg) {
+    std::cout.flush();
+    fail(BadInput, msg);
+    std::_Exit(BadInput);
+  });
+  struct Unset {
+    Unset() = default;
+    Unset(const Unset&) = delete;
+    Unset& operator=(const Unset&) = delete;
+    ~Unset() { io::set_read_time_limit(0.0, {}); }  // the handler refers to this call's locals
+  } unset;
   try {
     try {
       app.parse(argc, argv);

@@ -1,9 +1,12 @@
 // The `aniquad` command line: parses into the library's options structs, calls one function
 // per stage, catches at main and prints `error: …` on stderr.
 // Exit codes (STYLE.md): 0 done, 1 bad input, 2 partial result, 3 bug.
+#include <fcntl.h>
 #include <mpi.h>
+#include <unistd.h>
 
 #include <csignal>
+#include <cstdio>
 
 #include "fe_bridge/cli/cli.hpp"
 #include "mesher/core/memory.hpp"
@@ -15,6 +18,12 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   MPI_Init(&argc, &argv);
   const int code = aniquad::cli::run(argc, argv, MPI_COMM_WORLD);
+  if (code != aniquad::cli::Done) {
+    // After a failed read HDF5 1.10 may print its own shutdown noise ("HDF5: infinite loop
+    // closing library" and a list of ids) at MPI_Finalize: the `error:` line stays the last.
+    std::fflush(stderr);
+    if (const int devnull = ::open("/dev/null", O_WRONLY); devnull >= 0) ::dup2(devnull, STDERR_FILENO);
+  }
   MPI_Finalize();
   return code;
 }

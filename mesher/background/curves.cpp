@@ -40,12 +40,16 @@ CurveLengthTable curve_length_table(const CurveInfo& c, const MetricField& field
   for (int round = 0; round < opt.max_rounds; ++round) {
     std::vector<std::uint8_t> refine(mt.size(), 0);
     q.clear();
+    // Past max_intervals only the length bound refines: a metric that jumps or is noisy along
+    // the curve (a folded prior mesh) never meets the relative tolerance, and halving where it
+    // fails made 2 million intervals on one curve (14 s) before.
+    const bool capped = mt.size() >= static_cast<std::size_t>(opt.max_intervals);
     for (std::size_t k = 0; k < mt.size(); ++k) {
       const double h = kt[k + 1] - kt[k];
       const double simpson = (kf[k] + 4.0 * mf[k] + kf[k + 1]) * h / 6.0;
       const double trap = (kf[k] + 2.0 * mf[k] + kf[k + 1]) * h / 4.0;
       if (simpson > opt.max_sample_length ||
-          std::abs(simpson - trap) > opt.rel_tol * std::max(simpson, 1e-12)) {
+          (!capped && std::abs(simpson - trap) > opt.rel_tol * std::max(simpson, 1e-12))) {
         refine[k] = 1;
         q.push_back(0.5 * (kt[k] + mt[k]));
         q.push_back(0.5 * (mt[k] + kt[k + 1]));

@@ -20,6 +20,7 @@ struct CurveOptions {
   double max_sample_length = 0.1;  ///< refine sample intervals longer than this (metric units)
   double rel_tol = 1e-4;           ///< refine while Simpson and trapezoid differ by more
   int max_rounds = 40;             ///< refinement rounds (each halves the flagged intervals)
+  int max_intervals = 1 << 16;     ///< beyond this many, only max_sample_length refines
 };
 
 /// Cumulative metric arc length s(t) sampled adaptively along one curve (piecewise linear).

@@ -18,6 +18,12 @@ namespace aniquad {
 /// Needs a live GmshSession (it uses and removes a scratch model). Not thread-safe.
 void write_msh(const OutputMesh& m, const std::string& path);
 
+/// Checks what Gmsh 4.8's reader trusts, before it reads `path`: section counts against the
+/// file's size, node tags within $Nodes' range, every element's and $NodeData entry's node a
+/// node of the file (msh 4, ASCII and binary; msh 2 only its counts). Throws GmshError
+/// "<path>: … (a corrupt file)". read_msh_solution calls it.
+void check_msh_file(const std::string& path);
+
 struct MshSolution {
   FeMesh mesh;                         ///< nodes in ascending tag order; triangles and quads
   std::vector<NodalField> fields;      ///< the NodeData views (first time step), in view order

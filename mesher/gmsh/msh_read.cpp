@@ -26,49 +26,6 @@ struct ViewGuard {
   }
 };
 
-/// Refuses a $Nodes or $Elements header that declares more entries than the file's size can
-/// hold (at least 4 bytes each in every format), before Gmsh allocates for them: a corrupt
-/// count of 1e12 nodes was a bare std::bad_alloc.
-void check_msh_counts(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const auto size = static_cast<double>(std::filesystem::file_size(path));
-  std::string line;
-  bool binary = false, v4 = true;
-  int found = 0;
-  while (found < 2 && std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line == "$MeshFormat") {
-      double version = 0.0;
-      int file_type = 0;
-      in >> version >> file_type;
-      binary = file_type == 1;
-      v4 = version >= 4.0;
-      continue;
-    }
-    const bool nodes = line == "$Nodes";
-    if (!nodes && line != "$Elements") continue;
-    ++found;
-    double declared = 0.0;
-    if (binary && v4) {
-      std::uint64_t head[2] = {0, 0};  // numEntityBlocks, numNodes / numElements (size_t)
-      in.read(reinterpret_cast<char*>(head),
-              sizeof head);  // NOLINT(cppcoreguidelines-pro-type-reinterpret-cast)
-      declared = static_cast<double>(head[1]);
-    } else {
-      std::getline(in, line);
-      std::istringstream h(line);
-      double a = 0.0, b = 0.0;
-      h >> a >> b;
-      declared = v4 ? b : a;
-    }
-    if (declared * 4.0 > size)
-      throw GmshError(
-          fmt::format("{}: {} declares {:.0f} {}, more than its {} bytes can hold (a corrupt header)", path,
-                      nodes ? "$Nodes" : "$Elements", declared, nodes ? "nodes" : "elements",
-                      static_cast<std::uint64_t>(size)));
-  }
-}
-
 void read_mesh(const std::string& path, MshSolution& out,
                std::unordered_map<std::size_t, std::size_t>& tag2index) {
   std::vector<std::size_t> tags;
@@ -141,7 +98,7 @@ NodalField read_field(const std::string& path, int view, const std::size_t n_nod
 
 MshSolution read_msh_solution(const std::string& path) {
   if (const std::string why = unreadable_reason(path); !why.empty()) throw GmshError(path + ": " + why);
-  check_msh_counts(path);
+  check_msh_file(path);
   gmsh_detail::ScratchModel scratch("read");
   ViewGuard views;
   MshSolution out;

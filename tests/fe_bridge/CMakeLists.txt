@@ -17,6 +17,15 @@ set_tests_properties(fe_mpi_errors_np2 PROPERTIES PROCESSORS 2 TIMEOUT 120
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 aniquad_full_stacks(fe_mpi_errors_np2)
 
+# Seeded mutations of valid .msh / .h5 / .xdmf inputs through convert, adapt, mesh
+# --metric-from and quality: no crash, no hang over 10 s, no exit 3 (the full pass is
+# `fuzz_cli.py EXE DIR --count 1000` in the sanitizer build, README "Hardening").
+add_test(NAME fe_fuzz_inputs_fast
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cli.py $<TARGET_FILE:aniquad>
+          ${CMAKE_CURRENT_BINARY_DIR}/fuzz_fast --count 72 --seed 7 --jobs 2)
+set_tests_properties(fe_fuzz_inputs_fast PROPERTIES PROCESSORS 2 TIMEOUT 600)
+aniquad_full_stacks(fe_fuzz_inputs_fast)
+
 # P = 1, 2, 4 give identical files; an error under MPI is reported once and nobody hangs.
 add_test(NAME fe_mpi_identical_np124
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_identical.sh $<TARGET_FILE:aniquad> ${MPIEXEC_EXECUTABLE}
