@@ -7,12 +7,18 @@ aniquad_library(NAME fe SOURCES ${fe_sources}
        aniquad::io aniquad::fe_solver MPI::MPI_CXX
   PRIVATE_DEPS fmt::fmt)
 
+# The benchmarks behind `aniquad bench`: only the command line links them (not API users).
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+add_library(aniquad_bench STATIC ${bench_sources})
+target_link_libraries(aniquad_bench PUBLIC aniquad::fe nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+aniquad_warnings(aniquad_bench)
+
 # The `aniquad` command line (CLI11 kept in its own translation units): a library the
 # executable and the in-process tests both link.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(aniquad_cli STATIC ${cli_sources})
-target_link_libraries(aniquad_cli PUBLIC aniquad::fe CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(aniquad_cli PUBLIC aniquad::fe aniquad_bench CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 aniquad_warnings(aniquad_cli)
 add_executable(aniquad cli/main.cpp)
 target_link_libraries(aniquad PRIVATE aniquad_cli)

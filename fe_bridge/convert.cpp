@@ -23,17 +23,6 @@ namespace aniquad {
 
 namespace {
 
-/// The PatchInfo of tag `patch` in the model; throws naming it and the model's surfaces.
-const PatchInfo& model_patch(const CadModel& model, int patch) {
-  std::string tags;
-  for (const PatchInfo& p : model.patches) {
-    if (p.tag == patch) return p;
-    tags += (tags.empty() ? "" : ", ") + std::to_string(p.tag);
-  }
-  throw std::invalid_argument("patch " + std::to_string(patch) + " is not a surface of " + model.source +
-                              " (its surfaces: " + tags + ")");
-}
-
 /// A patch in its (u,v) and the PatchMetric the SMT evaluates moved and new nodes with.
 struct Charted {
   ChartedPatch cp;
@@ -45,7 +34,7 @@ Charted chart(int tag, const FeMesh& in, const std::vector<std::vector<std::int6
               const MetricField& metric, const ConvertOptions& opt) {
   Charted c;
   if (opt.model != nullptr) {
-    const PatchInfo& p = model_patch(*opt.model, tag);
+    const PatchInfo& p = opt.model->patch(tag);
     c.cp = chart_on_cad(
         p, in.nodes, faces, [&](std::int64_t, const Vec3& x) { return metric.at(x); }, true, opt.uv);
     c.pm = std::make_unique<SurfaceMetric>(*p.surface, metric);
@@ -133,7 +122,7 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     ChartedPatch& cp = ch.cp;
     t0 = std::chrono::steady_clock::now();
     rep.n_background_triangles = cp.mesh.n_triangles();
-    const Surface* surface = opt.model != nullptr ? model_patch(*opt.model, tag).surface.get() : nullptr;
+    const Surface* surface = opt.model != nullptr ? opt.model->patch(tag).surface.get() : nullptr;
     CheckedConversion cc = on_patch(
         tag, [&] { return convert_checked(cp.mesh, opt.smt, ch.pm.get(), surface, cp.local2global); });
     rep.smt = std::move(cc.smt);

@@ -14,17 +14,6 @@
 namespace aniquad {
 namespace {
 
-/// The PatchInfo of tag `patch` in the model; throws naming it and the model's tags.
-const PatchInfo& model_patch(const CadModel& model, int patch) {
-  std::string tags;
-  for (const PatchInfo& p : model.patches) {
-    if (p.tag == patch) return p;
-    tags += (tags.empty() ? "" : ", ") + std::to_string(p.tag);
-  }
-  throw std::invalid_argument(
-      fmt::format("patch {} is not a surface of {} (its surfaces: {})", patch, model.source, tags));
-}
-
 /// A planar patch in its best-fit plane, a curved one in its faces' tangent planes; the metric
 /// of each node is its stored M3D restricted to the plane.
 QualityReport without_cad(const OutputMesh& m, int patch, const std::vector<std::vector<std::int64_t>>& faces,
@@ -90,7 +79,7 @@ std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadMod
   };
   for (const auto& [patch, faces] : faces_by_patch(m)) {
     if (model != nullptr) {
-      const ChartedPatch cp = chart_on_cad(model_patch(*model, patch), m.nodes, faces, stored, false);
+      const ChartedPatch cp = chart_on_cad(model->patch(patch), m.nodes, faces, stored, false);
       out[patch] = measure_quality(cp.mesh, qo);
     } else {
       out[patch] = without_cad(m, patch, faces, qo);

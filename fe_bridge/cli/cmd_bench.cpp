@@ -5,7 +5,7 @@
 
 #include <iostream>
 
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/mpi_util.hpp"

@@ -18,12 +18,14 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   MPI_Init(&argc, &argv);
   const int code = aniquad::cli::run(argc, argv, MPI_COMM_WORLD);
+#if !defined(__SANITIZE_ADDRESS__)  // the sanitizers report at exit: keep stderr open for them
   if (code != aniquad::cli::Done) {
     // After a failed read HDF5 1.10 may print its own shutdown noise ("HDF5: infinite loop
     // closing library" and a list of ids) at MPI_Finalize: the `error:` line stays the last.
     std::fflush(stderr);
     if (const int devnull = ::open("/dev/null", O_WRONLY); devnull >= 0) ::dup2(devnull, STDERR_FILENO);
   }
+#endif
   MPI_Finalize();
   return code;
 }

@@ -19,6 +19,13 @@ ScratchModel::ScratchModel(const std::string& purpose) {
   });
 }
 
+ViewGuard::~ViewGuard() {
+  for (int t : tags) try {
+      gmsh::view::remove(t);
+    } catch (...) {  // nothing to report from a destructor
+    }
+}
+
 ScratchModel::~ScratchModel() {
   try {
     gmsh::model::setCurrent(name_);

@@ -9,6 +9,7 @@
 #include <string>
 #include <typeinfo>
 #include <utility>
+#include <vector>
 
 #include "mesher/gmsh/gmsh_error.hpp"
 
@@ -109,6 +110,15 @@ class ScratchModel {
  private:
   std::string name_;
   std::string previous_;
+};
+
+/// Gmsh views (post-processing data) made by one reader or writer, removed on destruction.
+struct ViewGuard {
+  std::vector<int> tags;
+  ViewGuard() = default;
+  ViewGuard(const ViewGuard&) = delete;
+  ViewGuard& operator=(const ViewGuard&) = delete;
+  ~ViewGuard();
 };
 
 }  // namespace aniquad::gmsh_detail

@@ -15,16 +15,7 @@
 namespace aniquad {
 namespace {
 using gmsh_detail::guarded;
-
-struct ViewGuard {
-  std::vector<int> tags;
-  ~ViewGuard() {
-    for (int t : tags) try {
-        gmsh::view::remove(t);
-      } catch (...) {  // nothing to report from a destructor
-      }
-  }
-};
+using gmsh_detail::ViewGuard;
 
 void read_mesh(const std::string& path, MshSolution& out,
                std::unordered_map<std::size_t, std::size_t>& tag2index) {

@@ -11,6 +11,7 @@
 namespace aniquad {
 namespace {
 using gmsh_detail::guarded;
+using gmsh_detail::ViewGuard;
 
 void check_sizes(const OutputMesh& m, const std::string& path) {
   auto fail = [&](const std::string& what) { throw GmshError(path + ": " + what); };
@@ -95,16 +96,6 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
 }
 
 /// Removes the views it created, even on failure.
-struct ViewGuard {
-  std::vector<int> tags;
-  ~ViewGuard() {
-    for (int t : tags) try {
-        gmsh::view::remove(t);
-      } catch (...) {  // nothing to report from a destructor
-      }
-  }
-};
-
 /// Gmsh does not report a failed write (a full disk left a truncated file and no error):
 /// the file must end with the section just written, and have grown past `before` bytes.
 void check_written(const std::string& tmp, const std::string& path, const char* section,

@@ -1,14 +1,14 @@
 # Tests of the public API, the `aniquad` command line (in process and as a subprocess), MPI
 # runs and the installed CMake package.
 aniquad_test(NAME fe_bridge_tests FULL_STACKS
-  SOURCES cli_errors_test.cpp bad_input_corpus_test.cpp staging_test.cpp cli_mesh_test.cpp cli_curved_test.cpp cli_surface_test.cpp adapt_transfer_test.cpp
+  SOURCES test_cli_errors.cpp test_bad_input_corpus.cpp test_staging.cpp test_cli_mesh.cpp test_cli_curved.cpp test_cli_surface.cpp test_adapt_transfer.cpp
           mpi_environment.cpp
   DEPS aniquad_cli aniquad::fe aniquad::fe_solver aniquad::io fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:aniquad>")
 add_dependencies(fe_bridge_tests aniquad)
 
 # An error on one rank only: every rank stops with the same code and message, none hangs.
-add_executable(fe_mpi_errors mpi_errors_test.cpp)
+add_executable(fe_mpi_errors test_mpi_errors.cpp)
 target_link_libraries(fe_mpi_errors PRIVATE aniquad_cli GTest::gtest MPI::MPI_CXX)
 aniquad_warnings(fe_mpi_errors)
 add_test(NAME fe_mpi_errors_np2 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe

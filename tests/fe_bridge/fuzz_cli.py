@@ -28,6 +28,10 @@ import numpy as np
 
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
+# In the sanitizer build a report must not look like exit 1 (the sanitizers' default code).
+for var, extra in (("ASAN_OPTIONS", "exitcode=66"), ("LSAN_OPTIONS", "exitcode=66"),
+                   ("UBSAN_OPTIONS", "exitcode=67:print_stacktrace=1")):
+    ENV[var] = (ENV[var] + ":" if ENV.get(var) else "") + extra
 
 
 def run(exe, args, cwd, timeout):

@@ -1,6 +1,6 @@
 // run_bench(): every case through curves → background → SMT, and Gmsh's recombination
 // (algorithms 0–3) of the very same per-patch background triangles, measured the same way.
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 
 #include <fmt/format.h>
 #include <time.h>

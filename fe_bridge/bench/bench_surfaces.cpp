@@ -15,7 +15,7 @@
 #include <numbers>
 
 #include "fe_bridge/api.hpp"
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 #include "fe_bridge/geometry_metric.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"

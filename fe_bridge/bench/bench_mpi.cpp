@@ -8,7 +8,7 @@
 #include <map>
 
 #include "fe_bridge/api.hpp"
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 #include "mesher/gmsh/occ_builder.hpp"
 #include "mesher/gmsh/session.hpp"
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 
 namespace aniquad::bench_detail {
 namespace {

@@ -249,6 +249,8 @@ std::vector<BadCase> corpus() {
        {},
        40000},
       {"convert tri.h5 --case plate -o m.msh", {"m.msh", "incomplete"}, 1, {}, 20000},
+      // The .h5, .xdmf and report fit, the picture does not: none of them replaces the old.
+      {"mesh --case plate --metric-iso 0.05 --picture -o x.h5", {"x.png"}, 1, {}, 200000},
       // Geometry files.
       {"mesh nothere.step --metric-iso 1 -o x.h5", {"nothere.step", "no such file"}},
       {"mesh folder.step --metric-iso 1 -o x.h5", {"folder.step", "is a directory"}},

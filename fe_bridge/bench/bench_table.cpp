@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 
 namespace aniquad::bench_detail {
 namespace {

@@ -10,7 +10,7 @@
 #include <cmath>
 
 #include "fe_bridge/api.hpp"
-#include "fe_bridge/bench.hpp"
+#include "fe_bridge/bench/bench.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/session.hpp"
