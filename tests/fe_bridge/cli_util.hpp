@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -101,6 +102,40 @@ inline OutputMesh grid_with_field(int n, double (*f)(double, double)) {
   for (const Vec3& p : g.nodes) u.values.push_back(f(p.x(), p.y()));
   m.node_fields.push_back(u);
   return m;
+}
+
+/// A 2×2 triangulated square less one corner triangle: 9 boundary edges, an odd count that no
+/// all-quad mesh can have (every quad adds an even number of edge ends).
+inline OutputMesh odd_boundary_triangles() {
+  const FeMesh g = fe::tri_grid(2, 2);
+  OutputMesh m;
+  m.nodes = g.nodes;
+  for (std::size_t c = 1; c < g.n_cells(); ++c) {
+    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
+    m.triangles.push_back({v[0], v[1], v[2]});
+    m.triangle_patch.push_back(1);
+  }
+  return m;
+}
+
+/// Every entry of `dir` (hidden ones too; with `recursive`, those of its folders) with its
+/// bytes, or "<directory>" / "<fifo>" / "<other>"; the captured cli.out / cli.err left out.
+inline std::map<std::string, std::string> files_in(const std::filesystem::path& dir, bool recursive = false) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::string> out;
+  auto add = [&](const fs::directory_entry& e) {
+    const std::string name = fs::relative(e.path(), dir).string();
+    if (name == "cli.out" || name == "cli.err") return;
+    out[name] = e.is_regular_file() ? slurp(e.path())
+                : e.is_directory()  ? "<directory>"
+                : e.is_fifo()       ? "<fifo>"
+                                    : "<other>";
+  };
+  if (recursive)
+    for (const auto& e : fs::recursive_directory_iterator(dir)) add(e);
+  else
+    for (const auto& e : fs::directory_iterator(dir)) add(e);
+  return out;
 }
 
 }  // namespace aniquad::test

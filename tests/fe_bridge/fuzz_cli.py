@@ -29,7 +29,8 @@ import numpy as np
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 # In the sanitizer build a report must not look like exit 1 (the sanitizers' default code).
-for var, extra in (("ASAN_OPTIONS", "exitcode=66"), ("LSAN_OPTIONS", "exitcode=66"),
+# (and the table of suppressions used is not printed after the error line).
+for var, extra in (("ASAN_OPTIONS", "exitcode=66"), ("LSAN_OPTIONS", "exitcode=66:print_suppressions=0"),
                    ("UBSAN_OPTIONS", "exitcode=67:print_stacktrace=1")):
     ENV[var] = (ENV[var] + ":" if ENV.get(var) else "") + extra
 

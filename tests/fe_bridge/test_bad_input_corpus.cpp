@@ -23,20 +23,6 @@ namespace aniquad::test {
 namespace {
 namespace fs = std::filesystem;
 
-/// Every entry of `dir` (hidden ones too) with its bytes, or its kind when not a file.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string name = fs::relative(e.path(), dir).string();
-    if (name == "cli.out" || name == "cli.err") continue;
-    if (e.is_regular_file())
-      out[name] = slurp(e.path());
-    else
-      out[name] = e.is_directory() ? "<directory>" : e.is_fifo() ? "<fifo>" : "<other>";
-  }
-  return out;
-}
-
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
@@ -62,19 +48,8 @@ fs::path make_base(const fs::path& dir) {
       dir);
   EXPECT_EQ(py.rc, 0) << py.err;
   fs::remove(dir / "prior_nan.xdmf");
-  // A triangulated square less one corner triangle: 9 boundary edges, odd.
-  {
-    const FeMesh g = fe::tri_grid(2, 2);
-    OutputMesh m;
-    m.nodes = g.nodes;
-    for (std::size_t c = 1; c < g.n_cells(); ++c) {
-      const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
-      m.triangles.push_back({v[0], v[1], v[2]});
-      m.triangle_patch.push_back(1);
-    }
-    io::write_h5(m, (dir / "odd.h5").string());
-    fs::remove(dir / "odd.xdmf");
-  }
+  io::write_h5(odd_boundary_triangles(), (dir / "odd.h5").string());  // 9 boundary edges
+  fs::remove(dir / "odd.xdmf");
   // The plate's triangles stored twice, on top of each other (nodes repeated).
   {
     OutputMesh t = io::read_h5_mesh((dir / "tri.h5").string());
@@ -165,7 +140,7 @@ void run_case(const BadCase& c, const fs::path& base, const fs::path& dir) {
   fs::remove_all(dir);
   fs::copy(base, dir, fs::copy_options::recursive);
   if (c.setup) c.setup(dir);
-  const auto before = snapshot(dir);
+  const auto before = files_in(dir, true);
   std::vector<std::string> words{"-q"};
   std::istringstream in(c.args);
   for (std::string w; in >> w;) words.push_back(w == "''" ? std::string() : w);
@@ -190,7 +165,7 @@ void run_case(const BadCase& c, const fs::path& base, const fs::path& dir) {
       << r.err;
   for (const std::string& w : c.words)
     EXPECT_NE(lines.back().find(w), std::string::npos) << "'" << w << "' not in: " << lines.back();
-  const auto after = snapshot(dir);
+  const auto after = files_in(dir, true);
   for (const auto& [name, bytes] : before) {
     const auto it = after.find(name);
     if (it == after.end())

@@ -120,18 +120,8 @@ TEST(CliErrors, FieldThatDoesNotExist) {
 }
 
 TEST(CliErrors, ConvertOddBoundary) {
-  // A 2×2 triangulated square less one corner triangle: 9 boundary edges, an odd count that
-  // no all-quad mesh can have (every quad adds an even number of edge ends).
   const auto dir = test_dir();
-  const FeMesh g = fe::tri_grid(2, 2);
-  OutputMesh m;
-  m.nodes = g.nodes;
-  for (std::size_t c = 1; c < g.n_cells(); ++c) {
-    const auto* v = &g.cell_nodes[static_cast<std::size_t>(g.cell_offsets[c])];
-    m.triangles.push_back({v[0], v[1], v[2]});
-    m.triangle_patch.push_back(1);
-  }
-  io::write_h5(m, (dir / "tri.h5").string());
+  io::write_h5(odd_boundary_triangles(), (dir / "tri.h5").string());
   expect_bad_input("convert tri.h5 --metric-iso 0.2 -o quads.h5", {"9"}, {"tri.h5", "tri.xdmf"}, dir);
 }
 

@@ -16,16 +16,6 @@ namespace aniquad::test {
 namespace {
 namespace fs = std::filesystem;
 
-std::map<std::string, std::string> files_in(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string n = e.path().filename().string();
-    if (n == "cli.out" || n == "cli.err") continue;
-    out[n] = e.is_regular_file() ? slurp(e.path()) : "<not a file>";
-  }
-  return out;
-}
-
 /// `aniquad -q mesh --case plate ARGS` with ANIQUAD_TEST_SIGNAL=SPEC; its exit status in ./rc.
 std::string killed(const std::string& spec, const std::string& args) {
   return "ANIQUAD_TEST_SIGNAL=" + spec + " '" + ANIQUAD_EXE + "' -q mesh --case plate " + args +
