@@ -129,7 +129,8 @@ void write_quality_json(const std::vector<PatchQuality>& patches, const std::str
   {
     std::ofstream out(tmp);
     out << quality_json(patches, with_values).dump(2) << '\n';
-    if (!out.good()) {
+    out.close();  // the buffered tail is written here: a full disk shows only after it
+    if (out.fail()) {
       std::error_code ec;
       std::filesystem::remove(tmp, ec);
       throw IoError(fmt::format("{}: cannot write the quality report", path));
