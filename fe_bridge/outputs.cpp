@@ -69,6 +69,9 @@ void check_output_target(const std::string& output, const std::vector<std::strin
   const std::string ext = fs::path(output).extension().string();
   if (ext != ".h5" && ext != ".msh")
     throw std::invalid_argument(output + ": unsupported output format '" + ext + "' (expected .h5 or .msh)");
+  const fs::path folder = fs::path(output).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder))
+    throw std::invalid_argument(output + ": the folder " + folder.string() + " does not exist");
   const std::string stem = stem_of(output);
   std::vector<std::string> targets{output, stem + ".quality.json", stem + ".png"};
   if (ext == ".h5") targets.push_back(stem + ".xdmf");

@@ -12,9 +12,9 @@
 namespace aniquad {
 
 /// Refuses an output before any work: a format its extension does not name (.h5 with its .xdmf,
-/// or .msh), a target that is one of the inputs (or whose .xdmf / .quality.json / .png beside
-/// it is), or one that exists and is not a regular file (a device, a directory). Throws
-/// std::invalid_argument naming the file.
+/// or .msh), a folder that does not exist, a target that is one of the inputs (or whose .xdmf /
+/// .quality.json / .png beside it is), or one that exists and is not a regular file (a device, a
+/// directory). Throws std::invalid_argument naming the file.
 void check_output_target(const std::string& output, const std::vector<std::string>& inputs);
 
 /// The files a job writes (in the order written).

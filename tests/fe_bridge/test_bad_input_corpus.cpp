@@ -207,6 +207,7 @@ std::vector<BadCase> corpus() {
       // Outputs.
       {"mesh --case plate -o ''", {"-o/--output", "empty"}},
       {"mesh --case plate -o x.vtk", {"x.vtk", "'.vtk'"}},
+      {"mesh --case plate -o nowhere/x.h5", {"nowhere/x.h5", "folder nowhere does not exist"}},
       {"mesh --case plate -o x", {"unsupported output format"}},
       {"convert tri.h5 --case plate -o tri.h5", {"tri.h5", "overwrite the input"}},
       {"mesh --case plate -o y.h5", {"y.h5", "not a regular file"}, 1, mkdir("y.h5")},
