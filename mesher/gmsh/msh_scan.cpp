@@ -84,11 +84,12 @@ class Scan {
   void format() {
     const auto v = numbers();
     if (v.size() < 3) corrupt("$MeshFormat has no version, file type and data size");
-    v4_ = v[0] >= 4.0;
+    v4_ = v[0] >= 4.1 - 1e-9;  // the 4.1 layout (4.0 had other section headers)
     binary_ = v[1] == 1;
     data_size_ = static_cast<int>(v[2]);
     if (binary_) (void)raw<std::int32_t>();  // the endianness check
-    if (!v4_ && binary_) stop_ = true;       // msh 2 binary: left to Gmsh
+    // msh 4.0, and msh 2 in binary: left to Gmsh (msh 2 ASCII: its counts only)
+    if ((v[0] >= 4.0 && !v4_) || (!v4_ && binary_)) stop_ = true;
   }
 
   void nodes() {
