@@ -1,3 +1,4 @@
+#include <gmsh.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -5,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "mesher/gmsh/gmsh_error.hpp"
 #include "mesher/gmsh/msh_io.hpp"
@@ -151,6 +153,116 @@ TEST(MshIo, ReadErrors) {
   std::ofstream(empty) << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
   EXPECT_EQ(message(empty), empty + ": no mesh (0 nodes)");
   fs::remove_all(fs::path(good).parent_path());
+}
+
+}  // namespace
+}  // namespace aniquad
+
+namespace aniquad {
+namespace {
+
+/// A meshed unit square written by Gmsh itself in the format given (with a NodeData view "u"
+/// in the msh 4.1 ones).
+std::string gmsh_written(const std::string& name, double version, bool binary, bool parametric) {
+  const std::string path = temp_path(name);
+  GmshSession session;
+  gmsh::model::add("scan_" + name);
+  gmsh::model::occ::addRectangle(0, 0, 0, 1, 1);
+  gmsh::model::occ::synchronize();
+  gmsh::model::mesh::generate(2);
+  gmsh::option::setNumber("Mesh.MshFileVersion", version);
+  gmsh::option::setNumber("Mesh.Binary", binary ? 1 : 0);
+  gmsh::option::setNumber("Mesh.SaveParametric", parametric ? 1 : 0);
+  gmsh::write(path);
+  if (version > 4.05) {
+    std::vector<std::size_t> tags;
+    std::vector<double> xyz, par;
+    gmsh::model::mesh::getNodes(tags, xyz, par);
+    std::vector<double> u(tags.size());
+    for (std::size_t i = 0; i < tags.size(); ++i) u[i] = xyz[3 * i];
+    std::string model;
+    gmsh::model::getCurrent(model);
+    const int v = gmsh::view::add("u");
+    gmsh::view::addHomogeneousModelData(v, 0, model, "NodeData", tags, u, 0.0, 1);
+    gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
+    gmsh::view::write(v, path, true);
+    gmsh::option::setNumber("PostProcessing.SaveMesh", 1);
+    gmsh::view::remove(v);
+  }
+  gmsh::model::remove();
+  gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+  gmsh::option::setNumber("Mesh.Binary", 0);
+  gmsh::option::setNumber("Mesh.SaveParametric", 0);
+  return path;
+}
+
+std::string scan_error(const std::string& path) {
+  try {
+    check_msh_file(path);
+  } catch (const GmshError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// What Gmsh writes passes the pre-scan in every format; what it would crash or stall on is
+// refused with the file named ("… (a corrupt file)").
+TEST(MshScan, GmshWrittenFilesPassAndCorruptReferencesAreRefused) {
+  for (const auto& [name, version, binary, parametric] : {std::tuple{"a22.msh", 2.2, false, false},
+                                                          {"b22.msh", 2.2, true, false},
+                                                          {"a40.msh", 4.0, false, false},
+                                                          {"a41.msh", 4.1, false, false},
+                                                          {"b41.msh", 4.1, true, false},
+                                                          {"a41p.msh", 4.1, false, true},
+                                                          {"b41p.msh", 4.1, true, true}}) {
+    SCOPED_TRACE(name);
+    const std::string p = gmsh_written(name, version, binary, parametric);
+    EXPECT_EQ(scan_error(p), "");
+    if (version > 4.05) {
+      GmshSession session;
+      const MshSolution s = read_msh_solution(p);
+      ASSERT_EQ(s.fields.size(), 1u);
+      EXPECT_EQ(s.fields[0].values.size(), s.mesh.n_nodes());
+    }
+  }
+  // ASCII 4.1 with one triangle's node replaced by -1, then by a tag past the largest.
+  const std::string text = [] {
+    std::ifstream in(gmsh_written("c41.msh", 4.1, false, false));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }();
+  // The first element line of the first surface block of $Elements.
+  std::istringstream in(text);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  std::size_t at = 0;
+  while (at < lines.size() && lines[at] != "$Elements") ++at;
+  ASSERT_LT(at + 2, lines.size());
+  std::size_t k = at + 2;  // past the section header: a block header
+  for (;;) {
+    ASSERT_LT(k, lines.size());
+    std::istringstream h(lines[k]);
+    int dim = 0, tag = 0, type = 0;
+    std::size_t count = 0;
+    h >> dim >> tag >> type >> count;
+    if (dim == 2) break;
+    k += 1 + count;
+  }
+  const std::string line = lines[k + 1];
+  const auto space = line.find_last_of(' ', line.find_last_not_of(' '));
+  for (const std::string& bad : {std::string("-1"), std::string("99999")}) {
+    std::vector<std::string> broken = lines;
+    broken[k + 1] = line.substr(0, space + 1) + bad;
+    const std::string p = temp_path("bad" + bad + ".msh");
+    std::ofstream out(p);
+    for (const std::string& l : broken) out << l << "\n";
+    out.close();
+    EXPECT_NE(scan_error(p).find("names node " + bad + ", not a node of the file (a corrupt file)"),
+              std::string::npos)
+        << scan_error(p) << "\n"
+        << line;
+  }
 }
 
 }  // namespace
