@@ -51,7 +51,8 @@ void write_report_and_pictures(const MeshJob& job, const MeshReport& report, Out
   io::write_quality_json(pq, stem + ".quality.json");
   if (!job.picture) return;
   // Under MPI rank 0 holds only its rows: it reads the file just written back.
-  OutputMesh whole = size == 1 ? std::move(local) : io::read_h5_mesh(stage.path(job.output));
+  OutputMesh whole =
+      size == 1 ? std::move(local) : io::read_h5_mesh(stage.path(job.output), {.watched = false});
   io::MeshPictureOptions po;
   po.title = (job.case_name.empty() ? job.geometry : job.case_name) +
              fmt::format(": {} quads, {} triangles", report.quality.n_quads, report.quality.n_triangles);

@@ -25,15 +25,19 @@ char g_paths[kMaxPaths][kPathLen];  // NOLINT(cppcoreguidelines-avoid-c-arrays)
 char g_dir[kPathLen];               // NOLINT(cppcoreguidelines-avoid-c-arrays)
 volatile std::sig_atomic_t g_n_paths = 0;
 volatile std::sig_atomic_t g_armed = 0;
-constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};  // NOLINT(cppcoreguidelines-avoid-c-arrays)
-struct sigaction g_previous[3];                        // NOLINT(cppcoreguidelines-avoid-c-arrays)
+constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP};   // NOLINT(cppcoreguidelines-avoid-c-arrays)
+struct sigaction g_previous[3];                         // NOLINT(cppcoreguidelines-avoid-c-arrays)
+volatile std::sig_atomic_t g_installed[3] = {0, 0, 0};  // NOLINT(cppcoreguidelines-avoid-c-arrays)
 
+// Removes the stage, puts the handler that was there before back and raises the signal again:
+// the process then goes as it would have gone without a stage (the default: it ends).
 extern "C" void remove_stage_and_reraise(int sig) {
   if (g_armed != 0) {
     for (int i = 0; i < g_n_paths; ++i) ::unlink(g_paths[i]);
     ::rmdir(g_dir);
   }
-  std::signal(sig, SIG_DFL);
+  for (std::size_t i = 0; i < std::size(kSignals); ++i)
+    if (kSignals[i] == sig) sigaction(sig, &g_previous[i], nullptr);
   std::raise(sig);
 }
 
@@ -54,13 +58,19 @@ void arm(const std::string& dir, const std::vector<std::string>& names) {
   struct sigaction sa {};
   sa.sa_handler = remove_stage_and_reraise;
   sigemptyset(&sa.sa_mask);
-  for (std::size_t i = 0; i < std::size(kSignals); ++i) sigaction(kSignals[i], &sa, &g_previous[i]);
   g_armed = 1;
+  for (std::size_t i = 0; i < std::size(kSignals); ++i) {
+    // A signal the process ignores (nohup's SIGHUP, SIGINT of a background job) stays ignored.
+    sigaction(kSignals[i], nullptr, &g_previous[i]);
+    g_installed[i] = g_previous[i].sa_handler != SIG_IGN;
+    if (g_installed[i] != 0) sigaction(kSignals[i], &sa, nullptr);
+  }
 }
 
 void disarm() {
   if (g_armed == 0) return;
-  for (std::size_t i = 0; i < std::size(kSignals); ++i) sigaction(kSignals[i], &g_previous[i], nullptr);
+  for (std::size_t i = 0; i < std::size(kSignals); ++i)
+    if (g_installed[i] != 0) sigaction(kSignals[i], &g_previous[i], nullptr);
   g_armed = 0;
 }
 
@@ -96,35 +106,38 @@ OutputStage::OutputStage(const std::vector<std::string>& targets, MPI_Comm comm)
   name += ".aniquad-";
   name += std::to_string(::getpid());
   std::string dir = (folder / name).string();
+  if (root_) {  // armed before the folder exists: a signal in between removes what there is
+    std::vector<std::string> names;
+    for (const std::string& t : targets) {
+      names.push_back(fs::path(t).filename().string());
+      if (fs::path(t).extension() == ".h5") names.push_back(fs::path(t).stem().string() + ".background.xdmf");
+    }
+    arm(dir, names);
+  }
   collective(comm_, [&] {
     if (!root_) return;
     std::error_code ec;
     fs::remove_all(dir, ec);
-    if (!fs::create_directory(dir, ec) || ec)
+    if (!fs::create_directory(dir, ec) || ec) {
+      disarm();
       throw std::runtime_error(targets.front() + ": cannot make the folder " + dir + " for the outputs (" +
                                (ec ? ec.message() : "it exists") + ")");
+    }
   });
   int len = static_cast<int>(dir.size());
   MPI_Bcast(&len, 1, MPI_INT, 0, comm_);
   dir.resize(static_cast<std::size_t>(len));
   MPI_Bcast(dir.data(), len, MPI_CHAR, 0, comm_);
   dir_ = dir;
-  if (root_) {
-    std::vector<std::string> names;
-    for (const std::string& t : targets) {
-      names.push_back(fs::path(t).filename().string());
-      if (fs::path(t).extension() == ".h5") names.push_back(fs::path(t).stem().string() + ".background.xdmf");
-    }
-    arm(dir_, names);
-  }
 }
 
 OutputStage::~OutputStage() {
   if (!root_) return;
-  disarm();
-  if (committed_) return;
-  std::error_code ec;
-  fs::remove_all(dir_, ec);
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  disarm();  // after the removal: a signal during it still cleans up
 }
 
 std::string OutputStage::path(const std::string& target) const {

@@ -10,8 +10,9 @@
 namespace aniquad {
 
 /// Stages the files of one job. Until commit() no existing output changes: an exception (the
-/// destructor), SIGINT, SIGTERM or SIGHUP remove the folder and everything in it (the signal is
-/// then delivered as before, so the exit status still says which). commit() removes the old
+/// destructor), SIGINT, SIGTERM or SIGHUP remove the folder and everything in it; the signal
+/// then goes to the handler that was there before (by default it ends the process, and the
+/// exit status says which), and a signal the process ignores (nohup) stays ignored. commit() removes the old
 /// XDMF sidecars first, then renames the HDF5 / .msh file and the report and pictures, the
 /// XDMF last: a reader that opens the .xdmf sees the old pair or the new pair, never a new .h5
 /// under an old .xdmf (killed with -9 in between, there is no .xdmf until the next run).

@@ -41,7 +41,7 @@ class Hid {
 };
 
 /// While alive, a watchdog thread calls the handler of io::set_read_time_limit when the read
-/// of `path` outlives its limit (nothing when no handler is set).
+/// of `path` outlives its limit (nothing when no handler is set or `path` is empty).
 class ReadWatchdog {
  public:
   explicit ReadWatchdog(const std::string& path);

@@ -59,8 +59,8 @@ void read_fields(hid_t f, const std::string& file, OutputMesh& m) {
 }
 }  // namespace
 
-OutputMesh read_h5_mesh(const std::string& file, bool with_provenance) {
-  const h5::ReadWatchdog watchdog(file);
+OutputMesh read_h5_mesh(const std::string& file, const ReadOptions& opts) {
+  const h5::ReadWatchdog watchdog(opts.watched ? file : std::string());
   h5::QuietErrors quiet;
   h5::Hid fh = h5::open_read(file);
   const hid_t f = fh.get();
@@ -97,7 +97,7 @@ OutputMesh read_h5_mesh(const std::string& file, bool with_provenance) {
   }
   read_fields(f, file, m);
   // The schema markers are implied by the layout; only the provenance goes back to the caller.
-  if (!with_provenance) return m;
+  if (!opts.provenance) return m;
   for (auto& [k, v] : h5::read_string_attributes(f, file))
     if (k != "aniquad_format" && k != "metric_components") m.attributes[k] = v;
   return m;

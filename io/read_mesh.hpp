@@ -13,11 +13,16 @@ namespace aniquad::io {
 
 /// Reads a file written by write_h5 (the schema in io/write_h5.hpp). Offsets come back 0.
 /// Checks shapes, node ids, sizes of per-cell and per-node data, and finiteness.
-/// `with_provenance`: also the root's string attributes into attributes. They are
-/// variable-length strings, and HDF5 1.10 reads those unsafely from a damaged file (an
-/// overlapping memcpy in H5HG_read, or an endless loop, found by the fuzz pass): readers that
-/// need only the mesh skip them. Throws IoError.
-[[nodiscard]] OutputMesh read_h5_mesh(const std::string& h5_path, bool with_provenance = true);
+/// Throws IoError.
+struct ReadOptions {
+  /// Also the root's string attributes into attributes. They are variable-length strings, and
+  /// HDF5 1.10 reads those unsafely from a damaged file (an overlapping memcpy in H5HG_read, or
+  /// an endless loop, found by the fuzz pass): readers that need only the mesh skip them.
+  bool provenance = true;
+  /// Under the time limit of set_read_time_limit; off for a file this process just wrote.
+  bool watched = true;
+};
+[[nodiscard]] OutputMesh read_h5_mesh(const std::string& h5_path, const ReadOptions& opts = {});
 
 /// A prior finite-element solution: a triangle/quad mesh and its point data.
 struct Solution {

@@ -41,7 +41,7 @@ struct ReadWatchdog::State {
 
 ReadWatchdog::ReadWatchdog(const std::string& path) {
   const Limit l = limit();
-  if (!l.on_timeout) return;
+  if (!l.on_timeout || path.empty()) return;
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(path, ec);
   const double seconds = l.base_seconds + (ec ? 0.0 : static_cast<double>(bytes) / 20e6);

@@ -259,8 +259,11 @@ void write_file(const std::string& name, const std::string& path, const std::vec
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw IoError(fmt::format("{}: cannot write {}: {}", name, path, std::strerror(errno)));
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;
+  if (synced != 0 || closed != 0)
+    throw IoError(
+        fmt::format("{}: cannot write {}: {}", name, path, std::strerror(synced != 0 ? synced : closed)));
 }
 
 void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, const WriteOptions& o) {

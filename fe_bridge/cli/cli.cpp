@@ -195,8 +195,9 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
     }
     return code;
   };
-  // HDF5 can loop forever on a damaged file: a read that outlives 5 s (+ 1 s per 20 MB) ends
-  // the run with the usual line (nothing has been written then: outputs come last).
+  // HDF5 can loop forever on a damaged file: a read of an input that outlives 5 s (+ 1 s per
+  // 20 MB) ends the run with the usual line. Inputs are read before the outputs are staged
+  // (the one read inside the stage, of the file just written, is not watched).
   io::set_read_time_limit(5.0, [fail](const std::string& msg) {
     std::cout.flush();
     fail(BadInput, msg);

@@ -41,7 +41,7 @@ FeMesh read_triangles(const std::string& path) {
   if (ext == ".msh") return read_prior_solution(path).mesh;
   if (ext != ".h5")
     throw std::invalid_argument(path + ": unknown triangle format '" + ext + "' (expected .msh or .h5)");
-  const OutputMesh m = io::read_h5_mesh(path, false);
+  const OutputMesh m = io::read_h5_mesh(path, {.provenance = false});
   if (m.triangles.empty()) throw std::invalid_argument(path + ": no triangles in /Background");
   FeMesh fe;
   fe.nodes = m.nodes;

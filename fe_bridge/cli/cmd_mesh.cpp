@@ -90,7 +90,7 @@ int run_quality_command(const QualityArgs& args, const CommonArgs& common, MPI_C
   if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
   if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
   const bool with_model = !model.patches.empty();
-  const OutputMesh m = io::read_h5_mesh(args.mesh, false);
+  const OutputMesh m = io::read_h5_mesh(args.mesh, {.provenance = false});
   std::vector<io::PatchQuality> pq;
   for (const auto& [patch, q] : quality_of_output(m, with_model ? &model : nullptr)) pq.push_back({patch, q});
   if (common.json) {

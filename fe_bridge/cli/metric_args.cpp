@@ -16,6 +16,9 @@ std::optional<double> finite_number(const std::string& s, std::string& why) {
   double v = 0.0;
   try {
     v = std::stod(s, &used);
+  } catch (const std::out_of_range&) {
+    why = fmt::format("'{}' is out of the range of a double", s);
+    return std::nullopt;
   } catch (const std::exception&) {
     used = 0;
   }

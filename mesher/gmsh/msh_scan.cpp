@@ -87,7 +87,13 @@ class Scan {
     v4_ = v[0] >= 4.1 - 1e-9;  // the 4.1 layout (4.0 had other section headers)
     binary_ = v[1] == 1;
     data_size_ = static_cast<int>(v[2]);
-    if (binary_) (void)raw<std::int32_t>();  // the endianness check
+    if (binary_) {  // the endianness mark: 1, or 1 in the other byte order (left to Gmsh)
+      const auto mark = raw<std::int32_t>();
+      if (mark == 0x01000000)
+        stop_ = true;
+      else if (mark != 1)
+        corrupt(fmt::format("$MeshFormat's endianness mark is {}, not 1", mark));
+    }
     // msh 4.0, and msh 2 in binary: left to Gmsh (msh 2 ASCII: its counts only)
     if ((v[0] >= 4.0 && !v4_) || (!v4_ && binary_)) stop_ = true;
   }
@@ -182,7 +188,8 @@ class Scan {
     }
     const std::string what = "$NodeData " + name;
     if (ints[1] < 1 || ints[1] > 9) corrupt(fmt::format("{} has {:.0f} components", what, ints[1]));
-    fits(ints[2], 4.0 + ints[1] * data_size_, what);
+    // Binary: an int and the values; ASCII: at least a digit and a separator for each.
+    fits(ints[2], binary_ ? 4.0 + ints[1] * data_size_ : 2.0 * (1 + ints[1]), what);
     for (double k = 0; k < ints[2]; ++k) {
       double tag = 0;
       if (binary_) {

@@ -192,6 +192,7 @@ std::vector<BadCase> corpus() {
       {"mesh --case plate --metric-iso 0 -o x.h5", {"--metric-iso", "must be > 0", "'0'"}},
       {"mesh --case plate --metric-iso abc -o x.h5", {"--metric-iso", "'abc' is not a number"}},
       {"mesh --case plate --metric-iso -1 -o x.h5", {"--metric-iso", "'-1'"}},
+      {"mesh --case plate --metric-iso 1e400 -o x.h5", {"--metric-iso", "'1e400' is out of the range"}},
       {"mesh --case plate --metric-const 100,-4,1,0,0,0 -o x.h5", {"-4"}},
       {"mesh --case plate --metric-const 1,1,nan,0,0,0 -o x.h5", {"--metric-const", "'nan'"}},
       {"mesh --case plate --metric-const 1,1,1 -o x.h5", {"--metric-const"}},

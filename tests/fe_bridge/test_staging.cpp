@@ -42,6 +42,16 @@ TEST(Staging, SignalWhileWritingLeavesEveryOutputAsItWas) {
   for (const auto& [name, bytes] : before) EXPECT_NE(after.at(name), bytes) << name;
 }
 
+// A signal the process ignores stays ignored while the outputs are staged (nohup's SIGHUP):
+// the run goes on and puts its files in place.
+TEST(Staging, AnIgnoredSignalStaysIgnored) {
+  const auto dir = test_dir();
+  (void)run_shell("trap '' HUP; " + killed("staged:1", "--metric-iso 0.05 -o x.h5"), dir);
+  EXPECT_EQ(slurp(dir / "rc"), "0\n") << slurp(dir / "run.err");
+  EXPECT_TRUE(fs::exists(dir / "x.xdmf"));
+  EXPECT_GT(io::read_h5_mesh((dir / "x.h5").string()).quads.size(), 100u);
+}
+
 // kill -9 after the .h5 moved and before the .xdmf: the old .xdmf is already gone, so no
 // reader pairs the new datasets with the old sizes (meshio read 79,415 declared quads of
 // 171,082 stored without complaint). The new .h5 is complete; the stage folder stays (hidden).
