@@ -57,19 +57,6 @@ Charted chart(int tag, const FeMesh& in, const std::vector<std::vector<std::int6
   return c;
 }
 
-ProgressEvent chart_event(const PatchReport& r, const Charted& c, double seconds) {
-  ProgressEvent e;
-  e.stage = "chart";
-  e.patch = r.patch;
-  e.seconds = seconds;
-  e.counts = {{"nodes", static_cast<double>(c.cp.mesh.n_nodes())}};
-  e.text = fmt::format("{:<10} patch {:>4} (rank 0): {} nodes into {} in {:.2f} s", "chart", r.patch,
-                       c.cp.mesh.n_nodes(), c.how, seconds);
-  return e;
-}
-
-}  // namespace
-
 void check_coincident_nodes(const FeMesh& in, const std::string& name) {
   std::vector<std::int64_t> used(in.cell_nodes.begin(), in.cell_nodes.end());
   std::sort(used.begin(), used.end());
@@ -89,6 +76,19 @@ void check_coincident_nodes(const FeMesh& in, const std::string& name) {
     }
 }
 
+ProgressEvent chart_event(const PatchReport& r, const Charted& c, double seconds) {
+  ProgressEvent e;
+  e.stage = "chart";
+  e.patch = r.patch;
+  e.seconds = seconds;
+  e.counts = {{"nodes", static_cast<double>(c.cp.mesh.n_nodes())}};
+  e.text = fmt::format("{:<10} patch {:>4} (rank 0): {} nodes into {} in {:.2f} s", "chart", r.patch,
+                       c.cp.mesh.n_nodes(), c.how, seconds);
+  return e;
+}
+
+}  // namespace
+
 ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const ConvertOptions& opt,
                                 const ProgressFn& progress) {
   auto say = [&](const ProgressEvent& e) {
@@ -107,7 +107,7 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
     by_patch[tag].push_back(std::move(f));
   }
   if (by_patch.empty()) throw std::invalid_argument("the input has no triangle");
-  check_coincident_nodes(in, "the triangulation");
+  check_coincident_nodes(in, opt.input_name);
   // Boundary nodes of every patch keep one output id (shared between patches); surface nodes
   // of each patch follow, patch by patch.
   std::vector<ChartedPatch> charted;

@@ -11,19 +11,14 @@ struct ConvertOptions {
   /// The geometry the triangles were made on (its surface tags = the cell tags), or null:
   /// then every patch must be planar.
   const CadModel* model = nullptr;
-  UvRecoveryOptions uv;  ///< how nodes find their (u,v) on the model's surfaces
+  UvRecoveryOptions uv;                          ///< how nodes find their (u,v) on the model's surfaces
+  std::string input_name = "the triangulation";  ///< how errors about the input name it (its file)
 };
 
 struct ConvertResult {
   OutputMesh mesh;  ///< boundary nodes first (input order), then each patch's surface nodes
   MeshReport report;
 };
-
-/// Refuses two distinct nodes of the cells of `in` at the same point (exactly): a triangulation
-/// stored twice on top of itself, or patches that do not share their boundary nodes, would give
-/// overlapping quads that no check on one patch sees. Throws std::invalid_argument
-/// "<name>: nodes A and B … are at the same point (x, y, z): …".
-void check_coincident_nodes(const FeMesh& in, const std::string& name);
 
 /// Converts the triangles of `in`, patch by patch (cell_tags; one patch when empty), with the
 /// SMT in the metric `metric`: in each patch's CAD (u,v) when opt.model is given (nodes
@@ -33,7 +28,9 @@ void check_coincident_nodes(const FeMesh& in, const std::string& name);
 /// patch they bound. `progress` gets a "chart", "quads" and "post" event per patch. Throws
 /// std::invalid_argument naming the patch for a curved patch without a model (with its
 /// deviation from a plane), a patch tag the model lacks, a node off its surface, a folded
-/// face, an odd boundary, a non-manifold patch or coincident nodes (check_coincident_nodes).
+/// face, an odd boundary, a non-manifold patch, or two distinct nodes at the same point (a
+/// triangulation stored twice on top of itself, or patches that do not share their boundary
+/// nodes: overlapping quads no check on one patch sees), "<opt.input_name>: nodes A and B …".
 [[nodiscard]] ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric,
                                               const ConvertOptions& opt = {},
                                               const ProgressFn& progress = {});

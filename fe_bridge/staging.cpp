@@ -199,12 +199,10 @@ void OutputStage::commit() {
         throw std::runtime_error((dest / n).string() +
                                  ": cannot move the new file into place: " + ec.message());
     }
-    disarm();
-    committed_ = true;
     std::error_code ec;
     fs::remove_all(dir_, ec);
   });
-  committed_ = true;
+  committed_ = true;  // the destructor disarms
 }
 
 }  // namespace aniquad

@@ -241,7 +241,7 @@ Solution XdmfReader::read() {
 }
 
 Solution from_h5(const std::string& path) {
-  OutputMesh m = read_h5_mesh(path, {.provenance = false});  // a solution needs no provenance
+  OutputMesh m = read_h5_mesh(path, {.provenance = false, .watched = false});  // read_solution watches
   Solution s;
   s.mesh.nodes = std::move(m.nodes);
   const bool quads = !m.quads.empty() || m.triangles.empty();

@@ -74,8 +74,8 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
   if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
   const FeMesh tris = read_triangles(args.input);
-  check_coincident_nodes(tris, args.input);
   ConvertOptions opt;
+  opt.input_name = args.input;
   args.smt.apply(opt.smt);
   if (!model.patches.empty()) opt.model = &model;
   const ProgressFn progress = progress_printer(common, comm);
