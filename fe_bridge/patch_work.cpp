@@ -10,6 +10,7 @@
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
 #include "mesher/core/surface_check.hpp"
+#include "mesher/smt/cavity.hpp"
 
 namespace aniquad {
 namespace {
@@ -156,6 +157,35 @@ std::vector<SmtOptions> repair_ladder(const SmtOptions& asked) {
   return v;
 }
 
+/// The faces still bad on the surface re-filled (cavity.hpp) on a copy of the mesh, kept when
+/// the whole patch then has fewer bad faces; the compaction maps and node ids follow.
+void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMetric* pm,
+                     std::vector<std::int64_t>& ids) {
+  std::vector<int> bad;
+  for (const FaceDefect& d : t.surface.defects)
+    if (d.what != Defect::NonFinite && (bad.empty() || bad.back() != d.face)) bad.push_back(d.face);
+  Mesh copy = t.mesh;
+  if (requad_cavities(copy, surface, pm, bad) == 0) return;
+  const CompactionMaps maps = copy.compact();
+  std::vector<std::int64_t> ids_after;
+  if (!ids.empty()) {
+    ids_after.assign(static_cast<std::size_t>(copy.n_nodes()), -1);
+    for (std::size_t i = 0; i < maps.node_old2new.size() && i < ids.size(); ++i)
+      if (maps.node_old2new[i] >= 0) ids_after[static_cast<std::size_t>(maps.node_old2new[i])] = ids[i];
+  }
+  SurfaceCheck check = check_on_surface(copy, &surface, {}, ids_after);
+  if (check.n_bad_faces() >= t.surface.n_bad_faces()) return;
+  for (std::vector<std::int32_t>* v : {&t.maps.node_old2new, &t.maps.face_old2new}) {
+    const std::vector<std::int32_t>& second = v == &t.maps.node_old2new ? maps.node_old2new : maps.face_old2new;
+    for (std::int32_t& k : *v)
+      if (k >= 0) k = second[static_cast<std::size_t>(k)];
+  }
+  t.mesh = std::move(copy);
+  t.surface = std::move(check);
+  t.smt.n_quads = t.mesh.n_quads();
+  ids = std::move(ids_after);
+}
+
 }  // namespace
 
 CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt, const PatchMetric* pm,
@@ -181,6 +211,7 @@ CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt,
       if (repair_folds_on_surface(t.mesh, *surface, pm, bad) > 0)
         t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
     }
+    if (surface != nullptr && !t.surface.ok()) refill_cavities(t, *surface, pm, ids_after);
     t.repairs = static_cast<int>(k);
     const bool better = k == 0 || (t.smt.n_triangles_left <= best.smt.n_triangles_left &&
                                    t.surface.n_bad_faces() < best.surface.n_bad_faces());

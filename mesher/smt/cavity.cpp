@@ -1,0 +1,341 @@
+// Cavity re-quadrangulation on the surface: the last local repair of a face that the fold
+// repair (surface_untangle.cpp) could not make valid. See cavity.hpp.
+#include "mesher/smt/cavity.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <unordered_map>
+
+#include "mesher/core/metric.hpp"
+#include "mesher/core/surface_check.hpp"
+
+namespace aniquad {
+namespace {
+
+/// A corner must turn at least this much on the surface (a sine; the check's flat limit is
+/// 1e-6): a new face that is barely valid is no repair.
+constexpr double kMinCornerSine = 1e-3;
+/// The largest cavity boundary looked at (the DP is O(n⁴)).
+constexpr int kMaxLoop = 24;
+
+/// A point of a cavity: a loop node, or the candidate centre of a fan.
+struct Pt {
+  Vec2 uv = Vec2::Zero();
+  Vec3 xyz = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  ///< r_u × r_v
+  Mat2 M = Mat2::Identity();
+  bool cad = false;  ///< on a CAD curve or point
+};
+
+/// (smallest face score, sum of face scores): compared lexicographically, larger is better.
+struct Score {
+  double min = std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  [[nodiscard]] bool valid() const { return min > 0.0; }
+  [[nodiscard]] bool operator>(const Score& o) const { return min > o.min || (min == o.min && sum > o.sum); }
+  [[nodiscard]] Score plus(const Score& o) const { return {std::min(min, o.min), sum + o.sum}; }
+};
+constexpr Score kInvalid{-1.0, 0.0};
+
+[[nodiscard]] double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// A quad's score, or a negative one when it would be invalid on the surface: every corner
+/// strictly convex in (u,v) and turning with the surface normal there (surface_check.hpp's
+/// test, with a margin), no edge collapsed by the check's rule. The score is the smallest of the
+/// corner sines on the surface, the corner sines in the metric and the edge metric lengths / 0.4
+/// (capped at 1), as the fold repair scores a star.
+[[nodiscard]] double quad_score(const std::array<const Pt*, 4>& q) {
+  double s = 1.0;
+  std::array<double, 4> len{};
+  for (int j = 0; j < 4; ++j) {
+    const Pt& a = *q[static_cast<std::size_t>(j)];
+    const Pt& b = *q[static_cast<std::size_t>((j + 1) % 4)];
+    len[static_cast<std::size_t>(j)] = metric::length(a.uv, b.uv, a.M, b.M);
+  }
+  for (int j = 0; j < 4; ++j) {
+    const Pt& p = *q[static_cast<std::size_t>(j)];
+    const Pt& nx = *q[static_cast<std::size_t>((j + 1) % 4)];
+    const Pt& pv = *q[static_cast<std::size_t>((j + 3) % 4)];
+    const Vec2 d1 = nx.uv - p.uv, d2 = pv.uv - p.uv;
+    const double c = cross2(d1, d2);
+    if (!(c > 0.0)) return -1.0;
+    const Vec3 e1 = nx.xyz - p.xyz, e2 = pv.xyz - p.xyz;
+    const double den = e1.norm() * e2.norm() * p.normal.norm();
+    const double ss = den > 0.0 ? e1.cross(e2).dot(p.normal) / den : -1.0;
+    if (!(ss > kMinCornerSine)) return -1.0;
+    const double l1 = metric::length(d1, p.M), l2 = metric::length(d2, p.M);
+    const double sm = l1 > 0.0 && l2 > 0.0 ? c * std::sqrt(std::max(0.0, p.M.determinant())) / (l1 * l2) : 0.0;
+    s = std::min({s, ss, sm});
+    const double l = len[static_cast<std::size_t>(j)];
+    if (p.cad && nx.cad) continue;  // the check exempts edges between CAD nodes
+    if (l < kMinEdgeMetricLength && l < kMinEdgeMetricLength * len[static_cast<std::size_t>((j + 2) % 4)])
+      return -1.0;
+    s = std::min(s, l / 0.4);
+  }
+  return s;
+}
+
+/// One cavity: a disk of faces, its boundary loop (CCW) and the nodes inside it.
+struct Cavity {
+  std::vector<FaceH> faces;
+  std::vector<NodeH> loop;
+  std::vector<NodeH> inner;
+  std::vector<Pt> pts;  ///< per loop node
+};
+
+/// The faces sharing a node with any face of `seed`.
+std::vector<FaceH> grow(const Mesh& m, const std::vector<FaceH>& seed) {
+  std::vector<FaceH> out = seed;
+  for (const FaceH f : seed) {
+    const auto fn = m.face_nodes(f);
+    for (int j = 0; j < m.face_size(f); ++j)
+      for (const FaceH g : m.faces_around(fn[static_cast<std::size_t>(j)])) out.push_back(g);
+  }
+  std::sort(out.begin(), out.end(), [](FaceH a, FaceH b) { return a.idx < b.idx; });
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+bool contains(const std::vector<FaceH>& sorted, FaceH f) {
+  return f.is_valid() && std::binary_search(sorted.begin(), sorted.end(), f,
+                                            [](FaceH a, FaceH b) { return a.idx < b.idx; });
+}
+
+/// The cavity of the faces, when they form a disk with one simple boundary loop of at most
+/// kMaxLoop nodes, all quads, with nothing inside but free surface nodes of a regular chart.
+std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vector<FaceH> faces) {
+  Cavity c;
+  c.faces = std::move(faces);
+  std::unordered_map<int, HalfedgeH> out_of;  // loop node → its boundary half-edge
+  int n_boundary = 0;
+  for (const FaceH f : c.faces) {
+    if (!m.is_quad(f)) return std::nullopt;
+    for (const HalfedgeH h : m.face_halfedges(f)) {
+      const HalfedgeH o = Mesh::opposite(h);
+      if (!m.is_boundary(o) && contains(c.faces, m.face(o))) continue;
+      ++n_boundary;
+      if (!out_of.emplace(m.from_node(h).idx, h).second) return std::nullopt;  // pinched
+    }
+  }
+  if (n_boundary < 4 || n_boundary > kMaxLoop || out_of.empty()) return std::nullopt;
+  // Start at the smallest node id: the same cavity gives the same loop (deterministic).
+  NodeH start(std::min_element(out_of.begin(), out_of.end(), [](const auto& a, const auto& b) {
+                return a.first < b.first;
+              })->first);
+  NodeH v = start;
+  do {
+    c.loop.push_back(v);
+    const auto it = out_of.find(v.idx);
+    if (it == out_of.end()) return std::nullopt;
+    v = m.to_node(it->second);
+  } while (v != start && static_cast<int>(c.loop.size()) <= n_boundary);
+  if (static_cast<int>(c.loop.size()) != n_boundary) return std::nullopt;  // several loops
+  for (const FaceH f : c.faces) {
+    const auto fn = m.face_nodes(f);
+    for (int j = 0; j < 4; ++j) {
+      const NodeH u = fn[static_cast<std::size_t>(j)];
+      if (out_of.contains(u.idx) || std::find(c.inner.begin(), c.inner.end(), u) != c.inner.end()) continue;
+      if (m.cls(u).kind != NodeKind::Surface || m.is_pole(u)) return std::nullopt;
+      c.inner.push_back(u);
+    }
+  }
+  std::vector<Vec2> uv;
+  for (const NodeH u : c.loop) {
+    if (m.is_pole(u)) return std::nullopt;
+    uv.push_back(m.uv(u));
+  }
+  std::vector<Vec3> ru(uv.size()), rv(uv.size());
+  surface.evaluate(uv, {}, ru, rv);
+  for (std::size_t i = 0; i < uv.size(); ++i) {
+    const Vec3 n = ru[i].cross(rv[i]);
+    if (!(n.norm() > 1e-7 * ru[i].norm() * rv[i].norm())) return std::nullopt;  // chart collapses
+    const NodeH u = c.loop[i];
+    c.pts.push_back({uv[i], m.xyz(u), n, m.metric(u), m.cls(u).kind != NodeKind::Surface});
+  }
+  return c;
+}
+
+/// A filling of a cavity: quads over loop indices (n = the centre).
+struct Filling {
+  std::vector<std::array<int, 4>> quads;
+  Score score = kInvalid;
+  bool has_centre = false;
+  Pt centre;
+};
+
+/// The best quadrangulation of the loop polygon with no node inside, by dynamic programming
+/// over its chords: best(i, j) fills the polygon i, i+1, …, j closed by the chord j → i with
+/// one quad (i, a, b, j) and the fillings of (i, a), (a, b), (b, j). A chord must not be an edge
+/// already used outside the cavity. All quads positive and convex in (u,v) ⇒ they tile the
+/// polygon without overlap.
+Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
+  const int n = static_cast<int>(c.loop.size());
+  std::vector<std::uint8_t> chord_ok(static_cast<std::size_t>(n * n), 1);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      const HalfedgeH h = m.find_halfedge(c.loop[static_cast<std::size_t>(i)], c.loop[static_cast<std::size_t>(j)]);
+      const bool inside = h.is_valid() && !m.is_boundary(h) && !m.is_boundary(Mesh::opposite(h)) &&
+                          contains(c.faces, m.face(h)) && contains(c.faces, m.face(Mesh::opposite(h)));
+      if (h.is_valid() && !inside) chord_ok[static_cast<std::size_t>(i * n + j)] = 0;
+    }
+  auto side_ok = [&](int i, int j) { return j == i + 1 || chord_ok[static_cast<std::size_t>(i * n + j)] != 0; };
+  std::vector<Score> best(static_cast<std::size_t>(n * n), kInvalid);
+  std::vector<std::array<int, 2>> pick(static_cast<std::size_t>(n * n), {-1, -1});
+  auto at = [&](int i, int j) -> Score& { return best[static_cast<std::size_t>(i * n + j)]; };
+  for (int i = 0; i + 1 < n; ++i) at(i, i + 1) = Score{};
+  for (int d = 3; d < n; d += 2)
+    for (int i = 0; i + d < n; ++i) {
+      const int j = i + d;
+      for (int a = i + 1; a < j; a += 2)
+        for (int b = a + 1; b < j; b += 2) {
+          if (!side_ok(i, a) || !side_ok(a, b) || !side_ok(b, j)) continue;
+          const Score rest = at(i, a).plus(at(a, b)).plus(at(b, j));
+          if (!rest.valid()) continue;
+          const double q = quad_score({&c.pts[static_cast<std::size_t>(i)], &c.pts[static_cast<std::size_t>(a)],
+                                       &c.pts[static_cast<std::size_t>(b)], &c.pts[static_cast<std::size_t>(j)]});
+          if (!(q > 0.0)) continue;
+          const Score s = rest.plus(Score{q, q});
+          if (s > at(i, j)) at(i, j) = s, pick[static_cast<std::size_t>(i * n + j)] = {a, b};
+        }
+    }
+  Filling out;
+  out.score = at(0, n - 1);
+  if (!out.score.valid()) return out;
+  std::vector<std::array<int, 2>> todo{{0, n - 1}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    if (j == i + 1) continue;
+    const auto [a, b] = pick[static_cast<std::size_t>(i * n + j)];
+    out.quads.push_back({i, a, b, j});
+    todo.push_back({i, a});
+    todo.push_back({a, b});
+    todo.push_back({b, j});
+  }
+  return out;
+}
+
+/// The loop as a fan of n/2 quads round one new node (loop nodes k, k+1, k+2 and the centre,
+/// k of the given parity), the centre placed by a compass search in (u,v) from the loop's
+/// centroid and from each node it replaces.
+Filling fill_with_fan(const Cavity& c, const Mesh& m, const Surface& surface, const PatchMetric& pm,
+                      int parity) {
+  const int n = static_cast<int>(c.loop.size());
+  Filling out;
+  if (n < 6) return out;  // a fan of two quads shares two edges
+  auto make = [&](const Vec2& uv) {
+    Pt p;
+    p.uv = uv;
+    Vec3 ru, rv;
+    surface.evaluate({&uv, 1}, {&p.xyz, 1}, {&ru, 1}, {&rv, 1});
+    pm.eval(uv, nullptr, &p.M);
+    p.normal = ru.cross(rv);
+    return p;
+  };
+  auto score_at = [&](const Pt& centre) {
+    Score s;
+    for (int k = parity; k < n + parity; k += 2) {
+      const double q = quad_score({&c.pts[static_cast<std::size_t>(k % n)], &c.pts[static_cast<std::size_t>((k + 1) % n)],
+                                   &c.pts[static_cast<std::size_t>((k + 2) % n)], &centre});
+      if (!(q > 0.0)) return kInvalid;
+      s = s.plus(Score{q, q});
+    }
+    return s;
+  };
+  Vec2 mean = Vec2::Zero();
+  double radius = 0.0;
+  for (const Pt& p : c.pts) mean += p.uv / n;
+  for (const Pt& p : c.pts) radius += (p.uv - mean).norm() / n;
+  std::vector<Vec2> starts{mean};
+  for (const NodeH u : c.inner) starts.push_back(m.uv(u));
+  for (const Vec2& s0 : starts) {
+    Pt p = make(s0);
+    Score s = score_at(p);
+    double step = 0.25 * radius;
+    for (int it = 0; it < 24 && step > 1e-4 * radius; ++it) {
+      bool moved = false;
+      for (const Vec2& dir : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
+        const Pt t = make(p.uv + step * dir);
+        const Score st = score_at(t);
+        if (st > s) p = t, s = st, moved = true;
+      }
+      if (!moved) step *= 0.5;
+    }
+    if (s > out.score) out.score = s, out.centre = p, out.has_centre = true;
+  }
+  if (!out.score.valid()) return out;
+  for (int k = parity; k < n + parity; k += 2) out.quads.push_back({k % n, (k + 1) % n, (k + 2) % n, n});
+  return out;
+}
+
+/// No interior node of the patch may be left with two faces (a doublet).
+bool leaves_no_doublet(const Mesh& m, const Cavity& c, const Filling& fl) {
+  const int n = static_cast<int>(c.loop.size());
+  std::vector<int> uses(static_cast<std::size_t>(n), 0);
+  for (const auto& q : fl.quads)
+    for (const int k : q)
+      if (k < n) ++uses[static_cast<std::size_t>(k)];
+  for (int k = 0; k < n; ++k) {
+    const NodeH u = c.loop[static_cast<std::size_t>(k)];
+    if (m.is_boundary(u)) continue;
+    int outside = 0;
+    for (const FaceH f : m.faces_around(u)) outside += contains(c.faces, f) ? 0 : 1;
+    if (outside + uses[static_cast<std::size_t>(k)] <= 2) return false;
+  }
+  return true;
+}
+
+/// Fills the cavity with its best valid filling; false when there is none.
+bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric* pm) {
+  std::vector<Filling> options{fill_without_nodes(m, c)};
+  if (pm != nullptr && !c.inner.empty())
+    for (const int parity : {0, 1}) options.push_back(fill_with_fan(c, m, surface, *pm, parity));
+  std::sort(options.begin(), options.end(), [](const Filling& a, const Filling& b) { return a.score > b.score; });
+  for (const Filling& fl : options) {
+    if (!fl.score.valid() || !leaves_no_doublet(m, c, fl)) continue;
+    std::vector<NodeH> nodes = c.loop;
+    if (fl.has_centre) {
+      NodeData d;
+      d.uv = fl.centre.uv;
+      d.xyz = fl.centre.xyz;
+      d.M = fl.centre.M;
+      d.cls = m.cls(c.inner.front());
+      nodes.push_back(m.add_node(d));
+    }
+    std::vector<std::vector<NodeH>> faces;
+    for (const auto& q : fl.quads) {
+      std::vector<NodeH> f;
+      for (const int k : q) f.push_back(nodes[static_cast<std::size_t>(k)]);
+      faces.push_back(std::move(f));
+    }
+    m.replace_faces(c.faces, faces);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::span<const int> faces) {
+  int refilled = 0;
+  for (const int fi : faces) {
+    if (fi < 0 || fi >= mesh.n_faces_allocated() || mesh.is_deleted(FaceH(fi)) || !mesh.is_quad(FaceH(fi)))
+      continue;
+    std::vector<FaceH> region{FaceH(fi)};
+    for (int ring = 0; ring < 3; ++ring) {
+      region = grow(mesh, region);
+      const std::optional<Cavity> c = cavity_of(mesh, surface, region);
+      if (c && refill(mesh, *c, surface, metric)) {
+        ++refilled;
+        break;
+      }
+    }
+  }
+  return refilled;
+}
+
+}  // namespace aniquad
