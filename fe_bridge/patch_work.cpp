@@ -176,7 +176,8 @@ void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMe
   SurfaceCheck check = check_on_surface(copy, &surface, {}, ids_after);
   if (check.n_bad_faces() >= t.surface.n_bad_faces()) return;
   for (std::vector<std::int32_t>* v : {&t.maps.node_old2new, &t.maps.face_old2new}) {
-    const std::vector<std::int32_t>& second = v == &t.maps.node_old2new ? maps.node_old2new : maps.face_old2new;
+    const std::vector<std::int32_t>& second =
+        v == &t.maps.node_old2new ? maps.node_old2new : maps.face_old2new;
     for (std::int32_t& k : *v)
       if (k >= 0) k = second[static_cast<std::size_t>(k)];
   }

@@ -46,7 +46,10 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
   }
   // Warnings go to stderr even with --quiet: a job that ran but did not do what was asked.
   for (const std::string& w : report.warnings) std::cerr << "warning: " << w << std::endl;
-  if (common.quiet) return;
+  if (common.quiet) {  // exit 2 says it too, but a log must show why
+    if (report.status == MeshStatus::Partial) std::cerr << "PARTIAL: " << report.message << std::endl;
+    return;
+  }
   std::cout << io::quality_table(pq);
   std::cout << fmt::format(
       "seconds: model {:.2f}, curves+parity {:.2f}, background {:.2f}, quads {:.2f}, write {:.2f}, total "

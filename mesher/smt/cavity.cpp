@@ -18,6 +18,10 @@ namespace {
 /// A corner must turn at least this much on the surface (a sine; the check's flat limit is
 /// 1e-6): a new face that is barely valid is no repair.
 constexpr double kMinCornerSine = 1e-3;
+/// surface_check.cpp's straight corner.
+constexpr double kFlatSine = 1e-6;
+/// The score of a straight corner between two patch-boundary segments.
+constexpr double kFlatScore = 2e-3;
 /// The largest cavity boundary looked at (the DP is O(n⁴)).
 constexpr int kMaxLoop = 24;
 
@@ -40,14 +44,19 @@ struct Score {
 };
 constexpr Score kInvalid{-1.0, 0.0};
 
-[[nodiscard]] double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+[[nodiscard]] double cross2(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// A quad's score, or a negative one when it would be invalid on the surface: every corner
 /// strictly convex in (u,v) and turning with the surface normal there (surface_check.hpp's
 /// test, with a margin), no edge collapsed by the check's rule. The score is the smallest of the
 /// corner sines on the surface, the corner sines in the metric and the edge metric lengths / 0.4
-/// (capped at 1), as the fold repair scores a star.
-[[nodiscard]] double quad_score(const std::array<const Pt*, 4>& q) {
+/// (capped at 1), as the fold repair scores a star. A corner with flat_ok (both its sides on the
+/// patch boundary) may be straight (|sine| below the check's 1e-6): a CAD point in the middle
+/// of a side, as the check counts it; still convex in (u,v)); it scores
+/// kFlatScore, so that such a quad is taken only where nothing else is valid.
+[[nodiscard]] double quad_score(const std::array<const Pt*, 4>& q, const std::array<bool, 4>& flat_ok) {
   double s = 1.0;
   std::array<double, 4> len{};
   for (int j = 0; j < 4; ++j) {
@@ -61,14 +70,19 @@ constexpr Score kInvalid{-1.0, 0.0};
     const Pt& pv = *q[static_cast<std::size_t>((j + 3) % 4)];
     const Vec2 d1 = nx.uv - p.uv, d2 = pv.uv - p.uv;
     const double c = cross2(d1, d2);
-    if (!(c > 0.0)) return -1.0;
     const Vec3 e1 = nx.xyz - p.xyz, e2 = pv.xyz - p.xyz;
     const double den = e1.norm() * e2.norm() * p.normal.norm();
     const double ss = den > 0.0 ? e1.cross(e2).dot(p.normal) / den : -1.0;
-    if (!(ss > kMinCornerSine)) return -1.0;
-    const double l1 = metric::length(d1, p.M), l2 = metric::length(d2, p.M);
-    const double sm = l1 > 0.0 && l2 > 0.0 ? c * std::sqrt(std::max(0.0, p.M.determinant())) / (l1 * l2) : 0.0;
-    s = std::min({s, ss, sm});
+    if (!(c > 0.0)) return -1.0;  // every face strictly convex in (u,v), as validate() asks
+    if (flat_ok[static_cast<std::size_t>(j)] && std::abs(ss) < kFlatSine) {
+      s = std::min(s, kFlatScore);  // allowed, but any other valid filling is preferred
+    } else {
+      if (!(ss > kMinCornerSine)) return -1.0;
+      const double l1 = metric::length(d1, p.M), l2 = metric::length(d2, p.M);
+      const double sm =
+          l1 > 0.0 && l2 > 0.0 ? c * std::sqrt(std::max(0.0, p.M.determinant())) / (l1 * l2) : 0.0;
+      s = std::min({s, ss, sm});
+    }
     const double l = len[static_cast<std::size_t>(j)];
     if (p.cad && nx.cad) continue;  // the check exempts edges between CAD nodes
     if (l < kMinEdgeMetricLength && l < kMinEdgeMetricLength * len[static_cast<std::size_t>((j + 2) % 4)])
@@ -83,7 +97,22 @@ struct Cavity {
   std::vector<FaceH> faces;
   std::vector<NodeH> loop;
   std::vector<NodeH> inner;
-  std::vector<Pt> pts;  ///< per loop node
+  std::vector<Pt> pts;                 ///< per loop node
+  std::vector<std::uint8_t> boundary;  ///< per loop edge k → k+1: on the patch boundary
+
+  /// Which corners of the quad (loop indices; size() = a centre) may be straight.
+  [[nodiscard]] std::array<bool, 4> flat_ok(const std::array<int, 4>& q) const {
+    const int n = static_cast<int>(loop.size());
+    auto side = [&](int x, int y) {
+      return x < n && y == (x + 1) % n && boundary[static_cast<std::size_t>(x)] != 0;
+    };
+    std::array<bool, 4> ok{};
+    for (int j = 0; j < 4; ++j)
+      ok[static_cast<std::size_t>(j)] =
+          side(q[static_cast<std::size_t>((j + 3) % 4)], q[static_cast<std::size_t>(j)]) &&
+          side(q[static_cast<std::size_t>(j)], q[static_cast<std::size_t>((j + 1) % 4)]);
+    return ok;
+  }
 };
 
 /// The faces sharing a node with any face of `seed`.
@@ -100,8 +129,8 @@ std::vector<FaceH> grow(const Mesh& m, const std::vector<FaceH>& seed) {
 }
 
 bool contains(const std::vector<FaceH>& sorted, FaceH f) {
-  return f.is_valid() && std::binary_search(sorted.begin(), sorted.end(), f,
-                                            [](FaceH a, FaceH b) { return a.idx < b.idx; });
+  return f.is_valid() &&
+         std::binary_search(sorted.begin(), sorted.end(), f, [](FaceH a, FaceH b) { return a.idx < b.idx; });
 }
 
 /// The cavity of the faces, when they form a disk with one simple boundary loop of at most
@@ -109,7 +138,8 @@ bool contains(const std::vector<FaceH>& sorted, FaceH f) {
 std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vector<FaceH> faces) {
   Cavity c;
   c.faces = std::move(faces);
-  std::unordered_map<int, HalfedgeH> out_of;  // loop node → its boundary half-edge
+  std::unordered_map<int, HalfedgeH> out_of;        // loop node → its boundary half-edge
+  std::unordered_map<int, bool> on_patch_boundary;  // … and whether that edge is the patch's
   int n_boundary = 0;
   for (const FaceH f : c.faces) {
     if (!m.is_quad(f)) return std::nullopt;
@@ -118,6 +148,7 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
       if (!m.is_boundary(o) && contains(c.faces, m.face(o))) continue;
       ++n_boundary;
       if (!out_of.emplace(m.from_node(h).idx, h).second) return std::nullopt;  // pinched
+      on_patch_boundary.emplace(m.from_node(h).idx, m.is_boundary(o));
     }
   }
   if (n_boundary < 4 || n_boundary > kMaxLoop || out_of.empty()) return std::nullopt;
@@ -128,6 +159,7 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
   NodeH v = start;
   do {
     c.loop.push_back(v);
+    c.boundary.push_back(on_patch_boundary[v.idx] ? 1 : 0);
     const auto it = out_of.find(v.idx);
     if (it == out_of.end()) return std::nullopt;
     v = m.to_node(it->second);
@@ -177,12 +209,15 @@ Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
   for (int i = 0; i < n; ++i)
     for (int j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;
-      const HalfedgeH h = m.find_halfedge(c.loop[static_cast<std::size_t>(i)], c.loop[static_cast<std::size_t>(j)]);
+      const HalfedgeH h =
+          m.find_halfedge(c.loop[static_cast<std::size_t>(i)], c.loop[static_cast<std::size_t>(j)]);
       const bool inside = h.is_valid() && !m.is_boundary(h) && !m.is_boundary(Mesh::opposite(h)) &&
                           contains(c.faces, m.face(h)) && contains(c.faces, m.face(Mesh::opposite(h)));
       if (h.is_valid() && !inside) chord_ok[static_cast<std::size_t>(i * n + j)] = 0;
     }
-  auto side_ok = [&](int i, int j) { return j == i + 1 || chord_ok[static_cast<std::size_t>(i * n + j)] != 0; };
+  auto side_ok = [&](int i, int j) {
+    return j == i + 1 || chord_ok[static_cast<std::size_t>(i * n + j)] != 0;
+  };
   std::vector<Score> best(static_cast<std::size_t>(n * n), kInvalid);
   std::vector<std::array<int, 2>> pick(static_cast<std::size_t>(n * n), {-1, -1});
   auto at = [&](int i, int j) -> Score& { return best[static_cast<std::size_t>(i * n + j)]; };
@@ -195,8 +230,10 @@ Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
           if (!side_ok(i, a) || !side_ok(a, b) || !side_ok(b, j)) continue;
           const Score rest = at(i, a).plus(at(a, b)).plus(at(b, j));
           if (!rest.valid()) continue;
-          const double q = quad_score({&c.pts[static_cast<std::size_t>(i)], &c.pts[static_cast<std::size_t>(a)],
-                                       &c.pts[static_cast<std::size_t>(b)], &c.pts[static_cast<std::size_t>(j)]});
+          const double q =
+              quad_score({&c.pts[static_cast<std::size_t>(i)], &c.pts[static_cast<std::size_t>(a)],
+                          &c.pts[static_cast<std::size_t>(b)], &c.pts[static_cast<std::size_t>(j)]},
+                         c.flat_ok({i, a, b, j}));
           if (!(q > 0.0)) continue;
           const Score s = rest.plus(Score{q, q});
           if (s > at(i, j)) at(i, j) = s, pick[static_cast<std::size_t>(i * n + j)] = {a, b};
@@ -239,8 +276,10 @@ Filling fill_with_fan(const Cavity& c, const Mesh& m, const Surface& surface, co
   auto score_at = [&](const Pt& centre) {
     Score s;
     for (int k = parity; k < n + parity; k += 2) {
-      const double q = quad_score({&c.pts[static_cast<std::size_t>(k % n)], &c.pts[static_cast<std::size_t>((k + 1) % n)],
-                                   &c.pts[static_cast<std::size_t>((k + 2) % n)], &centre});
+      const double q =
+          quad_score({&c.pts[static_cast<std::size_t>(k % n)], &c.pts[static_cast<std::size_t>((k + 1) % n)],
+                      &c.pts[static_cast<std::size_t>((k + 2) % n)], &centre},
+                     c.flat_ok({k % n, (k + 1) % n, (k + 2) % n, n}));
       if (!(q > 0.0)) return kInvalid;
       s = s.plus(Score{q, q});
     }
@@ -289,14 +328,47 @@ bool leaves_no_doublet(const Mesh& m, const Cavity& c, const Filling& fl) {
   return true;
 }
 
-/// Fills the cavity with its best valid filling; false when there is none.
+/// The score of the faces the cavity holds now, as a filling's is counted (a face with a node
+/// where the chart collapses counts as invalid: the cavity is not taken then anyway).
+Score current_score(const Mesh& m, const Cavity& c, const Surface& surface) {
+  std::unordered_map<int, int> loop_index;
+  for (std::size_t k = 0; k < c.loop.size(); ++k) loop_index.emplace(c.loop[k].idx, static_cast<int>(k));
+  std::unordered_map<int, Pt> inner;
+  for (const NodeH u : c.inner) {
+    Pt p;
+    const Vec2 uv = m.uv(u);
+    Vec3 ru, rv;
+    surface.evaluate({&uv, 1}, {}, {&ru, 1}, {&rv, 1});
+    inner.emplace(u.idx, Pt{uv, m.xyz(u), ru.cross(rv), m.metric(u), false});
+  }
+  Score s;
+  for (const FaceH f : c.faces) {
+    const auto fn = m.face_nodes(f);
+    std::array<const Pt*, 4> q{};
+    std::array<int, 4> idx{};
+    for (std::size_t j = 0; j < 4; ++j) {
+      const auto it = loop_index.find(fn[j].idx);
+      idx[j] = it != loop_index.end() ? it->second : static_cast<int>(c.loop.size());
+      q[j] = it != loop_index.end() ? &c.pts[static_cast<std::size_t>(it->second)] : &inner.at(fn[j].idx);
+    }
+    const double v = quad_score(q, c.flat_ok(idx));
+    if (!(v > 0.0)) return kInvalid;
+    s = s.plus(Score{v, v});
+  }
+  return s;
+}
+
+/// Fills the cavity with its best valid filling when that scores above the faces it holds;
+/// false when there is none.
 bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric* pm) {
+  const Score now = current_score(m, c, surface);
   std::vector<Filling> options{fill_without_nodes(m, c)};
   if (pm != nullptr && !c.inner.empty())
     for (const int parity : {0, 1}) options.push_back(fill_with_fan(c, m, surface, *pm, parity));
-  std::sort(options.begin(), options.end(), [](const Filling& a, const Filling& b) { return a.score > b.score; });
+  std::sort(options.begin(), options.end(),
+            [](const Filling& a, const Filling& b) { return a.score > b.score; });
   for (const Filling& fl : options) {
-    if (!fl.score.valid() || !leaves_no_doublet(m, c, fl)) continue;
+    if (!fl.score.valid() || !(fl.score.min > now.min) || !leaves_no_doublet(m, c, fl)) continue;
     std::vector<NodeH> nodes = c.loop;
     if (fl.has_centre) {
       NodeData d;
@@ -320,7 +392,8 @@ bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric*
 
 }  // namespace
 
-int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::span<const int> faces) {
+int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
+                    std::span<const int> faces) {
   int refilled = 0;
   for (const int fi : faces) {
     if (fi < 0 || fi >= mesh.n_faces_allocated() || mesh.is_deleted(FaceH(fi)) || !mesh.is_quad(FaceH(fi)))

@@ -25,6 +25,7 @@ namespace aniquad {
 /// Re-fills the cavity round each face listed (indices into the mesh; those removed by an
 /// earlier cavity are skipped). `metric` (may be null: no fan) gives a new node's metric.
 /// Returns the cavities re-filled. Deterministic; O(faces · 24⁴) in the worst case.
-int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::span<const int> faces);
+int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
+                    std::span<const int> faces);
 
 }  // namespace aniquad

@@ -270,6 +270,26 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
   }
 }
 
+// Faces of OpenCASCADE's samples thinner than the size asked (1/80 and 1/40 of the diagonals):
+// Pump_Nut's patch 18, 0.001 × 0.05 at a size of 1.08, had four quads round a fifth with a
+// collapsed edge; MVCooker's patch 7 a collapsed edge (0.086 of the unit). Both exited 2; the
+// cavity re-quadrangulation (mesher/smt/cavity.hpp) re-fills them, valid on the surface.
+TEST(CliMesh, ThinCadFacesAreRefilledValid) {
+  for (const auto& [file, h] : {std::pair{"Pump_Nut.brep", "1.07675"}, {"MODERN_MVCooker_1.brep", "1.546"}}) {
+    SCOPED_TRACE(file);
+    const std::string f = std::string("/usr/share/opencascade/data/occ/") + file;
+    ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
+    const auto dir = test_dir();
+    const CliResult r = run_aniquad("mesh " + f + " --metric-iso " + h + " -o out.h5", dir);
+    ASSERT_EQ(r.rc, 0) << r.out << r.err;
+    EXPECT_EQ(r.out.find("invalid on the surface"), std::string::npos) << r.out;
+    const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
+    EXPECT_TRUE(m.triangles.empty());
+    expect_valid_ids(m);
+    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+  }
+}
+
 // --fast (use_fast_preset): an all-quad, valid plate with the boundary of the default run, and
 // not the default's mesh (one front run and area-weighted global smoothing move the nodes
 // elsewhere).

@@ -93,6 +93,11 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
       EXPECT_EQ(rep["status"], "partial");
       ASSERT_FALSE(rep["invalid_on_surface"].empty());
       EXPECT_EQ(rep["invalid_on_surface"][0]["patch"], 1);
+      // --quiet still says why the exit is 2, on stderr.
+      const CliResult q = run_aniquad("-q mesh " + geo + " " + r.metric + " -o out.h5", dir);
+      ASSERT_EQ(q.rc, 2);
+      EXPECT_EQ(q.out, "");
+      EXPECT_EQ(q.err.rfind("PARTIAL: patch 1: ", 0), 0u) << q.err;
     }
   }
 }
