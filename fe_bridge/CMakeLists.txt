@@ -7,6 +7,9 @@ aniquad_library(NAME fe SOURCES ${fe_sources}
        aniquad::io aniquad::fe_solver MPI::MPI_CXX
   PRIVATE_DEPS fmt::fmt)
 
+# Process-wide settings of the programs (allocator): the driver's, no library calls them.
+aniquad_library(NAME process SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/process/process.cpp)
+
 # The benchmarks behind `aniquad bench`: only the command line links them (not API users).
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 add_library(aniquad_bench STATIC ${bench_sources})
@@ -18,7 +21,7 @@ aniquad_warnings(aniquad_bench)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(aniquad_cli STATIC ${cli_sources})
-target_link_libraries(aniquad_cli PUBLIC aniquad::fe aniquad_bench CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(aniquad_cli PUBLIC aniquad::fe aniquad_bench aniquad::process CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 aniquad_warnings(aniquad_cli)
 add_executable(aniquad cli/main.cpp)
 target_link_libraries(aniquad PRIVATE aniquad_cli)

@@ -15,17 +15,13 @@
 #include "fe_bridge/solver/poisson.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
 #include "fe_bridge/transfer.hpp"
+#include "mesher/core/stopwatch.hpp"
 #include "mesher/gmsh/occ_builder.hpp"
 #include "mesher/gmsh/session.hpp"
 
 namespace aniquad {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 void check_options(const AdaptiveLoopOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("adaptive loop: " + what); };

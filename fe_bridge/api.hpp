@@ -4,12 +4,12 @@
 //
 //   CadModel + MetricField ──mesh_quads──► OutputMesh (global arrays) + MeshReport
 //   MeshJob (case or file, metric spec, options, output) ──run_mesh──► files + MeshReport
+//                                                         (api_mpi.hpp: it takes an MPI_Comm)
 //
+// This header needs no MPI headers: a serial user of mesh_quads includes it alone.
 // Errors: std::invalid_argument / io::IoError / GmshError / adapt::AdaptError for bad
 // input (one line naming the thing and the value); a patch that cannot be finished gives
 // MeshStatus::Partial with the mesh still valid.
-#include <mpi.h>
-
 #include <functional>
 #include <map>
 #include <memory>
@@ -162,20 +162,6 @@ struct QuadMesh {
 };
 [[nodiscard]] QuadMesh mesh_quads(const CadModel& model, const MetricField& metric,
                                   const PipelineOptions& opt = {}, const ProgressFn& progress = {});
-
-/// Runs a job on every rank of `comm` (patches dealt to ranks by expected quad count, output
-/// written collectively); the same files whatever the number of ranks. Every rank must call
-/// it; every rank returns the same report, or every rank throws the same error. `progress` is
-/// called on rank 0 only: its own patches as they are done, the other ranks' patches when the
-/// stage is done everywhere.
-[[nodiscard]] MeshReport run_mesh(const MeshJob& job, MPI_Comm comm, const ProgressFn& progress = {});
-
-/// The same on a model already loaded (every rank holds the same mm). `decorate`, when given,
-/// is applied to each rank's rows before they are written (e.g. fields transferred from a
-/// prior mesh onto the new nodes).
-[[nodiscard]] MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
-                                  const ProgressFn& progress = {},
-                                  const std::function<void(OutputMesh&)>& decorate = {});
 
 /// Program version string ("aniquad 0.1.0").
 [[nodiscard]] std::string version_string();

@@ -51,7 +51,6 @@ void finish_report(MeshReport& report) {
 
 QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
                     const ProgressFn& progress) {
-  using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   auto say = [&](const ProgressEvent& e) {
     if (progress) progress(e);

@@ -9,15 +9,12 @@
 #include "fe_bridge/errors.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
+#include "mesher/core/stopwatch.hpp"
 #include "mesher/core/surface_check.hpp"
 #include "mesher/smt/cavity.hpp"
 
 namespace aniquad {
 namespace {
-
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 const CurveDiscretisation& discretisation(const CurveSet& curves, int tag) {
   for (const auto& c : curves.curves)
@@ -132,7 +129,7 @@ PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet&
   const auto t0 = std::chrono::steady_clock::now();
   w.mesh = on_patch(patch_tag, [&] { return mesh_patch(model, patch_tag, curves, metric, opt); });
   w.report.n_background_triangles = w.mesh.n_triangles();
-  w.report.seconds_background = since(t0);
+  w.report.seconds_background = seconds_since(t0);
   return w;
 }
 
@@ -243,7 +240,7 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
   w.report.smt = std::move(c.smt);
   w.report.surface = std::move(c.surface);
   w.report.repairs = c.repairs;
-  w.report.seconds_quads = since(t0);
+  w.report.seconds_quads = seconds_since(t0);
 }
 
 }  // namespace aniquad

@@ -5,12 +5,9 @@
 #include <string>
 
 #include "fe_bridge/api.hpp"
+#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
-
-[[nodiscard]] inline double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Fills the patch's quality, on the surface as `aniquad quality` measures the written file
 /// (patch_quality_on_surface; node_ids as there); throws std::logic_error when the SMT refused

@@ -9,7 +9,7 @@
 #include <chrono>
 #include <numeric>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api_mpi.hpp"
 #include "fe_bridge/assemble.hpp"
 #include "fe_bridge/errors.hpp"
 #include "fe_bridge/mpi_pack.hpp"
@@ -111,7 +111,6 @@ MeshReport run_mesh(const MeshJob& job, MPI_Comm comm, const ProgressFn& progres
 
 MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm, const ProgressFn& progress,
                     const std::function<void(OutputMesh&)>& decorate) {
-  using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   const int rank = mpi_rank(comm);
   const int size = mpi_size(comm);

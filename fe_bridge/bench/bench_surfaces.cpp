@@ -19,6 +19,7 @@
 #include "fe_bridge/geometry_metric.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"
+#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {
@@ -116,7 +117,7 @@ Row run_one(const std::string& label, const std::string& size, const MeshJob& jo
     GmshSession session;  // the model's surfaces evaluate through Gmsh while it is meshed
     const ModelAndMetric mm = load_model(job);
     const QuadMesh q = mesh_quads(mm.model, *mm.metric, job.pipeline);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = seconds_since(t0);
     r.status = q.report.status == MeshStatus::Done ? "valid" : "partial";
     r.patches = static_cast<long>(q.report.patches.size());
     r.quads = static_cast<long>(q.mesh.quads.size());
@@ -140,7 +141,7 @@ Row run_one(const std::string& label, const std::string& size, const MeshJob& jo
     r.area = bilinear_area(q.mesh);
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = seconds_since(t0);
   }
   return r;
 }

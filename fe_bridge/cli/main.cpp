@@ -9,10 +9,10 @@
 #include <cstdio>
 
 #include "fe_bridge/cli/cli.hpp"
-#include "mesher/core/memory.hpp"
+#include "fe_bridge/process/process.hpp"
 
 int main(int argc, char** argv) {
-  aniquad::keep_freed_memory();  // large meshes: see mesher/core/memory.hpp
+  aniquad::keep_freed_memory();  // large meshes: see fe_bridge/process/process.hpp
   // Past a file-size limit (ulimit -f) a write fails with EFBIG and is reported like a full
   // disk, instead of SIGXFSZ killing the process with a core dump.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -10,22 +10,10 @@
 #include "mesher/background/initial_tri.hpp"
 #include "mesher/background/pole_fix.hpp"
 #include "mesher/background/surface_metric.hpp"
+#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {
-
-/// Stage times are CPU seconds of the calling thread: meaningful on a loaded machine too.
-struct Clock {
-  using time_point = double;
-  static double now() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
-};
-double since(double t0) {
-  return Clock::now() - t0;
-}
 
 /// A degenerate curve is in no patch's parity row (it is one pole node, no segment): never chosen.
 constexpr double kDegenerateCost = 1e3;
@@ -242,7 +230,7 @@ std::vector<int> crossing_curves(const CadModel& model, const PatchInfo& p, cons
 
 CurveSet discretise_curves(const CadModel& model, const MetricField& field, const BackgroundOptions& opt,
                            BackgroundSeconds* seconds) {
-  const auto t_start = Clock::now();
+  const auto t_start = thread_cpu_seconds();
   CurveSet out;
   const std::size_t C = model.curves.size();
   std::map<int, int> col_of;
@@ -313,7 +301,7 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
       pb.patch_curves.push_back(odd);
       pb.patch_odd.push_back(segs % 2 == 1);
     }
-  const auto t_parity = Clock::now();
+  const auto t_parity = thread_cpu_seconds();
   if (opt.solve_parity) {
     const ParityResult pr = solve_parity(pb, opt.parity);
     for (int c : pr.add) {
@@ -326,7 +314,7 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
       out.warnings.push_back("parity: null space of dimension " + std::to_string(pr.null_dim) +
                              " too big to enumerate, greedy solution (cost " + std::to_string(pr.cost) + ")");
   }
-  const double s_parity = since(t_parity);
+  const double s_parity = cpu_seconds_since(t_parity);
   // A loop needs 3 segments at least; two more on its longest curve keep every parity.
   for (const PatchInfo& p : model.patches)
     for (const auto& loop : p.loops) {
@@ -349,7 +337,7 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     out.curves.push_back({model.curves[c].tag, equal_length_params(tables[c], n[c]), tables[c].length()});
   if (seconds != nullptr) {
     seconds->parity += s_parity;
-    seconds->curves += since(t_start) - s_parity;
+    seconds->curves += cpu_seconds_since(t_start) - s_parity;
   }
   return out;
 }
@@ -361,7 +349,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
   if (!patch.surface) throw std::runtime_error(what + " has no surface");
   if (patch.loops.empty()) throw std::runtime_error(what + " has no boundary loop");
   const SurfaceMetric sm(*patch.surface, field);
-  auto t0 = Clock::now();
+  auto t0 = thread_cpu_seconds();
   bg::TriStore s;
   std::vector<std::vector<int>> loops;
   for (const auto& loop : patch.loops) {
@@ -381,7 +369,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
     loops.push_back(std::move(ids));
   }
   bg::triangulate_loops(s, loops, what);
-  if (seconds != nullptr) seconds->initial += since(t0);
+  if (seconds != nullptr) seconds->initial += cpu_seconds_since(t0);
   const bg::BatchEval eval = [&sm](std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Mat2> M) {
     sm.eval_batch(uv, xyz, M);
   };
@@ -395,12 +383,12 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
     stats->n_passes += st.n_passes;
     stats->n_renumbers += st.n_renumbers;
   }
-  t0 = Clock::now();
+  t0 = thread_cpu_seconds();
   Mesh m = to_mesh(s);
   if (seconds != nullptr) {
     seconds->refine += st.seconds_refine;
     seconds->improve += st.seconds_improve;
-    seconds->to_mesh += since(t0);
+    seconds->to_mesh += cpu_seconds_since(t0);
   }
   return m;
 }
@@ -408,7 +396,7 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
 BackgroundResult mesh_background(const CadModel& model, const MetricField& field,
                                  const BackgroundOptions& opt) {
   BackgroundResult res;
-  const auto t_all = Clock::now();
+  const auto t_all = thread_cpu_seconds();
   const auto w_all = std::chrono::steady_clock::now();
   res.curves = discretise_curves(model, field, opt, &res.seconds);
   res.warnings = res.curves.warnings;
@@ -418,8 +406,8 @@ BackgroundResult mesh_background(const CadModel& model, const MetricField& field
     res.n_nodes += m.n_nodes();
     res.patches.push_back({p.tag, std::move(m)});
   }
-  res.seconds.total = since(t_all);
-  res.seconds.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w_all).count();
+  res.seconds.total = cpu_seconds_since(t_all);
+  res.seconds.wall = seconds_since(w_all);
   return res;
 }
 

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "mesher/gmsh/detail.hpp"
+#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {
@@ -106,7 +107,7 @@ GmshRecombineResult gmsh_recombine(const std::vector<Vec2>& pts, const std::vect
     const auto t0 = std::chrono::steady_clock::now();
     gmsh::model::mesh::recombine();
     if (algorithm >= 2) gmsh::model::mesh::refine();
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.seconds = seconds_since(t0);
     std::vector<std::size_t> tags;
     std::vector<double> xyz, par;
     gmsh::model::mesh::getNodes(tags, xyz, par, -1, -1, false, false);

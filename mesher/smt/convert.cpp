@@ -4,6 +4,7 @@
 #include <string>
 
 #include "mesher/core/quality.hpp"
+#include "mesher/core/stopwatch.hpp"
 #include "mesher/smt/fallback.hpp"
 #include "mesher/smt/former.hpp"
 #include "mesher/smt/front.hpp"
@@ -13,11 +14,6 @@
 
 namespace aniquad {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// Lengths of the boundary loops (the patch's outer boundary and holes).
 std::vector<int> boundary_loops(const Mesh& m, std::vector<NodeH>* first_nodes) {
@@ -141,10 +137,10 @@ void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetr
       while (snap < snaps.size() && snaps[snap] <= mesh.n_quads()) ++snap;
     }
   }
-  res.seconds_front = since(t0);
+  res.seconds_front = seconds_since(t0);
   const auto t1 = Clock::now();
   if (opt.fallback && mesh.n_triangles() > 0) smt::finish_leftovers(c);
-  res.seconds_fallback = since(t1);
+  res.seconds_fallback = seconds_since(t1);
   res.n_quads = mesh.n_quads();
   res.n_triangles_left = mesh.n_triangles();
 }

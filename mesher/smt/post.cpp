@@ -9,6 +9,7 @@
 #include "mesher/smt/smt.hpp"
 #include "mesher/smt/untangle.hpp"
 #include "mesher/smt/valence.hpp"
+#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {
@@ -178,7 +179,7 @@ PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* m
     res.min_sine_before_untangle = r1.min_before;
     res.min_sine_after_untangle = r2.min_after;
   }
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.seconds = seconds_since(t0);
   return res;
 }
 

@@ -2,7 +2,7 @@ file(GLOB background_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 aniquad_test(NAME background_tests SOURCES ${background_test_sources} DEPS aniquad::background)
 if(TARGET aniquad_cases)
   add_executable(background_bench background_bench.cpp)
-  target_link_libraries(background_bench PRIVATE aniquad::background aniquad::cases)
+  target_link_libraries(background_bench PRIVATE aniquad::background aniquad::cases aniquad::process)
   aniquad_warnings(background_bench)
 endif()
 if(TARGET aniquad_cases)

@@ -19,7 +19,7 @@
 
 #include "mesher/background/background.hpp"
 #include "mesher/cases/case.hpp"
-#include "mesher/core/memory.hpp"
+#include "fe_bridge/process/process.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/validate.hpp"
 
@@ -142,7 +142,7 @@ void print(const Row& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  aniquad::keep_freed_memory();  // as the aniquad command line (mesher/core/memory.hpp)
+  aniquad::keep_freed_memory();  // as the aniquad command line (fe_bridge/process/process.hpp)
   try {
     const int k_max = argc > 1 ? std::atoi(argv[1]) : 14;
     const int k_min = argc > 2 ? std::atoi(argv[2]) : 0;  // > 0: the sweep only, from k_min

@@ -7,6 +7,9 @@ aniquad_test(NAME fe_bridge_tests FULL_STACKS
 target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:aniquad>")
 add_dependencies(fe_bridge_tests aniquad)
 
+# The programs' process settings (fe_bridge/process).
+aniquad_test(NAME process_tests SOURCES test_process.cpp DEPS aniquad::process)
+
 # An error on one rank only: every rank stops with the same code and message, none hangs.
 add_executable(fe_mpi_errors test_mpi_errors.cpp)
 target_link_libraries(fe_mpi_errors PRIVATE aniquad_cli GTest::gtest MPI::MPI_CXX)

@@ -1,4 +1,4 @@
-#include "mesher/core/memory.hpp"
+#include "fe_bridge/process/process.hpp"
 
 #include <climits>  // first: brings in the C library's features.h, which defines __GLIBC__
 #if defined(__GLIBC__)

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "mesher/core/memory.hpp"
+#include "fe_bridge/process/process.hpp"
 
 namespace aniquad {
 namespace {
