@@ -6,6 +6,8 @@
 #include <functional>
 #include <vector>
 
+#include "fe_bridge/pipeline.hpp"
+
 namespace aniquad {
 
 [[nodiscard]] int mpi_rank(MPI_Comm comm);
@@ -27,5 +29,20 @@ void exchange_bytes(MPI_Comm comm, const std::vector<std::vector<char>>& outgoin
 
 /// Concatenation of every rank's values on rank 0 (rank order); empty elsewhere.
 [[nodiscard]] std::vector<double> gather_doubles(MPI_Comm comm, const std::vector<double>& mine);
+
+/// The pipeline's Team (pipeline.hpp) on the ranks of a communicator.
+class MpiTeam final : public Team {
+ public:
+  explicit MpiTeam(MPI_Comm comm) : comm_(comm) {}
+  [[nodiscard]] int rank() const override { return mpi_rank(comm_); }
+  [[nodiscard]] int size() const override { return mpi_size(comm_); }
+  void collective(const std::function<void()>& f) const override { aniquad::collective(comm_, f); }
+  [[nodiscard]] std::vector<std::vector<char>> allgather(const std::vector<char>& mine) const override {
+    return allgather_bytes(comm_, mine);
+  }
+
+ private:
+  MPI_Comm comm_;
+};
 
 }  // namespace aniquad

@@ -1,8 +1,48 @@
 #include "fe_bridge/report_util.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include "fe_bridge/assemble.hpp"
+#include "fe_bridge/errors.hpp"
+#include "fe_bridge/output_quality.hpp"
+#include "fe_bridge/patch_work.hpp"
 
 namespace aniquad {
+
+std::string version_string() {
+  return "aniquad 0.1.0";
+}
+
+void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& metric,
+                         std::span<const std::int64_t> node_ids) {
+  r.quality = on_patch(r.patch, [&] { return patch_quality_on_surface(mesh, r.patch, metric, node_ids); });
+  r.n_surface_nodes = count_patch(mesh).surface_nodes;
+  if (r.smt.status == SmtStatus::InvalidInput)
+    throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);
+}
+
+double default_max_quads() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+  return 0.5 * bytes / 1500.0;
+}
+
+void finish_report(MeshReport& report) {
+  report.quality = QualityReport{};
+  std::string left;
+  for (const PatchReport& p : report.patches) {
+    combine(report.quality, p.quality);
+    if (p.smt.status == SmtStatus::Partial)
+      left +=
+          (left.empty() ? "" : "; ") + std::string("patch ") + std::to_string(p.patch) + ": " + p.smt.message;
+    if (!p.surface.ok())
+      left += fmt::format("{}patch {}: {} faces invalid on the surface ({})", left.empty() ? "" : "; ",
+                          p.patch, p.surface.n_bad_faces(), p.surface.summary());
+  }
+  report.status = left.empty() ? MeshStatus::Done : MeshStatus::Partial;
+  report.message = left;
+}
 
 std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t max_lines) {
   std::string s;
