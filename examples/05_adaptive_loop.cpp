@@ -67,11 +67,11 @@ Args parse(int argc, char** argv) {
     } else if (k == "--warmup" && has) {
       a.loop.warmup_cycles = std::stoi(argv[++i]);
     } else if (k == "--gradation" && has) {
-      a.loop.gradation = std::stod(argv[++i]);
+      a.loop.metric.gradation = std::stod(argv[++i]);
     } else if (k == "--hmax" && has) {
-      a.loop.h_max = std::stod(argv[++i]);
+      a.loop.metric.h_max = std::stod(argv[++i]);
     } else if (k == "--p" && has) {
-      a.loop.p = std::stod(argv[++i]);
+      a.loop.metric.p = std::stod(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "usage: %s [--small] [--out DIR] [--delta D] [--n N1,N2,..] [--cycles K] [--warmup W] "

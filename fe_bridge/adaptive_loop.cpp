@@ -86,14 +86,9 @@ UniformRecord uniform_run(int n, const fe::AnalyticProblem& prob, const fe::Quad
 }
 
 MetricSpec metric_spec(const AdaptiveLoopOptions& o, double target) {
-  MetricSpec spec;
+  MetricSpec spec = o.metric;
   spec.kind = MetricSpec::Kind::FromSolution;
   spec.complexity = target;
-  spec.p = o.p;
-  spec.h_min = o.h_min;
-  spec.h_max = o.h_max;
-  spec.max_anisotropy = o.max_anisotropy;
-  spec.gradation = o.gradation;
   return spec;
 }
 

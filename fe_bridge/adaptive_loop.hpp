@@ -33,11 +33,9 @@ struct AdaptiveLoopOptions {
   /// from the previous N's adapted mesh, so the first needs longer to converge (δ = 0.01,
   /// N = 250: after 3 cycles the L2 error is 7× below the uniform grid's, after 5 cycles 22×).
   int warmup_cycles = 2;
-  double p = 2.0;          ///< Lp norm of the metric (1, 2 or inf)
-  double gradation = 1.3;  ///< metric gradation β (≤ 0: none)
-  double max_anisotropy = 1e3;
-  double h_min = 0.0;        ///< 0: automatic (adapt::MetricOptions)
-  double h_max = 0.0;        ///< 0: automatic (the domain's diagonal)
+  /// The metric of every cycle (api.hpp's one specification): its Lp norm, size bounds,
+  /// anisotropy and gradation; kind and complexity are the loop's (FromSolution, each N).
+  MetricSpec metric;
   PipelineOptions pipeline;  ///< background + SMT options of mesh_quads
   /// Uniform reference grids n × n; empty: one per target N, with as many nodes as the
   /// adapted mesh of its last cycle ((n+1)² ≈ nodes).

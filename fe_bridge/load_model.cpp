@@ -28,6 +28,15 @@ MetricFieldPtr metric_from_solution(const FeMesh& mesh, const std::vector<NodalF
   return r.field;
 }
 
+MetricFieldPtr metric_from_prior(const PriorSolution& prior, const MetricSpec& spec,
+                                 std::vector<std::string>* warnings) {
+  if (spec.fields.empty())
+    throw std::invalid_argument(prior.path + ": give --field NAME (the field the metric follows)");
+  std::vector<NodalField> chosen;
+  for (const std::string& name : spec.fields) chosen.push_back(prior.field(name));
+  return metric_from_solution(prior.mesh, chosen, spec, warnings);
+}
+
 MetricFieldPtr make_metric(const MetricSpec& spec, std::vector<std::string>* warnings) {
   switch (spec.kind) {
     case MetricSpec::Kind::Isotropic:
@@ -36,13 +45,9 @@ MetricFieldPtr make_metric(const MetricSpec& spec, std::vector<std::string>* war
       const Mat3 M = metric::from_voigt(spec.voigt);
       return std::make_shared<ConstantMetric>(M);
     }
-    case MetricSpec::Kind::FromSolution: {
-      if (spec.fields.empty()) throw std::invalid_argument(spec.solution + ": no --field given");
-      const PriorSolution prior = read_prior_solution(spec.solution);
-      std::vector<NodalField> chosen;
-      for (const std::string& name : spec.fields) chosen.push_back(prior.field(name));
-      return metric_from_solution(prior.mesh, chosen, spec, warnings);
-    }
+    case MetricSpec::Kind::FromSolution:
+      if (spec.fields.empty()) return metric_from_prior(PriorSolution{spec.solution, {}, {}}, spec, warnings);
+      return metric_from_prior(read_prior_solution(spec.solution), spec, warnings);
     case MetricSpec::Kind::Case:
     case MetricSpec::Kind::Geometry:
       break;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "fe_bridge/api.hpp"
 #include "mesher/core/fe_mesh.hpp"
 
 namespace aniquad {
@@ -16,6 +17,12 @@ struct PriorSolution {
   /// fields it has.
   [[nodiscard]] const NodalField& field(const std::string& name) const;
 };
+
+/// The metric of `spec` (Kind::FromSolution) from the prior's fields spec.fields (their
+/// metrics intersected, metric_from_solution): the one place the fields are chosen. Throws
+/// std::invalid_argument naming the file when no field is given or one is missing.
+[[nodiscard]] MetricFieldPtr metric_from_prior(const PriorSolution& prior, const MetricSpec& spec,
+                                               std::vector<std::string>* warnings = nullptr);
 
 /// Reads a prior solution by extension: .msh (Gmsh), .xdmf / .h5 (io::read_solution).
 /// Throws IoError / GmshError / std::invalid_argument naming the file.

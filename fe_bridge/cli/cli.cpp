@@ -223,8 +223,9 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
          {std::pair{mesh, &job.output}, {convert, &conv.output}, {adapt, &ad.output}})
       if (cmd->parsed() && out->empty())
         throw std::invalid_argument("-o/--output: the file name is empty (nothing would be written)");
-    if (mesh->parsed()) check_output_target(job.output, {geometry, metric.from});
-    if (convert->parsed()) check_output_target(conv.output, {conv.input, conv.geometry, conv_metric.from});
+    if (mesh->parsed()) check_output_target(job.output, {geometry, metric.bound.solution});
+    if (convert->parsed())
+      check_output_target(conv.output, {conv.input, conv.geometry, conv_metric.bound.solution});
     if (adapt->parsed()) check_output_target(ad.output, {ad.prior, ad.geometry});
     if (mesh->parsed()) {
       job.geometry = geometry;

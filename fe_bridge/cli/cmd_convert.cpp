@@ -58,20 +58,17 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   if (mpi_size(comm) > 1)
     throw std::invalid_argument("convert runs on one rank (use `aniquad mesh` under MPI)");
   GmshSession session;
-  MetricFieldPtr metric;
-  std::vector<std::string> warnings;
-  if (args.metric.kind == MetricSpec::Kind::Case) {
-    if (args.case_name.empty())
-      throw std::invalid_argument(
-          "convert needs a metric: --case NAME, --metric-iso, --metric-const or --metric-from");
-    metric = make_case(args.case_name, args.case_params).metric;
-  } else {
-    metric = make_metric(args.metric, &warnings);
-  }
+  if (args.metric.kind == MetricSpec::Kind::Case && args.case_name.empty())
+    throw std::invalid_argument(
+        "convert needs a metric: --case NAME, --metric-iso, --metric-const or --metric-from");
   if (!args.case_name.empty() && !args.geometry.empty())
     throw std::invalid_argument("give --case or --geometry, not both");
-  CadModel model;
-  if (!args.case_name.empty()) model = make_case(args.case_name, args.case_params).model;
+  Case built;  // the case, built once: its geometry and, unless another is given, its metric
+  if (!args.case_name.empty()) built = make_case(args.case_name, args.case_params);
+  std::vector<std::string> warnings;
+  const MetricFieldPtr metric =
+      args.metric.kind == MetricSpec::Kind::Case ? built.metric : make_metric(args.metric, &warnings);
+  CadModel model = std::move(built.model);
   if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
   const FeMesh tris = read_triangles(args.input);
   ConvertOptions opt;
@@ -122,13 +119,9 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   MetricSpec spec = args.metric;
   spec.kind = MetricSpec::Kind::FromSolution;
   spec.solution = args.prior;
-  if (spec.fields.empty())
-    throw std::invalid_argument(args.prior + ": give --field NAME (the field the metric follows)");
-  std::vector<NodalField> chosen;
-  for (const std::string& f : spec.fields) chosen.push_back(prior.field(f));
   ModelAndMetric mm;
   collective(comm, [&] {
-    mm.metric = metric_from_solution(prior.mesh, chosen, spec, &mm.warnings);
+    mm.metric = metric_from_prior(prior, spec, &mm.warnings);
     mm.model =
         args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry, args.trust_geo);
     mm.description = args.geometry.empty() ? "domain of " + args.prior : "geometry " + args.geometry;

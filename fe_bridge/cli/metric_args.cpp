@@ -73,20 +73,23 @@ void MetricArgs::add_to(CLI::App& app, Options which) {
         ->expected(6)
         ->delimiter(',')
         ->check(number_in(-big, big));
-    app.add_option("--metric-from", from, "prior solution (.xdmf/.h5/.msh) for the error estimator");
+    app.add_option("--metric-from", bound.solution,
+                   "prior solution (.xdmf/.h5/.msh) for the error estimator");
   }
-  field_opt_ = app.add_option("--field", fields, "solution field(s) the metric is built from (intersected)");
+  field_opt_ =
+      app.add_option("--field", bound.fields, "solution field(s) the metric is built from (intersected)");
   complexity_opt_ =
-      app.add_option("--complexity", complexity, "target complexity N (about the number of quads)")
+      app.add_option("--complexity", bound.complexity, "target complexity N (about the number of quads)")
           ->check(number_in(0.0, big, true));
   p_opt_ = app.add_option("--p", p, "Lp norm of the error: 1, 2 or inf")
                ->check(CLI::IsMember({"1", "2", "inf", "infinity"}));
-  app.add_option("--hmin", h_min, "smallest size (0: automatic)")->check(number_in(0.0, big));
-  app.add_option("--hmax", h_max, "largest size (0: automatic)")->check(number_in(0.0, big));
-  app.add_option("--max-anisotropy", max_aniso, "largest size ratio at a node")->check(number_in(1.0, big));
-  app.add_option("--gradation", gradation, "size gradation beta (0: none)")
+  app.add_option("--hmin", bound.h_min, "smallest size (0: automatic)")->check(number_in(0.0, big));
+  app.add_option("--hmax", bound.h_max, "largest size (0: automatic)")->check(number_in(0.0, big));
+  app.add_option("--max-anisotropy", bound.max_anisotropy, "largest size ratio at a node")
+      ->check(number_in(1.0, big));
+  app.add_option("--gradation", bound.gradation, "size gradation beta (0: none)")
       ->check(number_in(1.0, big, false, true));
-  app.add_option("--hausd", hausd,
+  app.add_option("--hausd", bound.hausd,
                  "chord tolerance D: sizes from the geometry's principal curvatures, h = sqrt(8 D / |k|) "
                  "in [--hmin, --hmax] (intersected with any other metric; a CAD file with no metric uses it "
                  "with D = 1e-3 of the model's diagonal)")
@@ -94,8 +97,8 @@ void MetricArgs::add_to(CLI::App& app, Options which) {
 }
 
 MetricSpec MetricArgs::spec(bool from_solution) const {
-  MetricSpec m;
-  const int given = (iso > 0) + !constant.empty() + !from.empty();
+  MetricSpec m = bound;
+  const int given = (iso > 0) + !constant.empty() + !bound.solution.empty();
   if (given > 1) throw std::invalid_argument("give one of --metric-iso, --metric-const, --metric-from");
   if (iso > 0) {
     m.kind = MetricSpec::Kind::Isotropic;
@@ -103,9 +106,8 @@ MetricSpec MetricArgs::spec(bool from_solution) const {
   } else if (!constant.empty()) {
     m.kind = MetricSpec::Kind::Constant;
     for (int i = 0; i < 6; ++i) m.voigt[static_cast<std::size_t>(i)] = constant[static_cast<std::size_t>(i)];
-  } else if (!from.empty()) {
+  } else if (!bound.solution.empty()) {
     m.kind = MetricSpec::Kind::FromSolution;
-    m.solution = from;
   }
   // Options of the error estimator mean nothing with a metric that does not come from a
   // solution (--metric-iso, --metric-const, a case's, the geometry's): refused, not ignored.
@@ -120,16 +122,9 @@ MetricSpec MetricArgs::spec(bool from_solution) const {
         throw std::invalid_argument(fmt::format(
             "{} applies to a metric built from a solution (--metric-from, or adapt){}", name, metric));
   }
-  m.fields = fields;
-  m.complexity = complexity;
   m.p = (p == "inf" || p == "infinity") ? std::numeric_limits<double>::infinity() : std::stod(p);
-  m.h_min = h_min;
-  m.h_max = h_max;
-  if (h_min > 0 && h_max > 0 && h_min > h_max)
-    throw std::invalid_argument(fmt::format("--hmin {} is larger than --hmax {}", h_min, h_max));
-  m.max_anisotropy = max_aniso;
-  m.gradation = gradation;
-  m.hausd = hausd;
+  if (m.h_min > 0 && m.h_max > 0 && m.h_min > m.h_max)
+    throw std::invalid_argument(fmt::format("--hmin {} is larger than --hmax {}", m.h_min, m.h_max));
   return m;
 }
 

@@ -18,15 +18,14 @@ namespace aniquad::cli {
 /// --param NAME=VALUE pairs into a map; throws std::invalid_argument naming the pair.
 [[nodiscard]] std::map<std::string, double> parse_params(const std::vector<std::string>& kv);
 
-/// Metric options shared by mesh, convert and adapt.
+/// Metric options shared by mesh, convert and adapt: bound to a MetricSpec (api.hpp, the one
+/// metric specification; its defaults are the options' defaults), but for the three that
+/// choose its kind and the norm, parsed from their text.
 struct MetricArgs {
-  double iso = 0.0;
-  std::vector<double> constant;
-  std::string from;
-  std::vector<std::string> fields;
-  double complexity = 1000.0;
-  std::string p = "2";
-  double h_min = 0.0, h_max = 0.0, max_aniso = 1e3, gradation = 1.3, hausd = 0.0;
+  double iso = 0.0;              ///< --metric-iso
+  std::vector<double> constant;  ///< --metric-const
+  std::string p = "2";           ///< --p: 1, 2, inf or infinity
+  MetricSpec bound;              ///< every other option, as given
 
   /// All: the metric options of mesh and convert; EstimatorOnly: those of adapt, whose
   /// metric always comes from its prior solution (no --metric-iso/-const/-from).
