@@ -22,7 +22,7 @@
 #include <cstdio>
 
 #include "examples/example_util.hpp"
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "io/pictures.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/session.hpp"

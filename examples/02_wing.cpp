@@ -24,7 +24,7 @@
 #include <limits>
 
 #include "examples/example_util.hpp"
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "io/pictures.hpp"
 #include "io/write_h5.hpp"
 #include "mesher/cases/case.hpp"

@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "examples/example_util.hpp"
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "io/draw_plot.hpp"
 #include "io/pictures.hpp"
 #include "mesher/background/surface_metric.hpp"

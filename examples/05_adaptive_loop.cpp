@@ -26,7 +26,7 @@
 #include <sstream>
 #include <string>
 
-#include "fe_bridge/adaptive_loop.hpp"
+#include "fe_bridge/adaptive/adaptive_loop.hpp"
 #include "io/draw_plot.hpp"
 
 using namespace aniquad;

@@ -1,7 +1,17 @@
 add_subdirectory(solver)  # the small reference FE solver (Q1 / P1) used by the adaptive loop
 
 # The public C++ API and the pipeline: everything the command line does, as library calls.
-file(GLOB fe_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Its rooms, each with one job (README "Architecture"; a room includes only the rooms before
+# it): api (the public headers), chart (plain meshes on their CAD surface or a plane),
+# quality (measures on the surface), driver (the pipeline over a Team, MPI, staged writing),
+# convert (given triangles), transfer (prior solutions and their fields), metric (a job's
+# model and metric), adaptive (the adaptive loop).
+set(fe_rooms api chart quality driver convert transfer metric adaptive)
+set(fe_sources)
+foreach(room ${fe_rooms})
+  file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
+  list(APPEND fe_sources ${room_sources})
+endforeach()
 aniquad_library(NAME fe SOURCES ${fe_sources}
   DEPS aniquad::core aniquad::background aniquad::smt aniquad::cases aniquad::gmsh aniquad::adapt
        aniquad::io aniquad::fe_solver MPI::MPI_CXX

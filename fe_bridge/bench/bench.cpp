@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <exception>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/session.hpp"

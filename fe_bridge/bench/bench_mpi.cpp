@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <map>
 
-#include "fe_bridge/api_mpi.hpp"
+#include "fe_bridge/api/api_mpi.hpp"
 #include "fe_bridge/bench/bench.hpp"
 #include "mesher/gmsh/occ_builder.hpp"
 #include "mesher/gmsh/session.hpp"

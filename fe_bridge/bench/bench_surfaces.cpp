@@ -14,9 +14,9 @@
 #include <map>
 #include <numbers>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "fe_bridge/bench/bench.hpp"
-#include "fe_bridge/geometry_metric.hpp"
+#include "fe_bridge/metric/geometry_metric.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"
 #include "mesher/core/stopwatch.hpp"

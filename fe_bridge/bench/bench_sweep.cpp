@@ -9,7 +9,7 @@
 #include <array>
 #include <cmath>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "fe_bridge/bench/bench.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"

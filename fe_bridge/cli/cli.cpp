@@ -11,12 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/cli/metric_args.hpp"
-#include "fe_bridge/errors.hpp"
-#include "fe_bridge/mpi_util.hpp"
-#include "fe_bridge/outputs.hpp"
+#include "fe_bridge/api/errors.hpp"
+#include "fe_bridge/driver/mpi_util.hpp"
+#include "fe_bridge/driver/outputs.hpp"
 #include "io/read_mesh.hpp"
 
 namespace aniquad::cli {

@@ -8,7 +8,7 @@
 #include "fe_bridge/bench/bench.hpp"
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/cli/commands.hpp"
-#include "fe_bridge/mpi_util.hpp"
+#include "fe_bridge/driver/mpi_util.hpp"
 
 namespace aniquad::cli {
 

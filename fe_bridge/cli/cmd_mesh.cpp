@@ -6,9 +6,9 @@
 
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/cli/commands.hpp"
-#include "fe_bridge/mpi_util.hpp"
-#include "fe_bridge/output_quality.hpp"
-#include "fe_bridge/report_util.hpp"
+#include "fe_bridge/driver/mpi_util.hpp"
+#include "fe_bridge/quality/output_quality.hpp"
+#include "fe_bridge/driver/report_util.hpp"
 #include "io/pictures.hpp"
 #include "io/quality_report.hpp"
 #include "io/read_mesh.hpp"

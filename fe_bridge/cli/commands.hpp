@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fe_bridge/api_mpi.hpp"
+#include "fe_bridge/api/api_mpi.hpp"
 
 namespace aniquad::cli {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 
 namespace aniquad::cli {
 

@@ -8,7 +8,7 @@
 
 #include "adapt/mesh_metric_field.hpp"
 #include "adapt/metric_build.hpp"
-#include "fe_bridge/adaptive_loop.hpp"
+#include "fe_bridge/adaptive/adaptive_loop.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "fe_bridge/solver/poisson.hpp"
 #include "fe_bridge/solver/test_problems.hpp"

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "fe_bridge/solver/grid.hpp"
-#include "fe_bridge/transfer.hpp"
+#include "fe_bridge/transfer/transfer.hpp"
 #include "io/read_mesh.hpp"
 #include "io/write_h5.hpp"
 #include "tests/fe_bridge/cli_util.hpp"

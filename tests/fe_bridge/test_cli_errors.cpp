@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-#include "fe_bridge/errors.hpp"
+#include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "io/write_h5.hpp"
 #include "mesher/core/metric.hpp"

@@ -1,4 +1,4 @@
-// Outputs are all-or-nothing (fe_bridge/staging.hpp): a signal while the files are written
+// Outputs are all-or-nothing (fe_bridge/driver/staging.hpp): a signal while the files are written
 // leaves the earlier outputs as they were and no temporary behind; a kill between the renames
 // never leaves a new .h5 under an old .xdmf. Also: --json gives an error object on stdout, and a
 // metric that cannot do what was asked says so.

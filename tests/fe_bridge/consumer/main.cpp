@@ -2,13 +2,13 @@
 // serial user's translation unit, without MPI headers.
 #include <iostream>
 
-#include "fe_bridge/api.hpp"
+#include "fe_bridge/api/api.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/session.hpp"
 
 // A serial user needs no MPI headers: api.hpp does not pull them in (api_mpi.hpp does).
 #if defined(MPI_VERSION) || defined(OMPI_MPI_H)
-#error "fe_bridge/api.hpp includes <mpi.h>"
+#error "fe_bridge/api/api.hpp includes <mpi.h>"
 #endif
 
 int main() {

@@ -1,0 +1,23 @@
+// mesh_quads(): the pipeline (pipeline.hpp) on one rank, assembled in memory.
+#include "fe_bridge/api/api.hpp"
+#include "fe_bridge/driver/assemble.hpp"
+#include "fe_bridge/driver/pipeline.hpp"
+#include "mesher/core/stopwatch.hpp"
+
+namespace aniquad {
+
+QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
+                    const ProgressFn& progress) {
+  const auto t_start = Clock::now();
+  StagesResult s = run_stages(model, metric, opt, SerialTeam{}, progress);
+  QuadMesh out;
+  out.report = std::move(s.report);
+  const BoundaryNumbering numbering(model, s.curves.curves);
+  std::vector<PatchOutput> outs;
+  for (const PatchWork& w : s.mine) outs.push_back({w.patch, model.patch(w.patch).orientation, &w.mesh});
+  out.mesh = assemble(outs, numbering, model, &metric, numbering.size(), true);
+  out.report.seconds_total = seconds_since(t_start);
+  return out;
+}
+
+}  // namespace aniquad

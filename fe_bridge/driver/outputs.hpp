@@ -1,0 +1,30 @@
+#pragma once
+// Writing a job's results: OUT.h5 + OUT.xdmf (collective) or OUT.msh (serial), then on
+// rank 0 OUT.quality.json and, with --picture, OUT.png and the Fig. 23 histograms.
+#include <mpi.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fe_bridge/api/api.hpp"
+
+namespace aniquad {
+
+/// Refuses an output before any work: a format its extension does not name (.h5 with its .xdmf,
+/// or .msh), a folder that does not exist, a target that is one of the inputs (or whose .xdmf /
+/// .quality.json / .png beside it is), or one that exists and is not a regular file (a device, a
+/// directory). Throws std::invalid_argument naming the file.
+void check_output_target(const std::string& output, const std::vector<std::string>& inputs);
+
+/// The files a job writes (in the order written).
+[[nodiscard]] std::vector<std::string> output_files(const MeshJob& job);
+
+/// to_write[i] holds patch i's mesh on the rank writer[i] (empty elsewhere); every rank of
+/// comm calls it. Throws on failure (the caller agrees on it collectively).
+void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet& curves,
+                   const MeshReport& report, const std::vector<Mesh>& to_write,
+                   const std::vector<int>& writer, MPI_Comm comm,
+                   const std::function<void(OutputMesh&)>& decorate = {});
+
+}  // namespace aniquad

@@ -1,0 +1,246 @@
+#include "fe_bridge/driver/patch_work.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include "fe_bridge/api/errors.hpp"
+#include "mesher/background/surface_metric.hpp"
+#include "mesher/core/metric.hpp"
+#include "mesher/core/stopwatch.hpp"
+#include "mesher/core/surface_check.hpp"
+#include "mesher/smt/cavity.hpp"
+
+namespace aniquad {
+namespace {
+
+const CurveDiscretisation& discretisation(const CurveSet& curves, int tag) {
+  for (const auto& c : curves.curves)
+    if (c.curve == tag) return c;
+  throw std::logic_error("curve " + std::to_string(tag) + " has no discretisation");
+}
+
+/// The patch boundary loops as (u,v) polygons through the curve parameters params(tag).
+template <class Params>
+std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const PatchInfo& p, Params&& params) {
+  std::vector<std::vector<Vec2>> loops;
+  for (const auto& loop : p.loops) {
+    std::vector<Vec2> poly;
+    for (const CurveUse& use : loop) {
+      const std::vector<double>& t = params(use.curve);
+      const auto& geom = *model.curve(use.curve).geom;
+      for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+        const double tk = use.forward ? t[k] : t[t.size() - 1 - k];
+        poly.push_back(geom.uv_on(p.tag, tk, use.which));
+      }
+    }
+    loops.push_back(std::move(poly));
+  }
+  return loops;
+}
+
+bool inside(const std::vector<std::vector<Vec2>>& loops, const Vec2& q) {
+  bool in = false;  // even-odd rule over all loops
+  for (const auto& poly : loops)
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[j];
+      if ((a.y() > q.y()) != (b.y() > q.y()) &&
+          q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+        in = !in;
+    }
+  return in;
+}
+
+/// ∫ √det M du dv over the patch's (u,v) domain bounded by `loops`, sampled on a 24 × 24 grid.
+double complexity(const PatchInfo& p, const std::vector<std::vector<Vec2>>& loops,
+                  const MetricField& metric) {
+  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (const auto& poly : loops)
+    for (const Vec2& q : poly) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  constexpr int n = 24;
+  const Vec2 step = (hi - lo) / n;
+  std::vector<Vec2> uv;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Vec2 q = lo + Vec2((i + 0.5) * step.x(), (j + 0.5) * step.y());
+      if (inside(loops, q)) uv.push_back(q);
+    }
+  if (uv.empty()) return 1.0;
+  SurfaceMetric sm(*p.surface, metric);
+  std::vector<Vec3> xyz(uv.size());
+  std::vector<Mat2> M(uv.size());
+  sm.eval_batch(uv, xyz, M);
+  double c = 0.0;
+  for (const Mat2& Mk : M) c += std::sqrt(std::max(0.0, Mk(0, 0) * Mk(1, 1) - Mk(0, 1) * Mk(1, 0)));
+  // A unit quad has metric area 1: the complexity is the expected number of quads.
+  return std::max(1.0, c * step.x() * step.y());
+}
+
+}  // namespace
+
+double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves,
+                      const MetricField& metric) {
+  const PatchInfo& p = model.patch(patch_tag);
+  return complexity(
+      p,
+      boundary_polygons(model, p,
+                        [&](int c) -> const std::vector<double>& { return discretisation(curves, c).t; }),
+      metric);
+}
+
+JobSize estimate_job_size(const CadModel& model, const MetricField& metric) {
+  JobSize js;
+  std::map<int, std::vector<double>> params;
+  for (const CurveInfo& c : model.curves) {
+    constexpr int n = 32;
+    const auto [t0, t1] = c.geom->range();
+    std::vector<double> t(n + 1);
+    for (int k = 0; k <= n; ++k) t[static_cast<std::size_t>(k)] = t0 + (t1 - t0) * k / n;
+    std::vector<Vec3> x(t.size());
+    c.geom->evaluate(t, x, {});
+    double L = 0.0;
+    if (!c.is_degenerate)
+      for (std::size_t k = 0; k + 1 < x.size(); ++k) {
+        const Vec3 d = x[k + 1] - x[k];
+        const Vec3 mid = 0.5 * (x[k] + x[k + 1]);
+        L += std::sqrt(std::max(0.0, d.dot(metric.at(mid) * d)));
+      }
+    js.curve_segments += std::ceil(L);
+    params.emplace(c.tag, std::move(t));
+  }
+  for (const PatchInfo& p : model.patches)
+    js.quads += complexity(
+        p, boundary_polygons(model, p, [&](int c) -> const std::vector<double>& { return params.at(c); }),
+        metric);
+  return js;
+}
+
+PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
+                           const MetricField& metric, const BackgroundOptions& opt) {
+  PatchWork w;
+  w.patch = patch_tag;
+  w.report.patch = patch_tag;
+  const auto t0 = std::chrono::steady_clock::now();
+  w.mesh = on_patch(patch_tag, [&] { return mesh_patch(model, patch_tag, curves, metric, opt); });
+  w.report.n_background_triangles = w.mesh.n_triangles();
+  w.report.seconds_background = seconds_since(t0);
+  return w;
+}
+
+namespace {
+
+/// The conversions tried on a patch, in order, until one is valid on the surface: the options
+/// asked for, then variants whose front takes other paths (one side-edge weight or the other,
+/// no transition seams, the level criterion). Each starts from the same background.
+std::vector<SmtOptions> repair_ladder(const SmtOptions& asked) {
+  std::vector<SmtOptions> v{asked};
+  for (const double w : {0.5, 1.5}) {
+    SmtOptions o = asked;
+    o.side_length_weights = {w};
+    v.push_back(o);
+  }
+  SmtOptions no_transition = asked;
+  no_transition.transition_seams = false;
+  v.push_back(no_transition);
+  SmtOptions level = asked;
+  level.selection = asked.selection == BaseSelection::Level ? BaseSelection::HValue : BaseSelection::Level;
+  v.push_back(level);
+  return v;
+}
+
+/// The faces still bad on the surface re-filled (cavity.hpp) on a copy of the mesh, kept when
+/// the whole patch then has fewer bad faces; the compaction maps and node ids follow.
+void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMetric* pm,
+                     std::vector<std::int64_t>& ids) {
+  std::vector<int> bad;
+  for (const FaceDefect& d : t.surface.defects)
+    if (d.what != Defect::NonFinite && (bad.empty() || bad.back() != d.face)) bad.push_back(d.face);
+  Mesh copy = t.mesh;
+  if (requad_cavities(copy, surface, pm, bad) == 0) return;
+  const CompactionMaps maps = copy.compact();
+  std::vector<std::int64_t> ids_after;
+  if (!ids.empty()) {
+    ids_after.assign(static_cast<std::size_t>(copy.n_nodes()), -1);
+    for (std::size_t i = 0; i < maps.node_old2new.size() && i < ids.size(); ++i)
+      if (maps.node_old2new[i] >= 0) ids_after[static_cast<std::size_t>(maps.node_old2new[i])] = ids[i];
+  }
+  SurfaceCheck check = check_on_surface(copy, &surface, {}, ids_after);
+  if (check.n_bad_faces() >= t.surface.n_bad_faces()) return;
+  for (std::vector<std::int32_t>* v : {&t.maps.node_old2new, &t.maps.face_old2new}) {
+    const std::vector<std::int32_t>& second =
+        v == &t.maps.node_old2new ? maps.node_old2new : maps.face_old2new;
+    for (std::int32_t& k : *v)
+      if (k >= 0) k = second[static_cast<std::size_t>(k)];
+  }
+  t.mesh = std::move(copy);
+  t.surface = std::move(check);
+  t.smt.n_quads = t.mesh.n_quads();
+  ids = std::move(ids_after);
+}
+
+}  // namespace
+
+CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt, const PatchMetric* pm,
+                                  const Surface* surface, std::span<const std::int64_t> ids) {
+  const std::vector<SmtOptions> ladder = repair_ladder(opt);
+  CheckedConversion best;
+  std::vector<std::int64_t> ids_after;
+  for (std::size_t k = 0; k < ladder.size(); ++k) {
+    CheckedConversion t;
+    t.mesh = background;
+    t.smt = convert_to_quads(t.mesh, ladder[k], pm);
+    t.maps = t.mesh.compact();
+    if (!ids.empty()) {
+      ids_after.assign(static_cast<std::size_t>(t.mesh.n_nodes()), -1);
+      for (std::size_t i = 0; i < t.maps.node_old2new.size() && i < ids.size(); ++i)
+        if (t.maps.node_old2new[i] >= 0) ids_after[static_cast<std::size_t>(t.maps.node_old2new[i])] = ids[i];
+    }
+    t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
+    if (surface != nullptr && t.surface.count(Defect::Folded) + t.surface.count(Defect::CollapsedEdge) > 0) {
+      std::vector<int> bad;  // unfold and open them on the surface, then look again
+      for (const FaceDefect& d : t.surface.defects)
+        if (d.what == Defect::Folded || d.what == Defect::CollapsedEdge) bad.push_back(d.face);
+      if (repair_folds_on_surface(t.mesh, *surface, pm, bad) > 0)
+        t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
+    }
+    if (surface != nullptr && !t.surface.ok()) refill_cavities(t, *surface, pm, ids_after);
+    t.repairs = static_cast<int>(k);
+    const bool better = k == 0 || (t.smt.n_triangles_left <= best.smt.n_triangles_left &&
+                                   t.surface.n_bad_faces() < best.surface.n_bad_faces());
+    if (better) best = std::move(t);
+    best.repairs = static_cast<int>(k);
+    if (best.surface.ok() || best.smt.status == SmtStatus::InvalidInput) break;
+  }
+  return best;
+}
+
+void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt) {
+  // Test hook: ANIQUAD_TEST_FAIL_PATCH=TAG fails that patch's conversion, on the one rank
+  // that owns it (the MPI tests show every rank then stops with the same error, none hangs).
+  if (const char* fail = std::getenv("ANIQUAD_TEST_FAIL_PATCH");
+      fail != nullptr && std::atoi(fail) == w.patch)
+    throw std::runtime_error("patch " + std::to_string(w.patch) +
+                             ": failed on purpose (ANIQUAD_TEST_FAIL_PATCH)");
+  if (opt.stage != Stage::Quads) {
+    w.mesh.compact();
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const PatchInfo& p = model.patch(w.patch);
+  SurfaceMetric sm(*p.surface, metric);
+  CheckedConversion c =
+      on_patch(w.patch, [&] { return convert_checked(w.mesh, opt.smt, &sm, p.surface.get(), {}); });
+  w.mesh = std::move(c.mesh);
+  w.report.smt = std::move(c.smt);
+  w.report.surface = std::move(c.surface);
+  w.report.repairs = c.repairs;
+  w.report.seconds_quads = seconds_since(t0);
+}
+
+}  // namespace aniquad

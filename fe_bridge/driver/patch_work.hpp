@@ -1,0 +1,62 @@
+#pragma once
+// The rank-local work on one patch: background triangles, then SMT + post-processing.
+#include <span>
+
+#include "fe_bridge/api/api.hpp"
+#include "mesher/core/mesh.hpp"
+#include "mesher/core/surface_check.hpp"
+
+namespace aniquad {
+
+struct PatchWork {
+  int patch = -1;
+  Mesh mesh;           ///< compacted
+  PatchReport report;  ///< without quality (filled where the patch is written)
+};
+
+/// Stage 1 on one patch whose curves are discretised in `curves`: its background triangles
+/// (not compacted yet: the SMT sees them as the background stage left them). Throws on bad
+/// input.
+[[nodiscard]] PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
+                                         const MetricField& metric, const BackgroundOptions& opt);
+
+/// A conversion checked on the surface (surface_check.hpp), compacted.
+struct CheckedConversion {
+  Mesh mesh;
+  SmtResult smt;
+  SurfaceCheck surface;
+  int repairs = 0;      ///< conversions re-run because the one before failed the check
+  CompactionMaps maps;  ///< background node → mesh node of the kept conversion
+};
+
+/// convert_to_quads on a copy of `background`, checked on the surface; when the check fails,
+/// again with other front options (the other side-edge weight alone, no transition seams, the
+/// other base selection), each on a fresh copy, until one is valid; the valid one, else the one
+/// with the fewest bad faces (and no more triangles), is kept. `ids`: check_on_surface's node
+/// ids, per background node (empty: from the classification). Cost: one background copy more.
+[[nodiscard]] CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt,
+                                                const PatchMetric* pm, const Surface* surface,
+                                                std::span<const std::int64_t> ids);
+
+/// Stage 2 on a patch after background_patch: SMT + post-processing when opt.stage is Quads,
+/// then compaction. Never throws for a patch that could not be finished (status Partial in
+/// report.smt). ANIQUAD_TEST_FAIL_PATCH=TAG (a test hook) makes patch TAG throw.
+void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
+
+/// The expected number of quads of a patch: the metric's complexity ∫ √det M du dv over the
+/// patch's (u,v) domain (bounded by its discretised curves), sampled on a grid. Used only to
+/// balance the ranks' work, never to decide the result.
+[[nodiscard]] double expected_quads(const CadModel& model, int patch_tag, const CurveSet& curves,
+                                    const MetricField& metric);
+
+/// What a job would make, estimated from the metric alone before anything is allocated:
+/// the curves' segments (metric length on 32 chords each) and the quads (each patch's
+/// complexity on a 24 × 24 grid inside its CAD loops). Cheap: O(curves + patches) metric
+/// evaluations, whatever the sizes.
+struct JobSize {
+  double curve_segments = 0.0;
+  double quads = 0.0;
+};
+[[nodiscard]] JobSize estimate_job_size(const CadModel& model, const MetricField& metric);
+
+}  // namespace aniquad

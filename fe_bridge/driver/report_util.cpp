@@ -1,0 +1,77 @@
+#include "fe_bridge/driver/report_util.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "fe_bridge/driver/assemble.hpp"
+#include "fe_bridge/api/errors.hpp"
+#include "fe_bridge/quality/output_quality.hpp"
+#include "fe_bridge/driver/patch_work.hpp"
+
+namespace aniquad {
+
+std::string version_string() {
+  return "aniquad 0.1.0";
+}
+
+void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& metric,
+                         std::span<const std::int64_t> node_ids) {
+  r.quality = on_patch(r.patch, [&] { return patch_quality_on_surface(mesh, r.patch, metric, node_ids); });
+  r.n_surface_nodes = count_patch(mesh).surface_nodes;
+  if (r.smt.status == SmtStatus::InvalidInput)
+    throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);
+}
+
+double default_max_quads() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+  return 0.5 * bytes / 1500.0;
+}
+
+void finish_report(MeshReport& report) {
+  report.quality = QualityReport{};
+  std::string left;
+  for (const PatchReport& p : report.patches) {
+    combine(report.quality, p.quality);
+    if (p.smt.status == SmtStatus::Partial)
+      left +=
+          (left.empty() ? "" : "; ") + std::string("patch ") + std::to_string(p.patch) + ": " + p.smt.message;
+    if (!p.surface.ok())
+      left += fmt::format("{}patch {}: {} faces invalid on the surface ({})", left.empty() ? "" : "; ",
+                          p.patch, p.surface.n_bad_faces(), p.surface.summary());
+  }
+  report.status = left.empty() ? MeshStatus::Done : MeshStatus::Partial;
+  report.message = left;
+}
+
+std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t max_lines) {
+  std::string s;
+  std::size_t n = 0;  // faces
+  for (const PatchReport& p : patches) {
+    const auto& ds = p.surface.defects;
+    for (std::size_t i = 0; i < ds.size(); ++i) {
+      const bool first = i == 0 || ds[i].face != ds[i - 1].face;
+      if (first && n++ < max_lines)
+        s += fmt::format("invalid on the surface: patch {} face {} at ({:.6g}, {:.6g}, {:.6g}):", p.patch,
+                         ds[i].face, ds[i].at.x(), ds[i].at.y(), ds[i].at.z());
+      if (n > max_lines) continue;
+      s += fmt::format("{} {}", first ? "" : ",", to_string(ds[i].what));
+      if (ds[i].what == Defect::Folded || ds[i].what == Defect::CollapsedEdge)
+        s += fmt::format(" ({:.3g})", ds[i].value);
+      if (i + 1 == ds.size() || ds[i + 1].face != ds[i].face) s += "\n";
+    }
+  }
+  if (n > max_lines) s += fmt::format("... and {} more faces\n", n - max_lines);
+  return s;
+}
+
+std::string patch_line(const PatchReport& r, Stage stage) {
+  std::string s = fmt::format("patch {:>4} (rank {}): {:>8} triangles in {:.2f} s", r.patch, r.rank,
+                              r.n_background_triangles, r.seconds_background);
+  if (stage == Stage::Quads)
+    s += fmt::format(" -> {:>8} quads in {:.2f} s, {} triangles left{}", r.smt.n_quads, r.seconds_quads,
+                     r.smt.n_triangles_left, r.smt.status == SmtStatus::Partial ? " (PARTIAL)" : "");
+  return s;
+}
+
+}  // namespace aniquad

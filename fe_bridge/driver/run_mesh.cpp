@@ -1,0 +1,114 @@
+// run_mesh(): the MPI driver. Every rank loads the model; the pipeline (pipeline.hpp) runs on
+// the communicator's ranks; the meshes then move to the rank that writes them — contiguous
+// runs of patches in model order — so the file is the same whatever the number of ranks; io/
+// writes it collectively.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "fe_bridge/api/api_mpi.hpp"
+#include "fe_bridge/driver/assemble.hpp"
+#include "fe_bridge/api/errors.hpp"
+#include "fe_bridge/driver/mpi_pack.hpp"
+#include "fe_bridge/driver/mpi_util.hpp"
+#include "fe_bridge/driver/outputs.hpp"
+#include "fe_bridge/driver/patch_work.hpp"
+#include "fe_bridge/driver/pipeline.hpp"
+#include "fe_bridge/driver/progress.hpp"
+#include "fe_bridge/driver/report_util.hpp"
+#include "mesher/gmsh/session.hpp"
+
+namespace aniquad {
+namespace {
+
+/// Contiguous runs of patches (model order) per writing rank, balanced by quad count.
+std::vector<int> writer_of(const std::vector<PatchReport>& reports, int n_ranks) {
+  double total = 0.0;
+  for (const auto& r : reports) total += 1.0 + r.quality.n_quads + r.quality.n_triangles;
+  std::vector<int> w(reports.size());
+  double acc = 0.0;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const double mid = acc + 0.5 * (1.0 + reports[i].quality.n_quads + reports[i].quality.n_triangles);
+    w[i] = std::min(n_ranks - 1, static_cast<int>(mid / total * n_ranks));
+    acc += 1.0 + reports[i].quality.n_quads + reports[i].quality.n_triangles;
+  }
+  return w;
+}
+
+}  // namespace
+
+MeshReport run_mesh(const MeshJob& job, MPI_Comm comm, const ProgressFn& progress) {
+  GmshSession session;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (progress && mpi_rank(comm) == 0)
+    progress(stage_start("model", job.case_name.empty() ? job.geometry : "case " + job.case_name));
+  ModelAndMetric mm;
+  collective(comm, [&] { mm = load_model(job); });
+  const double seconds_model = seconds_since(t0);
+  if (progress && mpi_rank(comm) == 0) progress(stage_done("model", seconds_model, ""));
+  MeshReport report = run_mesh(job, mm, comm, progress);
+  report.seconds_model = seconds_model;
+  report.seconds_total += seconds_model;
+  return report;
+}
+
+MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm, const ProgressFn& progress,
+                    const std::function<void(OutputMesh&)>& decorate) {
+  const auto t_start = Clock::now();
+  const int rank = mpi_rank(comm);
+  const int size = mpi_size(comm);
+  auto say = [&](const ProgressEvent& e) {
+    if (progress && rank == 0) progress(e);
+  };
+  GmshSession session;
+  const MpiTeam team(comm);
+  say(stage_info("model",
+                 fmt::format("{}: {} patches, {} curves, metric: {}", mm.description, mm.model.patches.size(),
+                             mm.model.curves.size(), mm.metric->describe())));
+  StagesResult stages = run_stages(mm.model, *mm.metric, job.pipeline, team, progress);
+  MeshReport& report = stages.report;
+  report.warnings = mm.warnings;
+  const CurveSet& curves = stages.curves;
+  const std::vector<int>& owner = stages.owner;
+  std::vector<PatchWork>& mine = stages.mine;
+  const auto n_patches = mm.model.patches.size();
+
+  if (!job.output.empty()) {
+    say(stage_start("write", job.output));
+    const auto t0 = Clock::now();
+    // Move every patch mesh to its writer.
+    const std::vector<int> writer = writer_of(report.patches, size);
+    std::vector<Mesh> to_write(n_patches);
+    std::vector<std::vector<char>> outgoing(n_patches);
+    std::vector<int> dest(n_patches, -1);
+    for (PatchWork& w : mine) {
+      std::size_t i = 0;
+      while (mm.model.patches[i].tag != w.patch) ++i;
+      if (writer[i] == rank) {
+        to_write[i] = std::move(w.mesh);
+      } else {
+        Packer mp;
+        pack_mesh(mp, w.mesh);
+        outgoing[i] = std::move(mp.bytes);
+        dest[i] = writer[i];
+      }
+    }
+    std::vector<int> source(n_patches, -1);
+    for (std::size_t i = 0; i < n_patches; ++i)
+      if (writer[i] == rank && owner[i] != rank) source[i] = owner[i];
+    exchange_bytes(comm, outgoing, dest, source, [&](std::size_t i, const std::vector<char>& bytes) {
+      Unpacker up(bytes.data(), bytes.size());
+      to_write[i] = unpack_mesh(up);
+    });
+    write_outputs(job, mm, curves, report, to_write, writer, comm, decorate);
+    report.seconds_write = seconds_since(t0);
+    if (rank == 0) report.files = output_files(job);
+    say(stage_done("write", report.seconds_write, fmt::format("{} files", output_files(job).size())));
+  }
+  report.seconds_total = seconds_since(t_start);
+  return std::move(report);
+}
+
+}  // namespace aniquad

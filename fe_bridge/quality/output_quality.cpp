@@ -1,0 +1,91 @@
+// quality_of_output(): an output mesh measured in its stored metric, planar or on its CAD.
+#include "fe_bridge/quality/output_quality.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "fe_bridge/chart/cad_chart.hpp"
+#include "fe_bridge/chart/planar.hpp"
+#include "fe_bridge/quality/tangent_quality.hpp"
+#include "mesher/cases/basic_metrics.hpp"
+#include "mesher/core/metric.hpp"
+
+namespace aniquad {
+namespace {
+
+/// A planar patch in its best-fit plane, a curved one in its faces' tangent planes; the metric
+/// of each node is its stored M3D restricted to the plane.
+QualityReport without_cad(const OutputMesh& m, int patch, const std::vector<std::vector<std::int64_t>>& faces,
+                          const QualityOptions& qo) {
+  std::vector<Vec3> pts;
+  for (const auto& f : faces)
+    for (std::int64_t g : f) pts.push_back(m.nodes[static_cast<std::size_t>(g)]);
+  const PlanarChart chart = fit_plane(pts);
+  if (!chart.is_planar(1e-6)) return tangent_plane_quality(m, faces);
+  ConstantMetric unit(Mat3::Identity());
+  PlanarMetric pm(chart, unit);
+  ChartedPatch cp = chart_patch(patch, m.nodes, faces, chart, pm);
+  cp.mesh.for_each_node([&](NodeH n) {
+    const Mat3 M3 = metric::from_voigt(m.node_metric[static_cast<std::size_t>(cp.local2global[n.idx])]);
+    cp.mesh.set_metric(n, metric::surface_metric(M3, chart.e1, chart.e2));
+  });
+  return measure_quality(cp.mesh, qo);
+}
+
+}  // namespace
+
+QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const MetricField& metric,
+                                       std::span<const std::int64_t> node_ids) {
+  OutputMesh om;
+  std::vector<std::int64_t> id(static_cast<std::size_t>(mesh.n_nodes_allocated()), -1);
+  std::map<Classification, std::int64_t> cad;
+  std::map<std::int64_t, std::int64_t> given;
+  mesh.for_each_node([&](NodeH n) {
+    const auto i = static_cast<std::size_t>(n.idx);
+    const std::int64_t next = static_cast<std::int64_t>(om.nodes.size());
+    std::int64_t k = next;
+    if (!node_ids.empty() && i < node_ids.size() && node_ids[i] >= 0)
+      k = given.emplace(node_ids[i], next).first->second;
+    else if (node_ids.empty() && mesh.cls(n).kind != NodeKind::Surface)
+      k = cad.emplace(mesh.cls(n), next).first->second;
+    id[i] = k;
+    if (k == next) {
+      om.nodes.push_back(mesh.xyz(n));
+      om.node_metric.push_back(metric::to_voigt(metric.at(mesh.xyz(n))));
+    }
+  });
+  std::vector<std::vector<std::int64_t>> faces;
+  mesh.for_each_face([&](FaceH f) {
+    std::vector<std::int64_t> g;
+    for (int j = 0; j < mesh.face_size(f); ++j)
+      g.push_back(id[static_cast<std::size_t>(mesh.face_nodes(f)[j].idx)]);
+    faces.push_back(std::move(g));
+  });
+  QualityOptions qo;
+  qo.keep_values = false;
+  if (faces.empty()) return measure_quality(Mesh(), qo);
+  return without_cad(om, patch, faces, qo);
+}
+
+std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadModel* model) {
+  if (m.node_metric.size() != m.nodes.size())
+    throw std::invalid_argument("the mesh file has no per-node metric");
+  QualityOptions qo;
+  qo.keep_values = false;
+  std::map<int, QualityReport> out;
+  const NodeMetric3 stored = [&](std::int64_t g, const Vec3&) {
+    return metric::from_voigt(m.node_metric[static_cast<std::size_t>(g)]);
+  };
+  for (const auto& [patch, faces] : faces_by_patch(m)) {
+    if (model != nullptr) {
+      const ChartedPatch cp = chart_on_cad(model->patch(patch), m.nodes, faces, stored, false);
+      out[patch] = measure_quality(cp.mesh, qo);
+    } else {
+      out[patch] = without_cad(m, patch, faces, qo);
+    }
+  }
+  return out;
+}
+
+}  // namespace aniquad
