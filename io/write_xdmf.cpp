@@ -1,6 +1,6 @@
 // The XDMF3 sidecar: one Uniform Grid whose DataItems point into the HDF5 file. Built with
 // pugixml so names are escaped properly; the layout is the one verified with meshio and
-// dolfinx (TOOLCHAIN.md §5).
+// dolfinx 0.5 (tests/fe_bridge/dolfinx_area.py reads it).
 #include <fmt/format.h>
 
 #include <pugixml.hpp>

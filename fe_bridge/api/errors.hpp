@@ -1,5 +1,5 @@
 #pragma once
-// The error kinds the command line maps to exit codes (STYLE.md): bad input is 1, a partial
+// The error kinds the command line maps to exit codes (README "The command line"): bad input is 1, a partial
 // result 2, a bug 3. Bad input comes as std::invalid_argument, std::runtime_error and their
 // subclasses (IoError, GmshError, AdaptError); a broken invariant of aniquad itself as
 // InternalError.

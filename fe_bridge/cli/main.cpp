@@ -1,6 +1,6 @@
 // The `aniquad` command line: parses into the library's options structs, calls one function
 // per stage, catches at main and prints `error: …` on stderr.
-// Exit codes (STYLE.md): 0 done, 1 bad input, 2 partial result, 3 bug.
+// Exit codes (README "The command line"): 0 done, 1 bad input, 2 partial result, 3 bug.
 #include <fcntl.h>
 #include <mpi.h>
 #include <unistd.h>

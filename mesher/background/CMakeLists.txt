@@ -1,4 +1,3 @@
 # Metric-conforming background triangles per patch: curves, parity, own remesher in (u,v).
-aniquad_library(NAME background
-  SOURCES surface_metric.cpp curves.cpp parity.cpp tri_store.cpp initial_tri.cpp remesh.cpp pole_fix.cpp background.cpp
-  DEPS aniquad::core)
+file(GLOB background_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+aniquad_library(NAME background SOURCES ${background_sources} DEPS aniquad::core)

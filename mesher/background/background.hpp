@@ -1,5 +1,5 @@
 #pragma once
-// The background triangulation of every patch, conforming to the metric (DESIGN.md data flow):
+// The background triangulation of every patch, conforming to the metric (README "Architecture"):
 // curves discretised once from the metric, a global parity solve so that every patch boundary
 // has an even number of segments, then per patch an initial triangulation of the boundary
 // nodes in (u,v) remeshed by aniquad's own metric-driven remesher (remesh.hpp).

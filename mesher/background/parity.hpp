@@ -1,5 +1,5 @@
 #pragma once
-// The global parity solve (DESIGN.md "Parity"): every patch boundary must end with an even
+// The global parity solve: every patch boundary must end with an even
 // number of segments for a full-quad conversion. Over GF(2): A x = b, A[p][c] = number of uses
 // of curve c in the loops of patch p (mod 2; a seam is used twice and drops out), b[p] = the
 // parity of patch p's boundary, x[c] = 1 when curve c gets one more segment. Among all

@@ -1,5 +1,6 @@
 #pragma once
-// The built-in reference cases (/work/shared/cases.md): geometry + analytic metric.
+// The built-in reference cases (the paper's examples; README "What it gives today"): geometry + analytic
+// metric.
 #include <map>
 #include <string>
 #include <vector>

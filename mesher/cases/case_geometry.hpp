@@ -1,5 +1,6 @@
 #pragma once
-// The CAD models of the built-in cases (/work/shared/cases.md), built with the OCC kernel.
+// The CAD models of the built-in cases (the paper's examples; README "What it gives today"), built with the
+// OCC kernel.
 #include "mesher/core/cad_model.hpp"
 
 namespace aniquad::cases {

@@ -1,7 +1,7 @@
 #pragma once
-// The analytic metric fields of the built-in cases (/work/shared/cases.md). A metric is
-// M = Σ eᵢeᵢᵀ/hᵢ²; for the planar cases the z size is irrelevant (Jᵀ M3D J drops it) and is
-// set to the largest in-plane size so M3D stays well conditioned.
+// The analytic metric fields of the built-in cases (the paper's examples; README "What it gives today"). A
+// metric is M = Σ eᵢeᵢᵀ/hᵢ²; for the planar cases the z size is irrelevant (Jᵀ M3D J drops it) and is set to
+// the largest in-plane size so M3D stays well conditioned.
 #include <string>
 
 #include "mesher/core/metric_field.hpp"

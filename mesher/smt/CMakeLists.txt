@@ -1,5 +1,3 @@
 # The systemic merging technique and its global post-processing: aniquad::core only.
-aniquad_library(NAME smt
-  SOURCES cavity.cpp convert.cpp fallback.cpp former.cpp front.cpp local_ops.cpp optimize.cpp pole_fan.cpp post.cpp smoothing.cpp
-          surface_untangle.cpp untangle.cpp valence.cpp
-  DEPS aniquad::core)
+file(GLOB smt_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+aniquad_library(NAME smt SOURCES ${smt_sources} DEPS aniquad::core)

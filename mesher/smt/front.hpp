@@ -45,8 +45,9 @@ struct SegmentInfo {
 /// All segments of the front, grouped by loop, each loop in order (for tests and reports).
 [[nodiscard]] std::vector<std::vector<HalfedgeH>> front_loops(const Mesh& m);
 
-/// Base segment priority queue: entries carry a stamp; pushing a segment again invalidates its
-/// older entries. Order: (level if selected,) key, then half-edge id — deterministic.
+/// Base segment priority queue: an indexed binary heap with one entry per half-edge, re-keyed
+/// in place when a segment is pushed again. Order: (level if selected,) key, then half-edge id
+/// — deterministic.
 class FrontQueue {
  public:
   FrontQueue(const Mesh& m, const SmtOptions& opt) : m_(m), opt_(opt) {}

@@ -32,12 +32,11 @@ struct PostOptions {
   /// The smoothing passes move each node to the best of a few targets by a metric energy
   /// (optimize.hpp) instead of the plain area-weighted centroid.
   bool optimize = true;
-  double w_len = 2.0;  ///< optimize: weight of the metric length term (plate: 1 → 83.0/87.2%, 2 → 86.0/85.7%)
+  double w_len = 2.0;       ///< optimize: weight of the metric length term (DEFAULTS.md)
   double sine_floor = 0.5;  ///< optimize: a move may lower a star's min corner sine to this
   /// Worst-element repair after the smoothing (untangle.hpp): the free nodes of faces whose
   /// metric scaled Jacobian is below untangle_target maximise their star's smallest corner
-  /// sine; then polish_passes smoothing passes and a second repair (plate: min SJ 0.056 →
-  /// 0.225 for 86.0 → 84.1% unit lengths, 85.7 → 83.5% quads in [45°, 135°]).
+  /// sine; then polish_passes smoothing passes and a second repair (DEFAULTS.md).
   bool untangle = true;
   double untangle_target = 0.5;
   int untangle_rounds = 4;
@@ -59,14 +58,10 @@ struct SmtOptions {
   /// Weight of |log l| (metric length) against the angle deviation from 90° (radians) in the
   /// side-edge score. The conversion is run once per weight listed, on copies of the mesh, and
   /// the result with the best quality score (metric lengths in [1/√2, √2] + quads with all
-  /// metric angles in [45°, 135°] + min scaled Jacobian; ties: the first) is kept: the front's
-  /// outcome is sensitive to this weight, and which one wins differs between meshes.
+  /// metric angles in [45°, 135°] + min scaled Jacobian; ties: the first) is kept.
   std::vector<double> side_length_weights{1.5, 0.5};
   /// With several side_length_weights: pick the run by its quality score before the global
-  /// post-processing and post-process only that one, instead of every run. Measured (on
-  /// convert_to_quads, smt_cases): the same meshes on plate (both selections), wing, nozzle
-  /// and cylinder c = 0.0884 / 0.03, 1.3–1.8× faster; on the random family (smt_bench 300)
-  /// lengths in [1/√2, √2] 0.3115 → 0.3054, min SJ 0.113 → 0.106.
+  /// post-processing and post-process only that one, instead of every run (DEFAULTS.md).
   bool pick_before_post = true;
   /// A side edge ending on the front is divided (to keep the front's loops even) only when
   /// its metric length is at least this; shorter ones make the base try the adjacent segment.
@@ -76,10 +71,7 @@ struct SmtOptions {
   /// …when the two segments' metric lengths differ by at most this ratio. Above it (up to
   /// twice it) a transition seam is made when transition_seams is set: the longer segment is
   /// halved and its quad becomes a quad and a triangle that returns to the unconverted side,
-  /// then the short segment is seamed with the half at the corner (former.cpp). Measured
-  /// (aniquad bench; smt_bench 400): cylinder c = 0.0884 unit edges 0.837 → 0.909, quads in
-  /// [45°,135°] 0.951 → 0.963, min SJ 0.420 → 0.501, irregular 1576 → 1585; plate 0.867 →
-  /// 0.844, 0.901 → 0.873; random family all four means better.
+  /// then the short segment is seamed with the half at the corner (former.cpp; DEFAULTS.md).
   double seam_length_ratio = 2.5;
   bool transition_seams = true;
   /// Merging-front splitting (§3.5.1 (3), Fig. 11): an interior edge between two front nodes
@@ -88,13 +80,9 @@ struct SmtOptions {
   /// which divides the front into two loops — only when both stay even and at least 4 long,
   /// and when no quad around the merged node gets a metric corner sine below split_min_sine
   /// and no corner there gets worse than the worst one before. Checked at the new quad's nodes
-  /// and at a base's ends before its quad is formed. Off by default, by measurement: on a strip
-  /// of triangles 0.3 high between two rows of unit quads (test_smt_seam.cpp) the result
-  /// without it is better (all quads in [45°, 135°] and min SJ 0.94, against 0.56 and 0.51:
-  /// merging the two sides distorts the rows' quads more than the strip's thin rectangles
-  /// are distorted); at split_ratio 0.5 a single division on the plate (an edge of 0.46 between
-  /// segments of 1.66) cost its run 0.4 of the quality score; at 0.35 the reference cases are
-  /// as without it (it divides 16 narrow regions in 400 random cases, their means unchanged).
+  /// and at a base's ends before its quad is formed. Off by default: merging the two sides of a
+  /// narrow region distorts the quads round it more than the region's thin quads are
+  /// distorted (DEFAULTS.md).
   bool front_splitting = false;
   double split_ratio = 0.35;
   double split_min_sine = 0.4;
@@ -103,9 +91,8 @@ struct SmtOptions {
   double max_tri_angle = 2.6179938779914944;
   bool structural_enhancement = true;
   bool seaming = true;
-  /// Local smoothing after each quad (§3.5.2): passes of the paper's order (i)–(iv). The paper
-  /// uses 3 passes with step (iv); on our graded anisotropic sweep 1 pass without (iv) keeps
-  /// 99.7% of the metric lengths in [1/√2, √2] against 77% for 3 passes with (iv) (smt_bench).
+  /// Local smoothing after each quad (§3.5.2): passes of the paper's order (i)–(iv); the paper
+  /// uses 3 passes with step (iv), one without it keeps more unit lengths (DEFAULTS.md).
   int smoothing_passes = 1;
   double omega = 0.5;  ///< eq. 4 weight
   /// A smoothing move is kept only when it does not lower the smallest metric corner sine of

@@ -8,7 +8,7 @@
 #include "adapt/metric_build.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
 #include "mesher/core/metric.hpp"
-#include "tests/adapt/random_mesh.hpp"
+#include "tests/support/random_mesh.hpp"
 
 namespace aniquad::adapt {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "adapt/hessian.hpp"
 #include "fe_bridge/solver/grid.hpp"
-#include "tests/adapt/random_mesh.hpp"
+#include "tests/support/random_mesh.hpp"
 
 namespace aniquad::adapt {
 namespace {

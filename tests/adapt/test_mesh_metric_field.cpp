@@ -7,7 +7,7 @@
 #include "adapt/mesh_metric_field.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "mesher/core/metric.hpp"
-#include "tests/adapt/random_mesh.hpp"
+#include "tests/support/random_mesh.hpp"
 
 namespace aniquad::adapt {
 namespace {

@@ -84,7 +84,7 @@ double uv_area(const Mesh& m) {
 }
 
 TEST(BackgroundPatch, RotatedConstantMetric) {
-  // 0.1 × 0.005 rotated by 30°: what Gmsh's BAMG gets wrong (TOOLCHAIN.md §4).
+  // 0.1 × 0.005 rotated by 30°: what Gmsh's BAMG gets wrong (its anisotropic mode loses the rotation).
   const CadModel model = test::unit_square();
   const auto field = test::rotated_metric(0.1, 0.005, std::numbers::pi / 6.0);
   const BackgroundResult r = mesh_background(model, *field);

@@ -1,8 +1,10 @@
 # Tests of the public API, the `aniquad` command line (in process and as a subprocess), MPI
 # runs and the installed CMake package.
-aniquad_test(NAME fe_bridge_tests FULL_STACKS
-  SOURCES test_cli_errors.cpp test_bad_input_corpus.cpp test_staging.cpp test_cli_mesh.cpp test_cli_curved.cpp test_cli_surface.cpp test_adapt_transfer.cpp
-          mpi_environment.cpp
+add_subdirectory(solver)  # the reference FE solver's tests
+file(GLOB fe_bridge_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM fe_bridge_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_errors.cpp   # its own MPI executable
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/test_process.cpp)     # process_tests
+aniquad_test(NAME fe_bridge_tests FULL_STACKS SOURCES ${fe_bridge_test_sources} mpi_environment.cpp
   DEPS aniquad_cli aniquad::fe aniquad::fe_solver aniquad::io fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:aniquad>")
 add_dependencies(fe_bridge_tests aniquad)

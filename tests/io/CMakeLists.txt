@@ -1,6 +1,6 @@
-aniquad_test(NAME io_tests FULL_STACKS
-             SOURCES io_fixtures.cpp test_roundtrip.cpp test_bad_files.cpp test_foreign.cpp test_quality_report.cpp test_pictures.cpp
-             DEPS aniquad::io)
+file(GLOB io_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM io_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.cpp)  # its own MPI executable
+aniquad_test(NAME io_tests FULL_STACKS SOURCES ${io_test_sources} io_fixtures.cpp DEPS aniquad::io)
 
 # Two ranks writing one file collectively; its own main (MPI_Init, RUN_ALL_TESTS, MPI_Allreduce).
 add_executable(io_mpi_tests test_mpi.cpp io_fixtures.cpp)

@@ -5,7 +5,7 @@
 #include "fe_bridge/solver/grid.hpp"
 #include "fe_bridge/solver/poisson.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
-#include "tests/adapt/random_mesh.hpp"
+#include "tests/support/random_mesh.hpp"
 
 namespace aniquad::fe {
 namespace {

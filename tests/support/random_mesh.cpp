@@ -1,4 +1,4 @@
-#include "tests/adapt/random_mesh.hpp"
+#include "tests/support/random_mesh.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
