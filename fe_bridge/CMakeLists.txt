@@ -18,7 +18,7 @@ aniquad_library(NAME fe SOURCES ${fe_sources}
   PRIVATE_DEPS fmt::fmt)
 
 # Process-wide settings of the programs (allocator): the driver's, no library calls them.
-aniquad_library(NAME process SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/process/process.cpp)
+aniquad_library(NAME process SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/process/process.cpp DEPS aniquad::core)
 
 # The benchmarks behind `aniquad bench`: only the command line links them (not API users).
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -13,6 +13,7 @@
 
 int main(int argc, char** argv) {
   aniquad::keep_freed_memory();  // large meshes: see fe_bridge/process/process.hpp
+  aniquad::paranoid_from_environment();
   // Past a file-size limit (ulimit -f) a write fails with EFBIG and is reported like a full
   // disk, instead of SIGXFSZ killing the process with a core dump.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -1,6 +1,8 @@
 #include "fe_bridge/process/process.hpp"
 
 #include <climits>  // first: brings in the C library's features.h, which defines __GLIBC__
+
+#include "mesher/core/ops.hpp"
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -21,6 +23,12 @@ bool keep_freed_memory() {
 #else
   return false;
 #endif
+}
+
+bool paranoid_from_environment() {
+  const char* env = std::getenv("ANIQUAD_PARANOID");
+  if (env != nullptr && std::string_view(env) == "1") set_paranoid(true);
+  return paranoid();
 }
 
 }  // namespace aniquad

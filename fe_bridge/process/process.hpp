@@ -18,4 +18,9 @@ namespace aniquad {
 /// nothing changes). Call it first thing in main().
 bool keep_freed_memory();
 
+/// ANIQUAD_PARANOID=1 in the environment turns on the mesh operations' paranoid mode
+/// (mesher/core/ops.hpp: the whole mesh validated after every operation; slow, for diagnosis
+/// and the suite's paranoid runs). Returns whether it is on.
+bool paranoid_from_environment();
+
 }  // namespace aniquad

@@ -1,6 +1,7 @@
 // OpStatus names and the refusal path shared by every apply_….
 #include "mesher/core/ops.hpp"
 
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -39,22 +40,48 @@ const char* to_string(OpStatus s) {
       return "NoProgress";
     case OpStatus::NotSimple:
       return "NotSimple";
+    case OpStatus::TooLarge:
+      return "TooLarge";
   }
   return "Unknown";
 }
 
 namespace ops_util {
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
 void refuse(const char* op, const std::string& what, OpStatus s) {
   throw std::logic_error(std::string(op) + ": " + what + " refused by its check (" + to_string(s) + ")");
 }
 
-void paranoid_check([[maybe_unused]] const Mesh& m, [[maybe_unused]] const char* op) {
-#ifdef ANIQUAD_PARANOID
+void paranoid_check(const Mesh& m, const char* op) {
+  if (!paranoid()) return;
   const ValidationReport rep =
       validate(m, {.check_orientation = true, .check_classification = false, .strict_quads = false});
   if (!rep.ok()) throw std::logic_error(std::string(op) + " left an invalid mesh:\n" + rep.summary());
-#endif
 }
 }  // namespace ops_util
+
+namespace {
+#ifdef ANIQUAD_PARANOID
+std::atomic<bool> g_paranoid{true};
+#else
+std::atomic<bool> g_paranoid{false};
+#endif
+}  // namespace
+
+void set_paranoid(bool on) {
+  g_paranoid.store(on, std::memory_order_relaxed);
+}
+
+bool paranoid() {
+  return g_paranoid.load(std::memory_order_relaxed);
+}
+
+void validate_if_paranoid(const Mesh& m, const char* op) {
+  ops_util::paranoid_check(m, op);
+}
 
 }  // namespace aniquad

@@ -6,7 +6,6 @@
 //       \| / | \/          goes back into the queue.
 #include "mesher/core/ops_recover.hpp"
 
-#include <deque>
 #include <string>
 
 #include "mesher/core/ops.hpp"
@@ -26,14 +25,12 @@ bool crosses(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   return ((s1 > 0 && s2 < 0) || (s1 < 0 && s2 > 0)) && ((s3 > 0 && s4 < 0) || (s3 < 0 && s4 > 0));
 }
 
-struct Crossing {
-  OpStatus status = OpStatus::Ok;
-  std::vector<EdgeH> edges;  ///< crossed edges, from a to b
-};
+/// More crossed edges than this: the segment runs far (a top edge gone astray), refused.
+constexpr std::size_t kMaxCrossed = 64;
 
-/// Walks from a to b through the triangles the segment crosses.
-Crossing crossed_edges(const Mesh& m, NodeH a, NodeH b) {
-  Crossing out;
+/// Walks from a to b through the triangles the segment crosses, into `edges` (from a to b).
+OpStatus crossed_edges(const Mesh& m, NodeH a, NodeH b, std::vector<EdgeH>& edges) {
+  edges.clear();
   const Vec2 &pa = m.uv(a), &pb = m.uv(b);
   // The triangle at a whose angle strictly contains the direction a→b.
   HalfedgeH g;  // the crossed half-edge, in the face the segment is leaving
@@ -44,29 +41,29 @@ Crossing crossed_edges(const Mesh& m, NodeH a, NodeH b) {
       const NodeH x = m.to_node(h), w = m.from_node(m.prev(h));  // the face's sides at a
       const double ox = orient(pa, pb, m.uv(x)), ow = orient(pa, pb, m.uv(w));
       if ((ox == 0 && (m.uv(x) - pa).dot(pb - pa) > 0) || (ow == 0 && (m.uv(w) - pa).dot(pb - pa) > 0))
-        return {OpStatus::NotFound, {}};  // a–b runs through a neighbour of a
+        return OpStatus::NotFound;  // a–b runs through a neighbour of a
       if (ox < 0 && ow > 0) {
-        if (!m.is_triangle(m.face(h))) return {OpStatus::NotTriangles, {}};
+        if (!m.is_triangle(m.face(h))) return OpStatus::NotTriangles;
         g = m.next(h);
         break;
       }
     }
     h = m.ccw_rotated(h);
   } while (h != h0);
-  if (!g.is_valid()) return {OpStatus::NotFound, {}};
+  if (!g.is_valid()) return OpStatus::NotFound;
   // g runs R→L (R right of a→b, L left); step into the face beyond it.
   for (;;) {
     // Each step moves on along a–b; more steps than faces means a corrupt mesh.
-    if (out.edges.size() > static_cast<std::size_t>(m.n_faces())) return {OpStatus::NoProgress, {}};
-    out.edges.push_back(Mesh::edge(g));
-    if (m.is_boundary(Mesh::edge(g))) return {OpStatus::BoundaryEdge, {}};
+    if (edges.size() > static_cast<std::size_t>(m.n_faces())) return OpStatus::NoProgress;
+    edges.push_back(Mesh::edge(g));
+    if (m.is_boundary(Mesh::edge(g))) return OpStatus::BoundaryEdge;
     const HalfedgeH o = Mesh::opposite(g);  // L→R in the next face (L, R, z)
-    if (!m.is_triangle(m.face(o))) return {OpStatus::NotTriangles, {}};
+    if (!m.is_triangle(m.face(o))) return OpStatus::NotTriangles;
     const NodeH z = m.to_node(m.next(o));
-    if (z == b) return out;
+    if (z == b) return OpStatus::Ok;
     const double oz = orient(pa, pb, m.uv(z));
-    if (oz == 0) return {OpStatus::NotFound, {}};  // a–b runs through z
-    g = oz > 0 ? m.next(o) : m.next(m.next(o));    // R→z (z left) or z→L (z right)
+    if (oz == 0) return OpStatus::NotFound;      // a–b runs through z
+    g = oz > 0 ? m.next(o) : m.next(m.next(o));  // R→z (z left) or z→L (z right)
   }
 }
 
@@ -85,45 +82,54 @@ void undo_swaps(Mesh& m, std::span<const SwapRecord> swapped) {
 
 RecoverResult recover_edge_logged(Mesh& m, NodeH a, NodeH b, const std::function<bool(EdgeH)>& is_locked,
                                   std::vector<SwapRecord>* swapped) {
+  if (!ops_util::node_ok(m, a) || !ops_util::node_ok(m, b)) return {OpStatus::Deleted, {}, 0, 0};
+  if (a == b || m.is_isolated(a) || m.is_isolated(b)) return {OpStatus::NotFound, {}, 0, 0};
+  if (const HalfedgeH h = m.find_halfedge(a, b); h.is_valid()) return {OpStatus::Ok, Mesh::edge(h), 0, 0};
+  ops_util::Scratch& sc = ops_util::scratch();
+  std::vector<EdgeH>& crossed = sc.crossed;
+  if (const OpStatus cs = crossed_edges(m, a, b, crossed); cs != OpStatus::Ok) return {cs, {}, 0, 0};
+  if (crossed.size() > kMaxCrossed) return {OpStatus::NoProgress, {}, 0, 0};
+  // Sloan's queue: swap what is convex, re-queue what still crosses, a bounded number of tries.
+  std::vector<EdgeH>& queue = sc.queue;
+  queue.assign(crossed.begin(), crossed.end());
+  std::vector<SwapRecord>& done = sc.done;
+  done.clear();
   RecoverResult res;
-  if (!ops_util::node_ok(m, a) || !ops_util::node_ok(m, b)) return {OpStatus::Deleted, {}, 0};
-  if (a == b || m.is_isolated(a) || m.is_isolated(b)) return {OpStatus::NotFound, {}, 0};
-  if (const HalfedgeH h = m.find_halfedge(a, b); h.is_valid()) return {OpStatus::Ok, Mesh::edge(h), 0};
-  Crossing cr = crossed_edges(m, a, b);
-  if (cr.status != OpStatus::Ok) return {cr.status, {}, 0};
-  for (EdgeH e : cr.edges)
-    if (is_locked && is_locked(e)) return {OpStatus::Locked, {}, 0};
-  std::vector<SwapRecord> done;
-  std::deque<EdgeH> queue(cr.edges.begin(), cr.edges.end());
+  res.status = OpStatus::NoProgress;
   const Vec2 pa = m.uv(a), pb = m.uv(b);
-  // Each pass over the queue must swap something; a bound on the passes catches cycling.
-  const std::size_t n = queue.size() + 2;
-  const std::size_t limit = n * n * n + 64;
-  std::size_t steps = 0;
-  auto fail = [&](OpStatus s) {
-    undo_swaps(m, done);
-    return RecoverResult{s, {}, 0};
-  };
-  while (!queue.empty()) {
-    if (++steps > limit) return fail(OpStatus::NoProgress);
-    const EdgeH e = queue.front();
-    queue.pop_front();
+  std::size_t head = 0;
+  const std::size_t cap = 20 * queue.size() + 40;
+  for (std::size_t it = 0; head < queue.size() && it < cap; ++it) {
+    const EdgeH e = queue[head++];
+    if (is_locked && is_locked(e)) {
+      res.status = OpStatus::Locked;
+      break;
+    }
+    if (m.is_deleted(e)) continue;
     if (check_swap(m, e) != OpStatus::Ok) {
       queue.push_back(e);
       continue;
     }
-    if (is_locked && is_locked(e)) return fail(OpStatus::Locked);
     const EdgeH ne = apply_swap(m, e);
+    ++res.swaps_total;
     const HalfedgeH nh = Mesh::halfedge(ne, 0);
     done.push_back({m.from_node(nh), m.to_node(nh)});
     if (crosses(pa, pb, m.uv(m.from_node(nh)), m.uv(m.to_node(nh)))) queue.push_back(ne);
   }
-  const HalfedgeH h = m.find_halfedge(a, b);
-  if (!h.is_valid()) return fail(OpStatus::NoProgress);
-  res.status = OpStatus::Ok;
-  res.edge = Mesh::edge(h);
-  res.n_swaps = static_cast<int>(done.size());
-  if (swapped) swapped->insert(swapped->end(), done.begin(), done.end());
+  if (const HalfedgeH h = m.find_halfedge(a, b); h.is_valid()) {
+    res.status = OpStatus::Ok;
+    res.edge = Mesh::edge(h);
+    res.n_swaps = static_cast<int>(done.size());
+    if (swapped) swapped->insert(swapped->end(), done.begin(), done.end());
+    return res;
+  }
+  for (auto it = done.rbegin(); it != done.rend(); ++it) {  // undone in reverse order
+    const HalfedgeH h = m.find_halfedge((*it)[0], (*it)[1]);
+    if (h.is_valid() && check_swap(m, Mesh::edge(h)) == OpStatus::Ok) {
+      apply_swap(m, Mesh::edge(h));
+      ++res.swaps_total;
+    }
+  }
   return res;
 }
 

@@ -6,9 +6,11 @@
 //      a-h->b
 //       \ /
 //        d
+#include <array>
 #include <string>
 #include <vector>
 
+#include "mesher/core/convex.hpp"
 #include "mesher/core/ops.hpp"
 #include "mesher/core/ops_util.hpp"
 
@@ -45,8 +47,9 @@ OpStatus check_swap(const Mesh& m, EdgeH e) {
   // Topology before geometry: c–d may already exist (e.g. around a valence-3 node).
   if (q.c == q.d || m.find_halfedge(q.c, q.d).is_valid()) return OpStatus::EdgeExists;
   // §2.2 (1): the two angles at each end of a–b sum to less than 180°, i.e. the quad
-  // (a,d,b,c) is strictly convex; then both new triangles are positive.
-  if (!ops_util::quad_convex(m.uv(q.a), m.uv(q.d), m.uv(q.b), m.uv(q.c))) return OpStatus::NotConvex;
+  // (a,d,b,c) is strictly convex (by is_convex's margins); then both new triangles are too.
+  const std::array<Vec2, 4> quad{m.uv(q.a), m.uv(q.d), m.uv(q.b), m.uv(q.c)};
+  if (!is_convex(quad.data(), 4)) return OpStatus::NotConvex;
   return OpStatus::Ok;
 }
 
@@ -55,8 +58,7 @@ EdgeH apply_swap(Mesh& m, EdgeH e) {
     ops_util::refuse("apply_swap", "edge " + std::to_string(e.idx), s);
   const Diamond q = diamond(m, e);
   const FaceH old[2] = {q.f0, q.f1};
-  const std::vector<std::vector<NodeH>> nf{{q.c, q.a, q.d}, {q.d, q.b, q.c}};
-  m.replace_faces(old, nf);
+  m.replace_faces(old, ops_util::new_faces({{q.c, q.a, q.d}, {q.c, q.d, q.b}}));
   ops_util::paranoid_check(m, "apply_swap");
   return Mesh::edge(m.find_halfedge(q.c, q.d));
 }
@@ -79,8 +81,7 @@ NodeH apply_split(Mesh& m, EdgeH e, const NodeData& d) {
   const Diamond q = diamond(m, e);
   const NodeH p = m.add_node(d);
   const FaceH old[2] = {q.f0, q.f1};
-  const std::vector<std::vector<NodeH>> nf{{q.a, p, q.c}, {p, q.b, q.c}, {q.b, p, q.d}, {p, q.a, q.d}};
-  m.replace_faces(old, nf);
+  m.replace_faces(old, ops_util::new_faces({{q.a, p, q.c}, {p, q.b, q.c}, {q.b, p, q.d}, {p, q.a, q.d}}));
   ops_util::paranoid_check(m, "apply_split");
   return p;
 }

@@ -1,4 +1,7 @@
 #pragma once
+#include <array>
+#include <initializer_list>
+#include <vector>
 // Helpers shared by the elementary operations (ops_*.cpp) and by validate(): the (u,v) fold
 // predicates and the "is this node fixed" rule. Header-only, allocation-free.
 #include <cmath>
@@ -76,6 +79,25 @@ void for_each_face_around(const Mesh& m, NodeH n, Fn&& fn) {
     if (!m.is_boundary(h)) fn(m.face(h), h);
     h = m.ccw_rotated(h);
   } while (h != h0);
+}
+
+/// Per-thread scratch of the applies, so that they run allocation-free once warmed up (the
+/// SMT calls them in its inner loops). Each apply uses its own members only while it runs.
+struct Scratch {
+  std::vector<std::vector<NodeH>> faces;   ///< the new faces of replace_faces
+  std::vector<FaceH> region;               ///< the old faces
+  std::vector<EdgeH> crossed, queue;       ///< recovery
+  std::vector<std::array<NodeH, 2>> done;  ///< recovery's swaps
+};
+[[nodiscard]] Scratch& scratch();
+
+/// scratch().faces holding exactly the given faces (capacity kept).
+inline std::vector<std::vector<NodeH>>& new_faces(std::initializer_list<std::initializer_list<NodeH>> fs) {
+  auto& out = scratch().faces;
+  out.resize(fs.size());
+  std::size_t i = 0;
+  for (const auto& f : fs) out[i++].assign(f.begin(), f.end());
+  return out;
 }
 
 /// The throw behind every apply_…: applying a refused operation would corrupt the mesh.

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "mesher/core/metric.hpp"
+#include "mesher/core/ops.hpp"
 #include "mesher/core/surface_check.hpp"
 
 namespace aniquad {
@@ -385,6 +386,7 @@ bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric*
       faces.push_back(std::move(f));
     }
     m.replace_faces(c.faces, faces);
+    validate_if_paranoid(m, "cavity re-fill");
     return true;
   }
   return false;

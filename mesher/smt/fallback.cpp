@@ -4,6 +4,8 @@
 #include <cmath>
 #include <deque>
 
+#include "mesher/core/ops.hpp"
+
 namespace aniquad::smt {
 namespace {
 
@@ -167,6 +169,7 @@ void apply_ring(Ctx& c, std::span<const FaceH> old, std::span<const NodeH> poly,
   for (int i = 1; i + 2 < n; i += 2) c.new_faces.push_back({inner[0], inner[i], inner[i + 1], inner[i + 2]});
   if (extra_tri) c.new_faces.push_back({(*extra_tri)[0], (*extra_tri)[1], (*extra_tri)[2]});
   c.m.replace_faces(old, c.new_faces);
+  validate_if_paranoid(c.m, "fallback ring");
   ++c.cnt.fallback_rings;
 }
 
@@ -209,6 +212,7 @@ FaceH move_triangle(Ctx& c, FaceH t, FaceH q, FaceH toward, bool allow_new_nodes
       c.new_faces[0].assign(quads[best].begin(), quads[best].end());
       c.new_faces[1].assign(tris[best].begin(), tris[best].end());
       m.replace_faces(old, c.new_faces);
+      validate_if_paranoid(m, "fallback move");
       return m.face(m.find_halfedge(a, b));
     }
   }
@@ -423,6 +427,7 @@ bool split_path(Ctx& c, std::span<const FaceH> path) {
     }
   }
   m.replace_faces(path, c.new_faces);
+  validate_if_paranoid(m, "fallback path");
   ++c.cnt.fallback_paths;
   return true;
 }

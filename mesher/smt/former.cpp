@@ -5,6 +5,8 @@
 #include <numbers>
 #include <utility>
 
+#include "mesher/core/ops.hpp"
+
 namespace aniquad::smt {
 namespace {
 
@@ -275,6 +277,7 @@ NodeH transition_split(Ctx& c, HalfedgeH s, bool corner_from, std::vector<NodeH>
   }
   const std::array<FaceH, 2> old{R, T};
   m.replace_faces(old, c.new_faces);
+  validate_if_paranoid(m, "transition seam");
   return G;
 }
 

@@ -4,59 +4,14 @@
 #include <algorithm>
 #include <array>
 
+#include "mesher/core/ops.hpp"
+
 namespace aniquad::smt {
 
 void set_faces(Ctx& c, std::initializer_list<std::initializer_list<NodeH>> fs) {
   c.new_faces.resize(fs.size());
   std::size_t i = 0;
   for (const auto& f : fs) c.new_faces[i++].assign(f.begin(), f.end());
-}
-
-namespace {
-
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return signed_area(a, b, c);
-}
-
-bool crosses(const Vec2& a, const Vec2& b, const Vec2& p, const Vec2& q) {
-  return orient(a, b, p) * orient(a, b, q) < 0.0 && orient(p, q, a) * orient(p, q, b) < 0.0;
-}
-
-}  // namespace
-
-namespace {
-
-// is_convex for k = K corners (3 or 4): the loops unrolled, the indices without a modulo.
-template <int K>
-bool convex_k(const Vec2* p) {
-  // Every edge at least kMinEdgeRel of the coordinates' magnitude: below that the turn test
-  // below is rounding noise (a cluster of nodes 1e-10 apart at coordinates ~1 once passed it
-  // as a "convex" quad that was flat in xyz).
-  double s = 0.0;
-  for (int i = 0; i < K; ++i) s = std::max(s, std::max(std::abs(p[i].x()), std::abs(p[i].y())));
-  const double floor2 = (kMinEdgeRel * s) * (kMinEdgeRel * s);
-  std::array<double, K> len2{};  // squared edge i → i+1
-  for (int i = 0; i < K; ++i) {
-    len2[i] = (p[i + 1 < K ? i + 1 : 0] - p[i]).squaredNorm();
-    if (len2[i] < floor2) return false;
-  }
-  // Every corner must turn left by more than a relative margin (sin of the turn > 1e-9): a
-  // nearly flat corner would let a later midpoint land exactly on a node. Both sides are
-  // positive, so the test is squared (no roots).
-  constexpr double t2 = kMinTurnSine * kMinTurnSine;
-  for (int i = 0; i < K; ++i) {
-    const int a = i > 0 ? i - 1 : K - 1;
-    const double o2 = 2.0 * orient(p[a], p[i], p[i + 1 < K ? i + 1 : 0]);
-    if (o2 <= 0.0 || o2 * o2 <= t2 * (len2[a] * len2[i])) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
-bool is_convex(const Vec2* p, int k) {
-  if (k == 4) return convex_k<4>(p);
-  return k == 3 && convex_k<3>(p);  // a mesh face has 3 or 4 corners
 }
 
 void Star::gather(const Mesh& m, NodeH n) {
@@ -198,7 +153,7 @@ void move_node(Ctx& c, NodeH n, const Vec2& p) {
   m.set_uv(n, p);
 }
 
-NodeH new_node(Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k) {
+NodeData node_data(const Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k) {
   NodeData d;
   d.uv = p;
   d.cls = Classification{NodeKind::Surface,
@@ -220,7 +175,11 @@ NodeH new_node(Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int
     const int kk = std::min(k, 8);
     d.M = metric::interpolate(std::span<const Mat2>(Ms.data(), kk), std::span<const double>(ws.data(), kk));
   }
-  return c.m.add_node(d);
+  return d;
+}
+
+NodeH new_node(Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k) {
+  return c.m.add_node(node_data(c, p, parents, w, k));
 }
 
 double min_angle(const Mesh& m, FaceH f) {
@@ -231,127 +190,52 @@ double min_angle(const Mesh& m, FaceH f) {
   return a;
 }
 
+// The elementary operations are the core's (mesher/core/ops.hpp: their checks are the
+// predicates here); these wrappers add the SMT's metric updates of the nodes they create or
+// move, and its counts.
+
 // ---------------------------------------------------------------- swap
 bool can_swap(const Mesh& m, EdgeH e) {
-  if (m.is_deleted(e) || m.is_boundary(e)) return false;
-  const HalfedgeH h = Mesh::halfedge(e, 0);
-  const FaceH f1 = m.face(h), f2 = m.face(Mesh::opposite(h));
-  if (!m.is_triangle(f1) || !m.is_triangle(f2)) return false;
-  const NodeH a = m.from_node(h), b = m.to_node(h);
-  const NodeH x = m.to_node(m.next(h)), y = m.to_node(m.next(Mesh::opposite(h)));
-  if (m.find_halfedge(x, y).is_valid()) return false;
-  const std::array<Vec2, 4> q{m.uv(a), m.uv(y), m.uv(b), m.uv(x)};
-  return is_convex(q.data(), 4);
+  return check_swap(m, e) == OpStatus::Ok;
 }
 
-//      x                x
-//     / \              /|\ .
-//    a---b    ==>     a | b      inverse: swap of x–y
-//     \ /              \|/ .
-//      y                y
 EdgeH do_swap(Ctx& c, EdgeH e) {
-  Mesh& m = c.m;
-  const HalfedgeH h = Mesh::halfedge(e, 0);
-  const NodeH a = m.from_node(h), b = m.to_node(h);
-  const NodeH x = m.to_node(m.next(h)), y = m.to_node(m.next(Mesh::opposite(h)));
-  const std::array<FaceH, 2> old{m.face(h), m.face(Mesh::opposite(h))};
-  set_faces(c, {{x, a, y}, {x, y, b}});
-  m.replace_faces(old, c.new_faces);
+  const EdgeH ne = apply_swap(c.m, e);
   ++c.cnt.swaps;
-  return Mesh::edge(m.find_halfedge(x, y));
+  return ne;
 }
 
 // ---------------------------------------------------------------- split
-bool can_split(const Mesh& m, EdgeH e) {
-  if (m.is_deleted(e) || m.is_boundary(e)) return false;
+namespace {
+
+Vec2 midpoint(const Mesh& m, EdgeH e) {
   const HalfedgeH h = Mesh::halfedge(e, 0);
-  return m.is_triangle(m.face(h)) && m.is_triangle(m.face(Mesh::opposite(h)));
+  return 0.5 * (m.uv(m.from_node(h)) + m.uv(m.to_node(h)));
+}
+
+}  // namespace
+
+bool can_split(const Mesh& m, EdgeH e) {
+  return check_split(m, e, midpoint(m, e)) == OpStatus::Ok;
 }
 
 NodeH do_split(Ctx& c, EdgeH e) {
   Mesh& m = c.m;
   const HalfedgeH h = Mesh::halfedge(e, 0);
-  const NodeH a = m.from_node(h), b = m.to_node(h);
-  const NodeH x = m.to_node(m.next(h)), y = m.to_node(m.next(Mesh::opposite(h)));
-  const std::array<FaceH, 2> old{m.face(h), m.face(Mesh::opposite(h))};
-  const std::array<NodeH, 2> par{a, b};
+  const std::array<NodeH, 2> par{m.from_node(h), m.to_node(h)};
   const std::array<double, 2> w{0.5, 0.5};
-  const NodeH n = new_node(c, 0.5 * (m.uv(a) + m.uv(b)), par.data(), w.data(), 2);
-  set_faces(c, {{a, n, x}, {n, b, x}, {b, n, y}, {n, a, y}});
-  m.replace_faces(old, c.new_faces);
+  const NodeH n = apply_split(m, e, node_data(c, midpoint(m, e), par.data(), w.data(), 2));
   ++c.cnt.splits;
   return n;
 }
 
 // ---------------------------------------------------------------- collapse
-namespace {
-
-void gather_star(const Mesh& m, NodeH n, std::vector<FaceH>& out) {
-  const HalfedgeH h0 = m.halfedge(n);
-  HalfedgeH h = h0;
-  do {
-    const FaceH f = m.face(h);
-    if (f.is_valid() && std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
-    h = m.ccw_rotated(h);
-  } while (h != h0);
-}
-
-}  // namespace
-
 bool can_collapse(const Mesh& m, HalfedgeH h, const Vec2& p) {
-  const NodeH a = m.from_node(h), b = m.to_node(h);
-  if (is_fixed(m, b)) return false;
-  if (is_fixed(m, a) && p != m.uv(a)) return false;
-  const FaceH t1 = m.face(h), t2 = m.face(Mesh::opposite(h));
-  if (!t1.is_valid() || !t2.is_valid() || !m.is_triangle(t1) || !m.is_triangle(t2)) return false;
-  const NodeH x = m.to_node(m.next(h)), y = m.to_node(m.next(Mesh::opposite(h)));
-  // Link condition: a and b share exactly the neighbours x and y, and no other face.
-  const HalfedgeH hb0 = m.halfedge(b);
-  HalfedgeH g = hb0;
-  do {
-    const NodeH o = m.to_node(g);
-    if (o != a && o != x && o != y && m.find_halfedge(a, o).is_valid()) return false;
-    const FaceH f = m.face(g);
-    if (f.is_valid() && f != t1 && f != t2) {
-      const auto ns = m.face_nodes(f);
-      for (int i = 0; i < m.face_size(f); ++i)
-        if (ns[i] == a) return false;
-      // The face re-attached to a must stay valid.
-      std::array<Vec2, 4> q;
-      for (int i = 0; i < m.face_size(f); ++i) q[i] = ns[i] == b ? p : m.uv(ns[i]);
-      if (!is_convex(q.data(), m.face_size(f))) return false;
-    }
-    g = m.ccw_rotated(g);
-  } while (g != hb0);
-  const HalfedgeH ha0 = m.halfedge(a);
-  g = ha0;
-  do {
-    const FaceH f = m.face(g);
-    if (f.is_valid() && f != t1 && f != t2 && !face_valid_with(m, f, a, p)) return false;
-    g = m.ccw_rotated(g);
-  } while (g != ha0);
-  return true;
+  return check_collapse(m, h, p) == OpStatus::Ok;
 }
 
 NodeH do_collapse(Ctx& c, HalfedgeH h, const Vec2& p) {
-  Mesh& m = c.m;
-  const NodeH a = m.from_node(h), b = m.to_node(h);
-  const FaceH t1 = m.face(h), t2 = m.face(Mesh::opposite(h));
-  std::vector<FaceH> region;
-  gather_star(m, a, region);
-  gather_star(m, b, region);
-  c.new_faces.clear();
-  for (FaceH f : region) {
-    if (f == t1 || f == t2) continue;
-    const auto ns = m.face_nodes(f);
-    std::vector<NodeH> v(ns.begin(), ns.begin() + m.face_size(f));
-    for (NodeH& n : v)
-      if (n == b) n = a;
-    c.new_faces.push_back(std::move(v));
-  }
-  m.replace_faces(region, c.new_faces);
-  if (m.uv(a) != p) move_node(c, a, p);
-  return a;
+  return apply_collapse(c.m, h, p, [&c](Mesh&, NodeH n, const Vec2& q) { move_node(c, n, q); });
 }
 
 // ---------------------------------------------------------------- node deletion
@@ -365,16 +249,11 @@ bool can_delete_node3(const Mesh& m, NodeH n) {
     ++k;
     h = m.ccw_rotated(h);
   } while (h != h0 && k < 4);
-  return k == 3;
+  return k == 3 && check_delete_node(m, n) == OpStatus::Ok;
 }
 
 void do_delete_node3(Ctx& c, NodeH n) {
-  Mesh& m = c.m;
-  const HalfedgeH h0 = m.halfedge(n);
-  const HalfedgeH h1 = m.ccw_rotated(h0), h2 = m.ccw_rotated(h1);
-  const std::array<FaceH, 3> old{m.face(h0), m.face(h1), m.face(h2)};
-  set_faces(c, {{m.to_node(h0), m.to_node(h1), m.to_node(h2)}});
-  m.replace_faces(old, c.new_faces);
+  apply_delete_node(c.m, n);
   ++c.cnt.node_deletions;
 }
 
@@ -383,113 +262,27 @@ HalfedgeH recover(Ctx& c, NodeH a, NodeH b, const std::array<NodeH, 4>& locked, 
   Mesh& m = c.m;
   *n_swaps = 0;
   if (HalfedgeH e = m.find_halfedge(a, b); e.is_valid()) return e;
-  const Vec2 pa = m.uv(a), pb = m.uv(b);
-  // Walk from a along a→b collecting the crossed edges as (right, left) node pairs.
-  auto& q = c.pairs;
-  q.clear();
-  HalfedgeH cur;  // crossed half-edge r→l inside the current triangle
-  const HalfedgeH g0 = m.halfedge(a);
-  HalfedgeH g = g0;
-  do {
-    const FaceH f = m.face(g);
-    if (f.is_valid() && m.is_triangle(f)) {
-      const NodeH x = m.to_node(g), y = m.to_node(m.next(g));
-      if (orient(pa, m.uv(x), pb) > 0.0 && orient(pa, pb, m.uv(y)) > 0.0) {
-        cur = m.next(g);
-        break;
-      }
-    }
-    g = m.ccw_rotated(g);
-  } while (g != g0);
-  if (!cur.is_valid()) return {};
-  for (int guard = 0; guard < 64; ++guard) {
-    const NodeH r = m.from_node(cur), l = m.to_node(cur);
-    q.push_back({r, l});
-    const HalfedgeH o = Mesh::opposite(cur);
-    if (!m.face(o).is_valid() || !m.is_triangle(m.face(o))) return {};
-    const NodeH z = m.to_node(m.next(o));
-    if (z == b) break;
-    const double s = orient(pa, pb, m.uv(z));
-    if (s == 0.0) return {};
-    cur = s > 0.0 ? m.next(o) : m.next(m.next(o));
-    if (guard == 63) return {};
-  }
-  auto is_locked = [&](NodeH x, NodeH y) {
+  auto is_locked = [&](EdgeH e) {
+    const HalfedgeH h = Mesh::halfedge(e, 0);
+    const NodeH x = m.from_node(h), y = m.to_node(h);
     for (int i = 0; i < 4; i += 2)
       if ((locked[i] == x && locked[i + 1] == y) || (locked[i] == y && locked[i + 1] == x)) return true;
     return false;
   };
-  // Sloan's queue: swap what is convex, re-queue what still crosses.
-  std::vector<std::array<NodeH, 2>> done;
-  std::size_t head = 0;
-  const std::size_t cap = 20 * q.size() + 40;
-  for (std::size_t it = 0; head < q.size() && it < cap; ++it) {
-    const auto [x, y] = q[head++];
-    if (is_locked(x, y)) break;
-    const HalfedgeH e = m.find_halfedge(x, y);
-    if (!e.is_valid()) continue;
-    if (!can_swap(m, Mesh::edge(e))) {
-      q.push_back({x, y});
-      continue;
-    }
-    const EdgeH ne = do_swap(c, Mesh::edge(e));
-    ++*n_swaps;
-    const HalfedgeH nh = Mesh::halfedge(ne, 0);
-    const NodeH p = m.from_node(nh), s = m.to_node(nh);
-    done.push_back({p, s});
-    if (crosses(pa, pb, m.uv(p), m.uv(s))) q.push_back({p, s});
-  }
-  if (HalfedgeH e = m.find_halfedge(a, b); e.is_valid()) return e;
-  for (auto it = done.rbegin(); it != done.rend(); ++it) {
-    const HalfedgeH e = m.find_halfedge((*it)[0], (*it)[1]);
-    if (e.is_valid() && can_swap(m, Mesh::edge(e))) do_swap(c, Mesh::edge(e));
-  }
-  *n_swaps = 0;
-  return {};
+  const RecoverResult r = recover_edge(m, a, b, is_locked);
+  c.cnt.swaps += r.swaps_total;
+  if (r.status != OpStatus::Ok) return {};
+  *n_swaps = r.n_swaps;
+  return m.find_halfedge(a, b);
 }
 
 // ---------------------------------------------------------------- merge
 bool can_merge(Ctx& c, const std::array<NodeH, 4>& q, int max_tris) {
-  Mesh& m = c.m;
-  std::array<HalfedgeH, 4> loop;
-  std::array<Vec2, 4> p;
-  for (int i = 0; i < 4; ++i) {
-    loop[i] = m.find_halfedge(q[i], q[(i + 1) % 4]);
-    if (!loop[i].is_valid()) return false;
-    p[i] = m.uv(q[i]);
-  }
-  if (!is_convex(p.data(), 4)) return false;
-  auto& fs = c.faces;
-  fs.clear();
-  const FaceH f0 = m.face(loop[0]);
-  if (!f0.is_valid() || !m.is_triangle(f0)) return false;
-  fs.push_back(f0);
-  for (std::size_t i = 0; i < fs.size(); ++i) {
-    HalfedgeH h = m.halfedge(fs[i]);
-    for (int k = 0; k < 3; ++k, h = m.next(h)) {
-      if (std::find(loop.begin(), loop.end(), h) != loop.end()) continue;
-      const FaceH g = m.face(Mesh::opposite(h));
-      if (!g.is_valid() || !m.is_triangle(g)) return false;
-      if (std::find(fs.begin(), fs.end(), g) == fs.end()) {
-        if (static_cast<int>(fs.size()) >= max_tris) return false;
-        fs.push_back(g);
-      }
-    }
-  }
-  for (HalfedgeH h : loop)
-    if (std::find(fs.begin(), fs.end(), m.face(h)) == fs.end()) return false;
-  // Enclosed nodes are deleted: they must be plain surface nodes.
-  for (FaceH f : fs) {
-    const auto ns = m.face_nodes(f);
-    for (int k = 0; k < 3; ++k)
-      if (std::find(q.begin(), q.end(), ns[k]) == q.end() && is_fixed(m, ns[k])) return false;
-  }
-  return true;
+  return check_merge_quad(c.m, q, max_tris, &c.faces) == OpStatus::Ok;
 }
 
 FaceH do_merge(Ctx& c, const std::array<NodeH, 4>& q) {
-  set_faces(c, {{q[0], q[1], q[2], q[3]}});
-  return c.m.replace_faces(c.faces, c.new_faces)[0];
+  return apply_merge_quad(c.m, q);
 }
 
 }  // namespace aniquad::smt

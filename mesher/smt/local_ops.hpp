@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mesher/core/convex.hpp"
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/metric.hpp"
 #include "mesher/core/patch_metric.hpp"
@@ -31,18 +32,7 @@ struct CornerCosSin {
   return corner_cos_sin(M, sdet, a, b).sn;
 }
 
-/// Corners flatter than this (sine of the turn) count as not convex.
-inline constexpr double kMinTurnSine = 1e-9;
-
-/// No edge of a face shorter than this fraction of its nodes' largest (u,v) coordinate
-/// magnitude: the floating-point floor of the turn test (turns are then exact to ~1e-7). 1e-7
-/// was too coarse: on the cylinder at 1.3M quads, where the (u,v) coordinates are large
-/// against the elements, it blocked the fallback (18 triangles left).
-inline constexpr double kMinEdgeRel = 1e-9;
-
-/// Strictly convex polygon of k (3 or 4) positions: every corner turns left, by more than kMinTurnSine,
-/// and no edge is shorter than kMinEdgeRel of the largest coordinate magnitude.
-[[nodiscard]] bool is_convex(const Vec2* p, int k);
+// is_convex, kMinTurnSine, kMinEdgeRel: mesher/core/convex.hpp (the fold rule of every operation).
 
 /// star_valid_with over gathered faces (each with k corners x in (u,v), the node at x[self]):
 /// every face stays strictly convex with the node at p.
@@ -163,6 +153,8 @@ void set_faces(Ctx& c, std::initializer_list<std::initializer_list<NodeH>> fs);
 void move_node(Ctx& c, NodeH n, const Vec2& p);
 /// A new surface node at p with metric and xyz interpolated from the parents (or evaluated).
 NodeH new_node(Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k);
+/// new_node's data without adding the node (for an operation that adds it itself).
+[[nodiscard]] NodeData node_data(const Ctx& c, const Vec2& p, const NodeH* parents, const double* w, int k);
 
 /// Minimum metric angle of a triangle or quad (radians), measured at each corner in its metric.
 [[nodiscard]] double min_angle(const Mesh& m, FaceH f);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "mesher/core/ops.hpp"
+
 namespace aniquad::smt {
 namespace {
 
@@ -53,6 +55,7 @@ bool swap_spoke(Ctx& c, NodeH p, const Fan& f, std::size_t j) {
   const std::array<FaceH, 2> old{f.tri[j - 1], f.tri[j]};
   set_faces(c, {{p, a, d}, {a, b, d}});
   m.replace_faces(old, c.new_faces);
+  validate_if_paranoid(m, "pole fan swap");
   ++c.cnt.swaps;
   return true;
 }
@@ -72,6 +75,7 @@ bool split_rim(Ctx& c, NodeH p, const Fan& f, std::size_t i) {
   const std::array<FaceH, 2> old{f.tri[i], m.face(ba)};
   set_faces(c, {{p, a, y}, {p, y, b}, {b, y, o}, {y, a, o}});
   m.replace_faces(old, c.new_faces);
+  validate_if_paranoid(m, "pole fan split");
   ++c.cnt.splits;
   return true;
 }
@@ -112,6 +116,7 @@ bool pole_fan(Ctx& c, NodeH p) {
     const std::array<FaceH, 2> old{f.tri[i], f.tri[i + 1]};
     set_faces(c, {{p, f.ring[i], f.ring[i + 1], f.ring[i + 2]}});
     m.replace_faces(old, c.new_faces);
+    validate_if_paranoid(m, "pole fan quads");
   }
   return true;
 }

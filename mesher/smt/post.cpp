@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <chrono>
 
+#include "mesher/core/ops.hpp"
+#include "mesher/core/stopwatch.hpp"
 #include "mesher/smt/local_ops.hpp"
 #include "mesher/smt/optimize.hpp"
 #include "mesher/smt/smoothing.hpp"
 #include "mesher/smt/smt.hpp"
 #include "mesher/smt/untangle.hpp"
 #include "mesher/smt/valence.hpp"
-#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {
@@ -50,12 +51,13 @@ bool remove_doublet(Ctx& c, NodeH n) {
   if (n2[(j + 1) % 4] != b || n2[(j + 3) % 4] != a) return false;
   const NodeH y = n2[(j + 2) % 4];
   const std::array<Vec2, 4> p{m.uv(a), m.uv(x), m.uv(b), m.uv(y)};
-  if (x == y || !smt::is_convex(p.data(), 4)) return false;
+  if (x == y || !is_convex(p.data(), 4)) return false;
   // Merging two of a pole's quads (a or b the pole) would leave it fewer than pole_fan.hpp gave.
   if (m.is_pole(a) || m.is_pole(b)) return false;
   const std::array<FaceH, 2> old{q1, q2};
   c.new_faces.assign(1, {a, x, b, y});
   m.replace_faces(old, c.new_faces);
+  validate_if_paranoid(m, "post doublet removal");
   return true;
 }
 
@@ -92,11 +94,12 @@ bool collapse_diamond(Ctx& c, FaceH q) {
         if (v[k] == s) v[k] = p;
         pos[k] = v[k] == p ? mid : m.uv(v[k]);
       }
-      ok = ok && smt::is_convex(pos.data(), 4);
+      ok = ok && is_convex(pos.data(), 4);
       c.new_faces.push_back(std::move(v));
     }
     if (!ok) continue;
     m.replace_faces(region, c.new_faces);
+    validate_if_paranoid(m, "post diamond collapse");
     smt::move_node(c, p, mid);
     return true;
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "mesher/core/ops.hpp"
+
 namespace aniquad::smt {
 namespace {
 
@@ -81,6 +83,7 @@ bool try_rotate(Ctx& c, HalfedgeH g, const RotateOptions& opt) {
   c.new_faces.assign(2, {});
   for (int i = 0; i < 2; ++i) c.new_faces[i].assign(best_q[i].begin(), best_q[i].end());
   m.replace_faces(old, c.new_faces);
+  validate_if_paranoid(m, "post edge rotation");
   return true;
 }
 

@@ -21,7 +21,7 @@ ALLOWED = {
     "adapt": ["mesher/core"],
     "io": ["mesher/core"],
     "fe_bridge/solver": ["mesher/core"],
-    "fe_bridge/process": [],
+    "fe_bridge/process": ["mesher/core"],
     "fe_bridge/api": MESHER,
     "fe_bridge/chart": MESHER + ["adapt"],
     "fe_bridge/quality": MESHER + ["fe_bridge/chart"],

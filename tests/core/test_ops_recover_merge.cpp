@@ -153,15 +153,26 @@ TEST(OpsMerge, EnclosedNodesAreDeleted) {
   expect_valid(d);
 }
 
-TEST(OpsMerge, AllowsASimpleNonConvexQuad) {
-  // Reflex at node 1: simple, positive area, so merging is allowed (quality is the caller's).
+TEST(OpsMerge, RefusesANonConvexQuad) {
+  // Reflex at node 1: simple and of positive area, but every face of the one layer of
+  // operations is strictly convex (convex.hpp): refused, the mesh untouched.
   Mesh m = make_mesh({{1, 0}, {0, -0.1}, {-1, 0}, {0, -1}, {0, -0.3}},
                      {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
   const std::array<NodeH, 4> ring{NodeH(0), NodeH(1), NodeH(2), NodeH(3)};
-  ASSERT_EQ(check_merge_quad(m, ring), OpStatus::Ok);
-  apply_merge_quad(m, ring);
-  EXPECT_TRUE(validate(m, {.strict_quads = false}).ok());
-  EXPECT_FALSE(validate(m).ok());  // strictly convex quads asked for
+  EXPECT_EQ(check_merge_quad(m, ring), OpStatus::WouldInvert);
+  EXPECT_THROW(apply_merge_quad(m, ring), std::logic_error);
+  EXPECT_EQ(m.n_faces(), 4);
+}
+
+TEST(OpsMerge, AtMostMaxTrianglesAndTheRegionReturned) {
+  Mesh m =
+      make_mesh({{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {0.1, 0.1}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});
+  const std::array<NodeH, 4> ring{NodeH(0), NodeH(1), NodeH(2), NodeH(3)};
+  EXPECT_EQ(check_merge_quad(m, ring, 3), OpStatus::TooLarge);
+  std::vector<FaceH> region;
+  ASSERT_EQ(check_merge_quad(m, ring, 4, &region), OpStatus::Ok);
+  EXPECT_EQ(region.size(), 4u);
+  EXPECT_EQ(region.front(), m.face(m.find_halfedge(NodeH(0), NodeH(1))));  // flood from n0→n1's face
 }
 
 TEST(OpsMerge, Refusals) {
@@ -170,14 +181,14 @@ TEST(OpsMerge, Refusals) {
   EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(1), NodeH(5), NodeH(3)}),
             OpStatus::NotFound);  // no edge 5-3
   EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(1), NodeH(1), NodeH(3)}), OpStatus::NotFound);
-  // Clockwise: the region on the left is the outside of the patch.
-  EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(3), NodeH(4), NodeH(1)}), OpStatus::NotSimple);
+  // Clockwise: turns right at every corner, not convex (the region on its left is outside).
+  EXPECT_EQ(check_merge_quad(m, {NodeH(0), NodeH(3), NodeH(4), NodeH(1)}), OpStatus::WouldInvert);
   // A loop around a quad and a triangle.
   Mesh qt = make_mesh({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}}, {{0, 1, 4, 5}, {1, 2, 3}, {1, 3, 4}});
   EXPECT_EQ(check_merge_quad(qt, {NodeH(1), NodeH(2), NodeH(3), NodeH(4)}), OpStatus::Ok);
   Mesh qt2 =
       make_mesh({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {0, 1}}, {{0, 1, 4}, {0, 4, 5}, {1, 2, 3, 4}});
-  EXPECT_EQ(check_merge_quad(qt2, {NodeH(1), NodeH(2), NodeH(3), NodeH(4)}), OpStatus::NotSimple);
+  EXPECT_EQ(check_merge_quad(qt2, {NodeH(1), NodeH(2), NodeH(3), NodeH(4)}), OpStatus::NotTriangles);
   // An enclosed node on a curve stays.
   Mesh d =
       make_mesh({{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {0.1, 0.1}}, {{4, 0, 1}, {4, 1, 2}, {4, 2, 3}, {4, 3, 0}});

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "mesher/core/convex.hpp"
 #include "mesher/core/ops.hpp"
 #include "mesher/core/ops_recover.hpp"
 #include "mesher/core/validate.hpp"
@@ -56,6 +57,17 @@ struct Driver {
     if (m.is_deleted(e)) return false;
     const NodeData d = new_node(e, rng.uniform(0.2, 0.8));
     if (check_split(m, e, d.uv) != OpStatus::Ok) return false;
+    // The collapse back re-attaches faces to a and keeps a's: it needs every face round the
+    // edge's ends strictly convex (convex.hpp), as every face the operations make is; the
+    // random grid's may not be.
+    for (const NodeH end : {m.from_node(Mesh::halfedge(e, 0)), m.to_node(Mesh::halfedge(e, 0))})
+      for (const FaceH f : m.faces_around(end)) {
+        const auto ns = m.face_nodes(f);
+        std::array<Vec2, 4> q{};
+        for (int i = 0; i < m.face_size(f); ++i)
+          q[static_cast<std::size_t>(i)] = m.uv(ns[static_cast<std::size_t>(i)]);
+        if (!is_convex(q.data(), m.face_size(f))) return false;
+      }
     apply_split(m, e, d);
     return true;
   }
@@ -140,6 +152,17 @@ struct Driver {
     if (m.is_deleted(e)) return false;
     const NodeData d = new_node(e, rng.uniform(0.2, 0.8));
     if (check_split(m, e, d.uv) != OpStatus::Ok) return false;
+    // The collapse back re-attaches faces to a and keeps a's: it needs every face round the
+    // edge's ends strictly convex (convex.hpp), as every face the operations make is; the
+    // random grid's may not be.
+    for (const NodeH end : {m.from_node(Mesh::halfedge(e, 0)), m.to_node(Mesh::halfedge(e, 0))})
+      for (const FaceH f : m.faces_around(end)) {
+        const auto ns = m.face_nodes(f);
+        std::array<Vec2, 4> q{};
+        for (int i = 0; i < m.face_size(f); ++i)
+          q[static_cast<std::size_t>(i)] = m.uv(ns[static_cast<std::size_t>(i)]);
+        if (!is_convex(q.data(), m.face_size(f))) return false;
+      }
     const Mesh before = m;
     const NodeH a = m.from_node(Mesh::halfedge(e, 0));
     const NodeH p = apply_split(m, e, d);

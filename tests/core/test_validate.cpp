@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "mesher/core/ops.hpp"
 #include "mesher/core/validate.hpp"
 #include "tests/support/random_grid.hpp"
 #include "tests/support/tiny_meshes.hpp"
@@ -155,6 +156,33 @@ TEST(Validate, RandomCorruptionsAreCaughtWithoutCrashing) {
     }
     EXPECT_FALSE(validate(m).ok());
   }
+}
+
+}  // namespace
+}  // namespace aniquad
+
+namespace aniquad {
+namespace {
+
+// Paranoid mode (ops.hpp): validate_if_paranoid, which every operation of the core and of the
+// SMT calls after it, throws on a broken mesh naming the operation when on, and costs nothing
+// when off.
+TEST(Paranoid, ValidatesAfterAnOperationOnlyWhenOn) {
+  Mesh m = grid();
+  MeshCorruptor::set_node_he(m, NodeH(5), m.halfedge(NodeH(6)));
+  const bool was = paranoid();
+  set_paranoid(false);
+  EXPECT_NO_THROW(validate_if_paranoid(m, "a test operation"));
+  set_paranoid(true);
+  try {
+    validate_if_paranoid(m, "a test operation");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a test operation left an invalid mesh"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(validate_if_paranoid(grid(), "a test operation"));
+  set_paranoid(was);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ target_compile_definitions(fe_bridge_tests PRIVATE ANIQUAD_EXE="$<TARGET_FILE:an
 add_dependencies(fe_bridge_tests aniquad)
 
 # The programs' process settings (fe_bridge/process).
-aniquad_test(NAME process_tests SOURCES test_process.cpp DEPS aniquad::process)
+aniquad_test(NAME process_tests SOURCES test_process.cpp DEPS aniquad::process aniquad::core)
 
 # An error on one rank only: every rank stops with the same code and message, none hangs.
 add_executable(fe_mpi_errors test_mpi_errors.cpp)
@@ -53,3 +53,10 @@ add_test(NAME fe_dolfinx_reads_surfaces
 set_tests_properties(fe_dolfinx_reads_surfaces PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS"
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 aniquad_full_stacks(fe_dolfinx_reads_surfaces)
+
+# Real runs in paranoid mode (ANIQUAD_PARANOID=1: the whole mesh validated after every mesh
+# operation): the paper's plate, and a CAD file whose thin faces take the cavity repair.
+add_test(NAME cli_paranoid_runs
+         COMMAND sh -c "$<TARGET_FILE:aniquad> -q mesh --case plate -o plate.h5 && $<TARGET_FILE:aniquad> -q mesh /usr/share/opencascade/data/occ/Pump_Nut.brep --metric-iso 1.07675 -o nut.h5"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli_paranoid_runs PROPERTIES ENVIRONMENT "ANIQUAD_PARANOID=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" TIMEOUT 120)

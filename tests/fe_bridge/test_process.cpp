@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fe_bridge/process/process.hpp"
+#include "mesher/core/ops.hpp"
 
 namespace aniquad {
 namespace {
@@ -29,6 +30,25 @@ TEST(Memory, KeepFreedMemoryAppliesOnGlibcAndHonoursTheEnvironment) {
   const struct mallinfo2 after = mallinfo2();
   EXPECT_GE(after.arena, before.arena + (std::size_t{64} << 20));
   EXPECT_GE(after.fordblks, before.fordblks + (std::size_t{64} << 20));
+}
+
+}  // namespace
+}  // namespace aniquad
+
+namespace aniquad {
+namespace {
+
+// ANIQUAD_PARANOID=1 (the suite's paranoid runs, cli_paranoid_runs) turns the mesh
+// operations' paranoid mode on; anything else leaves it as it was.
+TEST(Process, ParanoidFromTheEnvironment) {
+  set_paranoid(false);
+  ASSERT_EQ(setenv("ANIQUAD_PARANOID", "0", 1), 0);
+  EXPECT_FALSE(paranoid_from_environment());
+  ASSERT_EQ(setenv("ANIQUAD_PARANOID", "1", 1), 0);
+  EXPECT_TRUE(paranoid_from_environment());
+  EXPECT_TRUE(paranoid());
+  set_paranoid(false);
+  ASSERT_EQ(unsetenv("ANIQUAD_PARANOID"), 0);
 }
 
 }  // namespace

@@ -7,3 +7,8 @@ aniquad_warnings(smt_bench)
 add_executable(smt_cases smt_cases.cpp)
 target_link_libraries(smt_cases PRIVATE aniquad::smt aniquad::background aniquad::cases)
 aniquad_warnings(smt_cases)
+
+# The reference cases with every operation of the SMT and the post-processing followed by a
+# validation of the whole mesh (mesher/core/ops.hpp's paranoid mode): a broken invariant
+# throws, naming the operation.
+add_test(NAME smt_cases_paranoid COMMAND smt_cases --paranoid --digest)

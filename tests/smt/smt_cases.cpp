@@ -1,6 +1,6 @@
 // smt_cases: the SMT on the built-in cases' background meshes (the real pipeline without I/O).
 //   smt_cases [--level] [--verbose] [--worst N] [--repeat N] [--slw W1,W2..] [--passes N] [--post-passes N]
-//   [--settle L] [--post-every-run] [--digest]
+//   [--settle L] [--post-every-run] [--digest] [--paranoid]
 //             [--w-len W] [--floor S] [--fast] [--no-optimize] [--no-untangle] [--no-rotate] [--no-post]
 //             CASE[:k=v,...]
 //             ... e.g. smt_cases plate nozzle cylinder:c=0.35 wing
@@ -24,6 +24,7 @@
 #include "mesher/background/background.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
+#include "mesher/core/ops.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/surface_check.hpp"
 #include "mesher/smt/smt.hpp"
@@ -157,6 +158,8 @@ int main(int argc, char** argv) {
       opt.selection = BaseSelection::Level;
     else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
       repeat = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--paranoid"))
+      aniquad::set_paranoid(true);  // validate the whole mesh after every operation
     else if (!std::strcmp(argv[i], "--digest"))
       dig = true;
     else if (!std::strcmp(argv[i], "--verbose"))

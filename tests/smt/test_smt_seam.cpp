@@ -20,7 +20,7 @@ void expect_valid(const Mesh& m) {
     const auto ns = m.face_nodes(f);
     std::array<Vec2, 4> p;
     for (int i = 0; i < m.face_size(f); ++i) p[i] = m.uv(ns[i]);
-    EXPECT_TRUE(smt::is_convex(p.data(), m.face_size(f))) << "face " << f.idx;
+    EXPECT_TRUE(is_convex(p.data(), m.face_size(f))) << "face " << f.idx;
   });
 }
 
