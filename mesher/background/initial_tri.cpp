@@ -1,9 +1,13 @@
 #include "mesher/background/initial_tri.hpp"
 
 #include <algorithm>
-#include <deque>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "mesher/core/sloan.hpp"
 
 namespace aniquad::bg {
 namespace {
@@ -110,7 +114,7 @@ struct Builder {
   void recover(int a, int b) {
     const Vec2 A = s.p[a], B = s.p[b];
     auto side = [&](int v) { return orient(A, B, s.p[v]); };
-    std::deque<std::pair<int, int>> crossing;  // (right of a→b, left of a→b)
+    std::vector<std::pair<int, int>> crossing;  // (right of a→b, left of a→b)
     s.ball(a);
     int t = -1, k = -1;
     for (int e : s.ball_buf) {
@@ -147,28 +151,33 @@ struct Builder {
       for (int q = 0; q < 3; ++q)
         if (s.tv[t][q] != r && s.tv[t][q] != l) k = q;
     }
-    long guard = 0;
-    const long max_steps = 1000L * static_cast<long>(crossing.size()) + 1000;
-    while (!crossing.empty()) {
-      if (++guard > max_steps)
-        throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) +
-                                 " could not be recovered");
-      const auto [u, w] = crossing.front();
-      crossing.pop_front();
-      const int h = s.find_edge(u, w);
-      if (h < 0) continue;  // already swapped away
-      const int T = h / 3, q = h % 3;
-      if (!s.can_swap(T, q)) {
-        crossing.emplace_back(u, w);
-        continue;
+    // Sloan's queue (mesher/core/sloan.hpp) on the TriStore: an edge by its two nodes.
+    struct StoreTri {
+      TriStore& s;
+      int a, b;
+      const decltype(side)& side_of;
+      bool locked(const std::pair<int, int>&) const { return false; }
+      bool alive(const std::pair<int, int>& e) const { return s.find_edge(e.first, e.second) >= 0; }
+      bool can_swap(const std::pair<int, int>& e) const {
+        const int h = s.find_edge(e.first, e.second);
+        return s.can_swap(h / 3, h % 3);
       }
-      s.swap(T, q);
-      const int x = s.tv[T][0], y = s.tv[T][2];  // the new edge x–y (edge 1 of T)
-      const double sx = side(x), sy = side(y);
-      const bool crosses = (sx < 0.0 && sy > 0.0) || (sx > 0.0 && sy < 0.0);
-      if (crosses && x != a && x != b && y != a && y != b)
-        crossing.emplace_back(sx < 0.0 ? x : y, sx < 0.0 ? y : x);
-    }
+      std::optional<std::pair<int, int>> swap(const std::pair<int, int>& e) {
+        const int h = s.find_edge(e.first, e.second);
+        const int T = h / 3;
+        s.swap(T, h % 3);
+        const int x = s.tv[T][0], y = s.tv[T][2];  // the new edge x–y (edge 1 of T)
+        const double sx = side_of(x), sy = side_of(y);
+        const bool crosses = (sx < 0.0 && sy > 0.0) || (sx > 0.0 && sy < 0.0);
+        if (crosses && x != a && x != b && y != a && y != b)
+          return std::pair{sx < 0.0 ? x : y, sx < 0.0 ? y : x};
+        return std::nullopt;
+      }
+    } tri{s, a, b, side};
+    const std::size_t max_pops = 1000 * crossing.size() + 1000;
+    if (sloan_queue(tri, crossing, max_pops) == SloanEnd::Limit)
+      throw std::runtime_error(what + ": boundary segment " + std::to_string(a) + "-" + std::to_string(b) +
+                               " could not be recovered");
   }
 };
 

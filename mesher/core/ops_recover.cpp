@@ -6,10 +6,12 @@
 //       \| / | \/          goes back into the queue.
 #include "mesher/core/ops_recover.hpp"
 
+#include <optional>
 #include <string>
 
 #include "mesher/core/ops.hpp"
 #include "mesher/core/ops_util.hpp"
+#include "mesher/core/sloan.hpp"
 
 namespace aniquad {
 namespace {
@@ -96,26 +98,25 @@ RecoverResult recover_edge_logged(Mesh& m, NodeH a, NodeH b, const std::function
   done.clear();
   RecoverResult res;
   res.status = OpStatus::NoProgress;
-  const Vec2 pa = m.uv(a), pb = m.uv(b);
-  std::size_t head = 0;
-  const std::size_t cap = 20 * queue.size() + 40;
-  for (std::size_t it = 0; head < queue.size() && it < cap; ++it) {
-    const EdgeH e = queue[head++];
-    if (is_locked && is_locked(e)) {
-      res.status = OpStatus::Locked;
-      break;
+  struct MeshTri {
+    Mesh& m;
+    const std::function<bool(EdgeH)>& is_locked;
+    Vec2 pa, pb;
+    RecoverResult& res;
+    std::vector<SwapRecord>& done;
+    bool locked(EdgeH e) const { return is_locked && is_locked(e); }
+    bool alive(EdgeH e) const { return !m.is_deleted(e); }
+    bool can_swap(EdgeH e) const { return check_swap(m, e) == OpStatus::Ok; }
+    std::optional<EdgeH> swap(EdgeH e) {
+      const EdgeH ne = apply_swap(m, e);
+      ++res.swaps_total;
+      const HalfedgeH nh = Mesh::halfedge(ne, 0);
+      done.push_back({m.from_node(nh), m.to_node(nh)});
+      if (crosses(pa, pb, m.uv(m.from_node(nh)), m.uv(m.to_node(nh)))) return ne;
+      return std::nullopt;
     }
-    if (m.is_deleted(e)) continue;
-    if (check_swap(m, e) != OpStatus::Ok) {
-      queue.push_back(e);
-      continue;
-    }
-    const EdgeH ne = apply_swap(m, e);
-    ++res.swaps_total;
-    const HalfedgeH nh = Mesh::halfedge(ne, 0);
-    done.push_back({m.from_node(nh), m.to_node(nh)});
-    if (crosses(pa, pb, m.uv(m.from_node(nh)), m.uv(m.to_node(nh)))) queue.push_back(ne);
-  }
+  } tri{m, is_locked, m.uv(a), m.uv(b), res, done};
+  if (sloan_queue(tri, queue, 20 * queue.size() + 40) == SloanEnd::Locked) res.status = OpStatus::Locked;
   if (const HalfedgeH h = m.find_halfedge(a, b); h.is_valid()) {
     res.status = OpStatus::Ok;
     res.edge = Mesh::edge(h);
