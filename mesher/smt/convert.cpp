@@ -63,7 +63,7 @@ void requeue_at(const Mesh& m, smt::FrontQueue& q, std::span<const NodeH> nodes,
 void convert_once(Mesh& mesh, const SmtOptions& opt, double slw, const PatchMetric* metric, SmtResult& res,
                   bool snapshots) {
   const auto t0 = Clock::now();
-  smt::Ctx c{mesh, opt, metric, res.counts, {}, {}, {}, slw, {}};
+  smt::Ctx c{mesh, &opt, metric, res.counts, {}, {}, {}, slw, {}};
   res.counts.quads_pole += smt::form_pole_fans(c);
   smt::FrontQueue queue(mesh, opt);
   for (int i = 0; i < mesh.n_halfedges_allocated(); ++i) {

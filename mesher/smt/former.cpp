@@ -68,7 +68,7 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
   const NodeH o = at_b ? m.to_node(h) : m.from_node(h);
   Fan f = fan_at(m, h, at_b);
   const NodeH reuse = f.node[f.k - 1];
-  if (f.k <= 2 || f.ang[f.k - 1] < c.opt.reuse_angle) return reuse;
+  if (f.k <= 2 || f.ang[f.k - 1] < c.opt->reuse_angle) return reuse;
   int best = -1;
   double bs = 1e300;
   // Fan edges ending on the front would pinch it: they score a penalty, so that an interior
@@ -82,7 +82,7 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
   // edge here; the caller tries another base.
   if (best < 0) return {};
   NodeH x = f.node[best];
-  if (std::abs(f.ang[best] - kHalfPi) > c.opt.side_swap_tol) {
+  if (std::abs(f.ang[best] - kHalfPi) > c.opt->side_swap_tol) {
     for (int i = 0; i + 1 < f.k; ++i) {
       if (!(f.ang[i] <= kHalfPi && kHalfPi < f.ang[i + 1])) continue;
       const HalfedgeH e = m.find_halfedge(f.node[i], f.node[i + 1]);
@@ -102,7 +102,7 @@ NodeH choose_side(Ctx& c, HalfedgeH h, bool at_b, int* split_budget) {
     // Division (the even-front rule) only of an edge long enough to halve (metric length ≥
     // opt.min_divide_length); otherwise the adjacent segment when the corner allows it.
     const HalfedgeH e = m.find_halfedge(o, x);
-    const bool long_enough = e.is_valid() && mlen(m, o, x) >= c.opt.min_divide_length;
+    const bool long_enough = e.is_valid() && mlen(m, o, x) >= c.opt->min_divide_length;
     if (!long_enough && f.ang[f.k - 1] < std::numbers::pi) return reuse;
     if (*split_budget <= 0 || !long_enough || !can_split(m, Mesh::edge(e))) return {};
     --*split_budget;
@@ -173,8 +173,8 @@ int close_six(Ctx& c, HalfedgeH h, FaceH* first) {
   const std::array<NodeH, 4> q1{v[i], v[i + 1], v[i + 2], v[(i + 3) % 6]};
   const std::array<NodeH, 4> q2{v[(i + 3) % 6], v[(i + 4) % 6], v[(i + 5) % 6], v[i]};
   int made = 0;
-  if (can_merge(c, q1, c.opt.max_enclosed_triangles)) *first = do_merge(c, q1), ++made;
-  if (made && can_merge(c, q2, c.opt.max_enclosed_triangles)) {
+  if (can_merge(c, q1, c.opt->max_enclosed_triangles)) *first = do_merge(c, q1), ++made;
+  if (made && can_merge(c, q2, c.opt->max_enclosed_triangles)) {
     do_merge(c, q2);
     ++made;
     ++c.cnt.quads_closing;  // the caller counts the first
@@ -189,7 +189,7 @@ FaceH form_quad(Ctx& c, HalfedgeH h, FormKind* kind, int* split_budget) {
   if (len == 4) {  // closing rule: the loop itself is the quad
     const HalfedgeH h1 = next_segment(m, h), h2 = next_segment(m, h1);
     const std::array<NodeH, 4> q{m.from_node(h), m.to_node(h), m.to_node(h1), m.to_node(h2)};
-    if (can_merge(c, q, c.opt.max_enclosed_triangles)) {
+    if (can_merge(c, q, c.opt->max_enclosed_triangles)) {
       *kind = FormKind::Closing;
       return do_merge(c, q);
     }
@@ -212,7 +212,7 @@ FaceH form_quad(Ctx& c, HalfedgeH h, FormKind* kind, int* split_budget) {
       const HalfedgeH top = recover(c, cn, dn, {a, dn, b, cn}, &ns);
       if (top.is_valid()) {
         if (ns > 0) ++c.cnt.recoveries;
-        if (can_merge(c, q, c.opt.max_enclosed_triangles)) {
+        if (can_merge(c, q, c.opt->max_enclosed_triangles)) {
           *kind = FormKind::Front;
           return do_merge(c, q);
         }
@@ -299,12 +299,12 @@ NodeH seam_at(Ctx& c, NodeH n, std::vector<NodeH>& touched) {
   if (!in.is_valid()) return {};
   const HalfedgeH out = next_segment(m, in);
   NodeH x = m.from_node(in), y = m.to_node(out);
-  if (x == y || frontal_angle_end(m, in) > c.opt.seam_angle) return {};
+  if (x == y || frontal_angle_end(m, in) > c.opt->seam_angle) return {};
   const double lx = mlen(m, x, n), ly = mlen(m, n, y);
   const double ratio = std::max(lx, ly) / std::min(lx, ly);
-  if (!(ratio <= c.opt.seam_length_ratio)) {
+  if (!(ratio <= c.opt->seam_length_ratio)) {
     // A transition first, up to twice the ratio (where the half is again within it).
-    if (!c.opt.transition_seams || !(ratio <= 2.0 * c.opt.seam_length_ratio)) return {};
+    if (!c.opt->transition_seams || !(ratio <= 2.0 * c.opt->seam_length_ratio)) return {};
     const bool long_out = ly > lx;
     const NodeH g = transition_split(c, long_out ? out : in, long_out, touched);
     if (!g.is_valid()) return {};
@@ -386,7 +386,7 @@ NodeH split_front_at(Ctx& c, NodeH n) {
   // The shortest interior edge (triangles on both sides) from n to a front node o passed once,
   // relative to the mean of n's and o's segments.
   HalfedgeH best;
-  double br = c.opt.split_ratio;
+  double br = c.opt->split_ratio;
   const HalfedgeH h0 = m.halfedge(n);
   HalfedgeH g = h0;
   do {
@@ -417,7 +417,7 @@ NodeH split_front_at(Ctx& c, NodeH n) {
   const auto [quads_after, all_after] = merged_min_sine(m, m.from_node(hc), m.to_node(hc), t1, t2, p);
   const double all_before = std::min(merged_min_sine(m, n, n, t1, t2, m.uv(n)).second,
                                      merged_min_sine(m, o, o, t1, t2, m.uv(o)).second);
-  if (quads_after < c.opt.split_min_sine || all_after < all_before || !can_collapse(m, hc, p)) return {};
+  if (quads_after < c.opt->split_min_sine || all_after < all_before || !can_collapse(m, hc, p)) return {};
   const NodeH s = do_collapse(c, hc, p);
   ++c.cnt.front_splits;
   return s;
@@ -450,7 +450,7 @@ void enhance_around(Ctx& c, FaceH quad) {
       if (is_tri(m, f)) {
         const auto ns = m.face_nodes(f);
         for (int k = 0; k < 3; ++k)
-          if (nc < 32 && mangle_exceeds(m, ns[k], ns[(k + 1) % 3], ns[(k + 2) % 3], c.opt.max_tri_angle))
+          if (nc < 32 && mangle_exceeds(m, ns[k], ns[(k + 1) % 3], ns[(k + 2) % 3], c.opt->max_tri_angle))
             cand[nc++] = {ns[(k + 1) % 3], ns[(k + 2) % 3]};
       }
       g = m.ccw_rotated(g);

@@ -104,7 +104,9 @@ class GuardStar {
 
 struct Ctx {
   Mesh& m;
-  const SmtOptions& opt;
+  /// The front's options; null where only the post-processing's operations run (they take
+  /// theirs from PostOptions).
+  const SmtOptions* opt;
   const PatchMetric* pm;
   SmtCounts& cnt;
   // scratch, reused to keep the inner loops allocation-free in the steady state

@@ -151,9 +151,8 @@ void smooth_passes(Ctx& c, const PostOptions& opt, int passes, PostResult& res) 
 PostResult post_process(Mesh& mesh, const PostOptions& opt, const PatchMetric* metric) {
   const auto t0 = std::chrono::steady_clock::now();
   PostResult res;
-  SmtOptions so;
   SmtCounts cnt;
-  Ctx c{mesh, so, metric, cnt, {}, {}, {}, 0.5, {}};
+  Ctx c{mesh, nullptr, metric, cnt, {}, {}, {}, 0.5, {}};
   if (opt.remove_doublets) {
     // Removing a doublet can make a neighbour one: sweep until none is left.
     for (bool again = true; again;) {

@@ -231,7 +231,7 @@ bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   if (r.role == NodeRole::Fixed) return false;
   Vec2 p;
   if (as == NodeRole::Floating && r.role == NodeRole::Floating) {
-    p = floating_target(m, n, r.q1, c.opt.omega);
+    p = floating_target(m, n, r.q1, c.opt->omega);
   } else if (as == NodeRole::Row && r.role == NodeRole::Row) {
     p = row_target(m, n, r.j, r.q1, r.q2);
   } else {
@@ -243,7 +243,7 @@ bool smooth_node(Ctx& c, NodeH n, NodeRole as) {
   // the node stays (§3.5.2 (4)).
   GuardStar& st = c.guard;
   st.gather(m, n);
-  const double q0 = c.opt.guarded_smoothing ? st.quality(m.uv(n)) : -2.0;
+  const double q0 = c.opt->guarded_smoothing ? st.quality(m.uv(n)) : -2.0;
   auto good = [&](const Vec2& x) {
     return x.allFinite() && st.valid_with(x) && (q0 < -1.0 || st.quality(x) >= q0);
   };
@@ -287,13 +287,13 @@ void local_smoothing(Ctx& c, FaceH quad, std::vector<NodeH>& moved) {
   std::array<NodeRole, 48> nrole;
   for (int i = 0; i < k; ++i) nrole[i] = node_role(m, nb[i]).role;
   const std::array<NodeRole, 3> order{NodeRole::Floating, NodeRole::Row, NodeRole::Other};
-  for (int pass = 0; pass < c.opt.smoothing_passes; ++pass) {
+  for (int pass = 0; pass < c.opt->smoothing_passes; ++pass) {
     for (NodeRole want : order)  // (i): the new quad's nodes, floating, row, others
       for (int i = 0; i < 4; ++i)
         if (qrole[i] == want && smooth_node(c, qn[i], want)) moved.push_back(qn[i]);
     for (NodeRole want : order)  // (ii), (iii), (iv): the neighbours
       for (int i = 0; i < k; ++i)
-        if (nrole[i] == want && (want != NodeRole::Other || c.opt.smooth_neighbours) &&
+        if (nrole[i] == want && (want != NodeRole::Other || c.opt->smooth_neighbours) &&
             smooth_node(c, nb[i], want))
           moved.push_back(nb[i]);
   }

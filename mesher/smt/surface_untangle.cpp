@@ -133,9 +133,8 @@ namespace aniquad {
 
 int repair_folds_on_surface(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
                             std::span<const int> faces) {
-  const SmtOptions opt;
   SmtCounts counts;
-  smt::Ctx c{mesh, opt, metric, counts, {}, {}, {}, 0.5, {}};
+  smt::Ctx c{mesh, nullptr, metric, counts, {}, {}, {}, 0.5, {}};
   return smt::untangle_on_surface(c, surface, faces);
 }
 

@@ -41,7 +41,7 @@ inline Mesh mesh_from(const std::vector<Vec2>& p, const std::vector<std::vector<
 /// The SMT context of a test: default options (changeable before the first operation), counts
 /// to read back.
 struct SmtRun {
-  explicit SmtRun(Mesh& m) : c{m, opt, nullptr, cnt, {}, {}, {}, 0.5, {}} {}
+  explicit SmtRun(Mesh& m) : c{m, &opt, nullptr, cnt, {}, {}, {}, 0.5, {}} {}
   SmtOptions opt;
   SmtCounts cnt;
   smt::Ctx c;

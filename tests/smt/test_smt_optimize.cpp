@@ -14,7 +14,7 @@ TEST(SmtOptimize, DisplacedNodeGoesBackAndEnergyFalls) {
   Mesh m = test::metric_grid(h, Vec2(0.04, 0.1), 5);
   SmtOptions so;
   SmtCounts cnt;
-  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  smt::Ctx c{m, &so, nullptr, cnt, {}, {}, {}, 0.5, {}};
   const smt::OptimizeOptions oo;
   const Vec2 ideal(h, 4.0 * h);
   double e = smt::star_eval(m, NodeH(5), m.uv(NodeH(5)), oo.w_len).energy;
@@ -33,7 +33,7 @@ TEST(SmtOptimize, IdealGridStays) {
   Mesh m = test::metric_grid(0.1, Vec2::Zero(), 5);
   SmtOptions so;
   SmtCounts cnt;
-  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  smt::Ctx c{m, &so, nullptr, cnt, {}, {}, {}, 0.5, {}};
   for (int n : {5, 6, 9, 10}) EXPECT_FALSE(smt::optimize_node(c, NodeH(n), smt::OptimizeOptions{})) << n;
   EXPECT_FALSE(smt::optimize_node(c, NodeH(0), smt::OptimizeOptions{})) << "fixed node";
 }
@@ -43,7 +43,7 @@ TEST(SmtOptimize, NeverLowersTheWorstCorner) {
   Mesh m = test::metric_grid(0.1, Vec2(0.08, -0.3), 10);
   SmtOptions so;
   SmtCounts cnt;
-  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  smt::Ctx c{m, &so, nullptr, cnt, {}, {}, {}, 0.5, {}};
   const smt::OptimizeOptions oo;
   for (int it = 0; it < 10; ++it)
     for (int n : {5, 6, 9, 10}) {

@@ -88,7 +88,7 @@ TEST(SmtSmoothing, InvertingMoveRefused) {
                 {{0, 1, 2, 3}, {0, 4, 1}, {0, 3, 5}, {0, 5, 4}}, metric::from_sizes(Vec2(1, 0), 5.0, 5.0), 0);
   SmtOptions o;
   SmtCounts cnt;
-  smt::Ctx c{m, o, nullptr, cnt, {}, {}, {}};
+  smt::Ctx c{m, &o, nullptr, cnt, {}, {}, {}};
   const Vec2 target = smt::floating_target(m, NodeH(0), FaceH(0), 0.5);
   ASSERT_FALSE(smt::star_valid_with(m, NodeH(0), target)) << "the configuration must provoke the rule";
   smt::smooth_node(c, NodeH(0), smt::NodeRole::Floating);
@@ -113,7 +113,7 @@ TEST(SmtSmoothing, GuardedMoveOnSmallAndLargeStars) {
     SmtOptions o;
     ASSERT_TRUE(o.guarded_smoothing);
     SmtCounts cnt;
-    smt::Ctx c{m, o, nullptr, cnt, {}, {}, {}};
+    smt::Ctx c{m, &o, nullptr, cnt, {}, {}, {}};
     const NodeH i(0);
     const Vec2 p0 = m.uv(i);
     const double q0 = smt::star_quality(m, i, p0);

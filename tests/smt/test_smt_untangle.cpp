@@ -60,7 +60,7 @@ TEST(SmtUntangle, NearlyFlatQuadIsRepaired) {
   const auto bsig = test::boundary_signature(m);
   SmtOptions so;
   SmtCounts cnt;
-  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  smt::Ctx c{m, &so, nullptr, cnt, {}, {}, {}, 0.5, {}};
   const smt::UntangleResult r = smt::untangle(c, smt::UntangleOptions{});
   EXPECT_NEAR(r.min_before, before, 1e-12);
   EXPECT_NEAR(r.min_after, min_sj(m), 1e-12);
@@ -74,7 +74,7 @@ TEST(SmtUntangle, StarMinSineNeverFalls) {
   Mesh m = test::metric_grid(0.1, Vec2(0.05, -0.3), 5);
   SmtOptions so;
   SmtCounts cnt;
-  smt::Ctx c{m, so, nullptr, cnt, {}, {}, {}, 0.5, {}};
+  smt::Ctx c{m, &so, nullptr, cnt, {}, {}, {}, 0.5, {}};
   for (int it = 0; it < 3; ++it)
     for (int n : {5, 6, 9, 10}) {
       const double s0 = smt::star_min_sine(m, NodeH(n), m.uv(NodeH(n)));
