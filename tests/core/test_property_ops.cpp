@@ -57,17 +57,6 @@ struct Driver {
     if (m.is_deleted(e)) return false;
     const NodeData d = new_node(e, rng.uniform(0.2, 0.8));
     if (check_split(m, e, d.uv) != OpStatus::Ok) return false;
-    // The collapse back re-attaches faces to a and keeps a's: it needs every face round the
-    // edge's ends strictly convex (convex.hpp), as every face the operations make is; the
-    // random grid's may not be.
-    for (const NodeH end : {m.from_node(Mesh::halfedge(e, 0)), m.to_node(Mesh::halfedge(e, 0))})
-      for (const FaceH f : m.faces_around(end)) {
-        const auto ns = m.face_nodes(f);
-        std::array<Vec2, 4> q{};
-        for (int i = 0; i < m.face_size(f); ++i)
-          q[static_cast<std::size_t>(i)] = m.uv(ns[static_cast<std::size_t>(i)]);
-        if (!is_convex(q.data(), m.face_size(f))) return false;
-      }
     apply_split(m, e, d);
     return true;
   }
@@ -147,14 +136,8 @@ struct Driver {
     EXPECT_EQ(test::mesh_difference(m, before), "") << "swapping edge " << e.idx << " twice";
     return true;
   }
-  bool split_back() {
-    const EdgeH e = random_edge();
-    if (m.is_deleted(e)) return false;
-    const NodeData d = new_node(e, rng.uniform(0.2, 0.8));
-    if (check_split(m, e, d.uv) != OpStatus::Ok) return false;
-    // The collapse back re-attaches faces to a and keeps a's: it needs every face round the
-    // edge's ends strictly convex (convex.hpp), as every face the operations make is; the
-    // random grid's may not be.
+  /// Every face round the ends of e strictly convex.
+  [[nodiscard]] bool ends_convex(EdgeH e) const {
     for (const NodeH end : {m.from_node(Mesh::halfedge(e, 0)), m.to_node(Mesh::halfedge(e, 0))})
       for (const FaceH f : m.faces_around(end)) {
         const auto ns = m.face_nodes(f);
@@ -163,6 +146,17 @@ struct Driver {
           q[static_cast<std::size_t>(i)] = m.uv(ns[static_cast<std::size_t>(i)]);
         if (!is_convex(q.data(), m.face_size(f))) return false;
       }
+    return true;
+  }
+  bool split_back() {
+    const EdgeH e = random_edge();
+    if (m.is_deleted(e)) return false;
+    const NodeData d = new_node(e, rng.uniform(0.2, 0.8));
+    if (check_split(m, e, d.uv) != OpStatus::Ok) return false;
+    // The collapse back re-attaches faces to a and keeps a's: it needs every face round the
+    // edge's ends strictly convex (convex.hpp), as every face the operations make is; the
+    // random grid's may not be.
+    if (!ends_convex(e)) return false;
     const Mesh before = m;
     const NodeH a = m.from_node(Mesh::halfedge(e, 0));
     const NodeH p = apply_split(m, e, d);
