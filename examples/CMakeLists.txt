@@ -10,7 +10,7 @@ foreach(src ${example_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(example_${name} ${src})
   set_target_properties(example_${name} PROPERTIES OUTPUT_NAME ${name})
-  target_link_libraries(example_${name} PRIVATE aniquad::fe)
+  target_link_libraries(example_${name} PRIVATE aniquad::fe MPI::MPI_CXX)  # they write files (io/write_h5.hpp)
   aniquad_warnings(example_${name})
   add_test(NAME example_${name} COMMAND example_${name} --small --out ${CMAKE_CURRENT_BINARY_DIR}/out_${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

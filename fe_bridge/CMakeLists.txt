@@ -14,8 +14,8 @@ foreach(room ${fe_rooms})
 endforeach()
 aniquad_library(NAME fe SOURCES ${fe_sources}
   DEPS aniquad::core aniquad::background aniquad::smt aniquad::cases aniquad::gmsh aniquad::adapt
-       aniquad::io aniquad::fe_solver MPI::MPI_CXX
-  PRIVATE_DEPS fmt::fmt)
+       aniquad::io aniquad::fe_solver
+  PRIVATE_DEPS MPI::MPI_CXX fmt::fmt)  # MPI private: api.hpp's users compile without its flags
 
 # Process-wide settings of the programs (allocator): the driver's, no library calls them.
 aniquad_library(NAME process SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/process/process.cpp DEPS aniquad::core)
@@ -23,7 +23,7 @@ aniquad_library(NAME process SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/process/process
 # The benchmarks behind `aniquad bench`: only the command line links them (not API users).
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 add_library(aniquad_bench STATIC ${bench_sources})
-target_link_libraries(aniquad_bench PUBLIC aniquad::fe nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(aniquad_bench PUBLIC aniquad::fe MPI::MPI_CXX nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 aniquad_warnings(aniquad_bench)
 
 # The `aniquad` command line (CLI11 kept in its own translation units): a library the
@@ -31,7 +31,7 @@ aniquad_warnings(aniquad_bench)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(aniquad_cli STATIC ${cli_sources})
-target_link_libraries(aniquad_cli PUBLIC aniquad::fe aniquad_bench aniquad::process CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(aniquad_cli PUBLIC aniquad::fe aniquad_bench aniquad::process MPI::MPI_CXX CLI11::CLI11 PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 aniquad_warnings(aniquad_cli)
 add_executable(aniquad cli/main.cpp)
 target_link_libraries(aniquad PRIVATE aniquad_cli)
