@@ -12,8 +12,8 @@
 #include <tuple>
 
 #include "fe_bridge/api/errors.hpp"
-#include "fe_bridge/driver/patch_work.hpp"
 #include "fe_bridge/chart/planar.hpp"
+#include "fe_bridge/driver/patch_work.hpp"
 #include "fe_bridge/driver/progress.hpp"
 #include "fe_bridge/driver/report_util.hpp"
 #include "mesher/background/surface_metric.hpp"
@@ -114,30 +114,26 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
   std::vector<int> tags;
   std::map<std::int64_t, std::int64_t> boundary_id;
   for (auto& [tag, faces] : by_patch) {
-    auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     PatchReport rep;
     rep.patch = tag;
     Charted ch = on_patch(tag, [&] { return chart(tag, in, faces, metric, opt); });
     say(chart_event(rep, ch, seconds_since(t0)));
     ChartedPatch& cp = ch.cp;
-    t0 = std::chrono::steady_clock::now();
     rep.n_background_triangles = cp.mesh.n_triangles();
     const Surface* surface = opt.model != nullptr ? opt.model->patch(tag).surface.get() : nullptr;
-    CheckedConversion cc = on_patch(
-        tag, [&] { return convert_checked(cp.mesh, opt.smt, ch.pm.get(), surface, cp.local2global); });
-    rep.smt = std::move(cc.smt);
-    rep.surface = std::move(cc.surface);
-    rep.repairs = cc.repairs;
+    // The pipeline's stage 2 on the charted triangles (patch_work.hpp).
+    PatchWork w{tag, std::move(cp.mesh), std::move(rep)};
+    const CompactionMaps maps = quads_on_background(w, opt.smt, ch.pm.get(), surface, cp.local2global);
+    cp.mesh = std::move(w.mesh);
+    rep = std::move(w.report);
     if (rep.smt.status == SmtStatus::InvalidInput)
       throw std::invalid_argument("patch " + std::to_string(tag) + ": " + rep.smt.message);
-    rep.seconds_quads = seconds_since(t0);
     // Node ids of the boundary: boundary nodes never move and are never deleted, so their
     // local2global entry follows them through the compaction.
-    cp.mesh = std::move(cc.mesh);
     std::vector<std::int64_t> l2g(static_cast<std::size_t>(cp.mesh.n_nodes()), -1);
-    for (std::size_t i = 0; i < cc.maps.node_old2new.size() && i < cp.local2global.size(); ++i)
-      if (cc.maps.node_old2new[i] >= 0)
-        l2g[static_cast<std::size_t>(cc.maps.node_old2new[i])] = cp.local2global[i];
+    for (std::size_t i = 0; i < maps.node_old2new.size() && i < cp.local2global.size(); ++i)
+      if (maps.node_old2new[i] >= 0) l2g[static_cast<std::size_t>(maps.node_old2new[i])] = cp.local2global[i];
     cp.local2global = std::move(l2g);
     cp.mesh.for_each_node([&](NodeH n) {
       if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);

@@ -231,16 +231,21 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
     w.mesh.compact();
     return;
   }
-  const auto t0 = std::chrono::steady_clock::now();
   const PatchInfo& p = model.patch(w.patch);
   SurfaceMetric sm(*p.surface, metric);
-  CheckedConversion c =
-      on_patch(w.patch, [&] { return convert_checked(w.mesh, opt.smt, &sm, p.surface.get(), {}); });
+  static_cast<void>(quads_on_background(w, opt.smt, &sm, p.surface.get(), {}));
+}
+
+CompactionMaps quads_on_background(PatchWork& w, const SmtOptions& opt, const PatchMetric* pm,
+                                   const Surface* surface, std::span<const std::int64_t> ids) {
+  const auto t0 = Clock::now();
+  CheckedConversion c = on_patch(w.patch, [&] { return convert_checked(w.mesh, opt, pm, surface, ids); });
   w.mesh = std::move(c.mesh);
   w.report.smt = std::move(c.smt);
   w.report.surface = std::move(c.surface);
   w.report.repairs = c.repairs;
   w.report.seconds_quads = seconds_since(t0);
+  return std::move(c.maps);
 }
 
 }  // namespace aniquad

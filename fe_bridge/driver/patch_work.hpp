@@ -43,6 +43,13 @@ struct CheckedConversion {
 /// report.smt). ANIQUAD_TEST_FAIL_PATCH=TAG (a test hook) makes patch TAG throw.
 void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
 
+/// Stage 2 on a background that is at hand (quads_patch's, and convert_triangles' charted
+/// triangles): convert_checked, its mesh (compacted) into w.mesh and its SMT result, surface
+/// check, repairs and seconds into w.report. Returns its compaction maps (background node →
+/// mesh node).
+CompactionMaps quads_on_background(PatchWork& w, const SmtOptions& opt, const PatchMetric* pm,
+                                   const Surface* surface, std::span<const std::int64_t> ids);
+
 /// The expected number of quads of a patch: the metric's complexity ∫ √det M du dv over the
 /// patch's (u,v) domain (bounded by its discretised curves), sampled on a grid. Used only to
 /// balance the ranks' work, never to decide the result.
