@@ -111,7 +111,8 @@ struct MeshReport {
 /// One step of a long run, for progress output: a stage starting or done as a whole
 /// (patch == -1), or done on one patch. Stages in order: "model", "curves", "background",
 /// "quads" (the merging front and its fallback), "post" (clean-up and smoothing, run inside
-/// each patch's conversion), "write"; convert has "chart" (nodes into (u,v)) before "quads".
+/// each patch's conversion), "write"; convert has "chart" (nodes into (u,v)) in place of
+/// "curves" and "background".
 struct ProgressEvent {
   std::string stage;
   int patch = -1;      ///< the patch, or -1 for the whole stage

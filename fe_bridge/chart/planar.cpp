@@ -70,7 +70,11 @@ ChartedPatch make_charted_patch(int patch, std::vector<NodeData> nodes, std::vec
     throw std::invalid_argument("patch " + std::to_string(patch) + ": " + e.what());
   }
   out.mesh.for_each_node([&](NodeH n) {
-    if (out.mesh.is_boundary(n)) out.mesh.set_cls(n, Classification{NodeKind::Curve, patch, 0.0});
+    // t: the node's given id, so that the copies of a node (a periodic seam cut open) are one
+    // boundary node to the checks and to the assembly (convert.cpp's numbering).
+    const auto i = static_cast<std::size_t>(n.idx);
+    const double id = i < out.local2global.size() ? static_cast<double>(out.local2global[i]) : 0.0;
+    if (out.mesh.is_boundary(n)) out.mesh.set_cls(n, Classification{NodeKind::Curve, patch, id});
   });
   return out;
 }

@@ -42,7 +42,7 @@ class PlanarMetric final : public PatchMetric {
 
 /// One patch of a plain mesh (triangles and/or quads given by global node ids) as a Mesh in
 /// the chart's (u,v): nodes on the patch boundary are classified NodeKind::Curve (tag = the
-/// patch), faces turned counter-clockwise in (u,v). local2global maps the Mesh's nodes to
+/// patch, t = the node's given id), faces turned counter-clockwise in (u,v). local2global maps the Mesh's nodes to
 /// the given ids. Throws std::invalid_argument naming the patch on a non-manifold patch.
 struct ChartedPatch {
   Mesh mesh;
@@ -55,7 +55,7 @@ struct ChartedPatch {
 
 /// The common tail of chart_patch / chart_on_cad: faces (local node ids into `nodes`) turned
 /// counter-clockwise in (u,v) when their total signed area is negative, the Mesh built, its
-/// boundary nodes classified NodeKind::Curve (tag = patch). With refuse_folds a face whose
+/// boundary nodes classified NodeKind::Curve (tag = patch, t = local2global's id). With refuse_folds a face whose
 /// (u,v) area has the other sign throws std::invalid_argument naming the patch and the face;
 /// a non-manifold patch throws naming the patch.
 [[nodiscard]] ChartedPatch make_charted_patch(int patch, std::vector<NodeData> nodes,

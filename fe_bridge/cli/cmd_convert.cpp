@@ -105,7 +105,6 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
     if (args.picture) io::draw_mesh_quality(r.mesh, {}, stage.path(stem(args.output) + ".png"));
   });
   stage.commit();
-  for (const PatchReport& p : r.report.patches) r.report.seconds_quads += p.seconds_quads;
   r.report.seconds_write = seconds_since(t_write);
   r.report.seconds_total = seconds_convert + r.report.seconds_write;
   say(stage_done("write", r.report.seconds_write, fmt::format("{} files", r.report.files.size())));

@@ -5,19 +5,21 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 
 #include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/chart/planar.hpp"
+#include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/driver/patch_work.hpp"
-#include "fe_bridge/driver/progress.hpp"
+#include "fe_bridge/driver/pipeline.hpp"
 #include "fe_bridge/driver/report_util.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
+#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 
@@ -76,25 +78,120 @@ void check_coincident_nodes(const FeMesh& in, const std::string& name) {
     }
 }
 
-ProgressEvent chart_event(const PatchReport& r, const Charted& c, double seconds) {
-  ProgressEvent e;
-  e.stage = "chart";
-  e.patch = r.patch;
-  e.seconds = seconds;
-  e.counts = {{"nodes", static_cast<double>(c.cp.mesh.n_nodes())}};
-  e.text = fmt::format("{:<10} patch {:>4} (rank 0): {} nodes into {} in {:.2f} s", "chart", r.patch,
-                       c.cp.mesh.n_nodes(), c.how, seconds);
-  return e;
-}
+/// The nodes on the charted patches' boundaries (CAD-free: classified NodeKind::Curve with
+/// t = the input id, chart.hpp), numbered in input order; the boundary edges patch by patch,
+/// each listed once, by the first patch it bounds.
+class GivenNumbering final : public NodeNumbering {
+ public:
+  GivenNumbering(const FeMesh& in, const std::vector<PatchWork>& patches) : in_(in) {
+    for (const PatchWork& w : patches)
+      w.mesh.for_each_node([&](NodeH n) {
+        if (w.mesh.cls(n).kind != NodeKind::Surface) id_.emplace(input_id(w.mesh.cls(n)), 0);
+      });
+    std::int64_t next = 0;
+    for (auto& [g, id] : id_) id = next++;
+    std::set<std::array<std::int64_t, 2>> seen;
+    for (const PatchWork& w : patches)
+      w.mesh.for_each_edge([&](EdgeH e) {
+        if (!w.mesh.is_boundary(e)) return;
+        const HalfedgeH h = Mesh::halfedge(e, 0);
+        std::array<std::int64_t, 2> ab{id(w.mesh.cls(w.mesh.from_node(h))), id(w.mesh.cls(w.mesh.to_node(h)))};
+        if (ab[0] > ab[1]) std::swap(ab[0], ab[1]);
+        if (seen.insert(ab).second) edges_.push_back({ab[0], ab[1], w.patch});
+      });
+  }
+  [[nodiscard]] std::int64_t id(const Classification& c) const override {
+    const auto it = id_.find(input_id(c));
+    if (c.kind == NodeKind::Surface || it == id_.end())
+      throw std::logic_error(fmt::format("node {} is not on a patch boundary", input_id(c)));
+    return it->second;
+  }
+  [[nodiscard]] std::int64_t size() const override { return static_cast<std::int64_t>(id_.size()); }
+  [[nodiscard]] std::vector<Vec3> coordinates() const override {
+    std::vector<Vec3> x;
+    for (const auto& [g, id] : id_) x.push_back(in_.nodes[static_cast<std::size_t>(g)]);
+    return x;
+  }
+  [[nodiscard]] std::vector<CurveEdge> edges() const override { return edges_; }
+
+ private:
+  static std::int64_t input_id(const Classification& c) { return static_cast<std::int64_t>(c.t); }
+  const FeMesh& in_;
+  std::map<std::int64_t, std::int64_t> id_;  ///< input id → output id
+  std::vector<CurveEdge> edges_;
+};
+
+/// The pipeline's patches from a triangulation at hand: stage 1 charts each patch's triangles.
+class GivenPatches final : public PatchSource {
+ public:
+  GivenPatches(const FeMesh& in, std::map<int, std::vector<std::vector<std::int64_t>>> faces,
+               const MetricField& metric, const ConvertOptions& opt)
+      : in_(in), faces_(std::move(faces)), metric_(metric), opt_(opt), charts_(faces_.size()) {}
+  [[nodiscard]] std::vector<int> tags() const override {
+    std::vector<int> t;
+    for (const auto& [tag, f] : faces_) t.push_back(tag);
+    return t;
+  }
+  void prepare(StagesResult&, const ProgressFn&) override {}
+  [[nodiscard]] double cost(std::size_t i) const override {
+    return 0.5 * static_cast<double>(std::next(faces_.begin(), static_cast<std::ptrdiff_t>(i))->second.size());
+  }
+  [[nodiscard]] std::string first_stage() const override { return "chart"; }
+  [[nodiscard]] PatchWork background(std::size_t i) override {
+    const auto& [tag, faces] = *std::next(faces_.begin(), static_cast<std::ptrdiff_t>(i));
+    const auto t0 = Clock::now();
+    Charted ch = on_patch(tag, [&] { return chart(tag, in_, faces, metric_, opt_); });
+    PatchWork w{tag, std::move(ch.cp.mesh), {}};
+    w.report.patch = tag;
+    w.report.n_background_triangles = w.mesh.n_triangles();
+    w.report.seconds_background = seconds_since(t0);
+    charts_[i] = {std::move(ch.pm), std::move(ch.how), ch.cp.flipped ? -1 : 1};
+    return w;
+  }
+  [[nodiscard]] ProgressEvent background_event(std::size_t i, const PatchReport& r) const override {
+    ProgressEvent e;
+    e.stage = "chart";
+    e.patch = r.patch;
+    e.rank = r.rank;
+    e.seconds = r.seconds_background;
+    e.counts = {{"triangles", static_cast<double>(r.n_background_triangles)}};
+    e.text = fmt::format("{:<10} patch {:>4} (rank {}): {} triangles into {} in {:.2f} s", "chart", r.patch,
+                         r.rank, r.n_background_triangles, charts_[i].how.empty() ? "(u,v)" : charts_[i].how,
+                         r.seconds_background);
+    return e;
+  }
+  void quads(PatchWork& w) override {
+    const std::size_t i = index(w.patch);
+    const Surface* surface = opt_.model != nullptr ? opt_.model->patch(w.patch).surface.get() : nullptr;
+    static_cast<void>(quads_on_background(w, opt_.smt, charts_[i].pm.get(), surface, {}));
+    if (w.report.smt.status == SmtStatus::InvalidInput)
+      throw std::invalid_argument("patch " + std::to_string(w.patch) + ": " + w.report.smt.message);
+    finish_patch_report(w.report, w.mesh, metric_);
+  }
+  [[nodiscard]] bool makes_quads() const override { return true; }
+  /// +1, or −1 where the chart reversed the faces (the output turns them back).
+  [[nodiscard]] int orientation(int tag) const { return charts_[index(tag)].orientation; }
+
+ private:
+  [[nodiscard]] std::size_t index(int tag) const {
+    return static_cast<std::size_t>(std::distance(faces_.begin(), faces_.find(tag)));
+  }
+  struct Chart {
+    std::unique_ptr<PatchMetric> pm;
+    std::string how;
+    int orientation = 1;
+  };
+  const FeMesh& in_;
+  std::map<int, std::vector<std::vector<std::int64_t>>> faces_;
+  const MetricField& metric_;
+  const ConvertOptions& opt_;
+  std::vector<Chart> charts_;  ///< per patch (tag order), filled by stage 1
+};
 
 }  // namespace
 
 ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, const ConvertOptions& opt,
                                 const ProgressFn& progress) {
-  auto say = [&](const ProgressEvent& e) {
-    if (progress) progress(e);
-  };
-  ConvertResult out;
   std::map<int, std::vector<std::vector<std::int64_t>>> by_patch;
   for (std::size_t c = 0; c < in.n_cells(); ++c) {
     const int tag = in.cell_tags.empty() ? 0 : in.cell_tags[c];
@@ -108,100 +205,15 @@ ConvertResult convert_triangles(const FeMesh& in, const MetricField& metric, con
   }
   if (by_patch.empty()) throw std::invalid_argument("the input has no triangle");
   check_coincident_nodes(in, opt.input_name);
-  // Boundary nodes of every patch keep one output id (shared between patches); surface nodes
-  // of each patch follow, patch by patch.
-  std::vector<ChartedPatch> charted;
-  std::vector<int> tags;
-  std::map<std::int64_t, std::int64_t> boundary_id;
-  for (auto& [tag, faces] : by_patch) {
-    const auto t0 = Clock::now();
-    PatchReport rep;
-    rep.patch = tag;
-    Charted ch = on_patch(tag, [&] { return chart(tag, in, faces, metric, opt); });
-    say(chart_event(rep, ch, seconds_since(t0)));
-    ChartedPatch& cp = ch.cp;
-    rep.n_background_triangles = cp.mesh.n_triangles();
-    const Surface* surface = opt.model != nullptr ? opt.model->patch(tag).surface.get() : nullptr;
-    // The pipeline's stage 2 on the charted triangles (patch_work.hpp).
-    PatchWork w{tag, std::move(cp.mesh), std::move(rep)};
-    const CompactionMaps maps = quads_on_background(w, opt.smt, ch.pm.get(), surface, cp.local2global);
-    cp.mesh = std::move(w.mesh);
-    rep = std::move(w.report);
-    if (rep.smt.status == SmtStatus::InvalidInput)
-      throw std::invalid_argument("patch " + std::to_string(tag) + ": " + rep.smt.message);
-    // Node ids of the boundary: boundary nodes never move and are never deleted, so their
-    // local2global entry follows them through the compaction.
-    std::vector<std::int64_t> l2g(static_cast<std::size_t>(cp.mesh.n_nodes()), -1);
-    for (std::size_t i = 0; i < maps.node_old2new.size() && i < cp.local2global.size(); ++i)
-      if (maps.node_old2new[i] >= 0) l2g[static_cast<std::size_t>(maps.node_old2new[i])] = cp.local2global[i];
-    cp.local2global = std::move(l2g);
-    cp.mesh.for_each_node([&](NodeH n) {
-      if (cp.mesh.cls(n).kind != NodeKind::Surface) boundary_id.emplace(cp.local2global[n.idx], 0);
-    });
-    finish_patch_report(rep, cp.mesh, metric, cp.local2global);
-    say(quads_event(rep));
-    say(post_event(rep));
-    out.report.patches.push_back(rep);
-    tags.push_back(tag);
-    charted.push_back(std::move(cp));
-  }
-  OutputMesh& m = out.mesh;
-  for (auto& [g, id] : boundary_id) {
-    id = static_cast<std::int64_t>(m.nodes.size());
-    m.nodes.push_back(in.nodes[static_cast<std::size_t>(g)]);
-  }
-  for (std::size_t p = 0; p < charted.size(); ++p) {
-    const ChartedPatch& cp = charted[p];
-    std::vector<std::int64_t> id(static_cast<std::size_t>(cp.mesh.n_nodes()));
-    cp.mesh.for_each_node([&](NodeH n) {
-      if (cp.mesh.cls(n).kind != NodeKind::Surface) {
-        id[n.idx] = boundary_id.at(cp.local2global[n.idx]);
-      } else {
-        id[n.idx] = static_cast<std::int64_t>(m.nodes.size());
-        m.nodes.push_back(cp.mesh.xyz(n));
-      }
-    });
-    cp.mesh.for_each_face([&](FaceH f) {
-      const auto fn = cp.mesh.face_nodes(f);
-      if (cp.mesh.is_quad(f)) {
-        std::array<std::int64_t, 4> q{id[fn[0].idx], id[fn[1].idx], id[fn[2].idx], id[fn[3].idx]};
-        if (cp.flipped) std::swap(q[1], q[3]);
-        m.quads.push_back(q);
-        m.quad_patch.push_back(tags[p]);
-        m.quad_quality.push_back(scaled_jacobian(cp.mesh, f));
-      } else {
-        std::array<std::int64_t, 3> t{id[fn[0].idx], id[fn[1].idx], id[fn[2].idx]};
-        if (cp.flipped) std::swap(t[1], t[2]);
-        m.triangles.push_back(t);
-        m.triangle_patch.push_back(tags[p]);
-      }
-    });
-    // Patch boundary edges (an edge shared by two patches is listed once, by the first).
-    cp.mesh.for_each_edge([&](EdgeH e) {
-      if (!cp.mesh.is_boundary(e)) return;
-      const HalfedgeH h = Mesh::halfedge(e, 0);
-      std::array<std::int64_t, 2> ab{id[cp.mesh.from_node(h).idx], id[cp.mesh.to_node(h).idx]};
-      if (ab[0] > ab[1]) std::swap(ab[0], ab[1]);
-      m.boundary_edges.push_back(ab);
-      m.edge_curve.push_back(tags[p]);
-    });
-  }
-  std::vector<std::size_t> keep;
-  {
-    std::map<std::array<std::int64_t, 2>, std::size_t> seen;
-    for (std::size_t i = 0; i < m.boundary_edges.size(); ++i)
-      if (seen.emplace(m.boundary_edges[i], i).second) keep.push_back(i);
-    std::vector<std::array<std::int64_t, 2>> e;
-    std::vector<int> c;
-    for (std::size_t i : keep) {
-      e.push_back(m.boundary_edges[i]);
-      c.push_back(m.edge_curve[i]);
-    }
-    m.boundary_edges = std::move(e);
-    m.edge_curve = std::move(c);
-  }
-  for (const Vec3& x : m.nodes) m.node_metric.push_back(metric::to_voigt(metric.at(x)));
-  finish_report(out.report);
+  // The pipeline (pipeline.hpp) on one rank, its stage 1 the charts.
+  GivenPatches source(in, std::move(by_patch), metric, opt);
+  StagesResult s = run_stages(source, SerialTeam{}, progress);
+  ConvertResult out;
+  out.report = std::move(s.report);
+  const GivenNumbering numbering(in, s.mine);
+  std::vector<PatchOutput> outs;
+  for (const PatchWork& w : s.mine) outs.push_back({w.patch, source.orientation(w.patch), &w.mesh});
+  out.mesh = assemble(outs, numbering, &metric, numbering.size(), true);
   return out;
 }
 

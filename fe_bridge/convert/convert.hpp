@@ -25,7 +25,9 @@ struct ConvertResult {
 /// recovered on the surface, periodic seams cut, see chart_on_cad), else in its best-fit
 /// plane. Every patch must have an even boundary; nodes on patch boundaries (seams included)
 /// are kept and shared between patches. Boundary edges are listed once, tagged with the first
-/// patch they bound. `progress` gets a "chart", "quads" and "post" event per patch. Throws
+/// patch they bound. The pipeline's stages (pipeline.hpp) on one rank, stage 1 the charts:
+/// `progress` gets the "chart" stage (start, one event per patch, done), then the "quads"
+/// stage with a "quads" and a "post" event per patch, as the mesh command's. Throws
 /// std::invalid_argument naming the patch for a curved patch without a model (with its
 /// deviation from a plane), a patch tag the model lacks, a node off its surface, a folded
 /// face, an odd boundary, a non-manifold patch, or two distinct nodes at the same point (a

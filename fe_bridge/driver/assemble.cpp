@@ -9,7 +9,8 @@
 
 namespace aniquad {
 
-BoundaryNumbering::BoundaryNumbering(const CadModel& model, std::span<const CurveDiscretisation> curves) {
+BoundaryNumbering::BoundaryNumbering(const CadModel& model, std::span<const CurveDiscretisation> curves)
+    : model_(model) {
   for (const auto& p : model.points) point_tags_.push_back(p.tag);
   n_ = static_cast<std::int64_t>(point_tags_.size());
   for (const auto& ci : model.curves) {
@@ -55,7 +56,8 @@ std::int64_t BoundaryNumbering::id(const Classification& c) const {
   return id_at(*it, static_cast<std::size_t>(pos - it->t.begin()));
 }
 
-std::vector<BoundaryNumbering::CurveEdge> BoundaryNumbering::edges(const CadModel& model) const {
+std::vector<NodeNumbering::CurveEdge> BoundaryNumbering::edges() const {
+  const CadModel& model = model_;
   std::vector<CurveEdge> out;
   for (const Entry& e : curves_) {
     if (model.curve(e.curve).is_degenerate) continue;
@@ -64,7 +66,8 @@ std::vector<BoundaryNumbering::CurveEdge> BoundaryNumbering::edges(const CadMode
   return out;
 }
 
-std::vector<Vec3> BoundaryNumbering::coordinates(const CadModel& model) const {
+std::vector<Vec3> BoundaryNumbering::coordinates() const {
+  const CadModel& model = model_;
   std::vector<Vec3> out(static_cast<std::size_t>(n_));
   for (std::size_t i = 0; i < point_tags_.size(); ++i) out[i] = model.point(point_tags_[i]).xyz;
   for (const Entry& e : curves_) {
@@ -90,12 +93,12 @@ PatchCounts count_patch(const Mesh& m) {
 
 namespace {
 
-void add_boundary(OutputMesh& out, const BoundaryNumbering& numbering, const CadModel& model,
-                  const MetricField* metric, bool with_metric) {
-  out.nodes = numbering.coordinates(model);
+void add_boundary(OutputMesh& out, const NodeNumbering& numbering, const MetricField* metric,
+                  bool with_metric) {
+  out.nodes = numbering.coordinates();
   if (with_metric && metric != nullptr)
     for (const Vec3& x : out.nodes) out.node_metric.push_back(metric::to_voigt(metric->at(x)));
-  for (const auto& e : numbering.edges(model)) {
+  for (const auto& e : numbering.edges()) {
     out.boundary_edges.push_back({e.a, e.b});
     out.edge_curve.push_back(e.curve);
   }
@@ -103,12 +106,12 @@ void add_boundary(OutputMesh& out, const BoundaryNumbering& numbering, const Cad
 
 }  // namespace
 
-OutputMesh assemble(std::span<const PatchOutput> patches, const BoundaryNumbering& numbering,
-                    const CadModel& model, const MetricField* metric, std::int64_t surface_offset,
+OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& numbering,
+                    const MetricField* metric, std::int64_t surface_offset,
                     bool include_boundary, const AssembleOptions& opt) {
   OutputMesh out;
   if (include_boundary) {
-    add_boundary(out, numbering, model, metric, opt.with_metric);
+    add_boundary(out, numbering, metric, opt.with_metric);
     out.node_offset = 0;
   } else {
     out.node_offset = surface_offset;

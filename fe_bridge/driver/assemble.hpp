@@ -2,9 +2,11 @@
 // Assembles the per-patch meshes into the solver's global arrays (OutputMesh).
 //
 // Global numbering, the same whatever the number of MPI ranks:
-//   [CAD vertices in model order] [curve-interior nodes, curve by curve in model order, along t]
-//   [surface nodes of patch 0] [surface nodes of patch 1] …   (patches in model order)
-// so a node shared by several patches (on a curve or a CAD vertex) appears once.
+//   [boundary nodes, NodeNumbering's order] [surface nodes of patch 0] [of patch 1] …
+// For a CAD model (BoundaryNumbering) the boundary is [CAD vertices in model order]
+// [curve-interior nodes, curve by curve in model order, along t]; for given triangles
+// (convert.cpp) the nodes on patch boundaries in input order. A node shared by several patches
+// (on a curve, a CAD vertex, a patch boundary) appears once.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -17,22 +19,34 @@
 
 namespace aniquad {
 
-/// Global ids of the nodes that lie on CAD vertices and curves.
-class BoundaryNumbering {
+/// Global ids of the nodes on patch boundaries, which several patches share: the first rows
+/// of the output, with the boundary edges.
+class NodeNumbering {
  public:
-  BoundaryNumbering(const CadModel& model, std::span<const CurveDiscretisation> curves);
-  /// Global id of a boundary node from its classification; throws std::logic_error naming the
-  /// curve and t when the node is not one of the discretised curve nodes.
-  [[nodiscard]] std::int64_t id(const Classification& c) const;
-  [[nodiscard]] std::int64_t size() const { return n_; }
+  virtual ~NodeNumbering() = default;
+  /// Global id of a boundary node from its classification; throws std::logic_error when the
+  /// node is not one of the numbered boundary nodes.
+  [[nodiscard]] virtual std::int64_t id(const Classification& c) const = 0;
+  [[nodiscard]] virtual std::int64_t size() const = 0;
   /// Coordinates of every boundary node, in global order.
-  [[nodiscard]] std::vector<Vec3> coordinates(const CadModel& model) const;
-  /// Every segment of every non-degenerate curve, curve by curve along t.
+  [[nodiscard]] virtual std::vector<Vec3> coordinates() const = 0;
+  /// The boundary edges, each once, with the curve (or patch) that tags it.
   struct CurveEdge {
     std::int64_t a, b;
     int curve;
   };
-  [[nodiscard]] std::vector<CurveEdge> edges(const CadModel& model) const;
+  [[nodiscard]] virtual std::vector<CurveEdge> edges() const = 0;
+};
+
+/// A CAD model's boundary nodes: CAD vertices, then the curves' nodes (see above).
+class BoundaryNumbering final : public NodeNumbering {
+ public:
+  BoundaryNumbering(const CadModel& model, std::span<const CurveDiscretisation> curves);
+  [[nodiscard]] std::int64_t id(const Classification& c) const override;
+  [[nodiscard]] std::int64_t size() const override { return n_; }
+  [[nodiscard]] std::vector<Vec3> coordinates() const override;
+  /// Every segment of every non-degenerate curve, curve by curve along t.
+  [[nodiscard]] std::vector<CurveEdge> edges() const override;
 
  private:
   struct Entry {
@@ -44,6 +58,7 @@ class BoundaryNumbering {
   [[nodiscard]] std::int64_t point_id(int tag) const;
   [[nodiscard]] std::int64_t id_at(const Entry& e, std::size_t i) const;
 
+  const CadModel& model_;
   std::vector<int> point_tags_;  ///< model order
   std::vector<Entry> curves_;    ///< model order
   std::int64_t n_ = 0;
@@ -66,8 +81,8 @@ struct AssembleOptions {
 /// nodes of the patches before them). With include_boundary the boundary nodes and the curve
 /// edges are emitted first (the rank that writes global rows [0, boundary size) does this).
 /// The caller sets the row offsets (quad_offset, …) of an MPI run.
-OutputMesh assemble(std::span<const PatchOutput> patches, const BoundaryNumbering& numbering,
-                    const CadModel& model, const MetricField* metric, std::int64_t surface_offset,
+OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& numbering,
+                    const MetricField* metric, std::int64_t surface_offset,
                     bool include_boundary, const AssembleOptions& opt = {});
 
 /// Counts what assemble() will emit for one patch: surface nodes, quads, triangles.

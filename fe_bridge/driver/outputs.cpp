@@ -143,10 +143,10 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet&
   }
   OutputMesh local;
   collective(comm, [&] {
-    local = assemble(outs, numbering, mm.model, mm.metric.get(), surface_offset, rank == 0);
+    local = assemble(outs, numbering, mm.metric.get(), surface_offset, rank == 0);
     local.quad_offset = quad_offset;
     local.triangle_offset = tri_offset;
-    local.edge_offset = rank == 0 ? 0 : static_cast<std::int64_t>(numbering.edges(mm.model).size());
+    local.edge_offset = rank == 0 ? 0 : static_cast<std::int64_t>(numbering.edges().size());
     local.attributes = provenance(job, mm);
     if (decorate) decorate(local);
   });

@@ -28,20 +28,20 @@ std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks) {
   return owner;
 }
 
-/// Every rank's patch reports, in model order (every rank learns all).
+/// Every rank's patch reports, in source order (every rank learns all).
 std::vector<PatchReport> gather_reports(const Team& team, const std::vector<PatchWork>& mine,
-                                        const CadModel& model) {
+                                        const std::vector<int>& tags) {
   Packer pk;
   pk.put(static_cast<std::uint64_t>(mine.size()));
   for (const PatchWork& w : mine) pack_report(pk, w.report);
-  std::vector<PatchReport> out(model.patches.size());
+  std::vector<PatchReport> out(tags.size());
   for (const auto& bytes : team.allgather(pk.bytes)) {
     Unpacker up(bytes.data(), bytes.size());
     const auto n = up.get<std::uint64_t>();
     for (std::uint64_t k = 0; k < n; ++k) {
       PatchReport r = unpack_report(up);
-      for (std::size_t i = 0; i < model.patches.size(); ++i)
-        if (model.patches[i].tag == r.patch) out[i] = r;
+      for (std::size_t i = 0; i < tags.size(); ++i)
+        if (tags[i] == r.patch) out[i] = r;
     }
   }
   return out;
@@ -73,74 +73,105 @@ void check_job_size(const CadModel& model, const MetricField& metric, const Pipe
                     opt.max_quads > 0.0 ? "" : " (half of this machine's memory at 1500 bytes a quad)"));
 }
 
-StagesResult run_stages(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
-                        const Team& team, const ProgressFn& progress) {
-  const int rank = team.rank();
-  const int size = team.size();
-  auto say = [&](const ProgressEvent& e) {
-    if (progress && rank == 0) progress(e);
-  };
-  StagesResult out;
-  MeshReport& report = out.report;
-  report.n_ranks = size;
-  team.collective([&] { check_job_size(model, metric, opt); });
+std::vector<int> ModelPatches::tags() const {
+  std::vector<int> t;
+  for (const PatchInfo& p : model_.patches) t.push_back(p.tag);
+  return t;
+}
 
-  say(stage_start("curves", fmt::format("{} curves", model.curves.size())));
-  auto t0 = Clock::now();
-  team.collective([&] { out.curves = discretise_curves(model, metric, opt.background); });
+void ModelPatches::prepare(StagesResult& out, const ProgressFn& say) {
+  check_job_size(model_, metric_, opt_);
+  MeshReport& report = out.report;
+  say(stage_start("curves", fmt::format("{} curves", model_.curves.size())));
+  const auto t0 = Clock::now();
+  out.curves = discretise_curves(model_, metric_, opt_.background);
+  curves_ = &out.curves;
   report.seconds_curves = seconds_since(t0);
   report.parity_added = out.curves.parity_added;
   say(stage_done("curves", report.seconds_curves,
                  fmt::format("{} discretised, {} got one more segment for parity", out.curves.curves.size(),
                              out.curves.parity_added.size())));
+  cost_.clear();
+  for (const PatchInfo& p : model_.patches) cost_.push_back(expected_quads(model_, p.tag, out.curves, metric_));
+}
 
-  const auto n_patches = model.patches.size();
+PatchWork ModelPatches::background(std::size_t i) {
+  return background_patch(model_, model_.patches[i].tag, *curves_, metric_, opt_.background);
+}
+
+ProgressEvent ModelPatches::background_event(std::size_t, const PatchReport& r) const {
+  return aniquad::background_event(r);
+}
+
+void ModelPatches::quads(PatchWork& w) {
+  quads_patch(w, model_, metric_, opt_);
+  finish_patch_report(w.report, w.mesh, metric_);
+}
+
+StagesResult run_stages(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
+                        const Team& team, const ProgressFn& progress) {
+  ModelPatches source(model, metric, opt);
+  return run_stages(source, team, progress);
+}
+
+StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn& progress) {
+  const int rank = team.rank();
+  const int size = team.size();
+  const ProgressFn say = [&](const ProgressEvent& e) {
+    if (progress && rank == 0) progress(e);
+  };
+  StagesResult out;
+  MeshReport& report = out.report;
+  report.n_ranks = size;
+  team.collective([&] { source.prepare(out, say); });
+  const std::vector<int> tags = source.tags();
+  const auto n_patches = tags.size();
   std::vector<double> cost(n_patches);
-  team.collective([&] {
-    for (std::size_t i = 0; i < n_patches; ++i)
-      cost[i] = expected_quads(model, model.patches[i].tag, out.curves, metric);
-  });
+  for (std::size_t i = 0; i < n_patches; ++i) cost[i] = source.cost(i);
   out.owner = deal_patches(cost, size);
-  const bool quads = opt.stage == Stage::Quads;
+  const bool quads = source.makes_quads();
+  auto index_of = [&](int tag) {
+    return static_cast<std::size_t>(std::find(tags.begin(), tags.end(), tag) - tags.begin());
+  };
 
   // Stage by stage over this rank's patches; rank 0 tells its own patches as they are done,
   // the other ranks' when every rank has done the stage.
-  say(stage_start("background", on_ranks(n_patches, size)));
+  const std::string first = source.first_stage();
+  say(stage_start(first, on_ranks(n_patches, size)));
   std::vector<PatchWork>& mine = out.mine;
   team.collective([&] {
     for (std::size_t i = 0; i < n_patches; ++i) {
       if (out.owner[i] != rank) continue;
-      PatchWork w = background_patch(model, model.patches[i].tag, out.curves, metric, opt.background);
+      PatchWork w = source.background(i);
       w.report.rank = rank;
       w.report.expected_quads = cost[i];
-      say(background_event(w.report));
+      say(source.background_event(i, w.report));
       mine.push_back(std::move(w));
     }
   });
-  report.patches = gather_reports(team, mine, model);
+  report.patches = gather_reports(team, mine, tags);
   long n_triangles = 0;
   for (const PatchReport& p : report.patches) {
-    if (p.rank != 0) say(background_event(p));
+    if (p.rank != 0) say(source.background_event(index_of(p.patch), p));
     n_triangles += p.n_background_triangles;
   }
   report.seconds_background =
       slowest_rank(report.patches, size, [](const PatchReport& p) { return p.seconds_background; });
-  say(stage_done("background", report.seconds_background,
+  say(stage_done(first, report.seconds_background,
                  fmt::format("{} triangles (seconds: the slowest rank)", n_triangles),
                  {{"triangles", static_cast<double>(n_triangles)}}));
 
   if (quads) say(stage_start("quads", on_ranks(n_patches, size)));
   team.collective([&] {
     for (PatchWork& w : mine) {
-      quads_patch(w, model, metric, opt);
-      finish_patch_report(w.report, w.mesh, metric);
+      source.quads(w);
       if (quads) {
         say(quads_event(w.report));
         say(post_event(w.report));
       }
     }
   });
-  report.patches = gather_reports(team, mine, model);
+  report.patches = gather_reports(team, mine, tags);
   if (quads)
     for (const PatchReport& p : report.patches)
       if (p.rank != 0) {

@@ -2,8 +2,8 @@
 // The pipeline, once: curves + parity → background triangles → SMT + post-processing → the
 // surface check, over the patches dealt to the ranks of a Team. mesh_quads (serial, in
 // memory) runs it on a SerialTeam and assembles the result; run_mesh (MPI, files) runs it on
-// an MpiTeam (mpi_util.hpp) and writes the result collectively. convert_triangles (given
-// triangles) shares the patch stages (patch_work.hpp) and the reports (report_util.hpp).
+// an MpiTeam (mpi_util.hpp) and writes the result collectively; convert_triangles (given
+// triangles) runs it on its own PatchSource. Assembly: assemble.hpp.
 #include <functional>
 #include <string>
 #include <vector>
@@ -40,22 +40,74 @@ class SerialTeam final : public Team {
 
 /// What the stages leave on a rank.
 struct StagesResult {
-  CurveSet curves;
-  std::vector<int> owner;       ///< per patch (model order): the rank that meshed it
-  std::vector<PatchWork> mine;  ///< this rank's patches (model order), compacted
-  MeshReport report;            ///< every patch's report (model order), status, stage seconds
+  CurveSet curves;              ///< the model's discretised curves (empty for given triangles)
+  std::vector<int> owner;       ///< per patch (source order): the rank that meshed it
+  std::vector<PatchWork> mine;  ///< this rank's patches (source order), compacted
+  MeshReport report;            ///< every patch's report (source order), status, stage seconds
+};
+
+/// Where a job's patches and their background triangles come from: a CAD model's curves and
+/// patches meshed in the metric (ModelPatches, the mesh command), or a triangulation at hand
+/// charted into each patch's (u,v) (convert.cpp). run_stages does the rest the same way.
+class PatchSource {
+ public:
+  virtual ~PatchSource() = default;
+  /// The patches' tags, in the order of the result (the model's, or ascending).
+  [[nodiscard]] virtual std::vector<int> tags() const = 0;
+  /// Before stage 1, on every rank alike (run_stages makes it collective): checks and what
+  /// every patch's stage 1 needs (the curves and their parity, into out.curves and out.report).
+  virtual void prepare(StagesResult& out, const ProgressFn& say) = 0;
+  /// Patch i's expected quads: balances the ranks, never decides the result.
+  [[nodiscard]] virtual double cost(std::size_t i) const = 0;
+  /// Stage 1's name in progress events ("background", "chart").
+  [[nodiscard]] virtual std::string first_stage() const = 0;
+  /// Stage 1 on patch i: its background triangles (report: n_background_triangles, seconds).
+  [[nodiscard]] virtual PatchWork background(std::size_t i) = 0;
+  /// The progress event of a patch's stage 1 (i: its index).
+  [[nodiscard]] virtual ProgressEvent background_event(std::size_t i, const PatchReport& r) const = 0;
+  /// Stage 2 on a patch from background(): SMT + post-processing (when the job makes quads),
+  /// surface check, compaction, finish_patch_report. Never throws for a patch that could not
+  /// be finished (Partial).
+  virtual void quads(PatchWork& w) = 0;
+  /// Whether stage 2 makes quads (else the job stops at the background triangles).
+  [[nodiscard]] virtual bool makes_quads() const = 0;
+};
+
+/// A CAD model's patches: curves + parity, then Gmsh's background triangles in the metric.
+class ModelPatches final : public PatchSource {
+ public:
+  ModelPatches(const CadModel& model, const MetricField& metric, const PipelineOptions& opt)
+      : model_(model), metric_(metric), opt_(opt) {}
+  [[nodiscard]] std::vector<int> tags() const override;
+  void prepare(StagesResult& out, const ProgressFn& say) override;
+  [[nodiscard]] double cost(std::size_t i) const override { return cost_[i]; }
+  [[nodiscard]] std::string first_stage() const override { return "background"; }
+  [[nodiscard]] PatchWork background(std::size_t i) override;
+  [[nodiscard]] ProgressEvent background_event(std::size_t i, const PatchReport& r) const override;
+  void quads(PatchWork& w) override;
+  [[nodiscard]] bool makes_quads() const override { return opt_.stage == Stage::Quads; }
+
+ private:
+  const CadModel& model_;
+  const MetricField& metric_;
+  const PipelineOptions& opt_;
+  const CurveSet* curves_ = nullptr;  ///< prepare()'s, in the StagesResult
+  std::vector<double> cost_;
 };
 
 /// Refuses a job larger than opt.max_quads (or half of the machine's memory at 1500 bytes a
 /// quad) before anything is allocated, naming the metric and the estimate.
 void check_job_size(const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
 
-/// Runs the stages on every rank of `team` (each must call it): the job size checked, the
-/// curves discretised (on every rank, identical), the patches dealt by expected quad count
-/// (largest first, to the least loaded rank; the result does not depend on the dealing), each
-/// rank's patches meshed stage by stage; every rank learns every patch's report. `progress`
-/// is told on rank 0: its own patches as they are done, the others' when the stage is done
-/// everywhere; stage seconds are the slowest rank's.
+/// Runs the stages on every rank of `team` (each must call it): the source prepared (for a
+/// model: the job size checked, the curves discretised, on every rank, identical), the patches
+/// dealt by expected quad count (largest first, to the least loaded rank; the result does not
+/// depend on the dealing), each rank's patches taken stage by stage; every rank learns every
+/// patch's report. `progress` is told on rank 0: its own patches as they are done, the others'
+/// when the stage is done everywhere; stage seconds are the slowest rank's.
+[[nodiscard]] StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn& progress = {});
+
+/// run_stages on a model's patches (ModelPatches).
 [[nodiscard]] StagesResult run_stages(const CadModel& model, const MetricField& metric,
                                       const PipelineOptions& opt, const Team& team,
                                       const ProgressFn& progress = {});

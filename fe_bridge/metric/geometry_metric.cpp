@@ -97,7 +97,7 @@ std::shared_ptr<adapt::PointMetricField> sampled(const CadModel& model, const Me
   const CurveSet curves = discretise_curves(model, sample, bo);
   const BoundaryNumbering numbering(model, curves.curves);
   FeMesh fe;
-  fe.nodes = numbering.coordinates(model);
+  fe.nodes = numbering.coordinates();
   std::vector<Mat3> M(fe.nodes.size(), Mat3::Zero());
   std::vector<bool> set(fe.nodes.size(), false);
   for (const PatchInfo& p : model.patches) {
