@@ -58,6 +58,9 @@ struct PipelineOptions {
   /// A job whose metric asks for more quads or curve segments than this (estimate_job_size,
   /// before anything is allocated) is refused; 0: from the machine's memory (default_max_quads).
   double max_quads = 0.0;
+  /// Rounds of the last surface repair (pipeline.hpp): the job meshed again with the sizes
+  /// halved round the faces still invalid on the surface; 0: none.
+  int surface_refinements = 2;
 };
 
 /// The largest job this machine's memory holds: half of its physical memory at 1500 bytes a

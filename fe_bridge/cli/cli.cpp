@@ -39,6 +39,9 @@ void add_smt_flags(CLI::App* app, SmtFlags& f) {
 constexpr const char* kTrustGeo =
     "run a .geo file's commands that reach the system (SystemCall, Exit, OnelabRun; refused by default)";
 
+constexpr const char* kRefinements =
+    "rounds of the last surface repair: the job meshed again with the sizes halved round the faces "
+    "still invalid on the surface (0: none)";
 constexpr const char* kMaxQuads =
     "refuse a job estimated above this many quads or curve segments, before it allocates (0: half of the "
     "machine's memory at 1500 bytes a quad)";
@@ -95,6 +98,8 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   mesh->add_flag("--trust-geo", job.trust_geo, kTrustGeo);
   mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads)
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
+  mesh->add_option("--surface-refinements", job.pipeline.surface_refinements, kRefinements)
+      ->check(CLI::Range(0, 8));
 
   // ---- convert ----
   ConvertArgs conv;
@@ -137,6 +142,7 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   adapt->add_flag("--trust-geo", ad.trust_geo, kTrustGeo);
   adapt->add_option("--max-quads", ad.max_quads, kMaxQuads)
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
+  adapt->add_option("--surface-refinements", ad.surface_refinements, kRefinements)->check(CLI::Range(0, 8));
 
   // ---- quality ----
   QualityArgs qa;

@@ -130,6 +130,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   job.metric = spec;
   job.output = args.output;
   job.pipeline.max_quads = args.max_quads;
+  job.pipeline.surface_refinements = args.surface_refinements;
   job.picture = args.picture;
   args.smt.apply(job.pipeline.smt);
   const FieldTransfer transfer(prior.mesh);

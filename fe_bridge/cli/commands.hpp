@@ -48,6 +48,7 @@ struct AdaptArgs {
   bool picture = false;
   bool trust_geo = false;
   double max_quads = 0.0;  ///< PipelineOptions::max_quads
+  int surface_refinements = 2;  ///< PipelineOptions::surface_refinements
 };
 
 struct QualityArgs {

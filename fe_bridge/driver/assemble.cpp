@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fe_bridge/quality/output_quality.hpp"
 #include "mesher/core/metric.hpp"
 #include "mesher/core/quality.hpp"
 
@@ -131,14 +132,21 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& n
         gid[n.idx] = numbering.id(c);
       }
     });
+    // The scaled Jacobian on the surface, as the report measures it (output_quality.hpp); in
+    // (u,v) without a field (a quad of a pole's fan is degenerate there, not on the surface).
+    std::vector<double> sj;
+    if (opt.with_quality && metric != nullptr)
+      sj = patch_quality_on_surface(m, po.patch, *metric, gid, true).face_scaled_jacobian;
+    std::size_t k_face = 0;
     m.for_each_face([&](FaceH f) {
       const auto fn = m.face_nodes(f);
+      const std::size_t k = k_face++;
       if (m.is_quad(f)) {
         std::array<std::int64_t, 4> q{gid[fn[0].idx], gid[fn[1].idx], gid[fn[2].idx], gid[fn[3].idx]};
         if (po.orientation < 0) std::swap(q[1], q[3]);
         out.quads.push_back(q);
         out.quad_patch.push_back(po.patch);
-        if (opt.with_quality) out.quad_quality.push_back(scaled_jacobian(m, f));
+        if (opt.with_quality) out.quad_quality.push_back(k < sj.size() ? sj[k] : scaled_jacobian(m, f));
       } else {
         std::array<std::int64_t, 3> t{gid[fn[0].idx], gid[fn[1].idx], gid[fn[2].idx]};
         if (po.orientation < 0) std::swap(t[1], t[2]);

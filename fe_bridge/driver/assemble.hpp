@@ -73,7 +73,7 @@ struct PatchOutput {
 
 struct AssembleOptions {
   bool with_metric = true;   ///< per-node 3D metric (needs the field)
-  bool with_quality = true;  ///< per-quad scaled Jacobian in the metric
+  bool with_quality = true;  ///< per-quad scaled Jacobian in the metric, on the surface
 };
 
 /// Builds the OutputMesh of the given patches (in model order). `surface_offset` is the

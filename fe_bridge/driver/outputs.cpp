@@ -27,14 +27,15 @@ bool is_msh(const std::string& out) {
   return std::filesystem::path(out).extension() == ".msh";
 }
 
-std::map<std::string, std::string> provenance(const MeshJob& job, const ModelAndMetric& mm) {
+std::map<std::string, std::string> provenance(const MeshJob& job, const ModelAndMetric& mm,
+                                              const MetricField& metric) {
   std::map<std::string, std::string> a;
   a["program"] = version_string();
   a["input"] = job.case_name.empty() ? job.geometry : "case " + job.case_name;
   std::string params;
   for (const auto& [k, v] : mm.params) params += fmt::format("{}{}={}", params.empty() ? "" : " ", k, v);
   a["parameters"] = params;
-  a["metric"] = mm.metric->describe();
+  a["metric"] = metric.describe();
   a["stage"] = job.pipeline.stage == Stage::Quads ? "quads" : "background";
   a["base_selection"] = job.pipeline.smt.selection == BaseSelection::Level ? "level" : "h-value";
   if (!job.command_line.empty()) a["command_line"] = job.command_line;
@@ -107,7 +108,7 @@ std::vector<std::string> output_files(const MeshJob& job) {
   return f;
 }
 
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet& curves,
+void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric, const CurveSet& curves,
                    const MeshReport& report, const std::vector<Mesh>& to_write,
                    const std::vector<int>& writer, MPI_Comm comm,
                    const std::function<void(OutputMesh&)>& decorate) {
@@ -143,11 +144,11 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const CurveSet&
   }
   OutputMesh local;
   collective(comm, [&] {
-    local = assemble(outs, numbering, mm.metric.get(), surface_offset, rank == 0);
+    local = assemble(outs, numbering, &metric, surface_offset, rank == 0);
     local.quad_offset = quad_offset;
     local.triangle_offset = tri_offset;
     local.edge_offset = rank == 0 ? 0 : static_cast<std::int64_t>(numbering.edges().size());
-    local.attributes = provenance(job, mm);
+    local.attributes = provenance(job, mm, metric);
     if (decorate) decorate(local);
   });
   // Every file into the stage; into place together once all are complete.

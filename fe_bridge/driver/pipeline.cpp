@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <numeric>
 
 #include "fe_bridge/driver/mpi_pack.hpp"
 #include "fe_bridge/driver/progress.hpp"
 #include "fe_bridge/driver/report_util.hpp"
+#include "mesher/core/refined_metric.hpp"
 #include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
@@ -108,10 +111,69 @@ void ModelPatches::quads(PatchWork& w) {
   finish_patch_report(w.report, w.mesh, metric_);
 }
 
+namespace {
+
+/// Faces invalid on the surface, over every patch.
+long bad_faces(const MeshReport& r) {
+  long n = 0;
+  for (const PatchReport& p : r.patches) n += p.surface.n_bad_faces();
+  return n;
+}
+
+long triangles_left(const MeshReport& r) {
+  long n = 0;
+  for (const PatchReport& p : r.patches) n += p.quality.n_triangles;
+  return n;
+}
+
+}  // namespace
+
 StagesResult run_stages(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
                         const Team& team, const ProgressFn& progress) {
   ModelPatches source(model, metric, opt);
-  return run_stages(source, team, progress);
+  StagesResult best = run_stages(source, team, progress);
+  if (opt.stage != Stage::Quads) return best;
+  // The last repair: the whole job again with the sizes halved round the faces still invalid
+  // (every rank has every patch's defects, so every rank builds the same metric).
+  std::shared_ptr<const RefinedNear> current;
+  const long bad_asked = bad_faces(best.report);
+  for (int round = 1; round <= opt.surface_refinements; ++round) {
+    const long bad = bad_faces(best.report);
+    if (bad == 0 || bad > kMaxRefinedSpots) break;
+    std::vector<RefinedNear::Spot> spots = current ? current->spots() : std::vector<RefinedNear::Spot>{};
+    for (const PatchReport& p : best.report.patches) {
+      int last = -1;
+      for (const FaceDefect& d : p.surface.defects) {
+        if (d.face == last || !d.at.allFinite()) continue;
+        last = d.face;
+        const double s = current ? current->scale(d.at) : 1.0;
+        const double h = smallest_size(metric.at(d.at)) / s;
+        spots.push_back({d.at, 2.0 * h, 2.0 * s});
+      }
+    }
+    auto refined = std::make_shared<const RefinedNear>(metric, std::move(spots));
+    if (progress && team.rank() == 0)
+      progress(stage_info("repair", fmt::format("{} face{} invalid on the surface: the job again with the sizes "
+                                                "divided by 2 round them (round {} of {})",
+                                                bad, bad == 1 ? "" : "s", round, opt.surface_refinements)));
+    ModelPatches again(model, *refined, opt);
+    StagesResult next = run_stages(again, team, progress);
+    if (bad_faces(next.report) >= bad || triangles_left(next.report) > triangles_left(best.report)) break;
+    best = std::move(next);
+    best.metric = refined;
+    current = std::move(refined);
+  }
+  if (current) {
+    double f = 1.0;
+    for (const RefinedNear::Spot& p : current->spots()) f = std::max(f, p.factor);
+    const long left = bad_faces(best.report);
+    best.report.warnings.push_back(fmt::format(
+        "{} face{} invalid on the surface at the sizes asked: meshed again with the sizes divided by up to {:g} "
+        "round {} point{} ({} invalid left)",
+        bad_asked, bad_asked == 1 ? "" : "s", f, current->spots().size(), current->spots().size() == 1 ? "" : "s",
+        left));
+  }
+  return best;
 }
 
 StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn& progress) {

@@ -44,7 +44,14 @@ struct StagesResult {
   std::vector<int> owner;       ///< per patch (source order): the rank that meshed it
   std::vector<PatchWork> mine;  ///< this rank's patches (source order), compacted
   MeshReport report;            ///< every patch's report (source order), status, stage seconds
+  /// The metric the meshes were made in when the surface repair refined it (null: the one
+  /// given); the outputs' metric and quality use it.
+  MetricFieldPtr metric;
 };
+
+/// The surface repair refines round at most this many invalid faces (more: the sizes do not
+/// suit the model as a whole; the run stays Partial).
+inline constexpr long kMaxRefinedSpots = 256;
 
 /// Where a job's patches and their background triangles come from: a CAD model's curves and
 /// patches meshed in the metric (ModelPatches, the mesh command), or a triangulation at hand
@@ -107,7 +114,12 @@ void check_job_size(const CadModel& model, const MetricField& metric, const Pipe
 /// when the stage is done everywhere; stage seconds are the slowest rank's.
 [[nodiscard]] StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn& progress = {});
 
-/// run_stages on a model's patches (ModelPatches).
+/// run_stages on a model's patches (ModelPatches), then, while faces are invalid on the
+/// surface (at most kMaxRefinedSpots) and opt.surface_refinements allows, the last repair:
+/// the whole job again in a metric whose sizes are halved round each invalid face (a plateau
+/// of two local sizes, graded to 1 at four, RefinedNear); a round is kept only when it leaves
+/// fewer invalid faces and no more triangles, and then the result's metric is the refined one
+/// and the report warns. Deterministic and the same on every rank (the defects are gathered).
 [[nodiscard]] StagesResult run_stages(const CadModel& model, const MetricField& metric,
                                       const PipelineOptions& opt, const Team& team,
                                       const ProgressFn& progress = {});

@@ -69,7 +69,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
                              mm.model.curves.size(), mm.metric->describe())));
   StagesResult stages = run_stages(mm.model, *mm.metric, job.pipeline, team, progress);
   MeshReport& report = stages.report;
-  report.warnings = mm.warnings;
+  report.warnings.insert(report.warnings.begin(), mm.warnings.begin(), mm.warnings.end());
   const CurveSet& curves = stages.curves;
   const std::vector<int>& owner = stages.owner;
   std::vector<PatchWork>& mine = stages.mine;
@@ -102,7 +102,8 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
       Unpacker up(bytes.data(), bytes.size());
       to_write[i] = unpack_mesh(up);
     });
-    write_outputs(job, mm, curves, report, to_write, writer, comm, decorate);
+    write_outputs(job, mm, stages.metric ? *stages.metric : *mm.metric, curves, report, to_write, writer, comm,
+                  decorate);
     report.seconds_write = seconds_since(t0);
     if (rank == 0) report.files = output_files(job);
     say(stage_done("write", report.seconds_write, fmt::format("{} files", output_files(job).size())));

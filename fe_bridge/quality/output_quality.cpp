@@ -22,7 +22,7 @@ QualityReport without_cad(const OutputMesh& m, int patch, const std::vector<std:
   for (const auto& f : faces)
     for (std::int64_t g : f) pts.push_back(m.nodes[static_cast<std::size_t>(g)]);
   const PlanarChart chart = fit_plane(pts);
-  if (!chart.is_planar(1e-6)) return tangent_plane_quality(m, faces);
+  if (!chart.is_planar(1e-6)) return tangent_plane_quality(m, faces, qo.keep_values);
   ConstantMetric unit(Mat3::Identity());
   PlanarMetric pm(chart, unit);
   ChartedPatch cp = chart_patch(patch, m.nodes, faces, chart, pm);
@@ -36,7 +36,7 @@ QualityReport without_cad(const OutputMesh& m, int patch, const std::vector<std:
 }  // namespace
 
 QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const MetricField& metric,
-                                       std::span<const std::int64_t> node_ids) {
+                                       std::span<const std::int64_t> node_ids, bool keep_face_values) {
   OutputMesh om;
   std::vector<std::int64_t> id(static_cast<std::size_t>(mesh.n_nodes_allocated()), -1);
   std::map<Classification, std::int64_t> cad;
@@ -63,7 +63,7 @@ QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const Metric
     faces.push_back(std::move(g));
   });
   QualityOptions qo;
-  qo.keep_values = false;
+  qo.keep_values = keep_face_values;
   if (faces.empty()) return measure_quality(Mesh(), qo);
   return without_cad(om, patch, faces, qo);
 }

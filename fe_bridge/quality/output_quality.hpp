@@ -27,8 +27,11 @@ namespace aniquad {
 /// patch's own mesh before it is written: nodes joined as the file joins them (by node_ids, one
 /// per node, where given; else by their CAD classification), each node's metric metric.at(xyz),
 /// a planar patch in its best-fit plane, a curved one in its tangent planes. What the mesh
-/// command's table prints, so it and the file's report are the same figures.
+/// command's table prints, so it and the file's report are the same figures. With
+/// keep_face_values the report's per-face vectors are filled in mesh.for_each_face order (the
+/// file's /Mesh/quality is face_scaled_jacobian of it).
 [[nodiscard]] QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const MetricField& metric,
-                                                     std::span<const std::int64_t> node_ids = {});
+                                                     std::span<const std::int64_t> node_ids = {},
+                                                     bool keep_face_values = false);
 
 }  // namespace aniquad

@@ -38,7 +38,14 @@ Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>
     Vec3 n = Vec3::Zero(), c = Vec3::Zero();
     for (std::int64_t g : f) n += normal.at(g), c += m.nodes[static_cast<std::size_t>(g)];
     c /= static_cast<double>(f.size());
-    if (n.squaredNorm() == 0) n = vector_area(m, f);
+    // A face that faces the way its nodes' normals do is measured in its own plane, normal to
+    // its vector area: there every corner has the sign it has about the face's own normal, as
+    // the surface check (surface_check.hpp) asks (a warped quad, e.g. one of a cone's apex fan,
+    // projected on the mean of its node normals can show a straight corner it does not have).
+    // One turned over against them, in the plane of their mean, where it shows as inverted.
+    const Vec3 area = vector_area(m, f);
+    const bool with_nodes = area.dot(n) > 0.0;
+    if (with_nodes || n.squaredNorm() == 0) n = area;
     const auto [e1, e2] = frame(n.normalized());
     std::vector<NodeH> v;
     for (std::int64_t g : f) {
@@ -57,8 +64,8 @@ Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>
 
 }  // namespace
 
-QualityReport tangent_plane_quality(const OutputMesh& m,
-                                    const std::vector<std::vector<std::int64_t>>& faces) {
+QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces,
+                                    bool keep_face_values) {
   std::map<std::int64_t, Vec3> normal;
   std::map<std::pair<std::int64_t, std::int64_t>, int> edge_uses;
   for (const auto& f : faces) {
@@ -73,8 +80,9 @@ QualityReport tangent_plane_quality(const OutputMesh& m,
   for (auto& [g, n] : normal)
     if (n.squaredNorm() > 0) n.normalize();
   QualityOptions qo;
-  qo.keep_values = false;
+  qo.keep_values = keep_face_values;
   QualityReport r = measure_quality(face_mesh(m, faces, normal), qo);
+  r.edge_lengths.clear();  // the face mesh's (each edge once per face); lengths below
   // Nodes and edges from the connectivity: a node is interior when none of its edges is open.
   std::map<std::int64_t, int> valence;
   std::map<std::int64_t, bool> on_boundary;

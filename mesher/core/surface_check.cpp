@@ -119,13 +119,14 @@ struct Checker {
       }
       double worst = 1.0;
       bool folded = false;
+      std::array<Vec3, 4> p;
+      for (int j = 0; j < k; ++j) p[static_cast<std::size_t>(j)] = at(fn[j]);
+      const Vec3 area = face_vector_area({p.data(), static_cast<std::size_t>(k)});
       HalfedgeH in = m.prev(m.halfedge(f));  // ends at corner j
       for (int j = 0; j < k; ++j, in = m.next(in)) {
-        const Vec3 x = at(fn[j]);
-        const Vec3 e1 = at(fn[(j + 1) % k]) - x, e2 = at(fn[(j + k - 1) % k]) - x;
-        const Vec3 n = normal_at(fn[j], f);
-        const double d = e1.norm() * e2.norm() * n.norm();
-        const double s = d > 0.0 ? e1.cross(e2).dot(n) / d : -1.0;
+        const Vec3& x = p[static_cast<std::size_t>(j)];
+        const Vec3 e1 = p[static_cast<std::size_t>((j + 1) % k)] - x, e2 = p[static_cast<std::size_t>((j + k - 1) % k)] - x;
+        const double s = corner_sine_on_surface(e1, e2, normal_at(fn[j], f), area);
         worst = std::min(worst, s);
         if (s > 0.0) continue;
         // A straight corner between two curve segments (a CAD point in the middle of a straight
@@ -245,6 +246,20 @@ struct Checker {
 };
 
 }  // namespace
+
+Vec3 face_vector_area(std::span<const Vec3> p) {
+  Vec3 a = Vec3::Zero();
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) a += 0.5 * (p[i] - p[0]).cross(p[i + 1] - p[0]);
+  return a;
+}
+
+double corner_sine_on_surface(const Vec3& e1, const Vec3& e2, const Vec3& normal, const Vec3& face_area) {
+  const Vec3 c = e1.cross(e2);
+  const double l = e1.norm() * e2.norm();
+  const double dn = l * normal.norm(), da = l * face_area.norm();
+  if (!(dn > 0.0) || !(da > 0.0)) return -1.0;
+  return std::min(c.dot(normal) / dn, c.dot(face_area) / da);
+}
 
 Vec3 normal_inside(const Mesh& m, const Surface& s, FaceH f, NodeH v, int free) {
   const auto fn = m.face_nodes(f);

@@ -7,7 +7,8 @@
 //   - its coordinates are finite;
 //   - at every corner the corner triangle (corner, next, previous) has its normal on the side of
 //     the surface normal at that node (r_u × r_v there; where the chart is singular, at a pole,
-//     the normal just inside the face): no fold (a straight corner between two curve
+//     the normal just inside the face) and on the side of the face's own vector area (no
+//     twisted quad, an arrowhead in its own plane): no fold (a straight corner between two curve
 //     segments is the curves' discretisation: counted, not a defect);
 //   - no edge of it is collapsed: shorter than SurfaceCheckOptions::min_edge_length in the
 //     metric and than that fraction of the quad's opposite edge (a quad that is a triangle with
@@ -78,6 +79,15 @@ struct SurfaceCheck {
   /// "3 folded, 2 duplicate" (empty when ok).
   [[nodiscard]] std::string summary() const;
 };
+
+/// The vector area of a polygon (half the sum of its fan's cross products): a quad's normal.
+[[nodiscard]] Vec3 face_vector_area(std::span<const Vec3> p);
+/// The sine of a corner (e1 to the next node, e2 to the previous) on the surface: the smaller
+/// of its sines about the surface normal at the node and about the face's own vector area (a
+/// quad whose corners disagree with each other by more than a right angle is twisted: a
+/// solver's element normal turns over inside it); −1 for a degenerate corner.
+[[nodiscard]] double corner_sine_on_surface(const Vec3& e1, const Vec3& e2, const Vec3& normal,
+                                            const Vec3& face_area);
 
 /// The surface normal r_u × r_v (not normalised) that face f's corner at node v must agree
 /// with: at v, or where the chart collapses there (a pole), just inside the face.

@@ -65,6 +65,8 @@ constexpr Score kInvalid{-1.0, 0.0};
     const Pt& b = *q[static_cast<std::size_t>((j + 1) % 4)];
     len[static_cast<std::size_t>(j)] = metric::length(a.uv, b.uv, a.M, b.M);
   }
+  const std::array<Vec3, 4> xs{q[0]->xyz, q[1]->xyz, q[2]->xyz, q[3]->xyz};
+  const Vec3 area = face_vector_area(xs);
   for (int j = 0; j < 4; ++j) {
     const Pt& p = *q[static_cast<std::size_t>(j)];
     const Pt& nx = *q[static_cast<std::size_t>((j + 1) % 4)];
@@ -72,8 +74,7 @@ constexpr Score kInvalid{-1.0, 0.0};
     const Vec2 d1 = nx.uv - p.uv, d2 = pv.uv - p.uv;
     const double c = cross2(d1, d2);
     const Vec3 e1 = nx.xyz - p.xyz, e2 = pv.xyz - p.xyz;
-    const double den = e1.norm() * e2.norm() * p.normal.norm();
-    const double ss = den > 0.0 ? e1.cross(e2).dot(p.normal) / den : -1.0;
+    const double ss = corner_sine_on_surface(e1, e2, p.normal, area);
     if (!(c > 0.0)) return -1.0;  // every face strictly convex in (u,v), as validate() asks
     if (flat_ok[static_cast<std::size_t>(j)] && std::abs(ss) < kFlatSine) {
       s = std::min(s, kFlatScore);  // allowed, but any other valid filling is preferred

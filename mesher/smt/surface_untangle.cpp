@@ -47,10 +47,10 @@ struct Star3 {
       std::array<Vec3, 4> nr = F.nrm;
       p[F.self] = x;
       if (own_normal) nr[F.self] = nx;
+      const Vec3 area = face_vector_area({p.data(), static_cast<std::size_t>(F.k)});
       for (int j = 0; j < F.k; ++j) {
         const Vec3 e1 = p[(j + 1) % F.k] - p[j], e2 = p[(j + F.k - 1) % F.k] - p[j];
-        const double d = e1.norm() * e2.norm() * nr[j].norm();
-        worst = std::min(worst, d > 0.0 ? e1.cross(e2).dot(nr[j]) / d : -1.0);
+        worst = std::min(worst, corner_sine_on_surface(e1, e2, nr[j], area));
       }
     }
     return worst;

@@ -1,6 +1,7 @@
 #!/bin/bash
 # `aniquad mesh --case nozzle` under mpirun with P = 1, 2, 4 writes the same file: identical
-# /Mesh/geometry, /Mesh/topology, /Mesh/patch and /Boundary datasets. Then an error on the
+# /Mesh/geometry, /Mesh/topology, /Mesh/patch and /Boundary datasets; so does a run the surface
+# repair meshed again with refined sizes (MODERN_Sink_1 at 7.4). Then an error on the
 # ranks (a geometry file that does not exist) is reported once, exit 1, and no rank hangs.
 # Usage: mpi_identical.sh ANIQUAD_EXE MPIEXEC WORKDIR
 set -u
@@ -30,6 +31,24 @@ for n in names:
             print(f"np={p}: {n} differs (shape {a.shape} vs {ref.shape})"); ok = False
     print(f"{n}: shape {ref.shape}")
 sys.exit(0 if ok else 1)
+PY
+
+# The surface repair's refinement (pipeline.hpp run_stages): every rank builds the same refined
+# metric from every patch's defects, so a repaired run is the same file at P = 1 and 2.
+sink=/usr/share/opencascade/data/occ/MODERN_Sink_1.brep
+[ -f "$sink" ] || fail "$sink missing (package occt-misc, a dependency of libgmsh-dev)"
+for p in 1 2; do
+  timeout 180 "$mpiexec" --oversubscribe -np $p "$exe" -q mesh "$sink" --metric-iso 7.4 -o sink_np$p.h5 \
+    > sink$p.out 2> sink$p.err || { cat sink$p.err; fail "sink np=$p exited $?"; }
+  grep -q 'meshed again with the sizes divided by up to' sink$p.err || { cat sink$p.err; fail "sink np=$p: no refinement"; }
+done
+/usr/bin/python3 - <<'PY' || fail "refined datasets differ"
+import h5py, numpy as np, sys
+a, b = h5py.File("sink_np1.h5", "r"), h5py.File("sink_np2.h5", "r")
+bad = [n for n in ["/Mesh/geometry", "/Mesh/topology", "/Mesh/patch", "/Mesh/metric", "/Mesh/quality",
+                 "/Boundary/edges", "/Boundary/curve"] if not np.array_equal(a[n][()], b[n][()])]
+print("refined sink: quads", a["/Mesh/topology"].shape[0], "differ:", bad)
+sys.exit(1 if bad else 0)
 PY
 
 # An error on every rank: one message, exit 1, no hang (timeout gives 124).

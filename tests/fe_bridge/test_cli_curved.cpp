@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -156,7 +157,7 @@ void expect_same_json(const nlohmann::json& got, const nlohmann::json& want, con
 // The mesh command's report is measured on the surface as `aniquad quality OUT.h5` measures the
 // file (tangent planes, no geometry): the same figures. With the geometry `quality` measures in
 // the CAD's (u,v): the same counts, the measures to first order in h·curvature (here h ≈ 0.1 to
-// 0.2 on R = 1).
+// 0.2 on R = 1). The file's /Mesh/quality is the same measure, per quad.
 TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   const auto dir = test_dir();
   ASSERT_EQ(run_in_process({"-q", "mesh", "--case", "cylinder", "--param", "c=0.7", "-o", "out.h5"}, dir).rc,
@@ -178,11 +179,16 @@ TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   near("metric_edge_length", "fraction_in_sqrt2", 0.03);
   near("metric_angle_deg", "fraction_quads_45_135", 0.03);
   near("scaled_jacobian", "mean", 0.01);
-  near("scaled_jacobian", "min", 0.03);
+  // The worst element: in its own plane (the tangent measure) against the CAD's (u,v), h·κ ≈ 0.2.
+  near("scaled_jacobian", "min", 0.04);
   EXPECT_NEAR(t["metric_edge_length"]["stats"]["mean"].get<double>(),
               w["metric_edge_length"]["stats"]["mean"].get<double>(), 0.01);
   EXPECT_NE(t["metric_edge_length"]["stats"]["mean"].get<double>(),
             w["metric_edge_length"]["stats"]["mean"].get<double>());  // not the same path by accident
+  const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
+  ASSERT_EQ(m.quad_quality.size(), m.quads.size());
+  const double lo = *std::min_element(m.quad_quality.begin(), m.quad_quality.end());
+  EXPECT_NEAR(lo, w["scaled_jacobian"]["min"].get<double>(), 1e-12);
 }
 
 TEST(CliQualityCurved, NozzleReportEqualsTheMeshCommands) {

@@ -242,7 +242,7 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
   for (const Case& c :
        {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
         Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
-        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, false},
+        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
         Case{"Motor-c.brep", "3.6", true, false}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
@@ -251,13 +251,15 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     const CliResult r = run_aniquad("mesh " + f + " --metric-iso " + c.h + " -o out.h5", dir);
     ASSERT_EQ(r.rc, c.valid ? 0 : 2) << r.out << r.err;
     EXPECT_EQ(r.out.find("invalid on the surface: patch ") != std::string::npos, !c.valid) << r.out;
+    if (std::string(c.file) == "MODERN_Sink_1.brep")  // valid after the surface repair's refinement
+      EXPECT_NE((r.out + r.err).find("meshed again with the sizes divided by up to"), std::string::npos) << r.out << r.err;
     const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
     ASSERT_GT(m.quads.size(), 500u);
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
     ASSERT_EQ(m.quad_quality.size(), m.quads.size());
     if (c.valid) {
-      for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+      for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
     }
     if (c.closed) {
       std::map<std::array<std::int64_t, 2>, int> uses;
@@ -268,6 +270,24 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
       EXPECT_EQ(open, 0);
     }
   }
+}
+
+// The last surface repair (pipeline.hpp, run_stages): MODERN_Sink_1 at 7.4 has faces that stay
+// invalid at the sizes asked; by default the job is meshed again finer round them and comes out
+// valid (OccSampleBrepsAllQuads); with --surface-refinements 0 the run is "partial" (exit 2), names
+// the faces and writes no metric of a refinement; an out-of-range count is one clear error.
+TEST(CliMesh, SurfaceRefinementsZeroLeavesTheRunPartial) {
+  const std::string f = "/usr/share/opencascade/data/occ/MODERN_Sink_1.brep";
+  ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("mesh " + f + " --metric-iso 7.4 --surface-refinements 0 -o out.h5", dir);
+  ASSERT_EQ(r.rc, 2) << r.out << r.err;
+  EXPECT_NE(r.out.find("invalid on the surface: patch "), std::string::npos) << r.out;
+  EXPECT_EQ((r.out + r.err).find("meshed again"), std::string::npos) << r.out << r.err;
+  const CliResult bad = run_aniquad("mesh " + f + " --metric-iso 7.4 --surface-refinements 9 -o bad.h5", dir);
+  EXPECT_EQ(bad.rc, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("--surface-refinements"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.h5"));
 }
 
 // Faces of OpenCASCADE's samples thinner than the size asked (1/80 and 1/40 of the diagonals):
@@ -286,7 +306,7 @@ TEST(CliMesh, ThinCadFacesAreRefilledValid) {
     const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
-    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], 0.0) << "quad " << i;
+    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
   }
 }
 
