@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fe_bridge/api/api.hpp"
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/patch_metric.hpp"
 #include "mesher/core/quality.hpp"
@@ -51,6 +52,7 @@ struct SurfaceBenchOptions {
   std::vector<double> corpus_divisions{40, 80};
   bool geometry_metric = true;  ///< each CAD file also with no metric: the geometry's default one
   bool fast = false;
+  int surface_refinements = PipelineOptions{}.surface_refinements;  ///< the last repair's rounds
 };
 
 /// Validity on the surface (surface_check.hpp) over the closed-surface families at four sizes

@@ -206,6 +206,7 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
     MeshJob job;
     job.geometry = file;
     if (opt.fast) use_fast_preset(job.pipeline.smt);
+    job.pipeline.surface_refinements = opt.surface_refinements;
     return job;
   };
   if (opt.families) {

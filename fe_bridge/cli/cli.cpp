@@ -181,6 +181,10 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   bench->add_option(
       "--corpus", ba.corpus,
       "with --surfaces: folders of CAD files (default: OpenCASCADE's samples; none: families only)");
+  bench
+      ->add_option("--surface-refinements", ba.surface_refinements,
+                   "with --surfaces: every run with mesh's --surface-refinements N (default: its default, 2)")
+      ->check(CLI::Range(0, 8));
 
   // Every failure is one line "error: …" on stderr (rank 0); with --json also an object
   // {"status": "error", "exit_code": N, "error": "…"} on stdout, so a script parsing stdout

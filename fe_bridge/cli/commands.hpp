@@ -67,6 +67,7 @@ struct BenchArgs {
   bool mpi = false;                 ///< only the MPI speedup model (run under mpirun)
   bool surfaces = false;            ///< validity on the surface: families and CAD corpus
   std::vector<std::string> corpus;  ///< with surfaces: CAD folders (default: OpenCASCADE's samples; none)
+  int surface_refinements = -1;     ///< with surfaces: the mesh option's value (−1: its default)
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

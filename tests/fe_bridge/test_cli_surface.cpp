@@ -102,6 +102,33 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
   }
 }
 
+// The bench behind the README's surface figures: its families (the corpus is the slow part)
+// report every run, none silent, and the cone under the stronger anisotropy is the one partial;
+// its --surface-refinements is the mesh option's, with its range.
+TEST(CliSurface, BenchSurfacesFamiliesNoneSilent) {
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("--json bench --surfaces --corpus none", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["runs"].size(), 36u);
+  int valid = 0;
+  for (const auto& run : j["runs"]) {
+    EXPECT_FALSE(run["silent"].get<bool>()) << run.dump();
+    if (run["status"] == "valid") {
+      ++valid;
+      EXPECT_TRUE(run["watertight"].get<bool>()) << run.dump();
+      EXPECT_GT(run["min_sj"].get<double>(), 0.0) << run.dump();
+    } else {
+      EXPECT_EQ(run["status"], "partial") << run.dump();
+      EXPECT_EQ(run["case"], "cone") << run.dump();
+    }
+  }
+  EXPECT_EQ(valid, 35);
+  const CliResult bad = run_aniquad("bench --surfaces --corpus none --surface-refinements 9", dir);
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.err.find("--surface-refinements"), std::string::npos) << bad.err;
+}
+
 // The sphere at 0.1 had two quads on the same four nodes at each pole (one folded), edges in
 // four quads and doublets, and exited 0: now a fan of quads round each pole.
 TEST(CliSurface, SpherePolesGetAFanOfQuads) {
