@@ -229,9 +229,10 @@ TEST(CliMesh, IgesBearingAllQuads) {
 // other side at a coarse size (MODERN_Sink_1: "boundary segment 0 was not recovered"; such
 // curves get more segments now), a corner where r_u ∥ r_v (Motor-c: the metric there is
 // singular and no side collapses; it is regularised). Every one is all quads, none inverted in
-// (u,v); the solids are closed (every edge in two quads). On the surface fuse and face are valid
-// (exit 0); the others have folds or collapsed edges where a feature is thinner than the size
-// (exit 2, every bad face named, as measured).
+// (u,v); the solids are closed (every edge in two quads). On the surface fuse, face and Sink
+// (after the refinement repair) are valid (exit 0); the others have folds or collapsed edges
+// where a feature is thinner than the size (exit 2, every bad face named, as measured; Motor-c:
+// four one-quad faces between a fillet and a plane are twisted).
 TEST(CliMesh, OccSampleBrepsAllQuads) {
   struct Case {
     const char* file;
