@@ -2,6 +2,10 @@
 // faces on the same CAD nodes (a seam or pole identified) are each found and named.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+
 #include "mesher/core/surface_check.hpp"
 #include "tests/support/tiny_meshes.hpp"
 
@@ -85,6 +89,27 @@ TEST(SurfaceCheck, FacesOnTheSameCadNodesAreDuplicates) {
   EXPECT_EQ(c.count(Defect::NonManifoldEdge), 2);  // each edge twice in the same direction
   EXPECT_EQ(c.n_bad_faces(), 2);
   EXPECT_NE(c.summary().find("2 duplicate"), std::string::npos) << c.summary();
+}
+
+// A quad twisted into an arrowhead in its own plane (one of Motor-c's one-quad faces between a
+// fillet and a plane at 3.6): every corner agrees with a surface normal that turns with it, but
+// one corner turns against the quad's own vector area — folded, as a solver's element normal
+// turns over inside it. A convex quad passes with its plain corner sine.
+TEST(SurfaceCheck, TwistedQuadIsFoldedAgainstItsOwnNormal) {
+  const std::array<Vec3, 4> p{Vec3(11.167, -1.818, -36.0), Vec3(11.379, -2.727, -35.0), Vec3(10.417, -2.0, -35.0),
+                              Vec3(10.183, -2.0, -35.0)};
+  const Vec3 area = face_vector_area(p);
+  double worst = 1.0;
+  for (int j = 0; j < 4; ++j) {
+    const Vec3 e1 = p[(j + 1) % 4] - p[j], e2 = p[(j + 3) % 4] - p[j];
+    const Vec3 surface_normal = e1.cross(e2);  // the surface turning with the corner
+    EXPECT_GT(e1.cross(e2).dot(surface_normal), 0.0);
+    worst = std::min(worst, corner_sine_on_surface(e1, e2, surface_normal, area));
+  }
+  EXPECT_NEAR(worst, -0.289, 1e-3);  // the corner at p[2], as the pipeline names it
+  const std::array<Vec3, 4> sq{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  EXPECT_NEAR(corner_sine_on_surface(sq[1] - sq[0], sq[3] - sq[0], Vec3(0, 0, 1), face_vector_area(sq)), 1.0, 1e-12);
+  EXPECT_EQ(corner_sine_on_surface(Vec3::Zero(), sq[3] - sq[0], Vec3(0, 0, 1), face_vector_area(sq)), -1.0);
 }
 
 }  // namespace
