@@ -7,6 +7,7 @@
 #include <memory>
 #include <numeric>
 
+#include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/driver/mpi_pack.hpp"
 #include "fe_bridge/driver/progress.hpp"
 #include "fe_bridge/driver/report_util.hpp"
@@ -137,6 +138,7 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
   // (every rank has every patch's defects, so every rank builds the same metric).
   std::shared_ptr<const RefinedNear> current;
   const long bad_asked = bad_faces(best.report);
+  std::string stopped;
   for (int round = 1; round <= opt.surface_refinements; ++round) {
     const long bad = bad_faces(best.report);
     if (bad == 0 || bad > kMaxRefinedSpots) break;
@@ -157,21 +159,32 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
                                                 "divided by 2 round them (round {} of {})",
                                                 bad, bad == 1 ? "" : "s", round, opt.surface_refinements)));
     ModelPatches again(model, *refined, opt);
-    StagesResult next = run_stages(again, team, progress);
+    StagesResult next;
+    try {  // every rank ends a collective stage with the same exception (Team::collective)
+      next = run_stages(again, team, progress);
+    } catch (const InternalError&) {
+      throw;
+    } catch (const std::exception& e) {  // the finer sizes failed (memory, a boundary): keep what is at hand
+      stopped = fmt::format("round {} of the repair by finer sizes stopped: {}", round, e.what());
+      break;
+    }
     if (bad_faces(next.report) >= bad || triangles_left(next.report) > triangles_left(best.report)) break;
     best = std::move(next);
     best.metric = refined;
     current = std::move(refined);
   }
+  if (!current && !stopped.empty())
+    best.report.warnings.push_back(
+        fmt::format("{} face{} invalid on the surface: {}", bad_asked, bad_asked == 1 ? "" : "s", stopped));
   if (current) {
     double f = 1.0;
     for (const RefinedNear::Spot& p : current->spots()) f = std::max(f, p.factor);
     const long left = bad_faces(best.report);
     best.report.warnings.push_back(fmt::format(
         "{} face{} invalid on the surface at the sizes asked: meshed again with the sizes divided by up to {:g} "
-        "round {} point{} ({} invalid left)",
+        "round {} point{} ({} invalid left{})",
         bad_asked, bad_asked == 1 ? "" : "s", f, current->spots().size(), current->spots().size() == 1 ? "" : "s",
-        left));
+        left, stopped.empty() ? "" : "; " + stopped));
   }
   return best;
 }

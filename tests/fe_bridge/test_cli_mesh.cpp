@@ -285,6 +285,13 @@ TEST(CliMesh, SurfaceRefinementsZeroLeavesTheRunPartial) {
   ASSERT_EQ(r.rc, 2) << r.out << r.err;
   EXPECT_NE(r.out.find("invalid on the surface: patch "), std::string::npos) << r.out;
   EXPECT_EQ((r.out + r.err).find("meshed again"), std::string::npos) << r.out << r.err;
+  // A refinement the job's limits refuse (its finer sizes ask for more quads than --max-quads:
+  // about 2170 against 1190 at the sizes asked) leaves the run as it was, partial, not an error.
+  const CliResult cap = run_aniquad("mesh " + f + " --metric-iso 7.4 --max-quads 1300 -o cap.h5", dir);
+  EXPECT_EQ(cap.rc, 2) << cap.out << cap.err;
+  EXPECT_NE(cap.err.find("round 1 of the repair by finer sizes stopped: "), std::string::npos) << cap.err;
+  EXPECT_NE(cap.err.find("--max-quads"), std::string::npos) << cap.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "cap.h5"));
   const CliResult bad = run_aniquad("mesh " + f + " --metric-iso 7.4 --surface-refinements 9 -o bad.h5", dir);
   EXPECT_EQ(bad.rc, 1) << bad.out << bad.err;
   EXPECT_NE(bad.err.find("--surface-refinements"), std::string::npos) << bad.err;
