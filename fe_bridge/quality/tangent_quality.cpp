@@ -3,7 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <utility>
+#include <vector>
 #include <numbers>
 
 #include "mesher/core/mesh.hpp"
@@ -29,14 +30,38 @@ Vec3 vector_area(const OutputMesh& m, const std::vector<std::int64_t>& f) {
   return a;
 }
 
+/// The patch's nodes numbered 0..n−1 in the order of their global ids (so every loop over them
+/// or over edges sorted by their ends runs in the order of the global ids).
+struct LocalIds {
+  std::vector<std::int64_t> global;  ///< local → global, ascending
+  std::vector<std::vector<int>> faces;
+
+  explicit LocalIds(const std::vector<std::vector<std::int64_t>>& fs) {
+    for (const auto& f : fs) global.insert(global.end(), f.begin(), f.end());
+    std::sort(global.begin(), global.end());
+    global.erase(std::unique(global.begin(), global.end()), global.end());
+    faces.reserve(fs.size());
+    for (const auto& f : fs) {
+      std::vector<int> l;
+      l.reserve(f.size());
+      for (std::int64_t g : f)
+        l.push_back(static_cast<int>(std::lower_bound(global.begin(), global.end(), g) - global.begin()));
+      faces.push_back(std::move(l));
+    }
+  }
+};
+
 /// Every face on its own in its tangent plane (nodes duplicated per face).
-Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces,
-               const std::map<std::int64_t, Vec3>& normal) {
+Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces, const LocalIds& ids,
+               const std::vector<Vec3>& normal) {
   std::vector<NodeData> nd;
   std::vector<std::vector<NodeH>> lf;
-  for (const auto& f : faces) {
+  lf.reserve(faces.size());
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const auto& f = faces[k];
     Vec3 n = Vec3::Zero(), c = Vec3::Zero();
-    for (std::int64_t g : f) n += normal.at(g), c += m.nodes[static_cast<std::size_t>(g)];
+    for (std::size_t i = 0; i < f.size(); ++i)
+      n += normal[static_cast<std::size_t>(ids.faces[k][i])], c += m.nodes[static_cast<std::size_t>(f[i])];
     c /= static_cast<double>(f.size());
     // A face that faces the way its nodes' normals do is measured in its own plane, normal to
     // its vector area: there every corner has the sign it has about the face's own normal, as
@@ -66,47 +91,62 @@ Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>
 
 QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces,
                                     bool keep_face_values) {
-  std::map<std::int64_t, Vec3> normal;
-  std::map<std::pair<std::int64_t, std::int64_t>, int> edge_uses;
-  for (const auto& f : faces) {
-    const Vec3 a = vector_area(m, f);
+  const LocalIds ids(faces);
+  const std::size_t n_nodes = ids.global.size();
+  std::vector<Vec3> normal(n_nodes, Vec3::Zero());
+  std::vector<std::pair<int, int>> edges;  // every face's edges, (smaller, larger) local id
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const Vec3 a = vector_area(m, faces[k]);
+    const std::vector<int>& f = ids.faces[k];
     for (std::size_t i = 0; i < f.size(); ++i) {
-      auto [it, is_new] = normal.emplace(f[i], Vec3::Zero());
-      it->second += a;
-      const std::int64_t p = f[i], q = f[(i + 1) % f.size()];
-      ++edge_uses[{std::min(p, q), std::max(p, q)}];
+      normal[static_cast<std::size_t>(f[i])] += a;
+      const int p = f[i], q = f[(i + 1) % f.size()];
+      edges.emplace_back(std::min(p, q), std::max(p, q));
     }
   }
-  for (auto& [g, n] : normal)
+  std::sort(edges.begin(), edges.end());
+  struct EdgeUse {
+    int a, b, n;
+  };
+  std::vector<EdgeUse> edge_uses;
+  for (const auto& e : edges) {
+    if (!edge_uses.empty() && edge_uses.back().a == e.first && edge_uses.back().b == e.second)
+      ++edge_uses.back().n;
+    else
+      edge_uses.push_back({e.first, e.second, 1});
+  }
+  for (Vec3& n : normal)
     if (n.squaredNorm() > 0) n.normalize();
   QualityOptions qo;
   qo.keep_values = keep_face_values;
-  QualityReport r = measure_quality(face_mesh(m, faces, normal), qo);
+  QualityReport r = measure_quality(face_mesh(m, faces, ids, normal), qo);
   r.edge_lengths.clear();  // the face mesh's (each edge once per face); lengths below
   // Nodes and edges from the connectivity: a node is interior when none of its edges is open.
-  std::map<std::int64_t, int> valence;
-  std::map<std::int64_t, bool> on_boundary;
-  for (const auto& [e, n] : edge_uses)
-    for (std::int64_t g : {e.first, e.second}) {
-      ++valence[g];
-      on_boundary[g] = on_boundary[g] || n == 1;
+  std::vector<int> valence(n_nodes, 0);
+  std::vector<char> on_boundary(n_nodes, 0);
+  for (const EdgeUse& e : edge_uses)
+    for (int l : {e.a, e.b}) {
+      ++valence[static_cast<std::size_t>(l)];
+      on_boundary[static_cast<std::size_t>(l)] = on_boundary[static_cast<std::size_t>(l)] || e.n == 1;
     }
-  r.n_nodes = static_cast<std::int64_t>(normal.size());
+  r.n_nodes = static_cast<std::int64_t>(n_nodes);
   r.n_interior_nodes = r.n_irregular_interior = 0;
-  for (const auto& [g, k] : valence)
-    if (!on_boundary[g]) ++r.n_interior_nodes, r.n_irregular_interior += k != 4;
+  for (std::size_t l = 0; l < n_nodes; ++l)
+    if (valence[l] > 0 && !on_boundary[l]) ++r.n_interior_nodes, r.n_irregular_interior += valence[l] != 4;
   r.n_edges = r.n_length_in_sqrt2 = r.n_length_in_2 = 0;
   r.length = Stats{};
   r.length_hist = Histogram(0.0, qo.length_max, qo.length_bins);
-  auto end_length = [&](std::int64_t g, const Vec3& d) {
-    const auto [e1, e2] = frame(normal.at(g));
-    const Mat2 M =
-        metric::surface_metric(metric::from_voigt(m.node_metric[static_cast<std::size_t>(g)]), e1, e2);
+  auto end_length = [&](int l, const Vec3& d) {
+    const auto [e1, e2] = frame(normal[static_cast<std::size_t>(l)]);
+    const Mat2 M = metric::surface_metric(
+        metric::from_voigt(m.node_metric[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(l)])]), e1,
+        e2);
     return metric::length(Vec2(d.dot(e1), d.dot(e2)), M);
   };
-  for (const auto& [e, n] : edge_uses) {
-    const Vec3 d = m.nodes[static_cast<std::size_t>(e.second)] - m.nodes[static_cast<std::size_t>(e.first)];
-    const double l = 0.5 * (end_length(e.first, d) + end_length(e.second, d));
+  for (const EdgeUse& e : edge_uses) {
+    const Vec3 d = m.nodes[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(e.b)])] -
+                   m.nodes[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(e.a)])];
+    const double l = 0.5 * (end_length(e.a, d) + end_length(e.b, d));
     ++r.n_edges;
     r.length.add(l);
     r.length_hist.add(l);
