@@ -10,10 +10,13 @@
 #include "mesher/background/initial_tri.hpp"
 #include "mesher/background/pole_fix.hpp"
 #include "mesher/background/surface_metric.hpp"
+#include "mesher/background/tri_store.hpp"
 #include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {
+
+using bg::orient;  // twice the signed area (tri_store.hpp)
 
 /// A degenerate curve is in no patch's parity row (it is one pole node, no segment): never chosen.
 constexpr double kDegenerateCost = 1e3;
@@ -160,10 +163,6 @@ struct Chord {
   int curve;
   int loop, pos;  ///< loop index and position in it (neighbours share an end)
 };
-
-double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
-}
 
 /// The curves (columns) with a chord that crosses another chord of the same patch in (u,v),
 /// for n[c] segments per curve. A thin region meshed coarsely gives them: the chord of a

@@ -16,14 +16,10 @@
 namespace aniquad {
 namespace {
 
-double orient(const Vec2& p, const Vec2& q, const Vec2& r) {
-  return signed_area(p, q, r);
-}
-
 /// True when segment c–d properly crosses segment a–b.
 bool crosses(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double s1 = orient(a, b, c), s2 = orient(a, b, d);
-  const double s3 = orient(c, d, a), s4 = orient(c, d, b);
+  const double s1 = signed_area(a, b, c), s2 = signed_area(a, b, d);
+  const double s3 = signed_area(c, d, a), s4 = signed_area(c, d, b);
   return ((s1 > 0 && s2 < 0) || (s1 < 0 && s2 > 0)) && ((s3 > 0 && s4 < 0) || (s3 < 0 && s4 > 0));
 }
 
@@ -41,7 +37,7 @@ OpStatus crossed_edges(const Mesh& m, NodeH a, NodeH b, std::vector<EdgeH>& edge
   do {
     if (!m.is_boundary(h)) {
       const NodeH x = m.to_node(h), w = m.from_node(m.prev(h));  // the face's sides at a
-      const double ox = orient(pa, pb, m.uv(x)), ow = orient(pa, pb, m.uv(w));
+      const double ox = signed_area(pa, pb, m.uv(x)), ow = signed_area(pa, pb, m.uv(w));
       if ((ox == 0 && (m.uv(x) - pa).dot(pb - pa) > 0) || (ow == 0 && (m.uv(w) - pa).dot(pb - pa) > 0))
         return OpStatus::NotFound;  // a–b runs through a neighbour of a
       if (ox < 0 && ow > 0) {
@@ -63,7 +59,7 @@ OpStatus crossed_edges(const Mesh& m, NodeH a, NodeH b, std::vector<EdgeH>& edge
     if (!m.is_triangle(m.face(o))) return OpStatus::NotTriangles;
     const NodeH z = m.to_node(m.next(o));
     if (z == b) return OpStatus::Ok;
-    const double oz = orient(pa, pb, m.uv(z));
+    const double oz = signed_area(pa, pb, m.uv(z));
     if (oz == 0) return OpStatus::NotFound;      // a–b runs through z
     g = oz > 0 ? m.next(o) : m.next(m.next(o));  // R→z (z left) or z→L (z right)
   }
