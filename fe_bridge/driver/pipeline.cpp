@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/driver/mpi_pack.hpp"
@@ -139,6 +141,7 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
   std::shared_ptr<const RefinedNear> current;
   const long bad_asked = bad_faces(best.report);
   std::string stopped;
+  PipelineOptions refined_opt = opt;  // with the small faces' curves split (min_segments)
   for (int round = 1; round <= opt.surface_refinements; ++round) {
     const long bad = bad_faces(best.report);
     if (bad == 0 || bad > kMaxRefinedSpots) break;
@@ -153,25 +156,68 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
         spots.push_back({d.at, 2.0 * h, 2.0 * s});
       }
     }
+    // A face smaller than the size has curves of one segment each whatever the metric there:
+    // a patch with an invalid face and at most kSmallPatchSegments boundary segments gets
+    // twice the segments on its curves (and its neighbours on the curves they share).
+    PipelineOptions round_opt = refined_opt;
+    std::map<int, int> segments;  // curve tag → its segments now
+    for (const CurveDiscretisation& cd : best.curves.curves) segments[cd.curve] = cd.n_segments();
+    for (const PatchReport& p : best.report.patches) {
+      if (p.surface.n_bad_faces() == 0) continue;
+      const PatchInfo& info = model.patch(p.patch);
+      std::vector<std::pair<int, int>> uses;  // (curve tag, its segments now)
+      int total = 0;
+      for (const auto& loop : info.loops)
+        for (const CurveUse& u : loop) {
+          const auto it = segments.find(u.curve);
+          if (model.curve(u.curve).is_degenerate || it == segments.end()) continue;
+          const int n = it->second;
+          uses.emplace_back(u.curve, n);
+          total += n;
+        }
+      if (total > kSmallPatchSegments) continue;
+      for (const auto& [tag, n] : uses) {
+        int& m = round_opt.background.min_segments[tag];
+        m = std::max(m, 2 * n);
+      }
+    }
     auto refined = std::make_shared<const RefinedNear>(metric, std::move(spots));
     if (progress && team.rank() == 0)
       progress(stage_info("repair", fmt::format("{} face{} invalid on the surface: the job again with the sizes "
                                                 "divided by 2 round them (round {} of {})",
                                                 bad, bad == 1 ? "" : "s", round, opt.surface_refinements)));
-    ModelPatches again(model, *refined, opt);
-    StagesResult next;
-    try {  // every rank ends a collective stage with the same exception (Team::collective)
-      next = run_stages(again, team, progress);
-    } catch (const InternalError&) {
-      throw;
-    } catch (const std::exception& e) {  // the finer sizes failed (memory, a boundary): keep what is at hand
-      stopped = fmt::format("round {} of the repair by finer sizes stopped: {}", round, e.what());
-      break;
+    // Every rank ends a collective stage with the same exception (Team::collective), so every
+    // rank takes the same branch here.
+    auto attempt = [&](const PipelineOptions& o, bool last_word) -> std::optional<StagesResult> {
+      ModelPatches again(model, *refined, o);
+      try {
+        return run_stages(again, team, progress);
+      } catch (const InternalError&) {
+        throw;
+      } catch (const std::exception& e) {  // the finer sizes failed (memory, a boundary)
+        if (last_word) stopped = fmt::format("round {} of the repair by finer sizes stopped: {}", round, e.what());
+        return std::nullopt;
+      }
+    };
+    std::optional<StagesResult> next = attempt(refined_opt, true);
+    if (!next) break;  // keep what is at hand
+    // The small faces' curves split too, tried only where the finer sizes alone leave faces
+    // invalid (splitting them first can lead the rounds elsewhere), kept when better.
+    bool split = false;
+    if (round_opt.background.min_segments != refined_opt.background.min_segments && bad_faces(next->report) > 0) {
+      std::optional<StagesResult> alt = attempt(round_opt, false);
+      if (alt && (bad_faces(alt->report) < bad_faces(next->report) ||
+                  (bad_faces(alt->report) == bad_faces(next->report) &&
+                   triangles_left(alt->report) < triangles_left(next->report)))) {
+        next = std::move(alt);
+        split = true;
+      }
     }
-    if (bad_faces(next.report) >= bad || triangles_left(next.report) > triangles_left(best.report)) break;
-    best = std::move(next);
+    if (bad_faces(next->report) >= bad || triangles_left(next->report) > triangles_left(best.report)) break;
+    best = std::move(*next);
     best.metric = refined;
     current = std::move(refined);
+    if (split) refined_opt = std::move(round_opt);
   }
   if (!current && !stopped.empty())
     best.report.warnings.push_back(
@@ -180,10 +226,13 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
     double f = 1.0;
     for (const RefinedNear::Spot& p : current->spots()) f = std::max(f, p.factor);
     const long left = bad_faces(best.report);
+    const std::size_t n_split = refined_opt.background.min_segments.size() - opt.background.min_segments.size();
     best.report.warnings.push_back(fmt::format(
         "{} face{} invalid on the surface at the sizes asked: meshed again with the sizes divided by up to {:g} "
-        "round {} point{} ({} invalid left{})",
+        "round {} point{}{} ({} invalid left{})",
         bad_asked, bad_asked == 1 ? "" : "s", f, current->spots().size(), current->spots().size() == 1 ? "" : "s",
+        n_split == 0 ? "" : fmt::format(" and twice the segments on {} curve{} of small faces", n_split,
+                                        n_split == 1 ? "" : "s"),
         left, stopped.empty() ? "" : "; " + stopped));
   }
   return best;

@@ -52,6 +52,9 @@ struct StagesResult {
 /// The surface repair refines round at most this many invalid faces (more: the sizes do not
 /// suit the model as a whole; the run stays Partial).
 inline constexpr long kMaxRefinedSpots = 256;
+/// A patch with an invalid face and at most this many boundary segments also gets its curves'
+/// segments doubled in the next round (a CAD face smaller than the size).
+inline constexpr int kSmallPatchSegments = 12;
 
 /// Where a job's patches and their background triangles come from: a CAD model's curves and
 /// patches meshed in the metric (ModelPatches, the mesh command), or a triangulation at hand

@@ -240,6 +240,8 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
     col_of[ci.tag] = static_cast<int>(c);
     tables[c] = curve_length_table(ci, field, opt.curves);
     n[c] = default_segments(ci, tables[c].length());
+    if (const auto it = opt.min_segments.find(ci.tag); it != opt.min_segments.end() && !ci.is_degenerate)
+      n[c] = std::max(n[c], it->second);
   }
   // Chords that cross the patch boundary elsewhere: their curves get twice the segments until
   // none do (before the parity solve, which then sees the final counts), down to segments of

@@ -3,6 +3,7 @@
 // curves discretised once from the metric, a global parity solve so that every patch boundary
 // has an even number of segments, then per patch an initial triangulation of the boundary
 // nodes in (u,v) remeshed by aniquad's own metric-driven remesher (remesh.hpp).
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ struct BackgroundOptions {
   ParityOptions parity;
   bg::RemeshOptions remesh;
   bool solve_parity = true;  ///< false: leave odd patches odd (for comparisons only)
+  /// Curve tag → at least this many segments before the parity solve (the surface repair's,
+  /// for faces smaller than the size, whose curves the metric alone gives one segment each).
+  std::map<int, int> min_segments;
 };
 
 struct PatchMesh {

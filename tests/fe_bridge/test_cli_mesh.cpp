@@ -298,6 +298,27 @@ TEST(CliMesh, SurfaceRefinementsZeroLeavesTheRunPartial) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.h5"));
 }
 
+// The refinement's curve split: Bottom.brep at 1/40 of its diagonal has faces smaller than the
+// size whose curves the metric gives one segment each (halving the size there changes nothing):
+// their curves get twice the segments, and the run is valid (it ended with exit 2 before).
+TEST(CliMesh, SmallFacesGetTheirCurvesSplit) {
+  const std::string f = "/usr/share/opencascade/data/occ/Bottom.brep";
+  ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("mesh " + f + " --metric-iso 5.39 -o out.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("twice the segments on "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(0 invalid left)"), std::string::npos) << r.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
+  EXPECT_TRUE(m.triangles.empty());
+  expect_valid_ids(m);
+  std::map<std::array<std::int64_t, 2>, int> uses;
+  for (const auto& q : m.quads)
+    for (int k = 0; k < 4; ++k) ++uses[{std::min(q[k], q[(k + 1) % 4]), std::max(q[k], q[(k + 1) % 4])}];
+  for (const auto& [e, n] : uses) EXPECT_EQ(n, 2) << e[0] << "-" << e[1];  // closed, manifold
+  for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;
+}
+
 // Faces of OpenCASCADE's samples thinner than the size asked (1/80 and 1/40 of the diagonals):
 // Pump_Nut's patch 18, 0.001 × 0.05 at a size of 1.08, had four quads round a fifth with a
 // collapsed edge; MVCooker's patch 7 a collapsed edge (0.086 of the unit). Both exited 2; the
