@@ -17,9 +17,9 @@
 #include "fe_bridge/api/api.hpp"
 #include "fe_bridge/bench/bench.hpp"
 #include "fe_bridge/metric/geometry_metric.hpp"
+#include "mesher/core/stopwatch.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"
-#include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
 namespace {

@@ -12,9 +12,9 @@
 #include <string_view>
 
 #include "fe_bridge/api/api.hpp"
+#include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/cli/metric_args.hpp"
-#include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/driver/mpi_util.hpp"
 #include "fe_bridge/driver/outputs.hpp"
 #include "io/read_mesh.hpp"

@@ -47,7 +47,7 @@ struct AdaptArgs {
   SmtFlags smt;
   bool picture = false;
   bool trust_geo = false;
-  double max_quads = 0.0;  ///< PipelineOptions::max_quads
+  double max_quads = 0.0;       ///< PipelineOptions::max_quads
   int surface_refinements = 2;  ///< PipelineOptions::surface_refinements
 };
 

@@ -108,8 +108,8 @@ void add_boundary(OutputMesh& out, const NodeNumbering& numbering, const MetricF
 }  // namespace
 
 OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& numbering,
-                    const MetricField* metric, std::int64_t surface_offset,
-                    bool include_boundary, const AssembleOptions& opt) {
+                    const MetricField* metric, std::int64_t surface_offset, bool include_boundary,
+                    const AssembleOptions& opt) {
   OutputMesh out;
   if (include_boundary) {
     add_boundary(out, numbering, metric, opt.with_metric);

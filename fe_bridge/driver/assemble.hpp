@@ -82,8 +82,8 @@ struct AssembleOptions {
 /// edges are emitted first (the rank that writes global rows [0, boundary size) does this).
 /// The caller sets the row offsets (quad_offset, …) of an MPI run.
 OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& numbering,
-                    const MetricField* metric, std::int64_t surface_offset,
-                    bool include_boundary, const AssembleOptions& opt = {});
+                    const MetricField* metric, std::int64_t surface_offset, bool include_boundary,
+                    const AssembleOptions& opt = {});
 
 /// Counts what assemble() will emit for one patch: surface nodes, quads, triangles.
 struct PatchCounts {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/api/errors.hpp"
+#include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/driver/mpi_util.hpp"
 #include "fe_bridge/driver/staging.hpp"
 #include "io/pictures.hpp"
@@ -108,8 +108,8 @@ std::vector<std::string> output_files(const MeshJob& job) {
   return f;
 }
 
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric, const CurveSet& curves,
-                   const MeshReport& report, const std::vector<Mesh>& to_write,
+void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric,
+                   const CurveSet& curves, const MeshReport& report, const std::vector<Mesh>& to_write,
                    const std::vector<int>& writer, MPI_Comm comm,
                    const std::function<void(OutputMesh&)>& decorate) {
   const int rank = mpi_rank(comm);

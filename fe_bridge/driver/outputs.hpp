@@ -23,8 +23,8 @@ void check_output_target(const std::string& output, const std::vector<std::strin
 /// to_write[i] holds patch i's mesh on the rank writer[i] (empty elsewhere); every rank of
 /// comm calls it. `metric`: the one the meshes were made in (mm's, or the surface repair's
 /// refinement of it). Throws on failure (the caller agrees on it collectively).
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric, const CurveSet& curves,
-                   const MeshReport& report, const std::vector<Mesh>& to_write,
+void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric,
+                   const CurveSet& curves, const MeshReport& report, const std::vector<Mesh>& to_write,
                    const std::vector<int>& writer, MPI_Comm comm,
                    const std::function<void(OutputMesh&)>& decorate = {});
 

@@ -98,7 +98,8 @@ void ModelPatches::prepare(StagesResult& out, const ProgressFn& say) {
                  fmt::format("{} discretised, {} got one more segment for parity", out.curves.curves.size(),
                              out.curves.parity_added.size())));
   cost_.clear();
-  for (const PatchInfo& p : model_.patches) cost_.push_back(expected_quads(model_, p.tag, out.curves, metric_));
+  for (const PatchInfo& p : model_.patches)
+    cost_.push_back(expected_quads(model_, p.tag, out.curves, metric_));
 }
 
 PatchWork ModelPatches::background(std::size_t i) {
@@ -183,9 +184,10 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
     }
     auto refined = std::make_shared<const RefinedNear>(metric, std::move(spots));
     if (progress && team.rank() == 0)
-      progress(stage_info("repair", fmt::format("{} face{} invalid on the surface: the job again with the sizes "
-                                                "divided by 2 round them (round {} of {})",
-                                                bad, bad == 1 ? "" : "s", round, opt.surface_refinements)));
+      progress(
+          stage_info("repair", fmt::format("{} face{} invalid on the surface: the job again with the sizes "
+                                           "divided by 2 round them (round {} of {})",
+                                           bad, bad == 1 ? "" : "s", round, opt.surface_refinements)));
     // Every rank ends a collective stage with the same exception (Team::collective), so every
     // rank takes the same branch here.
     auto attempt = [&](const PipelineOptions& o, bool last_word) -> std::optional<StagesResult> {
@@ -195,7 +197,8 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
       } catch (const InternalError&) {
         throw;
       } catch (const std::exception& e) {  // the finer sizes failed (memory, a boundary)
-        if (last_word) stopped = fmt::format("round {} of the repair by finer sizes stopped: {}", round, e.what());
+        if (last_word)
+          stopped = fmt::format("round {} of the repair by finer sizes stopped: {}", round, e.what());
         return std::nullopt;
       }
     };
@@ -204,7 +207,8 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
     // The small faces' curves split too, tried only where the finer sizes alone leave faces
     // invalid (splitting them first can lead the rounds elsewhere), kept when better.
     bool split = false;
-    if (round_opt.background.min_segments != refined_opt.background.min_segments && bad_faces(next->report) > 0) {
+    if (round_opt.background.min_segments != refined_opt.background.min_segments &&
+        bad_faces(next->report) > 0) {
       std::optional<StagesResult> alt = attempt(round_opt, false);
       if (alt && (bad_faces(alt->report) < bad_faces(next->report) ||
                   (bad_faces(alt->report) == bad_faces(next->report) &&
@@ -226,14 +230,18 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
     double f = 1.0;
     for (const RefinedNear::Spot& p : current->spots()) f = std::max(f, p.factor);
     const long left = bad_faces(best.report);
-    const std::size_t n_split = refined_opt.background.min_segments.size() - opt.background.min_segments.size();
-    best.report.warnings.push_back(fmt::format(
-        "{} face{} invalid on the surface at the sizes asked: meshed again with the sizes divided by up to {:g} "
-        "round {} point{}{} ({} invalid left{})",
-        bad_asked, bad_asked == 1 ? "" : "s", f, current->spots().size(), current->spots().size() == 1 ? "" : "s",
-        n_split == 0 ? "" : fmt::format(" and twice the segments on {} curve{} of small faces", n_split,
-                                        n_split == 1 ? "" : "s"),
-        left, stopped.empty() ? "" : "; " + stopped));
+    const std::size_t n_split =
+        refined_opt.background.min_segments.size() - opt.background.min_segments.size();
+    best.report.warnings.push_back(
+        fmt::format("{} face{} invalid on the surface at the sizes asked: meshed again with the sizes "
+                    "divided by up to {:g} "
+                    "round {} point{}{} ({} invalid left{})",
+                    bad_asked, bad_asked == 1 ? "" : "s", f, current->spots().size(),
+                    current->spots().size() == 1 ? "" : "s",
+                    n_split == 0 ? ""
+                                 : fmt::format(" and twice the segments on {} curve{} of small faces",
+                                               n_split, n_split == 1 ? "" : "s"),
+                    left, stopped.empty() ? "" : "; " + stopped));
   }
   return best;
 }

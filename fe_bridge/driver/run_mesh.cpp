@@ -9,8 +9,8 @@
 #include <numeric>
 
 #include "fe_bridge/api/api_mpi.hpp"
-#include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/api/errors.hpp"
+#include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/driver/mpi_pack.hpp"
 #include "fe_bridge/driver/mpi_util.hpp"
 #include "fe_bridge/driver/outputs.hpp"
@@ -102,8 +102,8 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
       Unpacker up(bytes.data(), bytes.size());
       to_write[i] = unpack_mesh(up);
     });
-    write_outputs(job, mm, stages.metric ? *stages.metric : *mm.metric, curves, report, to_write, writer, comm,
-                  decorate);
+    write_outputs(job, mm, stages.metric ? *stages.metric : *mm.metric, curves, report, to_write, writer,
+                  comm, decorate);
     report.seconds_write = seconds_since(t0);
     if (rank == 0) report.files = output_files(job);
     say(stage_done("write", report.seconds_write, fmt::format("{} files", output_files(job).size())));

@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <utility>
 #include <vector>
-#include <numbers>
 
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/metric.hpp"
@@ -139,8 +139,8 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
   auto end_length = [&](int l, const Vec3& d) {
     const auto [e1, e2] = frame(normal[static_cast<std::size_t>(l)]);
     const Mat2 M = metric::surface_metric(
-        metric::from_voigt(m.node_metric[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(l)])]), e1,
-        e2);
+        metric::from_voigt(m.node_metric[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(l)])]),
+        e1, e2);
     return metric::length(Vec2(d.dot(e1), d.dot(e2)), M);
   };
   for (const EdgeUse& e : edge_uses) {

@@ -14,13 +14,14 @@
 namespace aniquad {
 
 struct OutputMesh {
-  std::vector<Vec3> nodes;                             ///< [N,3] coordinates
-  std::vector<std::array<double, 6>> node_metric;      ///< [N,6] M3D as metric::to_voigt, or empty
-  std::vector<std::array<std::int64_t, 4>> quads;      ///< [NQ,4] CCW seen from the outward side
-  std::vector<int> quad_patch;                         ///< [NQ] surface tag
-  std::vector<double> quad_quality;                    ///< [NQ] scaled Jacobian in the metric on the surface (tangent planes), or empty
-  std::vector<std::array<std::int64_t, 3>> triangles;  ///< [NT,3] (background meshes, partial results)
-  std::vector<int> triangle_patch;                     ///< [NT]
+  std::vector<Vec3> nodes;                         ///< [N,3] coordinates
+  std::vector<std::array<double, 6>> node_metric;  ///< [N,6] M3D as metric::to_voigt, or empty
+  std::vector<std::array<std::int64_t, 4>> quads;  ///< [NQ,4] CCW seen from the outward side
+  std::vector<int> quad_patch;                     ///< [NQ] surface tag
+  std::vector<double>
+      quad_quality;  ///< [NQ] scaled Jacobian in the metric on the surface (tangent planes), or empty
+  std::vector<std::array<std::int64_t, 3>> triangles;       ///< [NT,3] (background meshes, partial results)
+  std::vector<int> triangle_patch;                          ///< [NT]
   std::vector<std::array<std::int64_t, 2>> boundary_edges;  ///< [NE,2] edges on CAD curves
   std::vector<int> edge_curve;                              ///< [NE] curve tag
   std::vector<NodalField> node_fields;                      ///< extra nodal data (transferred fields)

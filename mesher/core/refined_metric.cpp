@@ -10,11 +10,13 @@
 
 namespace aniquad {
 
-RefinedNear::RefinedNear(const MetricField& base, std::vector<Spot> spots) : base_(base), spots_(std::move(spots)) {
+RefinedNear::RefinedNear(const MetricField& base, std::vector<Spot> spots)
+    : base_(base), spots_(std::move(spots)) {
   for (const Spot& s : spots_)
     if (!(s.radius > 0.0) || !(s.factor >= 1.0) || !s.centre.allFinite())
-      throw std::invalid_argument("refined metric: a spot needs a finite centre, radius > 0 and factor >= 1 (radius " +
-                                  std::to_string(s.radius) + ", factor " + std::to_string(s.factor) + ")");
+      throw std::invalid_argument(
+          "refined metric: a spot needs a finite centre, radius > 0 and factor >= 1 (radius " +
+          std::to_string(s.radius) + ", factor " + std::to_string(s.factor) + ")");
 }
 
 double RefinedNear::scale(const Vec3& x) const {

@@ -125,7 +125,8 @@ struct Checker {
       HalfedgeH in = m.prev(m.halfedge(f));  // ends at corner j
       for (int j = 0; j < k; ++j, in = m.next(in)) {
         const Vec3& x = p[static_cast<std::size_t>(j)];
-        const Vec3 e1 = p[static_cast<std::size_t>((j + 1) % k)] - x, e2 = p[static_cast<std::size_t>((j + k - 1) % k)] - x;
+        const Vec3 e1 = p[static_cast<std::size_t>((j + 1) % k)] - x,
+                   e2 = p[static_cast<std::size_t>((j + k - 1) % k)] - x;
         const double s = corner_sine_on_surface(e1, e2, normal_at(fn[j], f), area);
         worst = std::min(worst, s);
         if (s > 0.0) continue;

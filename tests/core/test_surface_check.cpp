@@ -96,8 +96,8 @@ TEST(SurfaceCheck, FacesOnTheSameCadNodesAreDuplicates) {
 // one corner turns against the quad's own vector area — folded, as a solver's element normal
 // turns over inside it. A convex quad passes with its plain corner sine.
 TEST(SurfaceCheck, TwistedQuadIsFoldedAgainstItsOwnNormal) {
-  const std::array<Vec3, 4> p{Vec3(11.167, -1.818, -36.0), Vec3(11.379, -2.727, -35.0), Vec3(10.417, -2.0, -35.0),
-                              Vec3(10.183, -2.0, -35.0)};
+  const std::array<Vec3, 4> p{Vec3(11.167, -1.818, -36.0), Vec3(11.379, -2.727, -35.0),
+                              Vec3(10.417, -2.0, -35.0), Vec3(10.183, -2.0, -35.0)};
   const Vec3 area = face_vector_area(p);
   double worst = 1.0;
   for (int j = 0; j < 4; ++j) {
@@ -108,7 +108,8 @@ TEST(SurfaceCheck, TwistedQuadIsFoldedAgainstItsOwnNormal) {
   }
   EXPECT_NEAR(worst, -0.289, 1e-3);  // the corner at p[2], as the pipeline names it
   const std::array<Vec3, 4> sq{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
-  EXPECT_NEAR(corner_sine_on_surface(sq[1] - sq[0], sq[3] - sq[0], Vec3(0, 0, 1), face_vector_area(sq)), 1.0, 1e-12);
+  EXPECT_NEAR(corner_sine_on_surface(sq[1] - sq[0], sq[3] - sq[0], Vec3(0, 0, 1), face_vector_area(sq)), 1.0,
+              1e-12);
   EXPECT_EQ(corner_sine_on_surface(Vec3::Zero(), sq[3] - sq[0], Vec3(0, 0, 1), face_vector_area(sq)), -1.0);
 }
 

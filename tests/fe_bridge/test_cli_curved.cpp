@@ -247,10 +247,9 @@ TEST(CliProgress, StagesAndPatchesInOrderOnStderr) {
     if (e["event"] == "start") s << " start";
     seen.push_back(s.str());
   }
-  const std::vector<std::string> want{"chart start", "chart 1", "chart 2", "chart 3",     "chart",
-                                      "quads start", "quads 1", "post 1",  "quads 2",     "post 2",
-                                      "quads 3",     "post 3",  "quads",   "post",        "write start",
-                                      "write"};
+  const std::vector<std::string> want{
+      "chart start", "chart 1", "chart 2", "chart 3", "chart", "quads start", "quads 1",     "post 1",
+      "quads 2",     "post 2",  "quads 3", "post 3",  "quads", "post",        "write start", "write"};
   EXPECT_EQ(seen, want);
   EXPECT_EQ(nlohmann::json::parse(c.out)["status"], "done");
 }

@@ -240,11 +240,10 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     bool closed;
     bool valid;  ///< on the surface
   };
-  for (const Case& c :
-       {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
-        Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
-        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
-        Case{"Motor-c.brep", "3.6", true, false}}) {
+  for (const Case& c : {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
+                        Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
+                        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
+                        Case{"Motor-c.brep", "3.6", true, false}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
     ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
@@ -253,14 +252,16 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     ASSERT_EQ(r.rc, c.valid ? 0 : 2) << r.out << r.err;
     EXPECT_EQ(r.out.find("invalid on the surface: patch ") != std::string::npos, !c.valid) << r.out;
     if (std::string(c.file) == "MODERN_Sink_1.brep")  // valid after the surface repair's refinement
-      EXPECT_NE((r.out + r.err).find("meshed again with the sizes divided by up to"), std::string::npos) << r.out << r.err;
+      EXPECT_NE((r.out + r.err).find("meshed again with the sizes divided by up to"), std::string::npos)
+          << r.out << r.err;
     const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
     ASSERT_GT(m.quads.size(), 500u);
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
     ASSERT_EQ(m.quad_quality.size(), m.quads.size());
     if (c.valid) {
-      for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
+      for (std::size_t i = 0; i < m.quads.size(); ++i)
+        ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
     }
     if (c.closed) {
       std::map<std::array<std::int64_t, 2>, int> uses;
@@ -335,7 +336,8 @@ TEST(CliMesh, ThinCadFacesAreRefilledValid) {
     const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
     EXPECT_TRUE(m.triangles.empty());
     expect_valid_ids(m);
-    for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
+    for (std::size_t i = 0; i < m.quads.size(); ++i)
+      ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
   }
 }
 
