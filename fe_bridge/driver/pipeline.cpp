@@ -130,6 +130,55 @@ long triangles_left(const MeshReport& r) {
   return n;
 }
 
+/// The spots of the next refinement round: the ones so far, and one per invalid face with its
+/// sizes (already divided by `current` there) halved within two of them.
+std::vector<RefinedNear::Spot> next_spots(const MeshReport& r, const MetricField& metric,
+                                          const RefinedNear* current) {
+  std::vector<RefinedNear::Spot> spots = current ? current->spots() : std::vector<RefinedNear::Spot>{};
+  for (const PatchReport& p : r.patches) {
+    int last = -1;
+    for (const FaceDefect& d : p.surface.defects) {
+      if (d.face == last || !d.at.allFinite()) continue;
+      last = d.face;
+      const double s = current ? current->scale(d.at) : 1.0;
+      const double h = smallest_size(metric.at(d.at)) / s;
+      spots.push_back({d.at, 2.0 * h, 2.0 * s});
+    }
+  }
+  return spots;
+}
+
+/// A face smaller than the size has curves of one segment each whatever the metric there: a
+/// patch with an invalid face and at most kSmallPatchSegments boundary segments gets twice the
+/// segments on its curves (and its neighbours on the curves they share) in `min_segments`.
+void split_small_patches(const CadModel& model, const StagesResult& s, std::map<int, int>& min_segments) {
+  std::map<int, int> segments;  // curve tag → its segments now
+  for (const CurveDiscretisation& cd : s.curves.curves) segments[cd.curve] = cd.n_segments();
+  for (const PatchReport& p : s.report.patches) {
+    if (p.surface.n_bad_faces() == 0) continue;
+    std::vector<std::pair<int, int>> uses;  // (curve tag, its segments now)
+    int total = 0;
+    for (const auto& loop : model.patch(p.patch).loops)
+      for (const CurveUse& u : loop) {
+        const auto it = segments.find(u.curve);
+        if (model.curve(u.curve).is_degenerate || it == segments.end()) continue;
+        uses.emplace_back(u.curve, it->second);
+        total += it->second;
+      }
+    if (total > kSmallPatchSegments) continue;
+    for (const auto& [tag, n] : uses) {
+      int& m = min_segments[tag];
+      m = std::max(m, 2 * n);
+    }
+  }
+}
+
+/// a has fewer invalid faces than b, or as many and fewer triangles left.
+bool fewer_defects(const MeshReport& a, const MeshReport& b) {
+  const long fa = bad_faces(a), fb = bad_faces(b);
+  return fa < fb || (fa == fb && triangles_left(a) < triangles_left(b));
+}
+
 }  // namespace
 
 StagesResult run_stages(const CadModel& model, const MetricField& metric, const PipelineOptions& opt,
@@ -146,43 +195,10 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
   for (int round = 1; round <= opt.surface_refinements; ++round) {
     const long bad = bad_faces(best.report);
     if (bad == 0 || bad > kMaxRefinedSpots) break;
-    std::vector<RefinedNear::Spot> spots = current ? current->spots() : std::vector<RefinedNear::Spot>{};
-    for (const PatchReport& p : best.report.patches) {
-      int last = -1;
-      for (const FaceDefect& d : p.surface.defects) {
-        if (d.face == last || !d.at.allFinite()) continue;
-        last = d.face;
-        const double s = current ? current->scale(d.at) : 1.0;
-        const double h = smallest_size(metric.at(d.at)) / s;
-        spots.push_back({d.at, 2.0 * h, 2.0 * s});
-      }
-    }
-    // A face smaller than the size has curves of one segment each whatever the metric there:
-    // a patch with an invalid face and at most kSmallPatchSegments boundary segments gets
-    // twice the segments on its curves (and its neighbours on the curves they share).
     PipelineOptions round_opt = refined_opt;
-    std::map<int, int> segments;  // curve tag → its segments now
-    for (const CurveDiscretisation& cd : best.curves.curves) segments[cd.curve] = cd.n_segments();
-    for (const PatchReport& p : best.report.patches) {
-      if (p.surface.n_bad_faces() == 0) continue;
-      const PatchInfo& info = model.patch(p.patch);
-      std::vector<std::pair<int, int>> uses;  // (curve tag, its segments now)
-      int total = 0;
-      for (const auto& loop : info.loops)
-        for (const CurveUse& u : loop) {
-          const auto it = segments.find(u.curve);
-          if (model.curve(u.curve).is_degenerate || it == segments.end()) continue;
-          const int n = it->second;
-          uses.emplace_back(u.curve, n);
-          total += n;
-        }
-      if (total > kSmallPatchSegments) continue;
-      for (const auto& [tag, n] : uses) {
-        int& m = round_opt.background.min_segments[tag];
-        m = std::max(m, 2 * n);
-      }
-    }
-    auto refined = std::make_shared<const RefinedNear>(metric, std::move(spots));
+    split_small_patches(model, best, round_opt.background.min_segments);
+    auto refined =
+        std::make_shared<const RefinedNear>(metric, next_spots(best.report, metric, current.get()));
     if (progress && team.rank() == 0)
       progress(
           stage_info("repair", fmt::format("{} face{} invalid on the surface: the job again with the sizes "
@@ -210,9 +226,7 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
     if (round_opt.background.min_segments != refined_opt.background.min_segments &&
         bad_faces(next->report) > 0) {
       std::optional<StagesResult> alt = attempt(round_opt, false);
-      if (alt && (bad_faces(alt->report) < bad_faces(next->report) ||
-                  (bad_faces(alt->report) == bad_faces(next->report) &&
-                   triangles_left(alt->report) < triangles_left(next->report)))) {
+      if (alt && fewer_defects(alt->report, next->report)) {
         next = std::move(alt);
         split = true;
       }
@@ -227,15 +241,13 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
     best.report.warnings.push_back(
         fmt::format("{} face{} invalid on the surface: {}", bad_asked, bad_asked == 1 ? "" : "s", stopped));
   if (current) {
-    double f = 1.0;
-    for (const RefinedNear::Spot& p : current->spots()) f = std::max(f, p.factor);
+    const double f = current->max_factor();
     const long left = bad_faces(best.report);
     const std::size_t n_split =
         refined_opt.background.min_segments.size() - opt.background.min_segments.size();
     best.report.warnings.push_back(
         fmt::format("{} face{} invalid on the surface at the sizes asked: meshed again with the sizes "
-                    "divided by up to {:g} "
-                    "round {} point{}{} ({} invalid left{})",
+                    "divided by up to {:g} round {} point{}{} ({} invalid left{})",
                     bad_asked, bad_asked == 1 ? "" : "s", f, current->spots().size(),
                     current->spots().size() == 1 ? "" : "s",
                     n_split == 0 ? ""

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -9,6 +10,7 @@
 
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/metric.hpp"
+#include "mesher/core/surface_check.hpp"
 
 namespace aniquad {
 namespace {
@@ -22,12 +24,10 @@ std::pair<Vec3, Vec3> frame(Vec3 n) {
 }
 
 Vec3 vector_area(const OutputMesh& m, const std::vector<std::int64_t>& f) {
-  Vec3 a = Vec3::Zero();
-  const Vec3& o = m.nodes[static_cast<std::size_t>(f[0])];
-  for (std::size_t i = 1; i + 1 < f.size(); ++i)
-    a += 0.5 *
-         (m.nodes[static_cast<std::size_t>(f[i])] - o).cross(m.nodes[static_cast<std::size_t>(f[i + 1])] - o);
-  return a;
+  std::array<Vec3, 4> p;
+  const std::size_t k = std::min<std::size_t>(f.size(), p.size());
+  for (std::size_t i = 0; i < k; ++i) p[i] = m.nodes[static_cast<std::size_t>(f[i])];
+  return face_vector_area({p.data(), k});  // the surface check's (surface_check.hpp)
 }
 
 /// The patch's nodes numbered 0..n−1 in the order of their global ids (so every loop over them

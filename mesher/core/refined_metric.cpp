@@ -35,11 +35,15 @@ Mat3 RefinedNear::at(const Vec3& x) const {
   return s == 1.0 ? base_.at(x) : Mat3(base_.at(x) * (s * s));
 }
 
-std::string RefinedNear::describe() const {
+double RefinedNear::max_factor() const {
   double f = 1.0;
   for (const Spot& p : spots_) f = std::max(f, p.factor);
+  return f;
+}
+
+std::string RefinedNear::describe() const {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", f);
+  std::snprintf(buf, sizeof buf, "%g", max_factor());
   return base_.describe() + ", sizes divided by up to " + buf + " near " + std::to_string(spots_.size()) +
          " point" + (spots_.size() == 1 ? "" : "s") + " (surface repair)";
 }

@@ -26,6 +26,8 @@ class RefinedNear final : public MetricField {
   /// The scale s(x) (1 away from every spot).
   [[nodiscard]] double scale(const Vec3& x) const;
   [[nodiscard]] const std::vector<Spot>& spots() const { return spots_; }
+  /// The largest factor of the spots (1 without any).
+  [[nodiscard]] double max_factor() const;
   [[nodiscard]] const MetricField& base() const { return base_; }
 
  private:
