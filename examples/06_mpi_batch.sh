@@ -30,7 +30,7 @@ mkdir -p "$out"
 "$mpiexec" --oversubscribe -np 2 "$aniquad" mesh --case nozzle $small -o "$out/nozzle_np2.h5"
 
 # Step 2: what a Python user sees.
-/usr/bin/python3 - "$out/nozzle_np2.xdmf" <<'PY'
+/usr/bin/python3 - "$out/nozzle_np2.mesh.xdmf" <<'PY'
 import sys, meshio, numpy as np
 m = meshio.read(sys.argv[1])
 print(m)

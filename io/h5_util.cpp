@@ -195,6 +195,32 @@ Array<std::int64_t> read_ints(hid_t file, const std::string& file_name, const st
   return read_numeric<std::int64_t>(file, file_name, path, ranks, false);
 }
 
+std::vector<std::string> read_fixed_strings(hid_t file, const std::string& file_name,
+                                            const std::string& path) {
+  Hid ds = check(H5Dopen2(file, path.c_str(), H5P_DEFAULT), file_name, path + ": cannot open");
+  Hid type = check(H5Dget_type(ds.get()), file_name, path + ": type");
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) != 0)
+    throw IoError(file_name + ": " + path + ": not fixed-length strings");
+  const std::size_t width = H5Tget_size(type.get());
+  if (width == 0 || width > 4096)
+    throw IoError(fmt::format("{}: {}: strings of {} bytes (at most 4096)", file_name, path, width));
+  Hid space = check(H5Dget_space(ds.get()), file_name, path + ": dataspace");
+  if (H5Sget_simple_extent_ndims(space.get()) != 1) throw IoError(file_name + ": " + path + ": not 1-D");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  if (n > (std::size_t{1} << 24)) throw IoError(fmt::format("{}: {}: {} strings", file_name, path, n));
+  std::string buf(static_cast<std::size_t>(n) * width, '\0');
+  if (n > 0)
+    check(H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), file_name,
+          path + ": cannot read");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string v = buf.substr(i * width, width);
+    out.push_back(v.substr(0, v.find('\0')));
+  }
+  return out;
+}
+
 namespace {
 struct AttrCtx {
   std::string file;

@@ -96,6 +96,10 @@ Array<double> read_doubles(hid_t file, const std::string& file_name, const std::
 Array<std::int64_t> read_ints(hid_t file, const std::string& file_name, const std::string& path,
                               std::vector<int> ranks);
 
+/// Reads a 1-D dataset of fixed-length strings (at most 4096 bytes each; trailing NULs cut).
+std::vector<std::string> read_fixed_strings(hid_t file, const std::string& file_name,
+                                            const std::string& path);
+
 /// Checks dims == want (want[i] < 0 means any); throws "<file>: <path>: shape AxB, expected …".
 void expect_shape(const std::vector<hsize_t>& dims, const std::vector<long long>& want,
                   const std::string& file_name, const std::string& path);

@@ -57,6 +57,28 @@ void read_fields(hid_t f, const std::string& file, OutputMesh& m) {
     m.node_fields.push_back(std::move(nf));
   }
 }
+/// /Names (write_h5.hpp): rows of dim, tag, physical, name and CSR members.
+void read_names(hid_t f, const std::string& file, OutputMesh& m) {
+  if (!h5::exists(f, "/Names")) return;
+  const auto dim = h5::read_ints(f, file, "/Names/dim", {1}).values;
+  const auto tag = h5::read_ints(f, file, "/Names/tag", {1}).values;
+  const auto phys = h5::read_ints(f, file, "/Names/physical", {1}).values;
+  const auto off = h5::read_ints(f, file, "/Names/offsets", {1}).values;
+  const auto ent = h5::read_ints(f, file, "/Names/entities", {1}).values;
+  const std::vector<std::string> name = h5::read_fixed_strings(f, file, "/Names/name");
+  const std::size_t k = dim.size();
+  if (tag.size() != k || phys.size() != k || name.size() != k || off.size() != k + 1)
+    throw IoError(fmt::format("{}: /Names: {} dims, {} tags, {} flags, {} names, {} offsets", file, k,
+                              tag.size(), phys.size(), name.size(), off.size()));
+  for (std::size_t i = 0; i < k; ++i) {
+    if (off[i] < 0 || off[i] > off[i + 1] || off[i + 1] > static_cast<std::int64_t>(ent.size()))
+      throw IoError(fmt::format("{}: /Names/offsets: row {} is [{}, {}) of {} entities", file, i, off[i],
+                                off[i + 1], ent.size()));
+    ModelName n{static_cast<int>(dim[i]), static_cast<int>(tag[i]), phys[i] != 0, name[i], {}};
+    for (std::int64_t j = off[i]; j < off[i + 1]; ++j) n.entities.push_back(static_cast<int>(ent[j]));
+    m.names.push_back(std::move(n));
+  }
+}
 }  // namespace
 
 OutputMesh read_h5_mesh(const std::string& file, const ReadOptions& opts) {
@@ -98,6 +120,7 @@ OutputMesh read_h5_mesh(const std::string& file, const ReadOptions& opts) {
   read_fields(f, file, m);
   // The schema markers are implied by the layout; only the provenance goes back to the caller.
   if (!opts.provenance) return m;
+  read_names(f, file, m);
   for (auto& [k, v] : h5::read_string_attributes(f, file))
     if (k != "aniquad_format" && k != "metric_components") m.attributes[k] = v;
   return m;

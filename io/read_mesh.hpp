@@ -15,8 +15,8 @@ namespace aniquad::io {
 /// Checks shapes, node ids, sizes of per-cell and per-node data, and finiteness.
 /// Throws IoError.
 struct ReadOptions {
-  /// Also the root's string attributes into attributes. They are variable-length strings, and
-  /// HDF5 1.10 reads those unsafely from a damaged file (an overlapping memcpy in H5HG_read, or
+  /// Also the root's string attributes into attributes, and /Names into names. They are variable-length
+  /// strings, and HDF5 1.10 reads those unsafely from a damaged file (an overlapping memcpy in H5HG_read, or
   /// an endless loop, found by the fuzz pass): readers that need only the mesh skip them.
   bool provenance = true;
   /// Under the time limit of set_read_time_limit; off for a file this process just wrote.

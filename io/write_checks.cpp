@@ -113,19 +113,28 @@ std::string check_tiling(const std::string& what, const std::vector<std::int64_t
   return {};
 }
 
-std::string encode(const std::vector<FieldInfo>& f, const std::map<std::string, std::string>& attrs) {
+std::string encode(const std::vector<FieldInfo>& f, const std::map<std::string, std::string>& attrs,
+                   const std::vector<ModelName>& names) {
   nlohmann::json j;
   j["attributes"] = attrs;
   j["fields"] = nlohmann::json::array();
   for (const auto& fi : f) j["fields"].push_back({fi.name, fi.n_components});
-  return j.dump();
+  j["names"] = nlohmann::json::array();
+  for (const auto& n : names) j["names"].push_back({n.dim, n.tag, n.physical, n.name, n.entities});
+  // A CAD file's name in another encoding than UTF-8 gets U+FFFD for its stray bytes.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-void decode(const std::string& s, std::vector<FieldInfo>& f, std::map<std::string, std::string>& attrs) {
+void decode(const std::string& s, std::vector<FieldInfo>& f, std::map<std::string, std::string>& attrs,
+            std::vector<ModelName>& names) {
   const nlohmann::json j = nlohmann::json::parse(s);
   attrs = j.at("attributes").get<std::map<std::string, std::string>>();
   f.clear();
   for (const auto& e : j.at("fields")) f.push_back({e.at(0).get<std::string>(), e.at(1).get<int>()});
+  names.clear();
+  for (const auto& e : j.at("names"))
+    names.push_back({e.at(0).get<int>(), e.at(1).get<int>(), e.at(2).get<bool>(), e.at(3).get<std::string>(),
+                     e.at(4).get<std::vector<int>>()});
 }
 
 }  // namespace aniquad::io::detail

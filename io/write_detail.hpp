@@ -21,6 +21,8 @@ struct Layout {
   bool has_metric = false, has_quality = false;
   std::vector<FieldInfo> fields;
   std::map<std::string, std::string> attributes;
+  std::vector<ModelName> names;  ///< rank 0's
+  bool has_physical_surfaces = false, has_physical_curves = false;
 };
 
 /// Local consistency of one rank's rows against the global layout; "" when fine, else a
@@ -31,14 +33,20 @@ struct Layout {
 [[nodiscard]] std::string check_tiling(const std::string& what, const std::vector<std::int64_t>& offset_count,
                                        std::int64_t total);
 
-/// Serialises / parses the field list and attributes (for broadcasting rank 0's).
+/// Serialises / parses the field list, attributes and names (for broadcasting rank 0's).
 [[nodiscard]] std::string encode(const std::vector<FieldInfo>& f,
-                                 const std::map<std::string, std::string>& attrs);
-void decode(const std::string& s, std::vector<FieldInfo>& f, std::map<std::string, std::string>& attrs);
+                                 const std::map<std::string, std::string>& attrs,
+                                 const std::vector<ModelName>& names);
+void decode(const std::string& s, std::vector<FieldInfo>& f, std::map<std::string, std::string>& attrs,
+            std::vector<ModelName>& names);
 
-/// Writes the XDMF3 text for the main grid (or the background triangles) to `path`;
-/// `h5_name` is the HDF5 file name the DataItems refer to. Throws IoError.
-void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g, bool background,
+/// Which XDMF3 file: the solver's (the mesh grid and its tag grids), the mesh grid alone (for
+/// meshio, which reads one grid per file), or the background triangles alone.
+enum class XdmfKind { Solver, MeshOnly, Background };
+
+/// Writes the XDMF3 text of `kind` to `path`; `h5_name` is the HDF5 file name the DataItems
+/// refer to. Throws IoError.
+void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g, XdmfKind kind,
                 const std::string& error_name);
 
 }  // namespace aniquad::io::detail

@@ -8,9 +8,11 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <system_error>
 
@@ -71,7 +73,7 @@ Layout make_layout(const Ctx& c, const OutputMesh& m) {
   if (c.rank == 0) {
     std::vector<detail::FieldInfo> f;
     for (const NodalField& nf : m.node_fields) f.push_back({nf.name, nf.n_components});
-    info = detail::encode(f, m.attributes);
+    info = detail::encode(f, m.attributes, m.names);
   }
   if (c.parallel) {
     MPI_Allreduce(MPI_IN_PLACE, n, 4, MPI_INT64_T, MPI_SUM, c.comm);
@@ -83,7 +85,9 @@ Layout make_layout(const Ctx& c, const OutputMesh& m) {
   }
   g.n_nodes = n[0], g.n_quads = n[1], g.n_triangles = n[2], g.n_edges = n[3];
   g.has_metric = flags[0] != 0, g.has_quality = flags[1] != 0;
-  detail::decode(info, g.fields, g.attributes);
+  detail::decode(info, g.fields, g.attributes, g.names);
+  g.has_physical_surfaces = has_physical(g.names, 2);
+  g.has_physical_curves = has_physical(g.names, 1);
   return g;
 }
 
@@ -173,6 +177,48 @@ struct Writer {
   }
 };
 
+/// Per row, the physical tag of its entity (0: in no group).
+std::vector<int> physical_rows(const std::vector<ModelName>& names, int dim, const std::vector<int>& entity) {
+  const std::map<int, int> of = physical_of(names, dim);
+  std::vector<int> out(entity.size(), 0);
+  for (std::size_t i = 0; i < entity.size(); ++i)
+    if (auto it = of.find(entity[i]); it != of.end()) out[i] = it->second;
+  return out;
+}
+
+/// /Names: one row per name (dim, tag, physical 0/1, name as fixed-length UTF-8) and the
+/// members of each row as CSR (offsets [K+1], entities). Rank 0 writes every row.
+void write_names(const Writer& w, const std::vector<ModelName>& names) {
+  const bool root = w.c.rank == 0;
+  const auto k = static_cast<std::int64_t>(names.size());
+  const std::int64_t mine = root ? k : 0;
+  std::vector<int> dim, tag, phys, members;
+  std::vector<std::int64_t> offsets = {0};
+  std::size_t width = 1;
+  for (const ModelName& n : names) {
+    dim.push_back(n.dim), tag.push_back(n.tag), phys.push_back(n.physical ? 1 : 0);
+    members.insert(members.end(), n.entities.begin(), n.entities.end());
+    offsets.push_back(static_cast<std::int64_t>(members.size()));
+    width = std::max(width, n.name.size());
+  }
+  std::vector<char> text(names.size() * width, '\0');
+  for (std::size_t i = 0; i < names.size(); ++i)
+    std::copy(names[i].name.begin(), names[i].name.end(), &text[i * width]);
+  const auto i32 = H5T_STD_I32LE, i64 = H5T_STD_I64LE;
+  step(w.c, "/Names", [&] { w.group("/Names"); });
+  w.rows("/Names/dim", i32, H5T_NATIVE_INT, dim.data(), k, 0, 0, mine);
+  w.rows("/Names/tag", i32, H5T_NATIVE_INT, tag.data(), k, 0, 0, mine);
+  w.rows("/Names/physical", i32, H5T_NATIVE_INT, phys.data(), k, 0, 0, mine);
+  Hid str = check(H5Tcopy(H5T_C_S1), w.c.name, "/Names/name: string type");
+  check(H5Tset_size(str.get(), width), w.c.name, "/Names/name: string size");
+  check(H5Tset_cset(str.get(), H5T_CSET_UTF8), w.c.name, "/Names/name: character set");
+  check(H5Tset_strpad(str.get(), H5T_STR_NULLPAD), w.c.name, "/Names/name: padding");
+  w.rows("/Names/name", str.get(), str.get(), text.data(), k, 0, 0, mine);
+  w.rows("/Names/offsets", i64, H5T_NATIVE_INT64, offsets.data(), k + 1, 0, 0, root ? k + 1 : 0);
+  const auto nm = static_cast<std::int64_t>(members.size());
+  w.rows("/Names/entities", i32, H5T_NATIVE_INT, members.data(), nm, 0, 0, root ? nm : 0);
+}
+
 void write_datasets(const Writer& w, const OutputMesh& m, const Layout& g) {
   const auto i64 = H5T_STD_I64LE, f64 = H5T_IEEE_F64LE, i32 = H5T_STD_I32LE;
   const auto n_i64 = H5T_NATIVE_INT64, n_dbl = H5T_NATIVE_DOUBLE, n_int = H5T_NATIVE_INT;
@@ -183,6 +229,10 @@ void write_datasets(const Writer& w, const OutputMesh& m, const Layout& g) {
   w.rows("/Mesh/geometry", f64, n_dbl, m.nodes.data(), g.n_nodes, 3, m.node_offset, nn);
   w.rows("/Mesh/topology", i64, n_i64, m.quads.data(), g.n_quads, 4, m.quad_offset, nq);
   w.rows("/Mesh/patch", i32, n_int, m.quad_patch.data(), g.n_quads, 0, m.quad_offset, nq);
+  if (g.has_physical_surfaces) {
+    const std::vector<int> phys = physical_rows(g.names, 2, m.quad_patch);
+    w.rows("/Mesh/physical", i32, n_int, phys.data(), g.n_quads, 0, m.quad_offset, nq);
+  }
   if (g.has_quality)
     w.rows("/Mesh/quality", f64, n_dbl, m.quad_quality.data(), g.n_quads, 0, m.quad_offset, nq);
   if (g.has_metric) w.rows("/Mesh/metric", f64, n_dbl, m.node_metric.data(), g.n_nodes, 6, m.node_offset, nn);
@@ -197,7 +247,12 @@ void write_datasets(const Writer& w, const OutputMesh& m, const Layout& g) {
     step(w.c, "/Boundary", [&] { w.group("/Boundary"); });
     w.rows("/Boundary/edges", i64, n_i64, m.boundary_edges.data(), g.n_edges, 2, m.edge_offset, ne);
     w.rows("/Boundary/curve", i32, n_int, m.edge_curve.data(), g.n_edges, 0, m.edge_offset, ne);
+    if (g.has_physical_curves) {
+      const std::vector<int> phys = physical_rows(g.names, 1, m.edge_curve);
+      w.rows("/Boundary/physical", i32, n_int, phys.data(), g.n_edges, 0, m.edge_offset, ne);
+    }
   }
+  if (!g.names.empty()) write_names(w, g.names);
   if (!g.fields.empty()) step(w.c, "/Fields", [&] { w.group("/Fields", true); });
   for (std::size_t i = 0; i < g.fields.size(); ++i) {
     const NodalField& f = m.node_fields[i];
@@ -274,7 +329,8 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
     if (auto e = check_layout(c, m, g); !e.empty()) throw IoError(c.name + ": " + e);
   });
   const std::string tmp = path + ".tmp";
-  const std::string xdmf = xdmf_path_for(path), bg_xdmf = background_xdmf_path_for(path);
+  const std::string xdmf = xdmf_path_for(path), bg_xdmf = background_xdmf_path_for(path),
+                    mesh_xdmf = mesh_xdmf_path_for(path);
   const bool with_bg = o.write_xdmf && g.n_quads > 0 && g.n_triangles > 0;
   const std::string h5_name = fs::path(path).filename().string();
   step(c, "room", [&] {
@@ -316,13 +372,15 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
     }
     step(c, "xdmf", [&] {
       if (c.rank != 0 || !o.write_xdmf) return;
-      detail::write_xdmf(xdmf + ".tmp", h5_name, g, false, xdmf);
-      if (with_bg) detail::write_xdmf(bg_xdmf + ".tmp", h5_name, g, true, bg_xdmf);
+      detail::write_xdmf(xdmf + ".tmp", h5_name, g, detail::XdmfKind::Solver, xdmf);
+      detail::write_xdmf(mesh_xdmf + ".tmp", h5_name, g, detail::XdmfKind::MeshOnly, mesh_xdmf);
+      if (with_bg) detail::write_xdmf(bg_xdmf + ".tmp", h5_name, g, detail::XdmfKind::Background, bg_xdmf);
     });
     step(c, "rename", [&] {
       if (c.rank != 0) return;
       fs::rename(tmp, path);
       if (!o.write_xdmf) return;
+      fs::rename(mesh_xdmf + ".tmp", mesh_xdmf);
       fs::rename(xdmf + ".tmp", xdmf);
       if (with_bg)
         fs::rename(bg_xdmf + ".tmp", bg_xdmf);
@@ -332,7 +390,7 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
   } catch (...) {
     if (c.parallel) MPI_Barrier(c.comm);  // every rank has closed the file
     if (c.rank == 0)
-      for (const auto& p : {tmp, xdmf + ".tmp", bg_xdmf + ".tmp"}) remove_quietly(p);
+      for (const auto& p : {tmp, xdmf + ".tmp", mesh_xdmf + ".tmp", bg_xdmf + ".tmp"}) remove_quietly(p);
     throw;
   }
 }
@@ -340,6 +398,10 @@ void write_impl(const Ctx& c, const OutputMesh& m, const std::string& path, cons
 
 std::string xdmf_path_for(const std::string& h5_path) {
   return fs::path(h5_path).replace_extension(".xdmf").string();
+}
+
+std::string mesh_xdmf_path_for(const std::string& h5_path) {
+  return fs::path(h5_path).replace_extension(".mesh.xdmf").string();
 }
 
 std::string background_xdmf_path_for(const std::string& h5_path) {

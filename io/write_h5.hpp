@@ -8,15 +8,22 @@
 //   /Mesh/quality       [NQ]   float64   per-quad quality (if given)
 //   /Mesh/metric        [N,6]  float64   M3D as xx yy zz xy yz xz (metric::to_voigt; if given)
 //   /Background/triangles [NT,3] int64, /Background/patch [NT] int32   (if any triangles)
+//   /Mesh/physical      [NQ]   int32     physical surface tag per quad, 0: none (if the model has any)
 //   /Boundary/edges     [NE,2] int64, /Boundary/curve [NE] int32       (if any edges)
+//   /Boundary/physical  [NE]   int32     physical curve tag per edge, 0: none (if the model has any)
+//   /Names/dim, tag, physical [K] int32, name [K] fixed-length UTF-8, offsets [K+1] int64,
+//         entities [M] int32: the model's entity names and physical groups, members as CSR
 //   /Fields/<name>      [N] or [N,nc] float64                          (extra nodal fields)
 //   root attributes: the OutputMesh attributes plus aniquad_format, as UTF-8 strings.
 //
-// The sidecar `<stem>.xdmf` holds one Grid "mesh" (quads, or the triangles when there are no
+// The sidecar `<stem>.xdmf` holds the Grid "mesh" (quads, or the triangles when there are no
 // quads) with patch/quality as Cell attributes and metric (Tensor6) and fields as Node
-// attributes. dolfinx reads `<stem>.h5` whatever the DataItems say, so the pair always shares
-// its stem. meshio reads only one Grid per file, so when a file has both quads and triangles
-// the background triangles get their own sidecar `<stem>.background.xdmf`.
+// attributes, then the tag grids dolfinx's read_meshtags reads: "patches" (cells by CAD
+// surface), "curves" (edges by CAD curve), and "physical_surfaces" / "physical_curves" when the
+// model has physical groups. dolfinx reads `<stem>.h5` whatever the DataItems say, so the pair
+// always shares its stem. meshio reads only one Grid per file: `<stem>.mesh.xdmf` holds the
+// mesh grid alone, and when a file has both quads and triangles the background triangles get
+// their own sidecar `<stem>.background.xdmf`.
 #include <mpi.h>
 
 #include <functional>
@@ -46,8 +53,10 @@ void write_h5(const OutputMesh& local, const std::string& h5_path, MPI_Comm comm
 /// Serial write of a whole mesh; needs no MPI_Init.
 void write_h5(const OutputMesh& mesh, const std::string& h5_path, const WriteOptions& opts = {});
 
-/// The sidecar names for an HDF5 path: "dir/x.h5" -> "dir/x.xdmf" / "dir/x.background.xdmf".
+/// The sidecar names for an HDF5 path: "dir/x.h5" -> "dir/x.xdmf" / "dir/x.mesh.xdmf" /
+/// "dir/x.background.xdmf".
 [[nodiscard]] std::string xdmf_path_for(const std::string& h5_path);
+[[nodiscard]] std::string mesh_xdmf_path_for(const std::string& h5_path);
 [[nodiscard]] std::string background_xdmf_path_for(const std::string& h5_path);
 
 }  // namespace aniquad::io

@@ -1,6 +1,9 @@
-// The XDMF3 sidecar: one Uniform Grid whose DataItems point into the HDF5 file. Built with
-// pugixml so names are escaped properly; the layout is the one verified with meshio and
-// dolfinx 0.5 (tests/fe_bridge/dolfinx_area.py reads it).
+// The XDMF3 sidecars: Uniform Grids whose DataItems point into the HDF5 file. Built with
+// pugixml so names are escaped properly; the layouts are the ones verified with meshio and
+// dolfinx 0.5 (tests/fe_bridge/dolfinx_area.py and dolfinx_tags.py read them). The solver's file
+// has the mesh grid and, beside it, one grid per set of tags as dolfinx's read_meshtags wants
+// them (the entities as node lists into the same geometry, the tag as the first attribute);
+// meshio reads one grid per file, so the mesh alone is also in `<stem>.mesh.xdmf`.
 #include <fmt/format.h>
 
 #include <pugixml.hpp>
@@ -54,10 +57,28 @@ void node_attributes(pugi::xml_node grid, const std::string& h5, const Layout& g
     attribute(grid, f.name, attribute_type(f.n_components), "Node", dims, false, 8, h5, "/Fields/" + f.name);
   }
 }
+/// A grid of tags for dolfinx's read_meshtags: the cells (or edges) and one Int attribute.
+void tag_grid(pugi::xml_node domain, const std::string& name, const char* topology_type, std::int64_t n,
+              int nv, const std::string& cells, const std::string& values, const std::string& h5,
+              const Layout& g) {
+  pugi::xml_node grid = domain.append_child("Grid");
+  grid.append_attribute("Name") = name.c_str();
+  grid.append_attribute("GridType") = "Uniform";
+  pugi::xml_node topo = grid.append_child("Topology");
+  topo.append_attribute("TopologyType") = topology_type;
+  topo.append_attribute("NumberOfElements") = static_cast<long long>(n);
+  topo.append_attribute("NodesPerElement") = nv;
+  data_item(topo, fmt::format("{} {}", n, nv), true, 8, h5, cells);
+  pugi::xml_node geom = grid.append_child("Geometry");
+  geom.append_attribute("GeometryType") = "XYZ";
+  data_item(geom, fmt::format("{} 3", g.n_nodes), false, 8, h5, "/Mesh/geometry");
+  attribute(grid, name, "Scalar", "Cell", std::to_string(n), true, 4, h5, values);
+}
 }  // namespace
 
-void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g, bool background,
+void write_xdmf(const std::string& path, const std::string& h5_name, const Layout& g, XdmfKind kind,
                 const std::string& error_name) {
+  const bool background = kind == XdmfKind::Background;
   // The triangles make the main grid only when there are no quads (a partial result).
   const bool tris = background || (g.n_quads == 0 && g.n_triangles > 0);
   const std::int64_t n_cells = tris ? g.n_triangles : g.n_quads;
@@ -88,6 +109,21 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const Layou
   if (!tris && g.has_quality)
     attribute(grid, "quality", "Scalar", "Cell", std::to_string(n_cells), false, 8, h5_name, "/Mesh/quality");
   node_attributes(grid, h5_name, g);
+
+  if (kind == XdmfKind::Solver) {
+    pugi::xml_node domain = xdmf.child("Domain");
+    const char* cell_type = tris ? "Triangle" : "Quadrilateral";
+    const std::string cells = group + (tris ? "/triangles" : "/topology");
+    tag_grid(domain, "patches", cell_type, n_cells, nv, cells, group + "/patch", h5_name, g);
+    if (!tris && g.has_physical_surfaces)
+      tag_grid(domain, "physical_surfaces", cell_type, n_cells, nv, cells, "/Mesh/physical", h5_name, g);
+    if (g.n_edges > 0) {
+      tag_grid(domain, "curves", "PolyLine", g.n_edges, 2, "/Boundary/edges", "/Boundary/curve", h5_name, g);
+      if (g.has_physical_curves)
+        tag_grid(domain, "physical_curves", "PolyLine", g.n_edges, 2, "/Boundary/edges", "/Boundary/physical",
+                 h5_name, g);
+    }
+  }
 
   if (!doc.save_file(path.c_str(), "  "))
     throw IoError(fmt::format("{}: cannot write the XDMF file", error_name));

@@ -93,7 +93,10 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->check(CLI::IsMember({"background", "quads"}));
   SmtFlags smt;
   add_smt_flags(mesh, smt);
-  mesh->add_option("-o,--output", job.output, "output file: OUT.h5 (+ OUT.xdmf) or OUT.msh")->required();
+  mesh->add_option(
+          "-o,--output", job.output,
+          "output file: OUT.h5 (+ OUT.xdmf with its tag grids, OUT.mesh.xdmf) or OUT.msh (physical groups)")
+      ->required();
   mesh->add_flag("--picture", job.picture, "also OUT.png and the histograms of Fig. 23");
   mesh->add_flag("--trust-geo", job.trust_geo, kTrustGeo);
   mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads)
@@ -159,6 +162,16 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
                       "the geometry file the mesh was made on (curved patches measured in their CAD (u,v))");
   quality->add_flag("--trust-geo", qa.trust_geo, kTrustGeo);
   quality->add_flag("--picture", qa.picture, "also MESH.png");
+
+  // ---- info ----
+  InfoArgs ia;
+  auto* info = app.add_subcommand(
+      "info", "a model's surfaces and curves with their tags and names, and its physical groups");
+  info->footer("Examples:\n  aniquad info part.step\n  aniquad info --case plate --json");
+  info->add_option("geometry", ia.geometry, "geometry file (.step/.stp/.brep/.iges/.igs/.geo)");
+  info->add_option("--case", ia.case_name, "a built-in case instead of a file");
+  info->add_option("--param", ia.params, "case parameter NAME=VALUE");
+  info->add_flag("--trust-geo", ia.trust_geo, kTrustGeo);
 
   // ---- bench ----
   BenchArgs ba;
@@ -258,6 +271,10 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
     if (quality->parsed()) {
       qa.case_params = parse_params(qa.params);
       return run_quality_command(qa, common, comm);
+    }
+    if (info->parsed()) {
+      ia.case_params = parse_params(ia.params);
+      return run_info_command(ia, common, comm);
     }
     if (bench->parsed()) return run_bench_command(ba, common, comm);
     return BadInput;

@@ -86,11 +86,14 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   say(stage_start("write", args.output));
   const auto t_write = std::chrono::steady_clock::now();
   r.mesh.attributes = {{"program", version_string()}, {"input", args.input}, {"metric", metric->describe()}};
+  if (opt.model != nullptr) r.mesh.names = opt.model->names;
   if (opt.model != nullptr)
     r.mesh.attributes["geometry"] = args.geometry.empty() ? "case " + args.case_name : args.geometry;
   const bool msh = std::filesystem::path(args.output).extension() == ".msh";
   r.report.files = {args.output};
-  if (!msh) r.report.files.push_back(io::xdmf_path_for(args.output));
+  if (!msh)
+    r.report.files.insert(r.report.files.end(),
+                          {io::xdmf_path_for(args.output), io::mesh_xdmf_path_for(args.output)});
   r.report.files.push_back(stem(args.output) + ".quality.json");
   if (args.picture) r.report.files.push_back(stem(args.output) + ".png");
   OutputStage stage(r.report.files, comm);  // all files, or none changed

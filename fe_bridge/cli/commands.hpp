@@ -59,6 +59,13 @@ struct QualityArgs {
   bool picture = false;
 };
 
+struct InfoArgs {
+  std::string geometry, case_name;
+  bool trust_geo = false;
+  std::vector<std::string> params;
+  std::map<std::string, double> case_params;
+};
+
 struct BenchArgs {
   std::vector<std::string> cases;
   int sweep = 0;
@@ -74,6 +81,7 @@ int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm
 int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_Comm comm);
 int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm comm);
 int run_quality_command(const QualityArgs& args, const CommonArgs& common, MPI_Comm comm);
+int run_info_command(const InfoArgs& args, const CommonArgs& common, MPI_Comm comm);
 int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm comm);
 
 /// The progress printer of the meshing commands: one line per event on stderr (rank 0), a

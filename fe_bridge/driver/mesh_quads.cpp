@@ -16,6 +16,7 @@ QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const Pipe
   std::vector<PatchOutput> outs;
   for (const PatchWork& w : s.mine) outs.push_back({w.patch, model.patch(w.patch).orientation, &w.mesh});
   out.mesh = assemble(outs, numbering, s.metric ? s.metric.get() : &metric, numbering.size(), true);
+  out.mesh.names = model.names;
   out.report.seconds_total = seconds_since(t_start);
   return out;
 }

@@ -76,7 +76,7 @@ void check_output_target(const std::string& output, const std::vector<std::strin
     throw std::invalid_argument(output + ": the folder " + folder.string() + " does not exist");
   const std::string stem = stem_of(output);
   std::vector<std::string> targets{output, stem + ".quality.json", stem + ".png"};
-  if (ext == ".h5") targets.push_back(stem + ".xdmf");
+  if (ext == ".h5") targets.insert(targets.end(), {stem + ".xdmf", stem + ".mesh.xdmf"});
   auto same = [](const std::string& a, const std::string& b) {
     std::error_code ea, eb;
     const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
@@ -96,7 +96,7 @@ void check_output_target(const std::string& output, const std::vector<std::strin
 std::vector<std::string> output_files(const MeshJob& job) {
   std::vector<std::string> f{job.output};
   const std::string stem = stem_of(job.output);
-  if (!is_msh(job.output)) f.push_back(stem + ".xdmf");
+  if (!is_msh(job.output)) f.insert(f.end(), {stem + ".xdmf", stem + ".mesh.xdmf"});
   f.push_back(stem + ".quality.json");
   if (job.picture) {
     f.push_back(stem + ".png");
@@ -149,6 +149,7 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricFie
     local.triangle_offset = tri_offset;
     local.edge_offset = rank == 0 ? 0 : static_cast<std::int64_t>(numbering.edges().size());
     local.attributes = provenance(job, mm, metric);
+    local.names = mm.model.names;
     if (decorate) decorate(local);
   });
   // Every file into the stage; into place together once all are complete.

@@ -110,7 +110,9 @@ OutputStage::OutputStage(const std::vector<std::string>& targets, MPI_Comm comm)
     std::vector<std::string> names;
     for (const std::string& t : targets) {
       names.push_back(fs::path(t).filename().string());
-      if (fs::path(t).extension() == ".h5") names.push_back(fs::path(t).stem().string() + ".background.xdmf");
+      if (fs::path(t).extension() == ".h5")
+        for (const char* sidecar : {".mesh.xdmf", ".background.xdmf"})
+          names.push_back(fs::path(t).stem().string() + sidecar);
     }
     arm(dir, names);
   }
@@ -182,8 +184,8 @@ void OutputStage::commit() {
     for (const std::string& t : targets_) {
       if (is_xdmf(t)) sidecars.push_back(fs::path(t).filename().string());
       if (fs::path(t).extension() == ".h5") {
-        sidecars.push_back(fs::path(t).stem().string() + ".xdmf");
-        sidecars.push_back(fs::path(t).stem().string() + ".background.xdmf");
+        for (const char* sidecar : {".xdmf", ".mesh.xdmf", ".background.xdmf"})
+          sidecars.push_back(fs::path(t).stem().string() + sidecar);
       }
     }
     test_signal("staged");

@@ -28,5 +28,10 @@ const PatchInfo& CadModel::patch(int tag) const {
 const PointInfo& CadModel::point(int tag) const {
   return find_tag(points, tag, "point", source);
 }
+std::string CadModel::name_of(int dim, int tag) const {
+  for (const ModelName& n : names)
+    if (!n.physical && n.dim == dim && n.tag == tag) return n.name;
+  return {};
+}
 
 }  // namespace aniquad

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "mesher/core/model_names.hpp"
 #include "mesher/core/surface.hpp"
 #include "mesher/core/types.hpp"
 
@@ -76,10 +77,13 @@ struct CadModel {
   std::vector<PointInfo> points;
   std::vector<CurveInfo> curves;
   std::vector<PatchInfo> patches;
+  std::vector<ModelName> names;  ///< entity names and physical groups of curves and surfaces
 
   [[nodiscard]] const CurveInfo& curve(int tag) const;  ///< throws std::out_of_range naming the tag
   [[nodiscard]] const PatchInfo& patch(int tag) const;
   [[nodiscard]] const PointInfo& point(int tag) const;
+  /// The entity's own name, "" when it has none.
+  [[nodiscard]] std::string name_of(int dim, int tag) const;
 };
 
 }  // namespace aniquad

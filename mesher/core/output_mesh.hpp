@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mesher/core/fe_mesh.hpp"
+#include "mesher/core/model_names.hpp"
 #include "mesher/core/types.hpp"
 
 namespace aniquad {
@@ -26,6 +27,7 @@ struct OutputMesh {
   std::vector<int> edge_curve;                              ///< [NE] curve tag
   std::vector<NodalField> node_fields;                      ///< extra nodal data (transferred fields)
   std::map<std::string, std::string> attributes;            ///< provenance: version, options, inputs
+  std::vector<ModelName> names;  ///< the model's entity names and physical groups (rank 0's are written)
 
   // Global placement of this rank's rows (all 0 in a serial run).
   std::int64_t node_offset = 0;

@@ -44,6 +44,55 @@ void check_sizes(const OutputMesh& m, const std::string& path) {
            std::to_string(m.nodes.size()) + " nodes x " + std::to_string(f.n_components) + " components");
 }
 
+/// Physical groups for the solver: the model's own (members restricted to the entities the
+/// mesh has, names kept) for each dimension that has any; otherwise one group per surface and
+/// per curve, its tag the entity's and its name the entity's own name where it has one. Where
+/// the model has physical surfaces, a surface in none gets its own group ("patch N", the next
+/// free tags in surface order), so that every quad is in one (readers such as meshio need it).
+/// Returns the curves in no group when the model has physical curves: their edges are not
+/// written (Gmsh's own rule for a model with physical groups; the .h5 keeps every edge).
+std::set<int> add_physical_groups(const OutputMesh& m, const std::set<int>& patches,
+                                  const std::set<int>& curves) {
+  std::set<int> ungrouped_curves;
+  for (int dim = 1; dim <= 2; ++dim) {
+    const std::set<int>& present = dim == 2 ? patches : curves;
+    if (has_physical(m.names, dim)) {
+      std::set<int> grouped;
+      int next = 1;
+      for (const ModelName& n : m.names) {
+        if (!n.physical || n.dim != dim) continue;
+        next = std::max(next, n.tag + 1);
+        std::vector<int> members;
+        for (int e : n.entities)
+          if (present.count(e) != 0) members.push_back(e), grouped.insert(e);
+        if (members.empty()) continue;
+        gmsh::model::addPhysicalGroup(dim, members, n.tag);
+        if (!n.name.empty()) gmsh::model::setPhysicalName(dim, n.tag, n.name);
+      }
+      for (int e : present) {
+        if (grouped.count(e) != 0) continue;
+        if (dim == 1) {
+          ungrouped_curves.insert(e);
+          continue;
+        }
+        gmsh::model::addPhysicalGroup(dim, {e}, next);
+        gmsh::model::setPhysicalName(dim, next++, "patch " + std::to_string(e));
+      }
+      continue;
+    }
+    for (int e : present) {
+      gmsh::model::addPhysicalGroup(dim, {e}, e);
+      const std::string name = [&] {
+        for (const ModelName& n : m.names)
+          if (!n.physical && n.dim == dim && n.tag == e) return n.name;
+        return std::string();
+      }();
+      if (!name.empty()) gmsh::model::setPhysicalName(dim, e, name);
+    }
+  }
+  return ungrouped_curves;
+}
+
 /// Adds entities, nodes and elements to the current (scratch) model.
 void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
   std::set<int> patches(m.quad_patch.begin(), m.quad_patch.end());
@@ -52,6 +101,7 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
   if (patches.empty()) patches.insert(1);  // a node-only mesh still needs an entity to hold its nodes
   for (int p : patches) gmsh::model::addDiscreteEntity(2, p);
   for (int c : curves) gmsh::model::addDiscreteEntity(1, c);
+  const std::set<int> skipped_curves = add_physical_groups(m, patches, curves);
 
   // Every node lives on one entity: the lowest patch tag using it (else the lowest patch).
   std::vector<int> owner(m.nodes.size(), *patches.begin());
@@ -77,9 +127,11 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
       }
     gmsh::model::mesh::addNodes(2, p, tags, xyz);
   }
-  auto add_cells = [&](const auto& cells, const std::vector<int>& tag_of, int type, std::size_t first_tag) {
+  auto add_cells = [&](const auto& cells, const std::vector<int>& tag_of, int type, std::size_t first_tag,
+                       const std::set<int>& skip = {}) {
     std::set<int> tags(tag_of.begin(), tag_of.end());
     for (int t : tags) {
+      if (skip.count(t) != 0) continue;
       std::vector<std::size_t> elems, nodes;
       for (std::size_t c = 0; c < cells.size(); ++c)
         if (tag_of[c] == t) {
@@ -92,7 +144,7 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
   // Element tags: quads first, then triangles, then edges, all unique and positive.
   add_cells(m.quads, m.quad_patch, 3, 1);
   add_cells(m.triangles, m.triangle_patch, 2, 1 + m.quads.size());
-  add_cells(m.boundary_edges, m.edge_curve, 1, 1 + m.quads.size() + m.triangles.size());
+  add_cells(m.boundary_edges, m.edge_curve, 1, 1 + m.quads.size() + m.triangles.size(), skipped_curves);
 }
 
 /// Removes the views it created, even on failure.

@@ -51,6 +51,23 @@ print("refined sink: quads", a["/Mesh/topology"].shape[0], "differ:", bad)
 sys.exit(1 if bad else 0)
 PY
 
+# Names and physical groups (written by rank 0, the per-element tags by every rank): the same at
+# P = 1 and 2.
+cp "$(dirname "$(readlink -f "$0")")/../../examples/two_squares.geo" two.geo || fail "examples/two_squares.geo missing"
+for p in 1 2; do
+  timeout 60 "$mpiexec" --oversubscribe -np $p "$exe" -q mesh two.geo --metric-iso 0.05 -o two_np$p.h5 \
+    > two$p.out 2> two$p.err || { cat two$p.err; fail "two.geo np=$p exited $?"; }
+done
+/usr/bin/python3 - <<'PY' || fail "names or physical tags differ"
+import h5py, numpy as np, sys
+a, b = h5py.File("two_np1.h5", "r"), h5py.File("two_np2.h5", "r")
+names = ["/Mesh/topology", "/Mesh/physical", "/Boundary/physical", "/Names/dim", "/Names/tag", "/Names/physical",
+         "/Names/name", "/Names/offsets", "/Names/entities"]
+bad = [n for n in names if n not in b or not np.array_equal(a[n][()], b[n][()])]
+print("two.geo: names", [s.decode() for s in a["/Names/name"][()]], "differ:", bad)
+sys.exit(1 if bad or sorted(set(a["/Mesh/physical"][()])) != [21, 22] else 0)
+PY
+
 # An error on every rank: one message, exit 1, no hang (timeout gives 124).
 timeout 60 "$mpiexec" --oversubscribe -np 2 "$exe" mesh nowhere.step --metric-iso 1 -o bad.h5 > bad.out 2> bad.err
 rc=$?

@@ -109,20 +109,21 @@ TEST(CliErrors, NanFieldInPriorSolution) {
       dir);
   ASSERT_EQ(py.rc, 0) << py.err;
   expect_bad_input("adapt prior.h5 --field u --complexity 100 -o next.h5", {"prior.h5"},
-                   {"prior.h5", "prior.xdmf"}, dir);
+                   {"prior.h5", "prior.xdmf", "prior.mesh.xdmf"}, dir);
 }
 
 TEST(CliErrors, FieldThatDoesNotExist) {
   const auto dir = test_dir();
   io::write_h5(grid_with_field(8, [](double x, double y) { return x * y; }), (dir / "prior.h5").string());
   expect_bad_input("adapt prior.h5 --field pressure --complexity 100 -o next.h5", {"pressure"},
-                   {"prior.h5", "prior.xdmf"}, dir);
+                   {"prior.h5", "prior.xdmf", "prior.mesh.xdmf"}, dir);
 }
 
 TEST(CliErrors, ConvertOddBoundary) {
   const auto dir = test_dir();
   io::write_h5(odd_boundary_triangles(), (dir / "tri.h5").string());
-  expect_bad_input("convert tri.h5 --metric-iso 0.2 -o quads.h5", {"9"}, {"tri.h5", "tri.xdmf"}, dir);
+  expect_bad_input("convert tri.h5 --metric-iso 0.2 -o quads.h5", {"9"},
+                   {"tri.h5", "tri.xdmf", "tri.mesh.xdmf"}, dir);
 }
 
 // An OpenCASCADE exception inside Gmsh's reader (Gmsh 4.8 lets Standard_Failure through its

@@ -84,9 +84,9 @@ TEST(CliMesh, PlateFilesAndReadBack) {
   EXPECT_EQ(sides_of_curve.size(), 4u);
   for (const auto& [curve, sides] : sides_of_curve) EXPECT_EQ(sides.size(), 1u) << "curve " << curve;
   EXPECT_NEAR(length, 4.0, 1e-9);
-  // meshio reads the sidecar: same quad count.
+  // meshio reads the mesh-only sidecar (it reads one grid per file): same quad count.
   const CliResult py = run_shell(
-      "/usr/bin/python3 -c \"import meshio; m = meshio.read('plate.xdmf'); "
+      "/usr/bin/python3 -c \"import meshio; m = meshio.read('plate.mesh.xdmf'); "
       "print(sum(len(c.data) for c in m.cells if c.type == 'quad'))\"",
       dir);
   ASSERT_EQ(py.rc, 0) << py.err;

@@ -69,7 +69,8 @@ TEST(MpiErrors, AFailureOnOneRankStopsEveryRankWithTheSameError) {
   EXPECT_EQ(aniquad::cli::run({"-q", "mesh", "--case", "nozzle", "-o", out}, MPI_COMM_WORLD), 0);
   if (rank() == 0) {
     EXPECT_TRUE(fs::exists(out));
-    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 3);  // .h5 .xdmf .json
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}),
+              4);  // .h5 .xdmf .mesh.xdmf .json
   }
 }
 

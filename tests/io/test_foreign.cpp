@@ -19,7 +19,7 @@ TEST(IoForeign, MeshioReadsOurXdmf) {
   std::string out;
   const int rc = test::run_python(dir, R"(
 import json, meshio
-m = meshio.read('plate.xdmf')
+m = meshio.read('plate.mesh.xdmf')
 print(json.dumps({'types': [c.type for c in m.cells], 'n_points': len(m.points),
                   'points': m.points.tolist(), 'quads': m.cells[0].data.tolist(),
                   'point_data': sorted(m.point_data.keys()),

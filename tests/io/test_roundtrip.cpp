@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
 
 #include "io/io_error.hpp"
 #include "io/read_mesh.hpp"
@@ -30,6 +32,60 @@ void expect_same(const OutputMesh& a, const OutputMesh& b) {
     EXPECT_EQ(a.node_fields[i].values, b.node_fields[i].values);
   }
   EXPECT_EQ(a.attributes, b.attributes);
+  ASSERT_EQ(a.names.size(), b.names.size());
+  for (std::size_t i = 0; i < a.names.size(); ++i) {
+    EXPECT_EQ(a.names[i].dim, b.names[i].dim);
+    EXPECT_EQ(a.names[i].tag, b.names[i].tag);
+    EXPECT_EQ(a.names[i].physical, b.names[i].physical);
+    EXPECT_EQ(a.names[i].name, b.names[i].name);
+    EXPECT_EQ(a.names[i].entities, b.names[i].entities);
+  }
+}
+
+TEST(IoRoundTrip, NamesAndPhysicalTagsComeBack) {
+  TempDir dir("names");
+  OutputMesh m = test::sample_mesh();
+  ASSERT_FALSE(m.edge_curve.empty());
+  const int patch = m.quad_patch.front(), curve = m.edge_curve.front();
+  m.names = {{2, patch, false, "wall", {patch}}, {1, curve, false, "inlet \xc3\xa9", {curve}},  // UTF-8 kept
+             {2, 7, true, "", {patch, 99}},   // an unnamed group, a member the mesh lacks
+             {2, 5, true, "fluid", {patch}},  // the lowest group wins per element
+             {1, 30, true, "bc", {curve}},       {3, 1, false, "part", {patch}}};
+  write_h5(m, dir.file("n.h5"));
+  const OutputMesh r = read_h5_mesh(dir.file("n.h5"));
+  expect_same(m, r);
+  // The per-element physical tags and the tag grids of the solver's XDMF.
+  std::string out;
+  ASSERT_EQ(test::run_python(dir, R"(
+import h5py, json, xml.etree.ElementTree as ET
+f = h5py.File('n.h5', 'r')
+grids = [g.get('Name') for g in ET.parse('n.xdmf').getroot().iter('Grid')]
+mesh_only = [g.get('Name') for g in ET.parse('n.mesh.xdmf').getroot().iter('Grid')]
+print(json.dumps({'quads': sorted(set(f['/Mesh/physical'][:].tolist())), 'edges': sorted(set(f['/Boundary/physical'][:].tolist())),
+                  'grids': grids, 'mesh_only': mesh_only}))
+)",
+                             out),
+            0)
+      << out;
+  const auto j = nlohmann::json::parse(out);
+  // Quads of `patch` are in groups 5 and 7: 5; edges of `curve` in 30, the others in none (0).
+  std::set<int> patches(m.quad_patch.begin(), m.quad_patch.end());
+  const std::vector<int> want_quads = patches.size() == 1 ? std::vector<int>{5} : std::vector<int>{0, 5};
+  EXPECT_EQ(j["quads"].get<std::vector<int>>(), want_quads);
+  std::set<int> curves(m.edge_curve.begin(), m.edge_curve.end());
+  const std::vector<int> want_edges = curves.size() == 1 ? std::vector<int>{30} : std::vector<int>{0, 30};
+  EXPECT_EQ(j["edges"].get<std::vector<int>>(), want_edges);
+  EXPECT_EQ(j["grids"],
+            nlohmann::json::array({"mesh", "patches", "physical_surfaces", "curves", "physical_curves"}));
+  EXPECT_EQ(j["mesh_only"], nlohmann::json::array({"mesh"}));
+}
+
+TEST(IoRoundTrip, NamesInAnotherEncodingAreReplacedNotRefused) {
+  TempDir dir("latin1");
+  OutputMesh m = test::sample_mesh();
+  m.names = {{2, m.quad_patch.front(), false, "caf\xe9", {m.quad_patch.front()}}};  // Latin-1 é
+  write_h5(m, dir.file("l.h5"));
+  EXPECT_EQ(read_h5_mesh(dir.file("l.h5")).names.at(0).name, "caf\xef\xbf\xbd");  // U+FFFD
 }
 
 TEST(IoRoundTrip, ReadH5MeshGivesIdenticalArrays) {
