@@ -94,7 +94,18 @@ OutputMesh read_h5_mesh(const std::string& file, const ReadOptions& opts) {
     m.nodes[i] = Vec3(geo.values[3 * i], geo.values[3 * i + 1], geo.values[3 * i + 2]);
   const auto nn = static_cast<std::int64_t>(m.nodes.size());
 
-  m.quads = cells<4>(h5::read_ints(f, file, "/Mesh/topology", {2}), nn, file, "/Mesh/topology");
+  {
+    const Array<std::int64_t> topo = h5::read_ints(f, file, "/Mesh/topology", {2});
+    if (topo.dims.size() == 2 && topo.dims[1] == 9) {  // order 2: corners, then edge middles and centre
+      const auto q9 = cells<9>(topo, nn, file, "/Mesh/topology");
+      for (const auto& q : q9) {
+        m.quads.push_back({q[0], q[1], q[2], q[3]});
+        m.quad_high.push_back({q[4], q[5], q[6], q[7], q[8]});
+      }
+    } else {
+      m.quads = cells<4>(topo, nn, file, "/Mesh/topology");
+    }
+  }
   m.quad_patch = tags(f, file, "/Mesh/patch", m.quads.size());
   if (h5::exists(f, "/Mesh/quality")) {
     const Array<double> q = h5::read_doubles(f, file, "/Mesh/quality", {1});
@@ -114,7 +125,15 @@ OutputMesh read_h5_mesh(const std::string& file, const ReadOptions& opts) {
     m.triangle_patch = tags(f, file, "/Background/patch", m.triangles.size());
   }
   if (h5::exists(f, "/Boundary/edges")) {
-    m.boundary_edges = cells<2>(h5::read_ints(f, file, "/Boundary/edges", {2}), nn, file, "/Boundary/edges");
+    const Array<std::int64_t> edges = h5::read_ints(f, file, "/Boundary/edges", {2});
+    if (!m.quad_high.empty()) {
+      for (const auto& e : cells<3>(edges, nn, file, "/Boundary/edges")) {
+        m.boundary_edges.push_back({e[0], e[1]});
+        m.edge_middle.push_back(e[2]);
+      }
+    } else {
+      m.boundary_edges = cells<2>(edges, nn, file, "/Boundary/edges");
+    }
     m.edge_curve = tags(f, file, "/Boundary/curve", m.boundary_edges.size());
   }
   read_fields(f, file, m);

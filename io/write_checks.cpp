@@ -68,6 +68,15 @@ std::string check_rows(const OutputMesh& m, const Layout& g) {
     return e;
   if (e = check_ids(m.quads, g.n_nodes, m.quad_offset, "/Mesh/topology", "quad"); !e.empty()) return e;
   if (e = check_size(m.quad_patch.size(), m.quads.size(), "/Mesh/patch", "topology"); !e.empty()) return e;
+  if (g.order2) {
+    if (e = check_size(m.quad_high.size(), m.quads.size(), "/Mesh/topology",
+                       "the quads' edge and centre nodes");
+        !e.empty())
+      return e;
+    if (e = check_ids(m.quad_high, g.n_nodes, m.quad_offset, "/Mesh/topology", "quad"); !e.empty()) return e;
+  } else if (!m.quad_high.empty()) {
+    return "/Mesh/topology: second-order nodes on one rank only";
+  }
   if (g.has_quality) {
     if (e = check_size(m.quad_quality.size(), m.quads.size(), "/Mesh/quality", "topology"); !e.empty())
       return e;
@@ -91,6 +100,16 @@ std::string check_rows(const OutputMesh& m, const Layout& g) {
     return e;
   if (e = check_size(m.edge_curve.size(), m.boundary_edges.size(), "/Boundary/curve", "edges"); !e.empty())
     return e;
+  if (g.order2) {
+    if (e = check_size(m.edge_middle.size(), m.boundary_edges.size(), "/Boundary/edges",
+                       "the edges' middles");
+        !e.empty())
+      return e;
+    for (std::size_t i = 0; i < m.edge_middle.size(); ++i)
+      if (m.edge_middle[i] < 0 || m.edge_middle[i] >= g.n_nodes)
+        return fmt::format("/Boundary/edges: edge {} references node {}, mesh has {} nodes",
+                           m.edge_offset + static_cast<std::int64_t>(i), m.edge_middle[i], g.n_nodes);
+  }
   return check_fields(m, g);
 }
 

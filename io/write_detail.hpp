@@ -19,6 +19,7 @@ struct FieldInfo {
 struct Layout {
   std::int64_t n_nodes = 0, n_quads = 0, n_triangles = 0, n_edges = 0;
   bool has_metric = false, has_quality = false;
+  bool order2 = false;  ///< 9-node quads (OutputMesh::quad_high)
   std::vector<FieldInfo> fields;
   std::map<std::string, std::string> attributes;
   std::vector<ModelName> names;  ///< rank 0's

@@ -68,7 +68,7 @@ Layout make_layout(const Ctx& c, const OutputMesh& m) {
   std::int64_t n[4] = {static_cast<std::int64_t>(m.nodes.size()), static_cast<std::int64_t>(m.quads.size()),
                        static_cast<std::int64_t>(m.triangles.size()),
                        static_cast<std::int64_t>(m.boundary_edges.size())};
-  int flags[2] = {!m.node_metric.empty(), !m.quad_quality.empty()};
+  int flags[3] = {!m.node_metric.empty(), !m.quad_quality.empty(), !m.quad_high.empty()};
   std::string info;
   if (c.rank == 0) {
     std::vector<detail::FieldInfo> f;
@@ -77,14 +77,14 @@ Layout make_layout(const Ctx& c, const OutputMesh& m) {
   }
   if (c.parallel) {
     MPI_Allreduce(MPI_IN_PLACE, n, 4, MPI_INT64_T, MPI_SUM, c.comm);
-    MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, c.comm);
+    MPI_Allreduce(MPI_IN_PLACE, flags, 3, MPI_INT, MPI_MAX, c.comm);
     int len = static_cast<int>(info.size());
     MPI_Bcast(&len, 1, MPI_INT, 0, c.comm);
     info.resize(static_cast<std::size_t>(len));
     MPI_Bcast(info.data(), len, MPI_CHAR, 0, c.comm);
   }
   g.n_nodes = n[0], g.n_quads = n[1], g.n_triangles = n[2], g.n_edges = n[3];
-  g.has_metric = flags[0] != 0, g.has_quality = flags[1] != 0;
+  g.has_metric = flags[0] != 0, g.has_quality = flags[1] != 0, g.order2 = flags[2] != 0;
   detail::decode(info, g.fields, g.attributes, g.names);
   g.has_physical_surfaces = has_physical(g.names, 2);
   g.has_physical_curves = has_physical(g.names, 1);
@@ -227,7 +227,17 @@ void write_datasets(const Writer& w, const OutputMesh& m, const Layout& g) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be 3 packed doubles");
   step(w.c, "/Mesh", [&] { w.group("/Mesh"); });
   w.rows("/Mesh/geometry", f64, n_dbl, m.nodes.data(), g.n_nodes, 3, m.node_offset, nn);
-  w.rows("/Mesh/topology", i64, n_i64, m.quads.data(), g.n_quads, 4, m.quad_offset, nq);
+  if (g.order2) {  // corners then edge middles and centre: the 9-node quad in VTK order
+    std::vector<std::int64_t> q9;
+    q9.reserve(static_cast<std::size_t>(nq) * 9);
+    for (std::size_t q = 0; q < m.quads.size(); ++q) {
+      q9.insert(q9.end(), m.quads[q].begin(), m.quads[q].end());
+      q9.insert(q9.end(), m.quad_high[q].begin(), m.quad_high[q].end());
+    }
+    w.rows("/Mesh/topology", i64, n_i64, q9.data(), g.n_quads, 9, m.quad_offset, nq);
+  } else {
+    w.rows("/Mesh/topology", i64, n_i64, m.quads.data(), g.n_quads, 4, m.quad_offset, nq);
+  }
   w.rows("/Mesh/patch", i32, n_int, m.quad_patch.data(), g.n_quads, 0, m.quad_offset, nq);
   if (g.has_physical_surfaces) {
     const std::vector<int> phys = physical_rows(g.names, 2, m.quad_patch);
@@ -245,7 +255,15 @@ void write_datasets(const Writer& w, const OutputMesh& m, const Layout& g) {
   if (g.n_edges > 0) {
     const auto ne = static_cast<std::int64_t>(m.boundary_edges.size());
     step(w.c, "/Boundary", [&] { w.group("/Boundary"); });
-    w.rows("/Boundary/edges", i64, n_i64, m.boundary_edges.data(), g.n_edges, 2, m.edge_offset, ne);
+    if (g.order2) {  // ends then middle: a 3-node edge
+      std::vector<std::int64_t> e3;
+      e3.reserve(static_cast<std::size_t>(ne) * 3);
+      for (std::size_t i = 0; i < m.boundary_edges.size(); ++i)
+        e3.insert(e3.end(), {m.boundary_edges[i][0], m.boundary_edges[i][1], m.edge_middle[i]});
+      w.rows("/Boundary/edges", i64, n_i64, e3.data(), g.n_edges, 3, m.edge_offset, ne);
+    } else {
+      w.rows("/Boundary/edges", i64, n_i64, m.boundary_edges.data(), g.n_edges, 2, m.edge_offset, ne);
+    }
     w.rows("/Boundary/curve", i32, n_int, m.edge_curve.data(), g.n_edges, 0, m.edge_offset, ne);
     if (g.has_physical_curves) {
       const std::vector<int> phys = physical_rows(g.names, 1, m.edge_curve);
@@ -276,7 +294,7 @@ void remove_quietly(const std::string& p) {
 double expected_bytes(const Layout& g) {
   double per_node = 3 * 8 + (g.has_metric ? 6 * 8 : 0);
   for (const auto& f : g.fields) per_node += 8.0 * f.n_components;
-  const double per_quad = 4 * 8 + 4 + (g.has_quality ? 8 : 0);
+  const double per_quad = (g.order2 ? 9 : 4) * 8 + 4 + (g.has_quality ? 8 : 0);
   const double bytes = per_node * static_cast<double>(g.n_nodes) + per_quad * static_cast<double>(g.n_quads) +
                        (3 * 8 + 4) * static_cast<double>(g.n_triangles) +
                        (2 * 8 + 4) * static_cast<double>(g.n_edges);

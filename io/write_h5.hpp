@@ -3,13 +3,14 @@
 // that ParaView, meshio and dolfinx read.
 //
 //   /Mesh/geometry      [N,3]  float64   node coordinates (global numbering)
-//   /Mesh/topology      [NQ,4] int64     quads, VTK counter-clockwise order
+//   /Mesh/topology      [NQ,4] int64     quads, VTK counter-clockwise order ([NQ,9] with order 2:
+//                                        corners, middles of edges 01 12 23 30, centre)
 //   /Mesh/patch         [NQ]   int32     CAD surface tag per quad
 //   /Mesh/quality       [NQ]   float64   per-quad quality (if given)
 //   /Mesh/metric        [N,6]  float64   M3D as xx yy zz xy yz xz (metric::to_voigt; if given)
 //   /Background/triangles [NT,3] int64, /Background/patch [NT] int32   (if any triangles)
 //   /Mesh/physical      [NQ]   int32     physical surface tag per quad, 0: none (if the model has any)
-//   /Boundary/edges     [NE,2] int64, /Boundary/curve [NE] int32       (if any edges)
+//   /Boundary/edges     [NE,2] int64 ([NE,3] with order 2: ends, middle), /Boundary/curve [NE] int32
 //   /Boundary/physical  [NE]   int32     physical curve tag per edge, 0: none (if the model has any)
 //   /Names/dim, tag, physical [K] int32, name [K] fixed-length UTF-8, offsets [K+1] int64,
 //         entities [M] int32: the model's entity names and physical groups, members as CSR

@@ -82,7 +82,7 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const Layou
   // The triangles make the main grid only when there are no quads (a partial result).
   const bool tris = background || (g.n_quads == 0 && g.n_triangles > 0);
   const std::int64_t n_cells = tris ? g.n_triangles : g.n_quads;
-  const int nv = tris ? 3 : 4;
+  const int nv = tris ? 3 : g.order2 ? 9 : 4;
   const std::string group = tris ? "/Background" : "/Mesh";
 
   pugi::xml_document doc;
@@ -96,7 +96,8 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const Layou
   grid.append_attribute("GridType") = "Uniform";
 
   pugi::xml_node topo = grid.append_child("Topology");
-  topo.append_attribute("TopologyType") = tris ? "Triangle" : "Quadrilateral";
+  const char* cell_type = tris ? "Triangle" : g.order2 ? "Quadrilateral_9" : "Quadrilateral";
+  topo.append_attribute("TopologyType") = cell_type;
   topo.append_attribute("NumberOfElements") = static_cast<long long>(n_cells);
   topo.append_attribute("NodesPerElement") = nv;
   data_item(topo, fmt::format("{} {}", n_cells, nv), true, 8, h5_name,
@@ -112,15 +113,17 @@ void write_xdmf(const std::string& path, const std::string& h5_name, const Layou
 
   if (kind == XdmfKind::Solver) {
     pugi::xml_node domain = xdmf.child("Domain");
-    const char* cell_type = tris ? "Triangle" : "Quadrilateral";
     const std::string cells = group + (tris ? "/triangles" : "/topology");
     tag_grid(domain, "patches", cell_type, n_cells, nv, cells, group + "/patch", h5_name, g);
     if (!tris && g.has_physical_surfaces)
       tag_grid(domain, "physical_surfaces", cell_type, n_cells, nv, cells, "/Mesh/physical", h5_name, g);
     if (g.n_edges > 0) {
-      tag_grid(domain, "curves", "PolyLine", g.n_edges, 2, "/Boundary/edges", "/Boundary/curve", h5_name, g);
+      // dolfinx matches a facet by all its nodes: 3-node edges on a second-order mesh.
+      const char* edge_type = g.order2 ? "Edge_3" : "PolyLine";
+      const int ne = g.order2 ? 3 : 2;
+      tag_grid(domain, "curves", edge_type, g.n_edges, ne, "/Boundary/edges", "/Boundary/curve", h5_name, g);
       if (g.has_physical_curves)
-        tag_grid(domain, "physical_curves", "PolyLine", g.n_edges, 2, "/Boundary/edges", "/Boundary/physical",
+        tag_grid(domain, "physical_curves", edge_type, g.n_edges, ne, "/Boundary/edges", "/Boundary/physical",
                  h5_name, g);
     }
   }

@@ -61,6 +61,9 @@ struct PipelineOptions {
   /// Rounds of the last surface repair (pipeline.hpp): the job meshed again with the sizes
   /// halved round the faces still invalid on the surface; 0: none.
   int surface_refinements = 2;
+  /// Geometry order of the output quads: 1 (bilinear, 4 nodes) or 2 (9 nodes, the edge and
+  /// centre nodes on the CAD surface; order2.hpp). Stage::Quads with a CAD model only.
+  int order = 1;
 };
 
 /// The largest job this machine's memory holds: half of its physical memory at 1500 bytes a
@@ -88,6 +91,7 @@ struct PatchReport {
   double expected_quads = 0.0;
   long n_background_triangles = 0;
   long n_surface_nodes = 0;  ///< final nodes not on a curve or CAD point
+  long n_order2_nodes = 0;   ///< with order 2: the patch's own extra nodes (inner edges of quads, centres)
   SmtResult smt;             ///< default when stage == Background
   double seconds_background = 0.0;
   double seconds_quads = 0.0;

@@ -53,6 +53,7 @@ struct SurfaceBenchOptions {
   bool geometry_metric = true;  ///< each CAD file also with no metric: the geometry's default one
   bool fast = false;
   int surface_refinements = PipelineOptions{}.surface_refinements;  ///< the last repair's rounds
+  int order = 1;                                                    ///< PipelineOptions::order
 };
 
 /// Validity on the surface (surface_check.hpp) over the closed-surface families at four sizes

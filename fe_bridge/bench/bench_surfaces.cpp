@@ -16,6 +16,7 @@
 
 #include "fe_bridge/api/api.hpp"
 #include "fe_bridge/bench/bench.hpp"
+#include "fe_bridge/driver/order2.hpp"
 #include "fe_bridge/metric/geometry_metric.hpp"
 #include "mesher/core/stopwatch.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
@@ -63,6 +64,18 @@ double bilinear_area(const OutputMesh& m) {
         const Vec3 xt = (1 - g[i]) * (d - a) + g[i] * (c - b);
         area += w[i] * w[j] * xs.cross(xt).norm();
       }
+  }
+  return area;
+}
+
+/// The area of 9-node quads (order 2).
+double curved_area(const OutputMesh& m) {
+  double area = 0.0;
+  for (std::size_t q = 0; q < m.quads.size(); ++q) {
+    std::array<Vec3, 9> x;
+    for (int i = 0; i < 4; ++i) x[i] = m.nodes[static_cast<std::size_t>(m.quads[q][i])];
+    for (int i = 0; i < 5; ++i) x[4 + i] = m.nodes[static_cast<std::size_t>(m.quad_high[q][i])];
+    area += quad9_area(x);
   }
   return area;
 }
@@ -138,7 +151,7 @@ Row run_one(const std::string& label, const std::string& size, const MeshJob& jo
         break;
       }
     count_edges(q.mesh, mm.model, r);
-    r.area = bilinear_area(q.mesh);
+    r.area = q.mesh.quad_high.empty() ? bilinear_area(q.mesh) : curved_area(q.mesh);
   } catch (const std::exception& e) {
     r.status = std::string("error: ") + e.what();
     r.seconds = seconds_since(t0);
@@ -171,7 +184,8 @@ std::string format_rows(const std::vector<Row>& rows) {
     t += fmt::format(
         "{:<34} {:>10} {:>4} {:>7} {:>4} {:>4} {:>4} {:>4} {:>4} {:>5} {:>6.3f} {:>6.2f} {:>9} {:>7.2f}  "
         "{}{}\n",
-        r.label, r.size, r.patches, r.quads, r.defects[static_cast<int>(Defect::Folded)],
+        r.label, r.size, r.patches, r.quads,
+        r.defects[static_cast<int>(Defect::Folded)] + r.defects[static_cast<int>(Defect::CurvedFolded)],
         r.defects[static_cast<int>(Defect::DuplicateFace)],
         r.defects[static_cast<int>(Defect::NonManifoldEdge)] +
             r.defects[static_cast<int>(Defect::SharedEdges)],
@@ -184,7 +198,8 @@ std::string format_rows(const std::vector<Row>& rows) {
       "{} "
       "silent failures\n",
       rows.size(), valid, partial, error, silent);
-  t += "fold/dup/nman/coll/dblt: faces folded on the surface / duplicate / at a non-manifold edge or sharing "
+  t += "fold/dup/nman/coll/dblt: faces folded on the surface (with --order 2 also curved quads folded at a "
+       "Gauss point) / duplicate / at a non-manifold edge or sharing "
        "two "
        "edges / with a collapsed edge / at a doublet; tight: every edge in two quads but the free CAD "
        "curves'; "
@@ -207,6 +222,7 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
     job.geometry = file;
     if (opt.fast) use_fast_preset(job.pipeline.smt);
     job.pipeline.surface_refinements = opt.surface_refinements;
+    job.pipeline.order = opt.order;
     return job;
   };
   if (opt.families) {
@@ -277,6 +293,7 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
                                 {"shares_two_edges", r.defects[static_cast<int>(Defect::SharedEdges)]},
                                 {"collapsed", r.defects[static_cast<int>(Defect::CollapsedEdge)]},
                                 {"doublet", r.defects[static_cast<int>(Defect::Doublet)]},
+                                {"curved_folded", r.defects[static_cast<int>(Defect::CurvedFolded)]},
                                 {"watertight", r.watertight()},
                                 {"min_sj", r.min_sj},
                                 {"p5_sj", r.p5_sj},

@@ -39,6 +39,9 @@ void add_smt_flags(CLI::App* app, SmtFlags& f) {
 constexpr const char* kTrustGeo =
     "run a .geo file's commands that reach the system (SystemCall, Exit, OnelabRun; refused by default)";
 
+constexpr const char* kOrder =
+    "geometry order of the quads: 1 (4 nodes) or 2 (9 nodes: edge and centre nodes on the CAD surface; "
+    "XDMF Quadrilateral_9, Gmsh type 10)";
 constexpr const char* kRefinements =
     "rounds of the last surface repair: the job meshed again with the sizes halved round the faces "
     "still invalid on the surface (0: none)";
@@ -101,6 +104,7 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   mesh->add_flag("--trust-geo", job.trust_geo, kTrustGeo);
   mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads)
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
+  mesh->add_option("--order", job.pipeline.order, kOrder)->check(CLI::IsMember({1, 2}));
   mesh->add_option("--surface-refinements", job.pipeline.surface_refinements, kRefinements)
       ->check(CLI::Range(0, 8));
 
@@ -146,6 +150,7 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   adapt->add_option("--max-quads", ad.max_quads, kMaxQuads)
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
   adapt->add_option("--surface-refinements", ad.surface_refinements, kRefinements)->check(CLI::Range(0, 8));
+  adapt->add_option("--order", ad.order, kOrder)->check(CLI::IsMember({1, 2}));
 
   // ---- quality ----
   QualityArgs qa;
@@ -198,6 +203,8 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->add_option("--surface-refinements", ba.surface_refinements,
                    "with --surfaces: every run with mesh's --surface-refinements N (default: its default, 2)")
       ->check(CLI::Range(0, 8));
+  bench->add_option("--order", ba.order, "with --surfaces: every run with mesh's --order (1 or 2)")
+      ->check(CLI::IsMember({1, 2}));
 
   // Every failure is one line "error: …" on stderr (rank 0); with --json also an object
   // {"status": "error", "exit_code": N, "error": "…"} on stdout, so a script parsing stdout
@@ -255,6 +262,8 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       job.params = parse_params(params);
       job.metric = metric.spec();
       job.pipeline.stage = stage == "background" ? Stage::Background : Stage::Quads;
+      if (job.pipeline.order == 2 && job.pipeline.stage == Stage::Background)
+        throw std::invalid_argument("--order 2: the quads' option; --stage background writes triangles");
       smt.apply(job.pipeline.smt);
       for (int i = 0; i < argc; ++i) job.command_line += (i ? " " : "") + std::string(argv[i]);
       return run_mesh_command(job, common, comm);

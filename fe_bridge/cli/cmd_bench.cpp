@@ -29,6 +29,7 @@ int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm 
     if (so.corpus_dirs.size() == 1 && so.corpus_dirs[0] == "none") so.corpus_dirs.clear();
     so.fast = args.fast;
     if (args.surface_refinements >= 0) so.surface_refinements = args.surface_refinements;
+    so.order = args.order;
     const BenchResult r = run_bench_surfaces(so, progress);
     std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
     return Done;

@@ -33,12 +33,17 @@ std::string stem(const std::string& out) {
   return (p.parent_path() / p.stem()).string();
 }
 
-/// Background triangles from a .msh (Gmsh) or an aniquad .h5 (its /Background triangles).
-FeMesh read_triangles(const std::string& path) {
+/// Background triangles from a .msh (Gmsh) or an aniquad .h5 (its /Background triangles); a
+/// .msh's names and physical groups into `names`.
+FeMesh read_triangles(const std::string& path, std::vector<ModelName>& names) {
   if (const std::string why = unreadable_reason(path); !why.empty())
     throw std::invalid_argument(path + ": " + why);
   const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".msh") return read_prior_solution(path).mesh;
+  if (ext == ".msh") {
+    PriorSolution s = read_prior_solution(path);
+    names = std::move(s.names);
+    return std::move(s.mesh);
+  }
   if (ext != ".h5")
     throw std::invalid_argument(path + ": unknown triangle format '" + ext + "' (expected .msh or .h5)");
   const OutputMesh m = io::read_h5_mesh(path, {.provenance = false});
@@ -70,7 +75,8 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
       args.metric.kind == MetricSpec::Kind::Case ? built.metric : make_metric(args.metric, &warnings);
   CadModel model = std::move(built.model);
   if (!args.geometry.empty()) model = load_geometry(args.geometry, args.trust_geo);
-  const FeMesh tris = read_triangles(args.input);
+  std::vector<ModelName> input_names;
+  const FeMesh tris = read_triangles(args.input, input_names);
   ConvertOptions opt;
   opt.input_name = args.input;
   args.smt.apply(opt.smt);
@@ -86,7 +92,14 @@ int run_convert_command(const ConvertArgs& args, const CommonArgs& common, MPI_C
   say(stage_start("write", args.output));
   const auto t_write = std::chrono::steady_clock::now();
   r.mesh.attributes = {{"program", version_string()}, {"input", args.input}, {"metric", metric->describe()}};
-  if (opt.model != nullptr) r.mesh.names = opt.model->names;
+  // The patches are the input's surfaces (cell tags): their names and physical surface groups
+  // travel; its curve names do not (without a model the edges carry patch tags, not curves).
+  if (opt.model != nullptr) {
+    r.mesh.names = opt.model->names;
+  } else {
+    for (const ModelName& n : input_names)
+      if (n.dim == 2) r.mesh.names.push_back(n);
+  }
   if (opt.model != nullptr)
     r.mesh.attributes["geometry"] = args.geometry.empty() ? "case " + args.case_name : args.geometry;
   const bool msh = std::filesystem::path(args.output).extension() == ".msh";
@@ -134,6 +147,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   job.output = args.output;
   job.pipeline.max_quads = args.max_quads;
   job.pipeline.surface_refinements = args.surface_refinements;
+  job.pipeline.order = args.order;
   job.picture = args.picture;
   args.smt.apply(job.pipeline.smt);
   const FieldTransfer transfer(prior.mesh);

@@ -49,6 +49,7 @@ struct AdaptArgs {
   bool trust_geo = false;
   double max_quads = 0.0;       ///< PipelineOptions::max_quads
   int surface_refinements = 2;  ///< PipelineOptions::surface_refinements
+  int order = 1;                ///< PipelineOptions::order
 };
 
 struct QualityArgs {
@@ -75,6 +76,7 @@ struct BenchArgs {
   bool surfaces = false;            ///< validity on the surface: families and CAD corpus
   std::vector<std::string> corpus;  ///< with surfaces: CAD folders (default: OpenCASCADE's samples; none)
   int surface_refinements = -1;     ///< with surfaces: the mesh option's value (−1: its default)
+  int order = 1;                    ///< with surfaces: the mesh option's --order
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fe_bridge/driver/order2.hpp"
 #include "fe_bridge/quality/output_quality.hpp"
 #include "mesher/core/metric.hpp"
 #include "mesher/core/quality.hpp"
@@ -89,7 +90,19 @@ PatchCounts count_patch(const Mesh& m) {
   m.for_each_node([&](NodeH n) { c.surface_nodes += m.cls(n).kind == NodeKind::Surface ? 1 : 0; });
   c.quads = m.n_quads();
   c.triangles = m.n_triangles();
+  c.order2_nodes = c.quads + static_cast<std::int64_t>(order2_inner_edges(m).size());
   return c;
+}
+
+std::vector<Vec3> BoundaryNumbering::edge_midpoints() const {
+  std::vector<Vec3> out;
+  for (const Entry& e : curves_) {
+    const CurveInfo& ci = model_.curve(e.curve);
+    if (ci.is_degenerate) continue;
+    for (std::size_t i = 0; i + 1 < e.t.size(); ++i)
+      out.push_back(curve_midpoint(*ci.geom, e.t[i], e.t[i + 1]));
+  }
+  return out;
 }
 
 namespace {
@@ -111,8 +124,36 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& n
                     const MetricField* metric, std::int64_t surface_offset, bool include_boundary,
                     const AssembleOptions& opt) {
   OutputMesh out;
+  CurveEdgeMiddles middles;
+  if (opt.order == 2) {
+    const auto* bn = dynamic_cast<const BoundaryNumbering*>(&numbering);
+    if (bn == nullptr || opt.model == nullptr)
+      throw std::logic_error("order 2 needs the CAD model's numbering");
+    middles.first_id = numbering.size();
+    for (const auto& e : numbering.edges()) {
+      middles.ends.push_back({e.a, e.b});
+      middles.curve.push_back(e.curve);
+    }
+    middles.xyz = bn->edge_midpoints();
+    if (!opt.straight_curve_edges.empty()) {
+      const std::vector<Vec3> x = numbering.coordinates();
+      for (std::size_t k : opt.straight_curve_edges) {
+        const auto& e = middles.ends.at(k);
+        middles.xyz[k] = 0.5 * (x[static_cast<std::size_t>(e[0])] + x[static_cast<std::size_t>(e[1])]);
+      }
+      middles.straight = opt.straight_curve_edges;
+    }
+  } else if (opt.order != 1) {
+    throw std::logic_error("order " + std::to_string(opt.order) + " (1 or 2)");
+  }
   if (include_boundary) {
     add_boundary(out, numbering, metric, opt.with_metric);
+    for (std::size_t k = 0; k < middles.xyz.size(); ++k)
+      out.edge_middle.push_back(middles.first_id + static_cast<std::int64_t>(k));
+    for (const Vec3& x : middles.xyz) {
+      out.nodes.push_back(x);
+      if (opt.with_metric && metric != nullptr) out.node_metric.push_back(metric::to_voigt(metric->at(x)));
+    }
     out.node_offset = 0;
   } else {
     out.node_offset = surface_offset;
@@ -132,6 +173,17 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& n
         gid[n.idx] = numbering.id(c);
       }
     });
+    std::vector<std::array<std::int64_t, 5>> high;
+    if (opt.order == 2) {
+      const std::size_t before = out.nodes.size();
+      high = elevate_patch(m, opt.model->patch(po.patch), gid, middles, next_surface, 0, out.nodes,
+                           opt.curved_defects, opt.want_straight);
+      next_surface += static_cast<std::int64_t>(out.nodes.size() - before);
+      if (opt.with_metric && metric != nullptr)
+        for (std::size_t i = before; i < out.nodes.size(); ++i)
+          out.node_metric.push_back(metric::to_voigt(metric->at(out.nodes[i])));
+    }
+    std::size_t k_quad = 0;
     // The scaled Jacobian on the surface, as the report measures it (output_quality.hpp); in
     // (u,v) without a field (a quad of a pole's fan is degenerate there, not on the surface).
     std::vector<double> sj;
@@ -145,6 +197,13 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& n
         std::array<std::int64_t, 4> q{gid[fn[0].idx], gid[fn[1].idx], gid[fn[2].idx], gid[fn[3].idx]};
         if (po.orientation < 0) std::swap(q[1], q[3]);
         out.quads.push_back(q);
+        if (opt.order == 2) {
+          std::array<std::int64_t, 5> h = high[k_quad];
+          // Reversed corners 0 3 2 1: the edges 03 32 21 10 are the mesh's 3, 2, 1, 0.
+          if (po.orientation < 0) h = {h[3], h[2], h[1], h[0], h[4]};
+          out.quad_high.push_back(h);
+        }
+        ++k_quad;
         out.quad_patch.push_back(po.patch);
         if (opt.with_quality) out.quad_quality.push_back(k < sj.size() ? sj[k] : scaled_jacobian(m, f));
       } else {

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "fe_bridge/driver/order2.hpp"
 #include "mesher/background/curves.hpp"
 #include "mesher/core/cad_model.hpp"
 #include "mesher/core/mesh.hpp"
@@ -47,6 +48,8 @@ class BoundaryNumbering final : public NodeNumbering {
   [[nodiscard]] std::vector<Vec3> coordinates() const override;
   /// Every segment of every non-degenerate curve, curve by curve along t.
   [[nodiscard]] std::vector<CurveEdge> edges() const override;
+  /// The point halfway along each of edges() on its curve (by arc length).
+  [[nodiscard]] std::vector<Vec3> edge_midpoints() const;
 
  private:
   struct Entry {
@@ -74,6 +77,17 @@ struct PatchOutput {
 struct AssembleOptions {
   bool with_metric = true;   ///< per-node 3D metric (needs the field)
   bool with_quality = true;  ///< per-quad scaled Jacobian in the metric, on the surface
+  /// 2: 9-node quads (order2.hpp); needs a BoundaryNumbering and the model. The global numbering
+  /// then is [boundary nodes][a node at the middle of every curve edge, edges() order] and, per
+  /// patch, [surface nodes][the middle of every inner edge of a quad][quad centres].
+  int order = 1;
+  const CadModel* model = nullptr;
+  /// With order 2: the quads whose curved geometry stays folded (filled when given).
+  std::vector<CurvedDefect>* curved_defects = nullptr;
+  /// With order 2: curve edges (edges() indices) to straighten, every rank the same (input), and
+  /// the ones this rank's patches ask to straighten (output, when given): order2.hpp.
+  std::vector<std::size_t> straight_curve_edges;
+  std::vector<std::size_t>* want_straight = nullptr;
 };
 
 /// Builds the OutputMesh of the given patches (in model order). `surface_offset` is the
@@ -85,9 +99,10 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& n
                     const MetricField* metric, std::int64_t surface_offset, bool include_boundary,
                     const AssembleOptions& opt = {});
 
-/// Counts what assemble() will emit for one patch: surface nodes, quads, triangles.
+/// Counts what assemble() will emit for one patch: surface nodes, quads, triangles, and with
+/// order 2 its own extra nodes (inner edges of a quad, quad centres).
 struct PatchCounts {
-  std::int64_t surface_nodes = 0, quads = 0, triangles = 0;
+  std::int64_t surface_nodes = 0, quads = 0, triangles = 0, order2_nodes = 0;
 };
 [[nodiscard]] PatchCounts count_patch(const Mesh& m);
 

@@ -83,6 +83,7 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.expected_quads);
   pk.put(r.n_background_triangles);
   pk.put(r.n_surface_nodes);
+  pk.put(r.n_order2_nodes);
   pk.put(r.smt.status);
   pk.put_str(r.smt.message);
   pk.put(r.smt.n_quads);
@@ -119,6 +120,7 @@ PatchReport unpack_report(Unpacker& up) {
   r.expected_quads = up.get<double>();
   r.n_background_triangles = up.get<long>();
   r.n_surface_nodes = up.get<long>();
+  r.n_order2_nodes = up.get<long>();
   r.smt.status = up.get<SmtStatus>();
   r.smt.message = up.get_str();
   r.smt.n_quads = up.get<int>();

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "fe_bridge/api/errors.hpp"
@@ -108,24 +110,28 @@ std::vector<std::string> output_files(const MeshJob& job) {
   return f;
 }
 
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric,
-                   const CurveSet& curves, const MeshReport& report, const std::vector<Mesh>& to_write,
-                   const std::vector<int>& writer, MPI_Comm comm,
-                   const std::function<void(OutputMesh&)>& decorate) {
+std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric& mm,
+                                        const MetricField& metric, const CurveSet& curves,
+                                        const MeshReport& report, const std::vector<Mesh>& to_write,
+                                        const std::vector<int>& writer, MPI_Comm comm,
+                                        const std::function<void(OutputMesh&)>& decorate) {
   const int rank = mpi_rank(comm);
   const int size = mpi_size(comm);
   if (is_msh(job.output) && size > 1)
     throw std::invalid_argument(job.output + ": .msh output is serial; use an .h5 output under MPI");
   const BoundaryNumbering numbering(mm.model, curves.curves);
+  const bool order2 = job.pipeline.order == 2;
   // Offsets of this rank's rows: everything written by lower ranks comes first.
-  std::int64_t surface_offset = numbering.size(), quad_offset = 0, tri_offset = 0;
+  std::int64_t surface_offset =
+                   numbering.size() + (order2 ? static_cast<std::int64_t>(numbering.edges().size()) : 0),
+               quad_offset = 0, tri_offset = 0;
   std::vector<PatchOutput> outs;
   std::vector<double> lengths, min_angles, max_angles;
   QualityOptions qo;
   for (std::size_t i = 0; i < report.patches.size(); ++i) {
     const PatchReport& p = report.patches[i];
     if (writer[i] < rank) {
-      surface_offset += p.n_surface_nodes;
+      surface_offset += p.n_surface_nodes + (order2 ? p.n_order2_nodes : 0);
       quad_offset += p.quality.n_quads;
       tri_offset += p.quality.n_triangles;
     } else if (writer[i] == rank) {
@@ -143,8 +149,34 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricFie
     }
   }
   OutputMesh local;
+  std::vector<CurvedDefect> curved;
+  AssembleOptions ao;
+  ao.order = job.pipeline.order;
+  ao.model = &mm.model;
+  ao.curved_defects = &curved;
+  std::vector<std::size_t> want;
+  ao.want_straight = &want;
   collective(comm, [&] {
-    local = assemble(outs, numbering, &metric, surface_offset, rank == 0);
+    local = assemble(outs, numbering, &metric, surface_offset, rank == 0, ao);
+    if (order2) {  // curve edges that fold a thin quad: straightened on every patch, then again
+      const std::vector<char> mine(reinterpret_cast<const char*>(want.data()),
+                                   reinterpret_cast<const char*>(want.data() + want.size()));
+      std::vector<std::size_t> all;
+      for (const std::vector<char>& b : allgather_bytes(comm, mine)) {
+        const auto* p = reinterpret_cast<const std::size_t*>(b.data());
+        all.insert(all.end(), p, p + b.size() / sizeof(std::size_t));
+      }
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end()), all.end());
+      if (!all.empty()) {
+        const std::vector<CurvedDefect> first = std::move(curved);
+        curved.clear();
+        ao.straight_curve_edges = all;
+        ao.want_straight = nullptr;
+        local = assemble(outs, numbering, &metric, surface_offset, rank == 0, ao);
+        curved = merge_passes(first, curved, rank == 0 ? all.size() : 0);
+      }
+    }
     local.quad_offset = quad_offset;
     local.triangle_offset = tri_offset;
     local.edge_offset = rank == 0 ? 0 : static_cast<std::int64_t>(numbering.edges().size());
@@ -170,6 +202,22 @@ void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricFie
       write_report_and_pictures(job, report, std::move(local), lengths, min_angles, max_angles, size, stage);
   });
   stage.commit();
+  // Every rank learns every rank's curved defects (the report and the exit code are everyone's).
+  std::vector<double> mine;
+  for (const CurvedDefect& d : curved)
+    mine.insert(mine.end(), {static_cast<double>(d.patch), static_cast<double>(d.quad), d.at.x(), d.at.y(),
+                             d.at.z(), d.jacobian, d.straightened ? 1.0 : 0.0});
+  std::vector<CurvedDefect> all;
+  for (const std::vector<char>& bytes :
+       allgather_bytes(comm, std::vector<char>(reinterpret_cast<const char*>(mine.data()),
+                                               reinterpret_cast<const char*>(mine.data() + mine.size())))) {
+    std::vector<double> v(bytes.size() / sizeof(double));
+    std::memcpy(v.data(), bytes.data(), v.size() * sizeof(double));
+    for (std::size_t i = 0; i + 6 < v.size(); i += 7)
+      all.push_back({static_cast<int>(v[i]), static_cast<std::int64_t>(v[i + 1]),
+                     Vec3(v[i + 2], v[i + 3], v[i + 4]), v[i + 5], v[i + 6] != 0.0});
+  }
+  return all;
 }
 
 }  // namespace aniquad

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fe_bridge/api/api.hpp"
+#include "fe_bridge/driver/order2.hpp"
 
 namespace aniquad {
 
@@ -22,10 +23,12 @@ void check_output_target(const std::string& output, const std::vector<std::strin
 
 /// to_write[i] holds patch i's mesh on the rank writer[i] (empty elsewhere); every rank of
 /// comm calls it. `metric`: the one the meshes were made in (mm's, or the surface repair's
-/// refinement of it). Throws on failure (the caller agrees on it collectively).
-void write_outputs(const MeshJob& job, const ModelAndMetric& mm, const MetricField& metric,
-                   const CurveSet& curves, const MeshReport& report, const std::vector<Mesh>& to_write,
-                   const std::vector<int>& writer, MPI_Comm comm,
-                   const std::function<void(OutputMesh&)>& decorate = {});
+/// refinement of it). Throws on failure (the caller agrees on it collectively). With order 2,
+/// returns (on every rank) the quads whose curved geometry is folded on the surface.
+std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric& mm,
+                                        const MetricField& metric, const CurveSet& curves,
+                                        const MeshReport& report, const std::vector<Mesh>& to_write,
+                                        const std::vector<int>& writer, MPI_Comm comm,
+                                        const std::function<void(OutputMesh&)>& decorate = {});
 
 }  // namespace aniquad

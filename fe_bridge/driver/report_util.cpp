@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "fe_bridge/driver/assemble.hpp"
+#include <algorithm>
+
 #include "fe_bridge/api/errors.hpp"
-#include "fe_bridge/quality/output_quality.hpp"
+#include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/driver/patch_work.hpp"
+#include "fe_bridge/quality/output_quality.hpp"
 
 namespace aniquad {
 
@@ -17,7 +19,9 @@ std::string version_string() {
 void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& metric,
                          std::span<const std::int64_t> node_ids) {
   r.quality = on_patch(r.patch, [&] { return patch_quality_on_surface(mesh, r.patch, metric, node_ids); });
-  r.n_surface_nodes = count_patch(mesh).surface_nodes;
+  const PatchCounts counts = count_patch(mesh);
+  r.n_surface_nodes = counts.surface_nodes;
+  r.n_order2_nodes = counts.order2_nodes;
   if (r.smt.status == SmtStatus::InvalidInput)
     throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);
 }
@@ -44,6 +48,28 @@ void finish_report(MeshReport& report) {
   report.message = left;
 }
 
+void add_curved_defects(MeshReport& report, const std::vector<CurvedDefect>& curved) {
+  const auto n_straightened =
+      std::count_if(curved.begin(), curved.end(), [](const CurvedDefect& d) { return d.straightened; });
+  const auto n_curve_edges =
+      std::count_if(curved.begin(), curved.end(), [](const CurvedDefect& d) { return d.patch < 0; });
+  if (n_straightened > 0)
+    report.warnings.push_back(
+        fmt::format("order 2: {} quads were folded with their edge and centre nodes on the surface; their "
+                    "inner edges{} were "
+                    "straightened (those nodes are on the chords, off the surface)",
+                    n_straightened - n_curve_edges,
+                    n_curve_edges > 0 ? fmt::format(" and {} curve edges", n_curve_edges) : std::string()));
+  if (static_cast<std::size_t>(n_straightened) == curved.size()) return;
+  for (const CurvedDefect& d : curved)
+    for (PatchReport& p : report.patches)
+      if (d.patch >= 0 && p.patch == d.patch && !d.straightened) {
+        p.surface.defects.push_back({static_cast<int>(d.quad), Defect::CurvedFolded, d.at, d.jacobian});
+        ++p.surface.n_by_kind[static_cast<std::size_t>(Defect::CurvedFolded)];
+      }
+  finish_report(report);  // folded second-order quads: the run is partial
+}
+
 std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t max_lines) {
   std::string s;
   std::size_t n = 0;  // faces
@@ -56,7 +82,8 @@ std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t ma
                          ds[i].face, ds[i].at.x(), ds[i].at.y(), ds[i].at.z());
       if (n > max_lines) continue;
       s += fmt::format("{} {}", first ? "" : ",", to_string(ds[i].what));
-      if (ds[i].what == Defect::Folded || ds[i].what == Defect::CollapsedEdge)
+      if (ds[i].what == Defect::Folded || ds[i].what == Defect::CollapsedEdge ||
+          ds[i].what == Defect::CurvedFolded)
         s += fmt::format(" ({:.3g})", ds[i].value);
       if (i + 1 == ds.size() || ds[i + 1].face != ds[i].face) s += "\n";
     }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fe_bridge/api/api.hpp"
+#include "fe_bridge/driver/order2.hpp"
 #include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
@@ -16,6 +17,10 @@ void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& me
                          std::span<const std::int64_t> node_ids = {});
 /// Totals the patches' quality and sets the status (Partial when any patch is) and message.
 void finish_report(MeshReport& report);
+
+/// Order 2 (order2.hpp): a warning for the quads whose inner edges were straightened, and the
+/// quads still folded as defects of their patches (the run then is partial).
+void add_curved_defects(MeshReport& report, const std::vector<CurvedDefect>& curved);
 /// One line per face invalid on the surface, "patch 3 face 17 at (x, y, z): folded (-0.42)",
 /// the first `max_lines` of them and a line counting the rest; empty when every patch is valid.
 [[nodiscard]] std::string defect_lines(const std::vector<PatchReport>& patches, std::size_t max_lines = 20);

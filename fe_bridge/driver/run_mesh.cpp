@@ -102,8 +102,10 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
       Unpacker up(bytes.data(), bytes.size());
       to_write[i] = unpack_mesh(up);
     });
-    write_outputs(job, mm, stages.metric ? *stages.metric : *mm.metric, curves, report, to_write, writer,
-                  comm, decorate);
+    const std::vector<CurvedDefect> curved =
+        write_outputs(job, mm, stages.metric ? *stages.metric : *mm.metric, curves, report, to_write, writer,
+                      comm, decorate);
+    add_curved_defects(report, curved);
     report.seconds_write = seconds_since(t0);
     if (rank == 0) report.files = output_files(job);
     say(stage_done("write", report.seconds_write, fmt::format("{} files", output_files(job).size())));

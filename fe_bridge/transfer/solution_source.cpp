@@ -31,6 +31,7 @@ PriorSolution read_prior_solution(const std::string& path) {
     MshSolution s = read_msh_solution(path);
     out.mesh = std::move(s.mesh);
     out.fields = std::move(s.fields);
+    out.names = std::move(s.names);
   } else if (ext == ".xdmf" || ext == ".h5") {
     io::Solution s = io::read_solution(path);
     out.mesh = std::move(s.mesh);

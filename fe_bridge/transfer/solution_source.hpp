@@ -13,6 +13,7 @@ struct PriorSolution {
   std::string path;
   FeMesh mesh;
   std::vector<NodalField> fields;
+  std::vector<ModelName> names;  ///< a .msh's entity names and physical groups (else empty)
   /// The field called `name`; throws std::invalid_argument naming the file and listing the
   /// fields it has.
   [[nodiscard]] const NodalField& field(const std::string& name) const;

@@ -302,6 +302,8 @@ const char* to_string(Defect d) {
       return "non-manifold edge";
     case Defect::Doublet:
       return "doublet";
+    case Defect::CurvedFolded:
+      return "folded when curved";
   }
   return "?";
 }

@@ -40,8 +40,9 @@ enum class Defect : std::uint8_t {
   SharedEdges,      ///< two or more edges in common with one other face
   NonManifoldEdge,  ///< an edge used by three faces or more, or twice in the same direction
   Doublet,          ///< a node inside the surface with only two faces
+  CurvedFolded,     ///< order 2: the curved quad's Jacobian is not positive at a Gauss point
 };
-inline constexpr int kDefectKinds = 7;
+inline constexpr int kDefectKinds = 8;
 
 [[nodiscard]] const char* to_string(Defect d);
 
@@ -49,7 +50,8 @@ struct FaceDefect {
   int face = -1;  ///< face index in the mesh checked
   Defect what = Defect::Folded;
   Vec3 at = Vec3::Zero();  ///< the face's centroid
-  double value = 0.0;      ///< folded: the corner's scaled Jacobian; collapsed: the metric length
+  double value =
+      0.0;  ///< folded: the corner's scaled Jacobian; collapsed: the metric length; curved: the Jacobian
 };
 
 /// The shortest metric length an edge off the CAD curves may have: 0.1 of the unit. Ten times

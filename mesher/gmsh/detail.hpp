@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "mesher/core/model_names.hpp"
 #include "mesher/gmsh/gmsh_error.hpp"
 
 namespace aniquad::gmsh_detail {
@@ -111,6 +112,11 @@ class ScratchModel {
   std::string name_;
   std::string previous_;
 };
+
+/// The current model's curve and surface names (STEP labels, setEntityName), solid names with
+/// their bounding surfaces, and physical groups of dimension 1 and 2 (.geo, .msh), in Gmsh's
+/// order; `src` names the file in errors.
+[[nodiscard]] std::vector<ModelName> read_names(const std::string& src);
 
 /// Gmsh views (post-processing data) made by one reader or writer, removed on destruction.
 struct ViewGuard {

@@ -28,6 +28,7 @@ struct MshSolution {
   FeMesh mesh;                         ///< nodes in ascending tag order; triangles and quads
   std::vector<NodalField> fields;      ///< the NodeData views (first time step), in view order
   std::vector<std::size_t> node_tags;  ///< Gmsh tag of each node
+  std::vector<ModelName> names;        ///< its entity names and physical groups (gmsh_detail::read_names)
 };
 
 /// Reads the surface mesh (triangles and quads, cell_tags = entity tag) and the NodeData

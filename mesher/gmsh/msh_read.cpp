@@ -100,6 +100,7 @@ MshSolution read_msh_solution(const std::string& path) {
       if (std::find(before.begin(), before.end(), t) == before.end()) views.tags.push_back(t);
     std::unordered_map<std::size_t, std::size_t> tag2index;
     read_mesh(path, out, tag2index);
+    out.names = gmsh_detail::read_names(path);
     for (int v : views.tags) {
       std::string type;
       std::vector<std::size_t> tags;

@@ -36,6 +36,13 @@ void check_sizes(const OutputMesh& m, const std::string& path) {
                std::to_string(n));
   };
   check_ids(m.quads, "quad");
+  check_ids(m.quad_high, "quad");
+  if (!m.quad_high.empty() && m.quad_high.size() != m.quads.size())
+    fail(std::to_string(m.quads.size()) + " quads but " + std::to_string(m.quad_high.size()) +
+         " with edge nodes");
+  if (!m.edge_middle.empty() && m.edge_middle.size() != m.boundary_edges.size())
+    fail(std::to_string(m.boundary_edges.size()) + " edges but " + std::to_string(m.edge_middle.size()) +
+         " middles");
   check_ids(m.triangles, "triangle");
   check_ids(m.boundary_edges, "edge");
   for (const NodalField& f : m.node_fields)
@@ -110,8 +117,11 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
     const auto i = static_cast<std::size_t>(id);
     if (!owned[i] || patch < owner[i]) owner[i] = patch, owned[i] = true;
   };
-  for (std::size_t q = 0; q < m.quads.size(); ++q)
+  for (std::size_t q = 0; q < m.quads.size(); ++q) {
     for (std::int64_t id : m.quads[q]) claim(id, m.quad_patch[q]);
+    if (q < m.quad_high.size())
+      for (std::int64_t id : m.quad_high[q]) claim(id, m.quad_patch[q]);
+  }
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
     for (std::int64_t id : m.triangles[t]) claim(id, m.triangle_patch[t]);
   node_tags.resize(m.nodes.size());
@@ -142,9 +152,26 @@ void add_mesh(const OutputMesh& m, std::vector<std::size_t>& node_tags) {
     }
   };
   // Element tags: quads first, then triangles, then edges, all unique and positive.
-  add_cells(m.quads, m.quad_patch, 3, 1);
+  if (m.quad_high.empty()) {
+    add_cells(m.quads, m.quad_patch, 3, 1);
+  } else {  // Gmsh's 9-node quad (type 10): corners, edge middles 01 12 23 30, centre
+    std::vector<std::array<std::int64_t, 9>> q9(m.quads.size());
+    for (std::size_t q = 0; q < q9.size(); ++q) {
+      std::copy(m.quads[q].begin(), m.quads[q].end(), q9[q].begin());
+      std::copy(m.quad_high[q].begin(), m.quad_high[q].end(), q9[q].begin() + 4);
+    }
+    add_cells(q9, m.quad_patch, 10, 1);
+  }
   add_cells(m.triangles, m.triangle_patch, 2, 1 + m.quads.size());
-  add_cells(m.boundary_edges, m.edge_curve, 1, 1 + m.quads.size() + m.triangles.size(), skipped_curves);
+  const std::size_t first_edge = 1 + m.quads.size() + m.triangles.size();
+  if (m.edge_middle.empty()) {
+    add_cells(m.boundary_edges, m.edge_curve, 1, first_edge, skipped_curves);
+  } else {  // 3-node lines (type 8): ends, middle
+    std::vector<std::array<std::int64_t, 3>> e3(m.boundary_edges.size());
+    for (std::size_t e = 0; e < e3.size(); ++e)
+      e3[e] = {m.boundary_edges[e][0], m.boundary_edges[e][1], m.edge_middle[e]};
+    add_cells(e3, m.edge_curve, 8, first_edge, skipped_curves);
+  }
 }
 
 /// Removes the views it created, even on failure.

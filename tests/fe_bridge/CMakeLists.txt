@@ -54,6 +54,14 @@ set_tests_properties(fe_dolfinx_reads_surfaces PROPERTIES TIMEOUT 600 PASS_REGUL
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 aniquad_full_stacks(fe_dolfinx_reads_surfaces)
 
+# Second-order quads: dolfinx reads degree-2 geometry, areas within 1e-5, Jacobians positive at
+# the Gauss points against the exact normals.
+add_test(NAME fe_dolfinx_order2
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dolfinx_order2.py $<TARGET_FILE:aniquad>
+          ${CMAKE_CURRENT_BINARY_DIR}/dolfinx_order2)
+set_tests_properties(fe_dolfinx_order2 PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS"
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
 # dolfinx applies conditions by the output's tags: Dirichlet on a CAD curve and on a physical
 # curve, a coefficient on a physical surface, exact solution; the .msh's groups via meshio.
 add_test(NAME fe_dolfinx_tags

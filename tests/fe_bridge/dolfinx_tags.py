@@ -30,6 +30,8 @@ os.chdir(WORK)
 
 with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../examples/two_squares.geo")) as f:
     GEO = f.read()
+with open("two.geo", "w") as f:
+    f.write(GEO)  # a copy: the run's files go to WORK
 # Anisotropic sizes at 30°, so the quads are not a grid: 0.04 by 0.15.
 for out in ("two.h5", "two.msh"):
     r = subprocess.run([ANIQUAD, "mesh", "two.geo", "--metric-const", "479.75,189.25,1,251.6,0,0", "-o", out],
@@ -100,6 +102,17 @@ assert m.field_data["left"].tolist() == [11, 1] and m.field_data["stiff"].tolist
 quad_tags = np.concatenate([d for c, d in zip(m.cells, m.cell_data["gmsh:physical"]) if c.type == "quad"])
 assert set(quad_tags) == {21, 22}, set(quad_tags)
 assert len(quad_tags) == n_cells, (len(quad_tags), n_cells)
+# convert of a .msh with physical groups (here aniquad's own background): the surfaces' groups and
+# names travel to the quads (the curves' do not: without a model the edges carry patch tags).
+for args in (["mesh", "two.geo", "--metric-iso", "0.1", "--stage", "background", "-o", "tri.msh"],
+             ["convert", "tri.msh", "--metric-iso", "0.1", "-o", "cv.h5"]):
+    r = subprocess.run([ANIQUAD, "-q", *args], capture_output=True, text=True)
+    assert r.returncode == 0, (args, r.returncode, r.stderr)
+with h5py.File("cv.h5", "r") as f:
+    cv_names = sorted(s.decode() for s in f["/Names/name"][:])
+    cv_phys = dict(zip(f["/Mesh/patch"][:].tolist(), f["/Mesh/physical"][:].tolist()))
+assert cv_names == ["soft", "stiff"] and cv_phys == {1: 21, 2: 22}, (cv_names, cv_phys)
+
 # A model without physical groups: one group per surface and per curve, tagged as the entity.
 r = subprocess.run([ANIQUAD, "-q", "mesh", "--case", "nozzle", "-o", "nozzle.msh"], capture_output=True, text=True)
 assert r.returncode == 0, (r.returncode, r.stderr)

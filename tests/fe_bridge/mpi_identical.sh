@@ -68,6 +68,20 @@ print("two.geo: names", [s.decode() for s in a["/Names/name"][()]], "differ:", b
 sys.exit(1 if bad or sorted(set(a["/Mesh/physical"][()])) != [21, 22] else 0)
 PY
 
+# Second-order quads: the edge middles are numbered by curve edge and by patch, never by rank.
+for p in 1 2 4; do
+  timeout 120 "$mpiexec" --oversubscribe -np $p "$exe" -q mesh --case nozzle --order 2 -o q9_np$p.h5 \
+    > q9$p.out 2> q9$p.err || { cat q9$p.err; fail "order 2 np=$p exited $?"; }
+done
+/usr/bin/python3 - <<'PY' || fail "order 2 datasets differ"
+import h5py, numpy as np, sys
+f = [h5py.File(f"q9_np{p}.h5", "r") for p in (1, 2, 4)]
+names = ["/Mesh/geometry", "/Mesh/topology", "/Mesh/metric", "/Boundary/edges", "/Boundary/curve"]
+bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if not np.array_equal(f[0][n][()], g[n][()])]
+print("order 2 nozzle: topology", f[0]["/Mesh/topology"].shape, "differ:", bad)
+sys.exit(1 if bad or f[0]["/Mesh/topology"].shape[1] != 9 else 0)
+PY
+
 # An error on every rank: one message, exit 1, no hang (timeout gives 124).
 timeout 60 "$mpiexec" --oversubscribe -np 2 "$exe" mesh nowhere.step --metric-iso 1 -o bad.h5 > bad.out 2> bad.err
 rc=$?

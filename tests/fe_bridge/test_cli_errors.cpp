@@ -160,6 +160,12 @@ TEST(CliErrors, MetricFailureNamesThePatch) {
 namespace aniquad::test {
 namespace {
 
+TEST(CliErrors, OrderIsOneOrTwoAndForQuads) {
+  expect_bad_input("mesh --case plate --order 3 -o x.h5", {"--order", "3"});
+  expect_bad_input("mesh --case plate --order 2 --stage background -o x.h5", {"--order 2", "background"});
+  expect_bad_input("adapt prior.xdmf --field u --order 0 -o x.h5", {"--order", "0"});
+}
+
 // NaN and infinities are refused by name for every numeric option (CLI11 reads them as numbers:
 // --metric-iso nan used to be ignored, the case's own metric taken); an empty output name too.
 TEST(CliErrors, NonFiniteNumbersAndEmptyOutputAreRefused) {

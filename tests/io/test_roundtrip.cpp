@@ -25,6 +25,8 @@ void expect_same(const OutputMesh& a, const OutputMesh& b) {
   EXPECT_EQ(a.triangle_patch, b.triangle_patch);
   EXPECT_EQ(a.boundary_edges, b.boundary_edges);
   EXPECT_EQ(a.edge_curve, b.edge_curve);
+  EXPECT_EQ(a.quad_high, b.quad_high);
+  EXPECT_EQ(a.edge_middle, b.edge_middle);
   ASSERT_EQ(a.node_fields.size(), b.node_fields.size());
   for (std::size_t i = 0; i < a.node_fields.size(); ++i) {
     EXPECT_EQ(a.node_fields[i].name, b.node_fields[i].name);
@@ -78,6 +80,37 @@ print(json.dumps({'quads': sorted(set(f['/Mesh/physical'][:].tolist())), 'edges'
   EXPECT_EQ(j["grids"],
             nlohmann::json::array({"mesh", "patches", "physical_surfaces", "curves", "physical_curves"}));
   EXPECT_EQ(j["mesh_only"], nlohmann::json::array({"mesh"}));
+}
+
+TEST(IoRoundTrip, SecondOrderQuadsComeBack) {
+  TempDir dir("order2");
+  OutputMesh m = test::sample_mesh();
+  // Extra nodes after the corners: 5 per quad (edge middles need not be shared for the format),
+  // one per edge.
+  const auto n0 = static_cast<std::int64_t>(m.nodes.size());
+  for (std::size_t q = 0; q < m.quads.size(); ++q) {
+    std::array<std::int64_t, 5> h{};
+    for (int i = 0; i < 5; ++i) {
+      h[i] = static_cast<std::int64_t>(m.nodes.size());
+      m.nodes.push_back(m.nodes[static_cast<std::size_t>(m.quads[q][i % 4])] + Vec3(0, 0, 0.01 * (i + 1)));
+      if (!m.node_metric.empty()) m.node_metric.push_back(m.node_metric.front());
+    }
+    m.quad_high.push_back(h);
+  }
+  for (std::size_t e = 0; e < m.boundary_edges.size(); ++e)
+    m.edge_middle.push_back(n0 + static_cast<std::int64_t>(e));
+  for (NodalField& f : m.node_fields)
+    f.values.resize(m.nodes.size() * static_cast<std::size_t>(f.n_components), 1.0);
+  write_h5(m, dir.file("q9.h5"));
+  expect_same(m, read_h5_mesh(dir.file("q9.h5")));
+  const std::string x = test::read_bytes(dir.file("q9.xdmf"));
+  EXPECT_NE(x.find("TopologyType=\"Quadrilateral_9\""), std::string::npos) << x;
+  EXPECT_NE(x.find("TopologyType=\"Edge_3\""), std::string::npos) << x;
+  EXPECT_NE(x.find(std::to_string(m.quads.size()) + " 9"), std::string::npos) << x;
+  // A rank's rows must carry the edge nodes of every quad.
+  m.quad_high.pop_back();
+  EXPECT_THROW(write_h5(m, dir.file("bad.h5")), IoError);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.h5")));
 }
 
 TEST(IoRoundTrip, NamesInAnotherEncodingAreReplacedNotRefused) {
