@@ -77,8 +77,16 @@ std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadMod
   const NodeMetric3 stored = [&](std::int64_t g, const Vec3&) {
     return metric::from_voigt(m.node_metric[static_cast<std::size_t>(g)]);
   };
+  // A chart with a collapsed side (a sphere's pole, a cone's apex) has no (u,v) metric there:
+  // the pole's fan would read inverted in (u,v) although it is valid on the surface.
+  auto has_pole = [&](const PatchInfo& p) {
+    for (const auto& loop : p.loops)
+      for (const CurveUse& u : loop)
+        if (model->curve(u.curve).is_degenerate) return true;
+    return false;
+  };
   for (const auto& [patch, faces] : faces_by_patch(m)) {
-    if (model != nullptr) {
+    if (model != nullptr && !has_pole(model->patch(patch))) {
       const ChartedPatch cp = chart_on_cad(model->patch(patch), m.nodes, faces, stored, false);
       out[patch] = measure_quality(cp.mesh, qo);
     } else {

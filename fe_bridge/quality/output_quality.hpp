@@ -15,8 +15,9 @@ namespace aniquad {
 /// Quality of every patch of an output mesh (by patch tag) in its stored per-node metric M3D,
 /// measured as `aniquad mesh` measures it: in the parametric metric M = Jᵀ M3D J of each
 /// node's (u,v). With `model` each patch's (u,v) is recovered on its CAD surface (the patch
-/// tags are the model's surface tags; seams cut as in the background stage), and the report
-/// is the one `aniquad mesh` wrote. Without, a planar patch is measured in its best-fit plane
+/// tags are the model's surface tags; seams cut as in the background stage), except on a patch
+/// whose chart collapses a side (a pole, an apex: no (u,v) metric there), which is measured in
+/// its tangent planes. Without, a planar patch is measured in its best-fit plane
 /// (exact too) and a curved one in its tangent planes (tangent_plane_quality: the same to
 /// first order, seams not cut). Throws std::invalid_argument naming the patch: a patch tag
 /// the model lacks, a node off its surface; also for a file without a per-node metric.

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -189,6 +190,18 @@ TEST(CliQualityCurved, CylinderReportEqualsTheMeshCommands) {
   ASSERT_EQ(m.quad_quality.size(), m.quads.size());
   const double lo = *std::min_element(m.quad_quality.begin(), m.quad_quality.end());
   EXPECT_NEAR(lo, w["scaled_jacobian"]["min"].get<double>(), 1e-12);
+}
+
+// A sphere's chart collapses at its poles: with the geometry its patch is measured in tangent
+// planes too (in (u,v) the pole's fan read 2 inverted, min SJ -0.73, on a valid mesh).
+TEST(CliQualityCurved, SphereWithItsGeometryCountsAsTheMeshCommand) {
+  const auto dir = test_dir();
+  std::ofstream(dir / "s.geo") << "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\n";
+  ASSERT_EQ(run_in_process({"-q", "mesh", "s.geo", "--metric-iso", "0.1", "-o", "s.h5"}, dir).rc, 0);
+  const nlohmann::json want = nlohmann::json::parse(slurp(dir / "s.quality.json"));
+  const CliResult r = run_in_process({"--json", "quality", "s.h5", "--geometry", "s.geo"}, dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  expect_same_json(nlohmann::json::parse(r.out), want, "");
 }
 
 TEST(CliQualityCurved, NozzleReportEqualsTheMeshCommands) {
