@@ -28,3 +28,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh)
                        ENVIRONMENT "ANIQUAD=$<TARGET_FILE:aniquad>;MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   aniquad_full_stacks(example_06_mpi_batch)
 endif()
+
+# The adaptive loop closed with dolfinx (Debian's python3-dolfinx): solve, hand the solution to
+# `aniquad adapt` in the .h5, next mesh, repeat.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py)
+  add_test(NAME example_07_dolfinx_loop
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py $<TARGET_FILE:aniquad> --small
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/out_07_dolfinx_loop
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_07_dolfinx_loop PROPERTIES TIMEOUT ${example_timeout}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  aniquad_full_stacks(example_07_dolfinx_loop)
+endif()
