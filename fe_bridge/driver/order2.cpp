@@ -261,11 +261,18 @@ std::vector<std::array<std::int64_t, 5>> elevate_patch(const Mesh& m, const Patc
                              where(m.to_node(h)) + ") is on no curve");
     }
     const std::vector<std::size_t>& candidates = it != by_ends.end() ? it->second : near;
+    // Same ends: the curve edge whose middle is nearest the surface's (a closed curve of two
+    // segments). Near the ends only: the one nearest the chord's middle, which uses global data
+    // only, so both patches of the curve pick the same node.
+    const Vec3 target = it != by_ends.end() ? mid_x[pos_of_edge[e.idx]] : chord_mid[pos_of_edge[e.idx]];
+    // Candidates whose middles coincide (two CAD curves on the same ends and the same place, as
+    // in OCC's shell1.brep) are one: the first, whichever patch asks.
+    const double chord = (m.xyz(m.from_node(h)) - m.xyz(m.to_node(h))).norm();
     std::size_t best = candidates.front();
-    double best_d = INFINITY;
-    for (std::size_t k : candidates) {  // the curve edge whose middle is nearest the surface's
-      const double d = (cm.xyz[k] - mid_x[pos_of_edge[e.idx]]).norm();
-      if (d < best_d) best_d = d, best = k;
+    double best_d = (cm.xyz[best] - target).norm();
+    for (std::size_t k : candidates) {
+      const double d = (cm.xyz[k] - target).norm();
+      if (d < best_d && (cm.xyz[k] - cm.xyz[best]).norm() > 0.1 * chord) best_d = d, best = k;
     }
     edge_id[e.idx] = cm.first_id + static_cast<std::int64_t>(best);
   }
