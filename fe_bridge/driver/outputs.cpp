@@ -25,6 +25,20 @@ std::string stem_of(const std::string& out) {
   return (p.parent_path() / p.stem()).string();
 }
 
+/// A vector of trivially copyable values as bytes and back (for allgather_bytes).
+template <class T>
+std::vector<char> to_bytes(const std::vector<T>& v) {
+  std::vector<char> b(v.size() * sizeof(T));
+  if (!b.empty()) std::memcpy(b.data(), v.data(), b.size());
+  return b;
+}
+template <class T>
+std::vector<T> from_bytes(const std::vector<char>& b) {
+  std::vector<T> v(b.size() / sizeof(T));
+  if (!v.empty()) std::memcpy(v.data(), b.data(), v.size() * sizeof(T));
+  return v;
+}
+
 bool is_msh(const std::string& out) {
   return std::filesystem::path(out).extension() == ".msh";
 }
@@ -159,12 +173,10 @@ std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric
   collective(comm, [&] {
     local = assemble(outs, numbering, &metric, surface_offset, rank == 0, ao);
     if (order2) {  // curve edges that fold a thin quad: straightened on every patch, then again
-      const std::vector<char> mine(reinterpret_cast<const char*>(want.data()),
-                                   reinterpret_cast<const char*>(want.data() + want.size()));
       std::vector<std::size_t> all;
-      for (const std::vector<char>& b : allgather_bytes(comm, mine)) {
-        const auto* p = reinterpret_cast<const std::size_t*>(b.data());
-        all.insert(all.end(), p, p + b.size() / sizeof(std::size_t));
+      for (const std::vector<char>& b : allgather_bytes(comm, to_bytes(want))) {
+        const std::vector<std::size_t> theirs = from_bytes<std::size_t>(b);
+        all.insert(all.end(), theirs.begin(), theirs.end());
       }
       std::sort(all.begin(), all.end());
       all.erase(std::unique(all.begin(), all.end()), all.end());
@@ -203,16 +215,14 @@ std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric
   });
   stage.commit();
   // Every rank learns every rank's curved defects (the report and the exit code are everyone's).
+  std::vector<CurvedDefect> all;
+  if (!order2) return all;
   std::vector<double> mine;
   for (const CurvedDefect& d : curved)
     mine.insert(mine.end(), {static_cast<double>(d.patch), static_cast<double>(d.quad), d.at.x(), d.at.y(),
                              d.at.z(), d.jacobian, d.straightened ? 1.0 : 0.0});
-  std::vector<CurvedDefect> all;
-  for (const std::vector<char>& bytes :
-       allgather_bytes(comm, std::vector<char>(reinterpret_cast<const char*>(mine.data()),
-                                               reinterpret_cast<const char*>(mine.data() + mine.size())))) {
-    std::vector<double> v(bytes.size() / sizeof(double));
-    std::memcpy(v.data(), bytes.data(), v.size() * sizeof(double));
+  for (const std::vector<char>& bytes : allgather_bytes(comm, to_bytes(mine))) {
+    const std::vector<double> v = from_bytes<double>(bytes);
     for (std::size_t i = 0; i + 6 < v.size(); i += 7)
       all.push_back({static_cast<int>(v[i]), static_cast<std::int64_t>(v[i + 1]),
                      Vec3(v[i + 2], v[i + 3], v[i + 4]), v[i + 5], v[i + 6] != 0.0});
