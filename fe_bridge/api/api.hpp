@@ -113,6 +113,10 @@ struct MeshReport {
   int n_ranks = 1;
   std::vector<std::string> files;     ///< written
   std::vector<std::string> warnings;  ///< e.g. the metric's (a constant field, N unreachable)
+  /// A metric from a prior solution: the complexity N asked (0: none), and the quads and nodes
+  /// the mesh got (the nodes of the corner mesh, each once).
+  double complexity_asked = 0.0;
+  long quads_obtained = 0, nodes_obtained = 0;
 };
 
 /// One step of a long run, for progress output: a stage starting or done as a whole

@@ -7,8 +7,8 @@
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/cli/commands.hpp"
 #include "fe_bridge/driver/mpi_util.hpp"
-#include "fe_bridge/quality/output_quality.hpp"
 #include "fe_bridge/driver/report_util.hpp"
+#include "fe_bridge/quality/output_quality.hpp"
 #include "io/pictures.hpp"
 #include "io/quality_report.hpp"
 #include "io/read_mesh.hpp"
@@ -40,6 +40,10 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                                            {"at", {d.at.x(), d.at.y(), d.at.z()}},
                                            {"defect", to_string(d.what)},
                                            {"value", d.value}});
+    if (report.complexity_asked > 0)
+      j["complexity"] = {{"asked", report.complexity_asked},
+                         {"quads", report.quads_obtained},
+                         {"nodes", report.nodes_obtained}};
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
     return;
@@ -57,6 +61,12 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
       "({} rank{})\n",
       report.seconds_model, report.seconds_curves, report.seconds_background, report.seconds_quads,
       report.seconds_write, report.seconds_total, report.n_ranks, report.n_ranks > 1 ? "s" : "");
+  if (report.complexity_asked > 0)  // N = ∫√det M of the metric before gradation (adapt/metric_build.hpp)
+    std::cout << fmt::format(
+        "complexity: asked N = {:g}, obtained {} quads ({:.2f} N) and {} nodes ({:.2f} N)\n",
+        report.complexity_asked, report.quads_obtained,
+        static_cast<double>(report.quads_obtained) / report.complexity_asked, report.nodes_obtained,
+        static_cast<double>(report.nodes_obtained) / report.complexity_asked);
   for (const std::string& f : report.files) std::cout << "wrote " << f << "\n";
   if (report.status == MeshStatus::Partial) std::cout << "PARTIAL: " << report.message << "\n";
   std::cout << defect_lines(report.patches);

@@ -71,6 +71,12 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   MeshReport& report = stages.report;
   report.warnings.insert(report.warnings.begin(), mm.warnings.begin(), mm.warnings.end());
   const CurveSet& curves = stages.curves;
+  if (job.metric.kind == MetricSpec::Kind::FromSolution) {
+    report.complexity_asked = job.metric.complexity;
+    report.quads_obtained = static_cast<long>(report.quality.n_quads);
+    report.nodes_obtained = static_cast<long>(BoundaryNumbering(mm.model, curves.curves).size());
+    for (const PatchReport& p : report.patches) report.nodes_obtained += p.n_surface_nodes;
+  }
   const std::vector<int>& owner = stages.owner;
   std::vector<PatchWork>& mine = stages.mine;
   const auto n_patches = mm.model.patches.size();

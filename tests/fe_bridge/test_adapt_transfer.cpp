@@ -1,7 +1,9 @@
 // `aniquad adapt` on a prior solution with a layer, and FieldTransfer's accuracy.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "fe_bridge/solver/grid.hpp"
@@ -58,6 +60,28 @@ TEST(CliAdapt, LayerIsRefinedAndFieldTransferred) {
   ASSERT_GT(n_near, 0);
   ASSERT_GT(n_far, 0);
   EXPECT_LT(near_sum / n_near, 0.25 * far_sum / n_far);
+}
+
+// The report says what the complexity asked gave: quads and nodes of the file, as counted there.
+TEST(CliAdapt, ReportsTheComplexityAskedAndWhatItGave) {
+  const auto dir = test_dir();
+  io::write_h5(grid_with_field(40, layer), (dir / "prior.h5").string());
+  const CliResult r = run_aniquad("--json adapt prior.h5 --field u --complexity 300 -o next.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const OutputMesh m = io::read_h5_mesh((dir / "next.h5").string());
+  EXPECT_EQ(j["complexity"]["asked"].get<double>(), 300.0);
+  EXPECT_EQ(j["complexity"]["quads"].get<std::size_t>(), m.quads.size());
+  EXPECT_EQ(j["complexity"]["nodes"].get<std::size_t>(), m.nodes.size());
+  const CliResult t = run_aniquad("adapt prior.h5 --field u --complexity 300 -o next.h5", dir);
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find(fmt::format("complexity: asked N = 300, obtained {} quads", m.quads.size())),
+            std::string::npos)
+      << t.out;
+  // A metric not from a solution has no complexity to report.
+  const CliResult c = run_aniquad("--json mesh --case plate -o p.h5", dir);
+  ASSERT_EQ(c.rc, 0) << c.err;
+  EXPECT_FALSE(nlohmann::json::parse(c.out).contains("complexity"));
 }
 
 FeMesh tri_mesh(int n) {
