@@ -159,12 +159,12 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       "Examples:\n  aniquad quality plate.h5 --picture\n  aniquad quality cyl.h5 --case cylinder --json\n"
       "  aniquad quality part.h5 --geometry part.step");
   quality->add_option("mesh", qa.mesh, "mesh (.h5 written by aniquad)")->required();
-  quality->add_option("--case", qa.case_name,
-                      "the built-in case the mesh was made on (curved patches measured in their CAD (u,v), "
-                      "those with a pole or apex in their tangent planes; without it, all in their tangent planes)");
+  quality->add_option(
+      "--case", qa.case_name,
+      "the built-in case the mesh was made on (curved patches measured in their CAD (u,v), "
+      "those with a pole or apex in their tangent planes; without it, all in their tangent planes)");
   quality->add_option("--param", qa.params, "case parameter NAME=VALUE");
-  quality->add_option("--geometry", qa.geometry,
-                      "the geometry file the mesh was made on (as --case)");
+  quality->add_option("--geometry", qa.geometry, "the geometry file the mesh was made on (as --case)");
   quality->add_flag("--trust-geo", qa.trust_geo, kTrustGeo);
   quality->add_flag("--picture", qa.picture, "also MESH.png");
 

@@ -94,6 +94,36 @@ PatchCounts count_patch(const Mesh& m) {
   return c;
 }
 
+std::int64_t first_surface_id(const BoundaryNumbering& numbering, int order) {
+  return numbering.size() + (order == 2 ? static_cast<std::int64_t>(numbering.edges().size()) : 0);
+}
+
+OutputMesh assemble_model(
+    std::span<const PatchOutput> patches, const BoundaryNumbering& numbering, const MetricField* metric,
+    std::int64_t surface_offset, bool include_boundary, int order, const CadModel& model,
+    const std::function<std::vector<std::size_t>(const std::vector<std::size_t>&)>& unite,
+    std::vector<CurvedDefect>& curved) {
+  AssembleOptions ao;
+  ao.order = order;
+  ao.model = &model;
+  ao.curved_defects = &curved;
+  std::vector<std::size_t> want;
+  ao.want_straight = &want;
+  OutputMesh out = assemble(patches, numbering, metric, surface_offset, include_boundary, ao);
+  if (order != 2) return out;
+  std::vector<std::size_t> all = unite(want);
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  if (all.empty()) return out;
+  const std::vector<CurvedDefect> first = std::move(curved);
+  curved.clear();
+  ao.straight_curve_edges = all;
+  ao.want_straight = nullptr;
+  out = assemble(patches, numbering, metric, surface_offset, include_boundary, ao);
+  curved = merge_passes(first, curved, include_boundary ? all.size() : 0);
+  return out;
+}
+
 std::vector<Vec3> BoundaryNumbering::edge_midpoints() const {
   std::vector<Vec3> out;
   for (const Entry& e : curves_) {

@@ -8,6 +8,7 @@
 // (convert.cpp) the nodes on patch boundaries in input order. A node shared by several patches
 // (on a curve, a CAD vertex, a patch boundary) appears once.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -98,6 +99,21 @@ struct AssembleOptions {
 OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& numbering,
                     const MetricField* metric, std::int64_t surface_offset, bool include_boundary,
                     const AssembleOptions& opt = {});
+
+/// The global id of a CAD model's first surface node: after the boundary nodes and, with order
+/// 2, one middle node per curve edge.
+[[nodiscard]] std::int64_t first_surface_id(const BoundaryNumbering& numbering, int order);
+
+/// assemble() of a CAD model's patches at `order`; with order 2 also its second pass
+/// (order2.hpp): the curve edges the patches ask to straighten, united over the ranks by
+/// `unite` (every rank the same; serially the identity), straightened on every patch, and
+/// everything assembled again. `curved` gets the defects (merge_passes'; the straightened curve
+/// edges counted by the rank that includes the boundary).
+OutputMesh assemble_model(
+    std::span<const PatchOutput> patches, const BoundaryNumbering& numbering, const MetricField* metric,
+    std::int64_t surface_offset, bool include_boundary, int order, const CadModel& model,
+    const std::function<std::vector<std::size_t>(const std::vector<std::size_t>&)>& unite,
+    std::vector<CurvedDefect>& curved);
 
 /// Counts what assemble() will emit for one patch: surface nodes, quads, triangles, and with
 /// order 2 its own extra nodes (inner edges of a quad, quad centres).

@@ -1,6 +1,4 @@
 // mesh_quads(): the pipeline (pipeline.hpp) on one rank, assembled in memory.
-#include <algorithm>
-
 #include "fe_bridge/api/api.hpp"
 #include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/driver/pipeline.hpp"
@@ -18,26 +16,10 @@ QuadMesh mesh_quads(const CadModel& model, const MetricField& metric, const Pipe
   const BoundaryNumbering numbering(model, s.curves.curves);
   std::vector<PatchOutput> outs;
   for (const PatchWork& w : s.mine) outs.push_back({w.patch, model.patch(w.patch).orientation, &w.mesh});
-  AssembleOptions ao;
-  ao.order = opt.order;
-  ao.model = &model;
   std::vector<CurvedDefect> curved;
-  ao.curved_defects = &curved;
-  const std::int64_t first_surface =
-      numbering.size() + (opt.order == 2 ? static_cast<std::int64_t>(numbering.edges().size()) : 0);
-  std::vector<std::size_t> want;
-  ao.want_straight = &want;
-  out.mesh = assemble(outs, numbering, s.metric ? s.metric.get() : &metric, first_surface, true, ao);
-  if (!want.empty()) {  // curve edges that fold a thin quad: straightened, then again (order2.hpp)
-    std::sort(want.begin(), want.end());
-    want.erase(std::unique(want.begin(), want.end()), want.end());
-    const std::vector<CurvedDefect> first = std::move(curved);
-    curved.clear();
-    ao.straight_curve_edges = want;
-    ao.want_straight = nullptr;
-    out.mesh = assemble(outs, numbering, s.metric ? s.metric.get() : &metric, first_surface, true, ao);
-    curved = merge_passes(first, curved, want.size());
-  }
+  out.mesh = assemble_model(
+      outs, numbering, s.metric ? s.metric.get() : &metric, first_surface_id(numbering, opt.order), true,
+      opt.order, model, [](const std::vector<std::size_t>& w) { return w; }, curved);
   add_curved_defects(out.report, curved);
   out.mesh.names = model.names;
   out.report.seconds_total = seconds_since(t_start);

@@ -136,9 +136,8 @@ std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric
   const BoundaryNumbering numbering(mm.model, curves.curves);
   const bool order2 = job.pipeline.order == 2;
   // Offsets of this rank's rows: everything written by lower ranks comes first.
-  std::int64_t surface_offset =
-                   numbering.size() + (order2 ? static_cast<std::int64_t>(numbering.edges().size()) : 0),
-               quad_offset = 0, tri_offset = 0;
+  std::int64_t surface_offset = first_surface_id(numbering, job.pipeline.order), quad_offset = 0,
+               tri_offset = 0;
   std::vector<PatchOutput> outs;
   std::vector<double> lengths, min_angles, max_angles;
   QualityOptions qo;
@@ -164,31 +163,18 @@ std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric
   }
   OutputMesh local;
   std::vector<CurvedDefect> curved;
-  AssembleOptions ao;
-  ao.order = job.pipeline.order;
-  ao.model = &mm.model;
-  ao.curved_defects = &curved;
-  std::vector<std::size_t> want;
-  ao.want_straight = &want;
-  collective(comm, [&] {
-    local = assemble(outs, numbering, &metric, surface_offset, rank == 0, ao);
-    if (order2) {  // curve edges that fold a thin quad: straightened on every patch, then again
-      std::vector<std::size_t> all;
-      for (const std::vector<char>& b : allgather_bytes(comm, to_bytes(want))) {
-        const std::vector<std::size_t> theirs = from_bytes<std::size_t>(b);
-        all.insert(all.end(), theirs.begin(), theirs.end());
-      }
-      std::sort(all.begin(), all.end());
-      all.erase(std::unique(all.begin(), all.end()), all.end());
-      if (!all.empty()) {
-        const std::vector<CurvedDefect> first = std::move(curved);
-        curved.clear();
-        ao.straight_curve_edges = all;
-        ao.want_straight = nullptr;
-        local = assemble(outs, numbering, &metric, surface_offset, rank == 0, ao);
-        curved = merge_passes(first, curved, rank == 0 ? all.size() : 0);
-      }
+  // Order 2's curve edges to straighten: every rank's, so every rank straightens the same.
+  const auto unite = [&](const std::vector<std::size_t>& want) {
+    std::vector<std::size_t> all;
+    for (const std::vector<char>& b : allgather_bytes(comm, to_bytes(want))) {
+      const std::vector<std::size_t> theirs = from_bytes<std::size_t>(b);
+      all.insert(all.end(), theirs.begin(), theirs.end());
     }
+    return all;
+  };
+  collective(comm, [&] {
+    local = assemble_model(outs, numbering, &metric, surface_offset, rank == 0, job.pipeline.order, mm.model,
+                           unite, curved);
     local.quad_offset = quad_offset;
     local.triangle_offset = tri_offset;
     local.edge_offset = rank == 0 ? 0 : static_cast<std::int64_t>(numbering.edges().size());

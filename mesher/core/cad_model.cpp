@@ -29,9 +29,7 @@ const PointInfo& CadModel::point(int tag) const {
   return find_tag(points, tag, "point", source);
 }
 std::string CadModel::name_of(int dim, int tag) const {
-  for (const ModelName& n : names)
-    if (!n.physical && n.dim == dim && n.tag == tag) return n.name;
-  return {};
+  return aniquad::name_of(names, dim, tag);
 }
 
 }  // namespace aniquad

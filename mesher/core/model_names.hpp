@@ -30,6 +30,13 @@ struct ModelName {
   return out;
 }
 
+/// The own name of entity (dim, tag), "" when it has none.
+[[nodiscard]] inline std::string name_of(const std::vector<ModelName>& names, int dim, int tag) {
+  for (const ModelName& n : names)
+    if (!n.physical && n.dim == dim && n.tag == tag) return n.name;
+  return {};
+}
+
 /// Whether the table holds a physical group of dimension `dim`.
 [[nodiscard]] inline bool has_physical(const std::vector<ModelName>& names, int dim) {
   for (const ModelName& n : names)

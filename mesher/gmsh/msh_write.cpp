@@ -89,11 +89,7 @@ std::set<int> add_physical_groups(const OutputMesh& m, const std::set<int>& patc
     }
     for (int e : present) {
       gmsh::model::addPhysicalGroup(dim, {e}, e);
-      const std::string name = [&] {
-        for (const ModelName& n : m.names)
-          if (!n.physical && n.dim == dim && n.tag == e) return n.name;
-        return std::string();
-      }();
+      const std::string name = name_of(m.names, dim, e);
       if (!name.empty()) gmsh::model::setPhysicalName(dim, e, name);
     }
   }
