@@ -6,6 +6,7 @@
 //     → lp_metric (Lp-optimal, ∫√det M = N, h_min/h_max/anisotropy)       metric_build.hpp
 //     → intersect (all fields/components) → scale_to_complexity (N again)
 //     → gradate (metric space, β)                                         gradation.hpp
+//     → (lower the Lp target until the graded metric holds N: N counts quads)
 //     → MeshMetricField (kd-tree location, log-Euclidean interpolation)   mesh_metric_field.hpp
 //
 // The adaptive loop (solve → metric → quads → solve), as the integrator closes it:
@@ -42,19 +43,31 @@ struct AdaptOptions {
   MetricOptions metric;
   bool gradation_on = true;
   GradationOptions gradation;
+  /// N counts the graded metric: the target of the Lp normalisation is lowered until the
+  /// metric after gradation holds ∫ √det M = N (within calibration_tol in log, at most
+  /// calibration_iterations re-normalisations and gradations; the Hessians are recovered
+  /// once). A unit quad has metric area 1, so N is then the number of quads the mesher
+  /// makes (about 0.95 N: its quads are a little larger than unit). false: N is the Lp
+  /// metric's complexity before gradation (the continuous-mesh literature's N), and
+  /// gradation adds to it (up to 2× on a thin layer).
+  bool count_after_gradation = true;
+  double calibration_tol = 0.005;
+  int calibration_iterations = 8;
 };
 
 struct AdaptResult {
   std::vector<Mat3> M;                       ///< per prior-mesh node
-  double complexity_before_gradation = 0.0;  ///< = N unless bounds made it unreachable
-  double complexity = 0.0;                   ///< after gradation (grows with 1/β)
+  double complexity_before_gradation = 0.0;  ///< the Lp metric's (≤ N when counted after gradation)
+  double complexity = 0.0;                   ///< after gradation: N (count_after_gradation)
+  int calibration_steps = 0;                 ///< re-normalisations made to count after gradation
   GradationResult gradation;
   std::vector<std::string> warnings;  ///< prefixed by the field name and component
   MetricFieldPtr field;               ///< a MeshMetricField over a copy of the mesh
 };
 
 /// Builds the metric of all components of all `fields` on `mesh` (their intersection,
-/// renormalised to opt.metric.target_complexity, then graded). Throws AdaptError on an
+/// renormalised to opt.metric.target_complexity, then graded; with count_after_gradation the
+/// target is lowered until the graded metric holds N). Throws AdaptError on an
 /// invalid mesh, field or options, or "build_metric: no fields". O(n_nodes · components).
 [[nodiscard]] AdaptResult build_metric(const FeMesh& mesh, std::span<const NodalField> fields,
                                        const AdaptOptions& opt = {});

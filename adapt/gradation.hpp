@@ -29,7 +29,8 @@ struct GradationResult {
 /// of each edge) until no edge violates the
 /// gradation bound. β = 1 is accepted (propagates a constant metric, slowly). Throws
 /// AdaptError on beta < 1 ("options: gradation 0.9 < 1"), non-positive tol or sweeps, or a
-/// size mismatch. O(sweeps · edges).
+/// size mismatch. O(edges + checks near the changes): an edge whose two metrics have not
+/// changed since it held is not checked again (the same result as checking it).
 GradationResult gradate(const FeMesh& mesh, const MeshGraph& graph, std::vector<Mat3>& M,
                         const GradationOptions& opt = {});
 

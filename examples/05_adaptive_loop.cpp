@@ -89,16 +89,19 @@ void print_cycles(const AdaptiveLoopResult& r) {
               r.coarse.l2, r.coarse.h1);
   std::printf(
       "every cycle (interp L2: nodal interpolant of u; transfer L2: previous u_h on the new nodes)\n");
-  std::printf("%6s %3s %9s %6s %6s %4s %4s %10s %10s %10s %10s | seconds: %6s %6s %6s %6s\n", "N", "cyc",
-              "C(graded)", "nodes", "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transf L2", "metric",
-              "mesh", "transf", "solve");
+  std::printf(
+      "(C(graded): the metric's complexity after gradation; 1st: the quads of the first mesh, meshed again\n"
+      " in the metric scaled by N / 1st when off N by more than 5 %%; quads/N: the mesh kept)\n");
+  std::printf("%6s %3s %9s %6s %6s %6s %4s %4s %10s %10s %10s %10s | seconds: %6s %6s %6s %6s\n", "N", "cyc",
+              "C(graded)", "nodes", "1st", "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transf L2",
+              "metric", "mesh", "transf", "solve");
   for (const CycleRecord& c : r.cycles)
     std::printf(
-        "%6.0f %3d %9.0f %6ld %6ld %4ld %4ld %10.3e %10.3e %10.3e %10.3e |          %6.2f %6.2f %6.2f "
+        "%6.0f %3d %9.0f %6ld %6ld %6ld %4ld %4ld %10.3e %10.3e %10.3e %10.3e |          %6.2f %6.2f %6.2f "
         "%6.2f%s\n",
-        c.target, c.cycle, c.complexity, c.n_nodes, c.n_quads, c.n_triangles, c.n_nonconvex, c.l2, c.h1,
-        c.interp_l2, c.transfer_l2, c.seconds_metric, c.seconds_mesh, c.seconds_transfer, c.seconds_solve,
-        c.partial ? ("  (partial: " + c.message + ")").c_str() : "");
+        c.target, c.cycle, c.complexity, c.n_nodes, c.quads_first, c.n_quads, c.n_triangles, c.n_nonconvex,
+        c.l2, c.h1, c.interp_l2, c.transfer_l2, c.seconds_metric, c.seconds_mesh, c.seconds_transfer,
+        c.seconds_solve, c.partial ? ("  (partial: " + c.message + ")").c_str() : "");
 }
 
 /// log e at log n, piecewise linear in log–log through the uniform points (the end segments
@@ -171,6 +174,21 @@ void print_rates(const std::vector<CycleRecord>& last, const std::vector<Uniform
   std::printf("  uniform, all grids:    L2 %.2f  H1 %.2f\n", fu.l2_rate, fu.h1_rate);
 }
 
+/// How near the quads come to the complexity asked, over every cycle.
+void print_counts(const std::vector<CycleRecord>& all) {
+  if (all.empty()) return;
+  auto ratio = [](const CycleRecord& c) { return static_cast<double>(c.n_quads) / c.target; };
+  const auto [lo, hi] =
+      std::minmax_element(all.begin(), all.end(),
+                          [&](const CycleRecord& a, const CycleRecord& b) { return ratio(a) < ratio(b); });
+  long scaled = 0;
+  for (const CycleRecord& c : all) scaled += c.complexity_scale != 1.0;
+  std::printf(
+      "\nquads / N over every cycle: %.3f (N %.0f cycle %d) to %.3f (N %.0f cycle %d); %ld of %zu meshed "
+      "again in the scaled metric and kept\n",
+      ratio(*lo), lo->target, lo->cycle, ratio(*hi), hi->target, hi->cycle, scaled, all.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,6 +212,7 @@ int main(int argc, char** argv) {
   const std::vector<CycleRecord> last = r.last_cycles();
   print_table(last, r.uniform);
   print_rates(last, r.uniform);
+  print_counts(r.cycles);
   const std::string png = args.out + "/convergence.png";
   plot(last, r.uniform, png, opt.delta);
   std::printf("\nplot: %s\n", png.c_str());

@@ -40,3 +40,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py)
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   aniquad_full_stacks(example_07_dolfinx_loop)
 endif()
+
+# --complexity N asks for N quads: the quads obtained on a layer, flat and on a sphere
+# (fails when one is more than 10 % off N).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/08_complexity.py)
+  add_test(NAME example_08_complexity
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/08_complexity.py $<TARGET_FILE:aniquad> --small
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/out_08_complexity
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_08_complexity PROPERTIES TIMEOUT ${example_timeout}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  aniquad_full_stacks(example_08_complexity)
+endif()

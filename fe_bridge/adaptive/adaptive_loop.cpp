@@ -11,10 +11,12 @@
 
 #include "adapt/mesh_metric_field.hpp"
 #include "adapt/metric_build.hpp"
+#include "fe_bridge/api/complexity_count.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "fe_bridge/solver/poisson.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
 #include "fe_bridge/transfer/transfer.hpp"
+#include "mesher/cases/basic_metrics.hpp"
 #include "mesher/core/stopwatch.hpp"
 #include "mesher/gmsh/occ_builder.hpp"
 #include "mesher/gmsh/session.hpp"
@@ -111,8 +113,22 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   r.seconds_metric = seconds_since(t0);
   t0 = Clock::now();
   // (an empty progress function is not passed on: wrapped, it would be called and throw)
-  const QuadMesh qm = o.pipeline_progress ? mesh_quads(square, *metric, o.pipeline, o.pipeline_progress)
-                                          : mesh_quads(square, *metric, o.pipeline);
+  auto mesh = [&](const MetricField& m) {
+    return o.pipeline_progress ? mesh_quads(square, m, o.pipeline, o.pipeline_progress)
+                               : mesh_quads(square, m, o.pipeline);
+  };
+  QuadMesh qm = mesh(*metric);
+  // N counts quads: off by more than the tolerance, once more in the scaled metric (as run_mesh).
+  const auto first = static_cast<double>(qm.mesh.quads.size());
+  r.quads_first = static_cast<long>(first);
+  if (const double s = complexity_correction(target, first, o.metric.complexity_tol); s != 1.0) {
+    QuadMesh again = mesh(ScaledMetric(metric, s));
+    if (keep_scaled(target, first, qm.report.status == MeshStatus::Done,
+                    static_cast<double>(again.mesh.quads.size()), again.report.status == MeshStatus::Done)) {
+      qm = std::move(again);
+      r.complexity_scale = s;
+    }
+  }
   r.partial = qm.report.status == MeshStatus::Partial;
   r.message = qm.report.message;
   FeMesh next = to_fe_mesh(qm.mesh);

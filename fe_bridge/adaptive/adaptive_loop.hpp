@@ -55,7 +55,9 @@ struct CycleRecord {
   int cycle = 0;                                   ///< 0-based within N
   double complexity = 0.0;                         ///< ∫ √det M on the prior mesh after gradation
   long n_nodes = 0, n_quads = 0, n_triangles = 0;  ///< of the new mesh (triangles: partial SMT)
-  double l2 = 0.0, h1 = 0.0;                       ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
+  long quads_first = 0;              ///< the first mesh's quads (= n_quads unless scaled and kept)
+  double complexity_scale = 1.0;     ///< the metric's factor of the mesh kept (complexity_count.hpp)
+  double l2 = 0.0, h1 = 0.0;         ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
   double transfer_l2 = 0.0;          ///< ‖u − T(u_h^prev)‖_L2: the transferred previous solution
   double transfer_max_change = 0.0;  ///< max |T(u_h^prev) − u_h| over the new nodes
   double interp_l2 = 0.0;            ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh

@@ -36,7 +36,11 @@ struct MetricSpec {
   std::array<double, 6> voigt{};    ///< Constant: M3D as xx yy zz xy yz xz
   std::string solution;             ///< FromSolution: prior solution file (.xdmf/.h5/.msh)
   std::vector<std::string> fields;  ///< FromSolution: field names (metrics intersected)
-  double complexity = 1000.0;       ///< FromSolution: target complexity N
+  double complexity = 1000.0;       ///< FromSolution: target complexity N (the quads asked)
+  /// FromSolution: when the quads obtained differ from N by more than this fraction, the job
+  /// runs once more in the metric scaled by N / quads (0: never). The metric holds N after
+  /// gradation; the SMT's quads average 0.9–1.1 metric units of area, which this corrects.
+  double complexity_tol = 0.05;
   double p = 2.0;                   ///< FromSolution: Lp norm (1, 2 or inf)
   double h_min = 0.0, h_max = 0.0;  ///< FromSolution: size bounds (0 = automatic)
   double max_anisotropy = 1e3;
@@ -117,6 +121,12 @@ struct MeshReport {
   /// the mesh got (the nodes of the corner mesh, each once).
   double complexity_asked = 0.0;
   long quads_obtained = 0, nodes_obtained = 0;
+  /// When the first mesh was off by more than MetricSpec::complexity_tol: the factor the metric
+  /// was scaled by for the second (1: meshed once), both meshes' quads, and whether the second
+  /// was kept (nearer N and no worse on the surface).
+  double complexity_scale = 1.0;
+  long quads_first = 0, quads_scaled = 0;
+  bool scaled_kept = false;
 };
 
 /// One step of a long run, for progress output: a stage starting or done as a whole

@@ -41,9 +41,10 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                                            {"defect", to_string(d.what)},
                                            {"value", d.value}});
     if (report.complexity_asked > 0)
-      j["complexity"] = {{"asked", report.complexity_asked},
-                         {"quads", report.quads_obtained},
-                         {"nodes", report.nodes_obtained}};
+      j["complexity"] = {{"asked", report.complexity_asked},  {"quads", report.quads_obtained},
+                         {"nodes", report.nodes_obtained},    {"scale", report.complexity_scale},
+                         {"quads_first", report.quads_first}, {"quads_scaled", report.quads_scaled},
+                         {"scaled_kept", report.scaled_kept}};
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
     return;
@@ -61,12 +62,18 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
       "({} rank{})\n",
       report.seconds_model, report.seconds_curves, report.seconds_background, report.seconds_quads,
       report.seconds_write, report.seconds_total, report.n_ranks, report.n_ranks > 1 ? "s" : "");
-  if (report.complexity_asked > 0)  // N = ∫√det M of the metric before gradation (adapt/metric_build.hpp)
+  if (report.complexity_asked > 0) {  // N = ∫√det M of the graded metric (adapt/adapt.hpp)
     std::cout << fmt::format(
-        "complexity: asked N = {:g}, obtained {} quads ({:.2f} N) and {} nodes ({:.2f} N)\n",
+        "complexity: asked N = {:g}, obtained {} quads ({:.2f} N) and {} nodes ({:.2f} N)",
         report.complexity_asked, report.quads_obtained,
         static_cast<double>(report.quads_obtained) / report.complexity_asked, report.nodes_obtained,
         static_cast<double>(report.nodes_obtained) / report.complexity_asked);
+    if (report.complexity_scale != 1.0)
+      std::cout << fmt::format("; meshed twice: {} quads, then {} in the metric scaled by {:.4g} ({} kept)",
+                               report.quads_first, report.quads_scaled, report.complexity_scale,
+                               report.scaled_kept ? "the second" : "the first");
+    std::cout << "\n";
+  }
   for (const std::string& f : report.files) std::cout << "wrote " << f << "\n";
   if (report.status == MeshStatus::Partial) std::cout << "PARTIAL: " << report.message << "\n";
   std::cout << defect_lines(report.patches);

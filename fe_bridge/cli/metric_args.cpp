@@ -78,9 +78,13 @@ void MetricArgs::add_to(CLI::App& app, Options which) {
   }
   field_opt_ =
       app.add_option("--field", bound.fields, "solution field(s) the metric is built from (intersected)");
-  complexity_opt_ =
-      app.add_option("--complexity", bound.complexity, "target complexity N (about the number of quads)")
-          ->check(number_in(0.0, big, true));
+  complexity_opt_ = app.add_option("--complexity", bound.complexity,
+                                   "the number of quads asked, N (the graded metric holds N: see README)")
+                        ->check(number_in(0.0, big, true));
+  tol_opt_ = app.add_option("--complexity-tol", bound.complexity_tol,
+                            "quads obtained off N by more than this fraction: meshed once more in the metric "
+                            "scaled by N / quads (0: never)")
+                 ->check(number_in(0.0, big));
   p_opt_ = app.add_option("--p", p, "Lp norm of the error: 1, 2 or inf")
                ->check(CLI::IsMember({"1", "2", "inf", "infinity"}));
   app.add_option("--hmin", bound.h_min, "smallest size (0: automatic)")->check(number_in(0.0, big));
@@ -116,8 +120,10 @@ MetricSpec MetricArgs::spec(bool from_solution) const {
                                : m.kind == MetricSpec::Kind::Constant
                                    ? "; --metric-const fixes the sizes itself"
                                    : "";
-    for (const auto& [opt, name] :
-         {std::pair{complexity_opt_, "--complexity"}, {p_opt_, "--p"}, {field_opt_, "--field"}})
+    for (const auto& [opt, name] : {std::pair{complexity_opt_, "--complexity"},
+                                    {tol_opt_, "--complexity-tol"},
+                                    {p_opt_, "--p"},
+                                    {field_opt_, "--field"}})
       if (opt != nullptr && opt->count() > 0)
         throw std::invalid_argument(fmt::format(
             "{} applies to a metric built from a solution (--metric-from, or adapt){}", name, metric));

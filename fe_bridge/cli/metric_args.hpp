@@ -38,6 +38,7 @@ struct MetricArgs {
 
  private:
   CLI::Option* complexity_opt_ = nullptr;
+  CLI::Option* tol_opt_ = nullptr;
   CLI::Option* p_opt_ = nullptr;
   CLI::Option* field_opt_ = nullptr;
 };

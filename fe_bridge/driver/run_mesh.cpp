@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "fe_bridge/api/api_mpi.hpp"
+#include "fe_bridge/api/complexity_count.hpp"
 #include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/driver/assemble.hpp"
 #include "fe_bridge/driver/mpi_pack.hpp"
@@ -18,6 +19,7 @@
 #include "fe_bridge/driver/pipeline.hpp"
 #include "fe_bridge/driver/progress.hpp"
 #include "fe_bridge/driver/report_util.hpp"
+#include "mesher/cases/basic_metrics.hpp"
 #include "mesher/gmsh/session.hpp"
 
 namespace aniquad {
@@ -68,11 +70,45 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
                  fmt::format("{}: {} patches, {} curves, metric: {}", mm.description, mm.model.patches.size(),
                              mm.model.curves.size(), mm.metric->describe())));
   StagesResult stages = run_stages(mm.model, *mm.metric, job.pipeline, team, progress);
+  // --complexity N asks for N quads: the metric holds N, the SMT's quads are a little larger or
+  // smaller than a metric unit; off by more than the tolerance, the job runs once more in the
+  // metric scaled by N / quads (the same on every rank: the count is global).
+  const bool counted =
+      job.metric.kind == MetricSpec::Kind::FromSolution && job.pipeline.stage == Stage::Quads;
+  const double first_quads = static_cast<double>(stages.report.quality.n_quads);
+  double scale = 1.0, second_quads = 0.0;
+  bool kept = false;
+  MetricFieldPtr scaled;
+  if (counted &&
+      complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol) != 1.0) {
+    scale = complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol);
+    scaled = std::make_shared<ScaledMetric>(mm.metric, scale);
+    say(stage_info("quads", fmt::format("{:.0f} quads for N = {:g} ({:.2f} N): the job again in the metric "
+                                        "scaled by {:.4g}",
+                                        first_quads, job.metric.complexity,
+                                        first_quads / job.metric.complexity, scale)));
+    StagesResult again = run_stages(mm.model, *scaled, job.pipeline, team, progress);
+    // (Few quads, where the curves' segments decide the count, can move the other way.)
+    second_quads = static_cast<double>(again.report.quality.n_quads);
+    kept = keep_scaled(job.metric.complexity, first_quads, stages.report.status == MeshStatus::Done,
+                       second_quads, again.report.status == MeshStatus::Done);
+    if (kept) {
+      stages = std::move(again);
+      if (!stages.metric) stages.metric = scaled;
+    } else {
+      say(stage_info("quads",
+                     fmt::format("{:.0f} quads in the scaled metric: the first mesh is kept", second_quads)));
+    }
+  }
   MeshReport& report = stages.report;
   report.warnings.insert(report.warnings.begin(), mm.warnings.begin(), mm.warnings.end());
   const CurveSet& curves = stages.curves;
-  if (job.metric.kind == MetricSpec::Kind::FromSolution) {
+  if (counted) {
     report.complexity_asked = job.metric.complexity;
+    report.complexity_scale = scale;
+    report.quads_first = static_cast<long>(first_quads);
+    report.quads_scaled = static_cast<long>(second_quads);
+    report.scaled_kept = kept;
     report.quads_obtained = static_cast<long>(report.quality.n_quads);
     report.nodes_obtained = static_cast<long>(BoundaryNumbering(mm.model, curves.curves).size());
     for (const PatchReport& p : report.patches) report.nodes_obtained += p.n_surface_nodes;

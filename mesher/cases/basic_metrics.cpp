@@ -39,4 +39,17 @@ std::string IsotropicMetric::describe() const {
   return s.str();
 }
 
+ScaledMetric::ScaledMetric(MetricFieldPtr base, double s) : base_(std::move(base)), s_(s) {
+  if (!base_) throw std::invalid_argument("ScaledMetric: no field to scale");
+  if (!(s > 0.0) || !std::isfinite(s))
+    throw std::invalid_argument("ScaledMetric: factor " + std::to_string(s) + " must be positive and finite");
+}
+
+std::string ScaledMetric::describe() const {
+  std::ostringstream s;
+  s.precision(6);
+  s << base_->describe() << ", scaled by " << s_;
+  return s.str();
+}
+
 }  // namespace aniquad

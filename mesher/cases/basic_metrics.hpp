@@ -1,6 +1,7 @@
 #pragma once
 // Simple metric fields for users and tests.
 #include <string>
+#include <utility>
 
 #include "mesher/core/metric_field.hpp"
 
@@ -28,6 +29,21 @@ class IsotropicMetric final : public MetricField {
  private:
   double h_;
   Mat3 M_;
+};
+
+/// Another field times a factor s > 0: sizes divided by √s, the number of quads it holds
+/// (∫ √det M over a surface) times s. What the complexity's correction meshes in.
+/// Throws std::invalid_argument if s is not positive and finite or the field is null.
+class ScaledMetric final : public MetricField {
+ public:
+  ScaledMetric(MetricFieldPtr base, double s);
+  [[nodiscard]] Mat3 at(const Vec3& x) const override { return s_ * base_->at(x); }
+  [[nodiscard]] std::string describe() const override;
+  [[nodiscard]] double factor() const { return s_; }
+
+ private:
+  MetricFieldPtr base_;
+  double s_;
 };
 
 }  // namespace aniquad

@@ -20,9 +20,11 @@ TEST(BuildMetric, FromAPoissonSolutionToAGradedMetricField) {
   opt.metric = {.target_complexity = 1500, .h_min = 1e-3, .h_max = 0.25};
   const AdaptResult r = build_metric(m, {&u, 1}, opt);
   EXPECT_TRUE(r.warnings.empty());
-  EXPECT_NEAR(r.complexity_before_gradation, 1500, 0.05 * 1500);
+  // N counts the graded metric: the Lp target was lowered until gradation gives N back.
+  EXPECT_NEAR(r.complexity, 1500, 0.005 * 1500 + 1e-9);
+  EXPECT_GT(r.calibration_steps, 0);
+  EXPECT_LT(r.complexity_before_gradation, 0.98 * r.complexity);
   EXPECT_TRUE(r.gradation.converged);
-  EXPECT_GE(r.complexity, r.complexity_before_gradation);
   const MeshGraph g = build_graph(m);
   for (const auto& [a, b] : g.edges) {
     const auto p = static_cast<std::size_t>(a), q = static_cast<std::size_t>(b);
@@ -34,6 +36,33 @@ TEST(BuildMetric, FromAPoissonSolutionToAGradedMetricField) {
   const Mat3 M = r.field->at(Vec3(0.5, 0.5, 0.0));
   const Vec3 across = Vec3(1, 1, 0).normalized(), along = Vec3(1, -1, 0).normalized();
   EXPECT_GT(across.dot(M * across), 4.0 * along.dot(M * along));
+}
+
+TEST(BuildMetric, CountingBeforeGradationIsTheLpComplexity) {
+  const FeMesh m = fe::quad_grid(32, 32);
+  const auto prob = fe::tanh_problem(0.02);
+  const fe::SolveResult s = fe::solve_poisson(m, prob.f, prob.u);
+  const NodalField u{"u", 1, s.u};
+  AdaptOptions opt;
+  opt.metric = {.target_complexity = 1200, .h_min = 1e-3, .h_max = 0.25};
+  opt.count_after_gradation = false;
+  const AdaptResult before = build_metric(m, {&u, 1}, opt);
+  EXPECT_NEAR(before.complexity_before_gradation, 1200, 0.005 * 1200);
+  EXPECT_GT(before.complexity, 1.05 * 1200);  // a thin layer: gradation adds much
+  EXPECT_EQ(before.calibration_steps, 0);
+  opt.count_after_gradation = true;
+  const AdaptResult after = build_metric(m, {&u, 1}, opt);
+  EXPECT_NEAR(after.complexity, 1200, 0.005 * 1200);
+  EXPECT_LT(after.complexity_before_gradation, before.complexity_before_gradation);
+  // Deterministic: the same call, the same metric.
+  const AdaptResult again = build_metric(m, {&u, 1}, opt);
+  ASSERT_EQ(again.M.size(), after.M.size());
+  for (std::size_t i = 0; i < after.M.size(); ++i) ASSERT_EQ(again.M[i], after.M[i]) << "node " << i;
+  // Without gradation there is nothing to count after.
+  opt.gradation_on = false;
+  const AdaptResult flat = build_metric(m, {&u, 1}, opt);
+  EXPECT_NEAR(flat.complexity, 1200, 0.005 * 1200);
+  EXPECT_EQ(flat.calibration_steps, 0);
 }
 
 TEST(BuildMetric, SeveralFieldsAreIntersectedAndRenormalised) {

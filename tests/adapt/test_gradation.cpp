@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <random>
 
 #include "adapt/gradation.hpp"
 #include "adapt/hessian.hpp"
@@ -29,6 +30,55 @@ std::vector<Mat3> layer_metric(const FeMesh& m, const MeshGraph& g, double delta
   return lp_metric(m, g, recover_hessian(m, g, u, 0),
                    {.target_complexity = 2000, .h_min = 1e-4, .h_max = 0.5})
       .M;
+}
+
+// The plain algorithm gradate() must equal: Gauss–Seidel sweeps over every edge, forward
+// and backward, until none changes (gradate skips the edges whose metrics did not change).
+int reference_gradation(const FeMesh& m, const MeshGraph& g, std::vector<Mat3>& M, double beta) {
+  auto push = [&](std::size_t p, std::size_t q) {
+    if (gradation_ratio(m.nodes[p], m.nodes[q], M[p], M[q], beta) >= 1.0 - 1e-6) return false;
+    const Vec3 d = m.nodes[q] - m.nodes[p];
+    const double eta = 1.0 / (1.0 + std::sqrt(d.dot(M[p] * d)) * std::log(beta));
+    M[q] = metric::intersect(M[q], eta * eta * M[p]);
+    return true;
+  };
+  for (int sweep = 1;; ++sweep) {
+    int changed = 0;
+    for (std::size_t k = 0; k < g.edges.size(); ++k) {
+      const auto& [a, b] = g.edges[sweep % 2 == 1 ? k : g.edges.size() - 1 - k];
+      changed += push(static_cast<std::size_t>(a), static_cast<std::size_t>(b));
+      changed += push(static_cast<std::size_t>(b), static_cast<std::size_t>(a));
+    }
+    if (changed == 0) return sweep;
+  }
+}
+
+TEST(Gradation, SkippingUnchangedEdgesGivesThePlainAlgorithmsMetric) {
+  for (std::uint32_t seed = 1; seed <= 2; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const FeMesh m = test::random_mixed_mesh(20, 20, seed);
+    const MeshGraph g = build_graph(m);
+    // A layer, and random anisotropic sizes over four decades (many edges change both ends).
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    std::vector<Mat3> noisy(m.n_nodes());
+    for (Mat3& Mi : noisy) {
+      const double t = M_PI * U(rng), h1 = std::pow(10.0, -3.0 + 2.0 * U(rng)),
+                   h2 = std::pow(10.0, -3.0 + 2.0 * U(rng));
+      const Vec3 e1(std::cos(t), std::sin(t), 0.0), e2(-std::sin(t), std::cos(t), 0.0);
+      Mi = e1 * e1.transpose() / (h1 * h1) + e2 * e2.transpose() / (h2 * h2) +
+           Vec3::UnitZ() * Vec3::UnitZ().transpose();
+    }
+    for (const auto& [metric0, beta] : {std::pair{layer_metric(m, g, 0.01), 1.3}, {noisy, 1.05}}) {
+      std::vector<Mat3> fast = metric0, plain = metric0;
+      const GradationResult r = gradate(m, g, fast, {.beta = beta});
+      const int sweeps = reference_gradation(m, g, plain, beta);
+      EXPECT_TRUE(r.converged);
+      EXPECT_EQ(r.sweeps, sweeps);
+      for (std::size_t i = 0; i < fast.size(); ++i)
+        ASSERT_LE((fast[i] - plain[i]).norm(), 1e-9 * plain[i].norm()) << "node " << i << ", beta " << beta;
+    }
+  }
 }
 
 TEST(Gradation, BoundHoldsAlongEveryEdge) {

@@ -154,9 +154,12 @@ TEST(AdaptiveLoop, OneCycleBeatsTheUniformGrid) {
 // opposite corners (a cascade down to coincident nodes), and at N = 4000 the SMT indexed a
 // fan in which no side edge had a finite score (a crash); with two more cycles at N = 250 the
 // fallback of the SMT, moving leftover triangles along long dual paths, crept down to nodes
-// 1e-10 apart (a quad of zero area at N = 4000). Every cycle must stay all-quad, and the
-// adapted L2 error must be at least 10× below the uniform grid's with as many nodes, at every
-// N including the first (its two warm-up cycles).
+// 1e-10 apart (a quad of zero area at N = 4000). Every cycle must stay all-quad with its
+// quads within 10 % of N from N = 500 (N counts the graded metric's quads, corrected once by
+// a second mesh), and the adapted L2 error must be at least 10× below the uniform grid's with
+// as many nodes at every N after the first, 5× at the first (its loop starts from the coarse
+// grid: after its two warm-up cycles the layer is still converging, and of N = 250 quads the
+// gradation round the layer takes half).
 TEST(AdaptiveLoop, ExampleLoopToN4000) {
   AdaptiveLoopOptions o;
   // ANIQUAD_TEST_QUICK (quickstart.sh test-asan, ~35x slower): the same chain to N = 1000.
@@ -165,7 +168,12 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
       quick ? std::vector<double>{250, 500, 1000} : std::vector<double>{250, 500, 1000, 2000, 4000};
   o.cycles = 3;  // and the default 2 warm-up cycles at N = 250
   long triangles = 0, partial = 0;
-  o.on_cycle = [&](const CycleRecord& c) { triangles += c.n_triangles, partial += c.partial; };
+  o.on_cycle = [&](const CycleRecord& c) {
+    triangles += c.n_triangles, partial += c.partial;
+    if (c.target >= 500)
+      EXPECT_NEAR(static_cast<double>(c.n_quads) / c.target, 1.0, 0.10)
+          << "N " << c.target << " cycle " << c.cycle;
+  };
   const AdaptiveLoopResult r = run_adaptive_loop(o);
   EXPECT_EQ(triangles, 0);
   EXPECT_EQ(partial, 0);
@@ -177,7 +185,7 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
     SCOPED_TRACE("N = " + std::to_string(last[i].target));
     EXPECT_NEAR(static_cast<double>(r.uniform[i].n_nodes), static_cast<double>(last[i].n_nodes),
                 0.1 * last[i].n_nodes);
-    EXPECT_LT(10.0 * last[i].l2, r.uniform[i].l2);
+    EXPECT_LT((i == 0 ? 5.0 : 10.0) * last[i].l2, r.uniform[i].l2);
   }
   EXPECT_LT(last.back().l2, quick ? 2e-3 : 5e-4);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -82,6 +83,65 @@ TEST(CliAdapt, ReportsTheComplexityAskedAndWhatItGave) {
   const CliResult c = run_aniquad("--json mesh --case plate -o p.h5", dir);
   ASSERT_EQ(c.rc, 0) << c.err;
   EXPECT_FALSE(nlohmann::json::parse(c.out).contains("complexity"));
+}
+
+// --complexity N asks for N quads: on a layer rotated by 30° (the adaptive-loop issue's case)
+// the quads obtained are within 10 % of N; off by more than --complexity-tol the job ran
+// twice and the report says so; --complexity-tol 0 meshes once.
+TEST(CliAdapt, QuadsObtainedAreWithinTenPerCentOfTheComplexity) {
+  const auto dir = test_dir();
+  io::write_h5(
+      grid_with_field(60,
+                      [](double x, double y) {
+                        return std::tanh((x * std::cos(M_PI / 6) + y * std::sin(M_PI / 6) - 0.6) / 0.02);
+                      }),
+      (dir / "prior.h5").string());
+  for (const double N : {1000.0, 3000.0}) {
+    SCOPED_TRACE(fmt::format("N = {}", N));
+    const CliResult r =
+        run_aniquad(fmt::format("--json adapt prior.h5 --field u --complexity {} -o next.h5", N), dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto c = nlohmann::json::parse(r.out)["complexity"];
+    const auto quads = c["quads"].get<double>(), first = c["quads_first"].get<double>();
+    EXPECT_NEAR(quads / N, 1.0, 0.10) << c.dump();
+    EXPECT_NEAR(c["nodes"].get<double>() / N, 1.0, 0.15) << c.dump();
+    const double scale = c["scale"].get<double>();
+    if (std::abs(first / N - 1.0) > 0.05) {  // meshed twice: the factor is N / first
+      EXPECT_NEAR(scale, N / first, 1e-9 * scale);
+      EXPECT_EQ(c["scaled_kept"].get<bool>(),
+                std::abs(c["quads_scaled"].get<double>() - N) < std::abs(first - N));
+    } else {
+      EXPECT_EQ(scale, 1.0);
+      EXPECT_EQ(first, quads);
+    }
+    const CliResult once = run_aniquad(
+        fmt::format("--json adapt prior.h5 --field u --complexity {} --complexity-tol 0 -o once.h5", N), dir);
+    ASSERT_EQ(once.rc, 0) << once.err;
+    const auto o = nlohmann::json::parse(once.out)["complexity"];
+    EXPECT_EQ(o["scale"].get<double>(), 1.0);
+    EXPECT_EQ(o["quads"].get<double>(), first);  // the first mesh of the run above
+  }
+  // A prior solution on a curved CAD surface: a layer on the unit sphere.
+  {
+    std::ofstream(dir / "sphere.geo") << "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\n";
+    const CliResult p = run_aniquad("-q mesh sphere.geo --metric-iso 0.06 -o sp.h5", dir);
+    ASSERT_EQ(p.rc, 0) << p.err;
+    OutputMesh prior = io::read_h5_mesh((dir / "sp.h5").string());
+    NodalField u{"u", 1, {}};
+    for (const Vec3& x : prior.nodes) u.values.push_back(std::tanh((x.z() + 0.5 * x.x() - 0.3) / 0.05));
+    prior.node_fields = {u};
+    io::write_h5(prior, (dir / "sp.h5").string());
+    const CliResult r =
+        run_aniquad("--json adapt sp.h5 --geometry sphere.geo --field u --complexity 2000 -o spa.h5", dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const auto c = nlohmann::json::parse(r.out)["complexity"];
+    EXPECT_NEAR(c["quads"].get<double>() / 2000.0, 1.0, 0.10) << c.dump();
+  }
+  // An estimator option with a metric that is not from a solution is refused, this one too.
+  const CliResult bad = run_aniquad("mesh --case plate --complexity-tol 0.1 -o p.h5", dir);
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.err.find("--complexity-tol applies to a metric built from a solution"), std::string::npos)
+      << bad.err;
 }
 
 FeMesh tri_mesh(int n) {
