@@ -39,6 +39,14 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py)
   set_tests_properties(example_07_dolfinx_loop PROPERTIES TIMEOUT ${example_timeout}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   aniquad_full_stacks(example_07_dolfinx_loop)
+  # The same loop on a curved CAD surface: Laplace-Beltrami on the quarter cylinder, second-order quads.
+  add_test(NAME example_07_dolfinx_loop_cylinder
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py $<TARGET_FILE:aniquad> --small
+                   --surface cylinder --out ${CMAKE_CURRENT_BINARY_DIR}/out_07_dolfinx_loop_cylinder
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_07_dolfinx_loop_cylinder PROPERTIES TIMEOUT ${example_timeout}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  aniquad_full_stacks(example_07_dolfinx_loop_cylinder)
 endif()
 
 # --complexity N asks for N quads: the quads obtained on a layer, flat and on a sphere

@@ -31,10 +31,11 @@ struct Solution {
 };
 
 /// Reads `path`: an `.xdmf` (parsed with pugixml; HDF and inline XML DataItems; Grid
-/// "mesh" or the first Uniform grid with topology; Topology Triangle, Quadrilateral or Mixed of
-/// those; Node attributes on that grid or on grids that share its nodes, e.g. dolfinx's
-/// temporal collections), or an aniquad `.h5` (its /Fields). Cell patch tags fill
-/// mesh.cell_tags when present. Throws IoError.
+/// "mesh" or the first Uniform grid with topology; Topology Triangle, Quadrilateral, Mixed of
+/// those, or Quadrilateral_9 (each quad as the four bilinear quads of its nine nodes, as from an
+/// aniquad `.h5` written with --order 2); Node attributes on that grid or on grids that share its nodes, e.g.
+/// dolfinx's temporal collections), or an aniquad `.h5` (its /Fields). Cell patch tags fill mesh.cell_tags
+/// when present. Throws IoError.
 [[nodiscard]] Solution read_solution(const std::string& path);
 
 /// A damaged HDF5 file can make the HDF5 library loop forever (1.10.8 loops on a corrupt

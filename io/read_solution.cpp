@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -45,6 +46,7 @@ class XdmfReader {
   std::string path_;
   fs::path dir_;
   std::map<std::string, std::unique_ptr<h5::Hid>> files_;
+  std::size_t split_ = 1;  ///< mesh cells per file cell: 4 for Quadrilateral_9
 
   [[noreturn]] void fail(const std::string& what) const { throw IoError(fmt::format("{}: {}", path_, what)); }
   Data item(pugi::xml_node parent, const std::string& what);
@@ -137,6 +139,17 @@ void XdmfReader::read_geometry(pugi::xml_node grid, FeMesh& mesh) {
     mesh.nodes[i] = Vec3(d.values[dim * i], d.values[dim * i + 1], dim == 3 ? d.values[dim * i + 2] : 0.0);
 }
 
+/// A second-order quad (corners 0–3, middles of edges 01 12 23 30, centre: VTK's and Gmsh's
+/// order) as the four bilinear quads its nine nodes span, in its orientation: a Q2 or
+/// Q1-on-curved-geometry solution is then a nodal field on a Q1 mesh, every node used.
+void add_quad9(FeMesh& mesh, const std::array<std::int64_t, 9>& n) {
+  const auto [c0, c1, c2, c3, m01, m12, m23, m30, ctr] = n;
+  mesh.add_cell({c0, m01, ctr, m30});
+  mesh.add_cell({m01, c1, m12, ctr});
+  mesh.add_cell({ctr, m12, c2, m23});
+  mesh.add_cell({m30, ctr, m23, c3});
+}
+
 void XdmfReader::read_topology(pugi::xml_node grid, FeMesh& mesh) {
   pugi::xml_node t = grid.child("Topology");
   const std::string type =
@@ -154,7 +167,16 @@ void XdmfReader::read_topology(pugi::xml_node grid, FeMesh& mesh) {
     mesh.cell_offsets.push_back(static_cast<std::int64_t>(mesh.cell_nodes.size()));
   };
   const int nv = iequals(type, "Quadrilateral") ? 4 : iequals(type, "Triangle") ? 3 : 0;
-  if (nv > 0) {
+  if (iequals(type, "Quadrilateral_9")) {
+    if (d.values.size() != d.rows() * 9 || (d.dims.size() == 2 && d.dims[1] != 9))
+      fail(fmt::format("Topology: shape {}, expected cells x 9", h5::shape_str(d.dims)));
+    split_ = 4;
+    for (std::size_t c = 0; c < d.rows(); ++c) {
+      std::array<std::int64_t, 9> n{};
+      for (std::size_t k = 0; k < 9; ++k) n[k] = id(9 * c + k);
+      add_quad9(mesh, n);
+    }
+  } else if (nv > 0) {
     if (d.values.size() != d.rows() * static_cast<std::size_t>(nv) ||
         (d.dims.size() == 2 && d.dims[1] != static_cast<hsize_t>(nv)))
       fail(fmt::format("Topology: shape {}, expected cells x {}", h5::shape_str(d.dims), nv));
@@ -176,7 +198,8 @@ void XdmfReader::read_topology(pugi::xml_node grid, FeMesh& mesh) {
       }
     }
   } else {
-    fail("Topology: TopologyType '" + type + "' not supported (Triangle, Quadrilateral, Mixed)");
+    fail("Topology: TopologyType '" + type +
+         "' not supported (Triangle, Quadrilateral, Quadrilateral_9, Mixed)");
   }
 }
 
@@ -188,9 +211,11 @@ void XdmfReader::read_attributes(pugi::xml_node grid, Solution& s, bool is_mesh_
     const std::string what = "Attribute '" + name + "'";
     if (iequals(center, "Cell") && is_mesh_grid && name == "patch") {
       const Data d = item(a, what);
-      if (d.values.size() != s.mesh.n_cells())
-        fail(fmt::format("{}: {} values, mesh has {} cells", what, d.values.size(), s.mesh.n_cells()));
-      s.mesh.cell_tags.assign(d.values.begin(), d.values.end());
+      if (d.values.size() * split_ != s.mesh.n_cells())
+        fail(fmt::format("{}: {} values, mesh has {} cells", what, d.values.size(),
+                         s.mesh.n_cells() / split_));
+      s.mesh.cell_tags.clear();
+      for (const double v : d.values) s.mesh.cell_tags.insert(s.mesh.cell_tags.end(), split_, v);
       continue;
     }
     if (!iequals(center, "Node")) continue;
@@ -245,7 +270,14 @@ Solution from_h5(const std::string& path) {
   Solution s;
   s.mesh.nodes = std::move(m.nodes);
   const bool quads = !m.quads.empty() || m.triangles.empty();
-  if (quads) {
+  if (quads && !m.quad_high.empty()) {  // order 2: four bilinear quads per quad
+    for (std::size_t c = 0; c < m.quads.size(); ++c) {
+      const auto& q = m.quads[c];
+      const auto& h = m.quad_high[c];
+      add_quad9(s.mesh, {q[0], q[1], q[2], q[3], h[0], h[1], h[2], h[3], h[4]});
+      if (c < m.quad_patch.size()) s.mesh.cell_tags.insert(s.mesh.cell_tags.end(), 4, m.quad_patch[c]);
+    }
+  } else if (quads) {
     for (const auto& q : m.quads) s.mesh.add_cell({q[0], q[1], q[2], q[3]});
     s.mesh.cell_tags = std::move(m.quad_patch);
   } else {

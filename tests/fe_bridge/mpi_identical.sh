@@ -1,7 +1,8 @@
 #!/bin/bash
 # `aniquad mesh --case nozzle` under mpirun with P = 1, 2, 4 writes the same file: identical
 # /Mesh/geometry, /Mesh/topology, /Mesh/patch and /Boundary datasets; so does a run the surface
-# repair meshed again with refined sizes (MODERN_Sink_1 at 7.4). Then an error on the
+# repair meshed again with refined sizes (MODERN_Sink_1 at 7.4); names, second order, and
+# `aniquad adapt` on a multi-patch prior (meshed twice for its complexity). Then an error on the
 # ranks (a geometry file that does not exist) is reported once, exit 1, and no rank hangs.
 # Usage: mpi_identical.sh ANIQUAD_EXE MPIEXEC WORKDIR
 set -u
@@ -80,6 +81,36 @@ names = ["/Mesh/geometry", "/Mesh/topology", "/Mesh/metric", "/Boundary/edges", 
 bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if not np.array_equal(f[0][n][()], g[n][()])]
 print("order 2 nozzle: topology", f[0]["/Mesh/topology"].shape, "differ:", bad)
 sys.exit(1 if bad or f[0]["/Mesh/topology"].shape[1] != 9 else 0)
+PY
+
+# The MPI batch form of the adaptive loop: `aniquad adapt` on a multi-patch prior (a capped
+# cylinder, 3 patches, two fields) at N = 5000, where the first mesh is more than 5 % off N and
+# the job is meshed again in the scaled metric (the count is global): the same file at P = 1, 2, 4,
+# fields included.
+printf 'SetFactory("OpenCASCADE");\nCylinder(1) = {0, 0, 0, 0, 0, 1, 0.5};\n' > cyl.geo
+"$exe" -q mesh cyl.geo --metric-iso 0.05 -o cyl_prior.h5 || fail "cylinder prior"
+/usr/bin/python3 - <<'PY' || fail "cylinder prior's fields"
+import h5py, numpy as np
+with h5py.File("cyl_prior.h5", "r+") as f:
+    x = f["/Mesh/geometry"][()]
+    f.create_dataset("/Fields/u", data=np.tanh((x[:, 2] + 0.4 * x[:, 0] - 0.6) / 0.04))
+    f.create_dataset("/Fields/v", data=np.stack([x[:, 0] ** 2, np.sin(3 * x[:, 1])], 1))
+PY
+for p in 1 2 4; do
+  timeout 120 "$mpiexec" --oversubscribe -np $p "$exe" --json adapt cyl_prior.h5 --geometry cyl.geo --field u \
+    --complexity 5000 -o cyl_np$p.h5 > cyl$p.out 2> cyl$p.err || { cat cyl$p.err; fail "adapt np=$p exited $?"; }
+done
+/usr/bin/python3 - <<'PY' || fail "adapt datasets differ"
+import h5py, json, numpy as np, sys
+f = [h5py.File(f"cyl_np{p}.h5", "r") for p in (1, 2, 4)]
+names = []
+f[0].visit(lambda n: names.append(n) if isinstance(f[0][n], h5py.Dataset) else None)
+bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if n not in g or not np.array_equal(f[0][n][()], g[n][()])]
+c = [json.load(open(f"cyl{p}.out"))["complexity"] for p in (1, 2, 4)]
+print("adapt cylinder: quads", f[0]["/Mesh/topology"].shape[0], "patches", sorted(set(f[0]["/Mesh/patch"][()])),
+      "fields", sorted(f[0]["/Fields"].keys()), "complexity", c[0], "differ:", bad)
+sys.exit(1 if bad or c[1] != c[0] or c[2] != c[0] or c[0]["scale"] == 1.0 or len(set(f[0]["/Mesh/patch"][()])) != 3
+         or sorted(f[0]["/Fields"].keys()) != ["u", "v"] else 0)
 PY
 
 # An error on every rank: one message, exit 1, no hang (timeout gives 124).

@@ -3,6 +3,8 @@
 // second-order nodes are shared across patches exactly as the corners are.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -108,6 +110,67 @@ TEST(CliOrder2, AdaptWritesTheFieldsAtEveryNode) {
   ASSERT_EQ(v.values.size(), m.nodes.size());
   for (std::size_t i = 0; i < m.nodes.size(); ++i)  // edge and centre nodes too
     EXPECT_NEAR(v.values[i], m.nodes[i].x() + 2 * m.nodes[i].y(), 1e-9) << "node " << i;
+}
+
+// A second-order file is a prior too (a Q1-on-curved-geometry or Q2 solution written at its
+// nine nodes a quad, as examples/07 does on the cylinder): read as the four bilinear quads of
+// every quad, every node used, the patch tags repeated; adapt takes it from the .h5 and the .xdmf.
+TEST(CliOrder2, ASecondOrderFileIsAPrior) {
+  const auto dir = test_dir();
+  ASSERT_EQ(run_aniquad("-q mesh --case nozzle --order 2 -o o2.h5", dir).rc, 0);
+  const OutputMesh m = io::read_h5_mesh((dir / "o2.h5").string());
+  ASSERT_EQ(m.quad_high.size(), m.quads.size());
+  for (const std::string file : {"o2.h5", "o2.xdmf"}) {
+    SCOPED_TRACE(file);
+    const io::Solution s = io::read_solution((dir / file).string());
+    ASSERT_EQ(s.mesh.n_nodes(), m.nodes.size());
+    ASSERT_EQ(s.mesh.n_cells(), 4 * m.quads.size());
+    ASSERT_EQ(s.mesh.cell_tags.size(), 4 * m.quads.size());
+    std::vector<int> used(m.nodes.size(), 0);
+    for (const auto k : s.mesh.cell_nodes) ++used[static_cast<std::size_t>(k)];
+    EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+    for (std::size_t c = 0; c < m.quads.size(); ++c) {
+      const auto& q = m.quads[c];
+      const auto& h = m.quad_high[c];
+      // the first sub-quad: corner 0, middle of 01, centre, middle of 30; all four keep the tag
+      const auto b = static_cast<std::size_t>(s.mesh.cell_offsets[4 * c]);
+      EXPECT_EQ(s.mesh.cell_nodes[b], q[0]);
+      EXPECT_EQ(s.mesh.cell_nodes[b + 1], h[0]);
+      EXPECT_EQ(s.mesh.cell_nodes[b + 2], h[4]);
+      EXPECT_EQ(s.mesh.cell_nodes[b + 3], h[3]);
+      for (std::size_t k = 0; k < 4; ++k)
+        ASSERT_EQ(s.mesh.cell_tags[4 * c + k], m.quad_patch[c]) << "quad " << c;
+      // the sub-quads turn as the quad does: their vector areas add up to that of the quad's
+      // outline through its eight boundary nodes (the inner edges, run both ways, cancel)
+      auto area = [&](const std::vector<std::int64_t>& ids) {
+        Vec3 a = Vec3::Zero();
+        for (std::size_t i = 0; i < ids.size(); ++i)
+          a += 0.5 * s.mesh.nodes[static_cast<std::size_t>(ids[i])].cross(
+                         s.mesh.nodes[static_cast<std::size_t>(ids[(i + 1) % ids.size()])]);
+        return a;
+      };
+      Vec3 sub = Vec3::Zero();
+      for (std::size_t k = 0; k < 4; ++k) {
+        const auto o = static_cast<std::size_t>(s.mesh.cell_offsets[4 * c + k]);
+        sub += area({s.mesh.cell_nodes.begin() + static_cast<std::ptrdiff_t>(o),
+                     s.mesh.cell_nodes.begin() + static_cast<std::ptrdiff_t>(o + 4)});
+      }
+      const Vec3 outline = area({q[0], h[0], q[1], h[1], q[2], h[2], q[3], h[3]});
+      ASSERT_LE((sub - outline).norm(), 1e-9 * (1.0 + outline.norm())) << "quad " << c;
+    }
+  }
+  // adapt from a planar one: the field u at all nine nodes a quad makes the metric
+  ASSERT_EQ(run_aniquad("-q mesh --case plate --order 2 -o p2.h5", dir).rc, 0);
+  ASSERT_EQ(
+      run_shell(
+          "/usr/bin/python3 -c \"import h5py, numpy as np; f = h5py.File('p2.h5', 'r+'); "
+          "x = f['/Mesh/geometry'][:]; f.require_group('/Fields')['u'] = np.tanh((x[:, 0] - 0.5) / 0.1)\"",
+          dir)
+          .rc,
+      0);
+  const CliResult r = run_aniquad("-q adapt p2.h5 --field u --complexity 400 -o next.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_FALSE(io::read_h5_mesh((dir / "next.h5").string()).quads.empty());
 }
 
 }  // namespace
