@@ -15,7 +15,7 @@
 //  Run:   ./05_adaptive_loop --out out/     (N = 250 … 8000, 3 cycles each, 2 more at N = 250)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
 //  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N)  --delta D  --gradation B
-//  --hmax H  --p P
+//  --hmax H  --max-anisotropy A  --p P
 //           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
 #include <cmath>
@@ -70,12 +70,14 @@ Args parse(int argc, char** argv) {
       a.loop.metric.gradation = std::stod(argv[++i]);
     } else if (k == "--hmax" && has) {
       a.loop.metric.h_max = std::stod(argv[++i]);
+    } else if (k == "--max-anisotropy" && has) {
+      a.loop.metric.max_anisotropy = std::stod(argv[++i]);
     } else if (k == "--p" && has) {
       a.loop.metric.p = std::stod(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "usage: %s [--small] [--out DIR] [--delta D] [--n N1,N2,..] [--cycles K] [--warmup W] "
-                   "[--gradation B] [--hmax H] [--p P] [--verbose]\n",
+                   "[--gradation B] [--hmax H] [--max-anisotropy A] [--p P] [--verbose]\n",
                    argv[0]);
       std::exit(1);
     }

@@ -29,34 +29,26 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/06_mpi_batch.sh)
   aniquad_full_stacks(example_06_mpi_batch)
 endif()
 
-# The adaptive loop closed with dolfinx (Debian's python3-dolfinx): solve, hand the solution to
-# `aniquad adapt` in the .h5, next mesh, repeat.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py)
-  add_test(NAME example_07_dolfinx_loop
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py $<TARGET_FILE:aniquad> --small
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/out_07_dolfinx_loop
+# Python examples (Debian's /usr/bin/python3 with dolfinx / h5py) around the `aniquad` command
+# line: example_<test> runs SCRIPT ANIQUAD --small --out out_<test> plus any further arguments.
+function(aniquad_python_example test script)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+    return()
+  endif()
+  add_test(NAME example_${test}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:aniquad> --small
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/out_${test} ${ARGN}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example_07_dolfinx_loop PROPERTIES TIMEOUT ${example_timeout}
+  set_tests_properties(example_${test} PROPERTIES TIMEOUT ${example_timeout}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  aniquad_full_stacks(example_07_dolfinx_loop)
-  # The same loop on a curved CAD surface: Laplace-Beltrami on the quarter cylinder, second-order quads.
-  add_test(NAME example_07_dolfinx_loop_cylinder
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/07_dolfinx_loop.py $<TARGET_FILE:aniquad> --small
-                   --surface cylinder --out ${CMAKE_CURRENT_BINARY_DIR}/out_07_dolfinx_loop_cylinder
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example_07_dolfinx_loop_cylinder PROPERTIES TIMEOUT ${example_timeout}
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  aniquad_full_stacks(example_07_dolfinx_loop_cylinder)
-endif()
+  aniquad_full_stacks(example_${test})
+endfunction()
 
-# --complexity N asks for N quads: the quads obtained on a layer, flat and on a sphere
-# (fails when one is more than 10 % off N).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/08_complexity.py)
-  add_test(NAME example_08_complexity
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/08_complexity.py $<TARGET_FILE:aniquad> --small
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/out_08_complexity
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(example_08_complexity PROPERTIES TIMEOUT ${example_timeout}
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
-  aniquad_full_stacks(example_08_complexity)
-endif()
+# The adaptive loop closed with dolfinx: solve, hand the solution to `aniquad adapt` in the .h5,
+# next mesh, repeat; on the square, and on a curved CAD surface (Laplace-Beltrami on the quarter
+# cylinder, second-order quads).
+aniquad_python_example(07_dolfinx_loop 07_dolfinx_loop.py)
+aniquad_python_example(07_dolfinx_loop_cylinder 07_dolfinx_loop.py --surface cylinder)
+# --complexity N asks for N quads: the quads obtained on a layer, flat and on a sphere (fails when
+# one is more than 10 % off N).
+aniquad_python_example(08_complexity 08_complexity.py)

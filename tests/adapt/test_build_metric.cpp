@@ -10,12 +10,16 @@
 namespace aniquad::adapt {
 namespace {
 
+/// The Poisson solution (Q1) of the tanh layer of width delta on the grid m.
+NodalField layer_solution(const FeMesh& m, double delta) {
+  const auto prob = fe::tanh_problem(delta);
+  return {"u", 1, fe::solve_poisson(m, prob.f, prob.u).u};
+}
+
 TEST(BuildMetric, FromAPoissonSolutionToAGradedMetricField) {
   // The first half of the adaptive loop: solve on a uniform grid, build the metric.
   const FeMesh m = fe::quad_grid(32, 32);
-  const auto prob = fe::tanh_problem(0.05);
-  const fe::SolveResult s = fe::solve_poisson(m, prob.f, prob.u);
-  const NodalField u{"u", 1, s.u};
+  const NodalField u = layer_solution(m, 0.05);
   AdaptOptions opt;
   opt.metric = {.target_complexity = 1500, .h_min = 1e-3, .h_max = 0.25};
   const AdaptResult r = build_metric(m, {&u, 1}, opt);
@@ -40,9 +44,7 @@ TEST(BuildMetric, FromAPoissonSolutionToAGradedMetricField) {
 
 TEST(BuildMetric, CountingBeforeGradationIsTheLpComplexity) {
   const FeMesh m = fe::quad_grid(32, 32);
-  const auto prob = fe::tanh_problem(0.02);
-  const fe::SolveResult s = fe::solve_poisson(m, prob.f, prob.u);
-  const NodalField u{"u", 1, s.u};
+  const NodalField u = layer_solution(m, 0.02);
   AdaptOptions opt;
   opt.metric = {.target_complexity = 1200, .h_min = 1e-3, .h_max = 0.25};
   opt.count_after_gradation = false;
