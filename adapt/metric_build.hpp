@@ -15,8 +15,9 @@
 namespace aniquad::adapt {
 
 struct MetricOptions {
-  /// Target complexity N = ∫ √det M (≈ the number of vertices of the adapted mesh, about
-  /// half its number of triangles, about its number of quads after SMT). Must be > 0.
+  /// Target complexity N = ∫ √det M of this (ungraded) metric: about the number of vertices of
+  /// a mesh in it, and of quads of unit metric area. build_metric (adapt.hpp) lowers it so
+  /// that the metric after gradation holds the N asked. Must be > 0.
   double target_complexity = 1000.0;
   /// The Lp norm of the interpolation error to minimise: 1, 2 or infinity.
   double p = 2.0;
