@@ -38,7 +38,8 @@ struct MetricSpec {
   std::vector<std::string> fields;  ///< FromSolution: field names (metrics intersected)
   double complexity = 1000.0;       ///< FromSolution: target complexity N (the quads asked)
   /// FromSolution: when the quads obtained differ from N by more than this fraction, the job
-  /// runs once more in the metric scaled by N / quads (0: never). The metric holds N after
+  /// runs once more in the metric scaled by N / quads (0: never; nor with hausd, whose chord
+  /// tolerance a scaling would break). The metric holds N after
   /// gradation; the SMT's quads average 0.9–1.1 metric units of area, which this corrects.
   double complexity_tol = 0.05;
   double p = 2.0;                   ///< FromSolution: Lp norm (1, 2 or inf)
@@ -127,6 +128,8 @@ struct MeshReport {
   double complexity_scale = 1.0;
   long quads_first = 0, quads_scaled = 0;
   bool scaled_kept = false;
+  /// The solution's metric was intersected with the geometry's (--hausd): not corrected.
+  bool complexity_with_geometry = false;
 };
 
 /// One step of a long run, for progress output: a stage starting or done as a whole

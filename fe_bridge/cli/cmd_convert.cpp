@@ -12,6 +12,7 @@
 #include "fe_bridge/driver/progress.hpp"
 #include "fe_bridge/driver/report_util.hpp"
 #include "fe_bridge/driver/staging.hpp"
+#include "fe_bridge/metric/geometry_metric.hpp"
 #include "fe_bridge/transfer/prior_domain.hpp"
 #include "fe_bridge/transfer/solution_source.hpp"
 #include "fe_bridge/transfer/transfer.hpp"
@@ -140,6 +141,9 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
     mm.model =
         args.geometry.empty() ? prior_domain(prior.mesh) : load_geometry(args.geometry, args.trust_geo);
     mm.description = args.geometry.empty() ? "domain of " + args.prior : "geometry " + args.geometry;
+    // --hausd: the geometry's curvature sizes too, as `mesh --metric-from` intersects them.
+    if (spec.hausd > 0.0)
+      mm.metric = intersect_fields(mm.metric, geometry_metric_of(mm.model, spec, args.max_quads));
   });
   MeshJob job;
   job.geometry = args.geometry.empty() ? args.prior : args.geometry;

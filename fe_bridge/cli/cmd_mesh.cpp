@@ -41,10 +41,11 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                                            {"defect", to_string(d.what)},
                                            {"value", d.value}});
     if (report.complexity_asked > 0)
-      j["complexity"] = {{"asked", report.complexity_asked},  {"quads", report.quads_obtained},
-                         {"nodes", report.nodes_obtained},    {"scale", report.complexity_scale},
-                         {"quads_first", report.quads_first}, {"quads_scaled", report.quads_scaled},
-                         {"scaled_kept", report.scaled_kept}};
+      j["complexity"] = {
+          {"asked", report.complexity_asked},  {"quads", report.quads_obtained},
+          {"nodes", report.nodes_obtained},    {"scale", report.complexity_scale},
+          {"quads_first", report.quads_first}, {"quads_scaled", report.quads_scaled},
+          {"scaled_kept", report.scaled_kept}, {"with_geometry", report.complexity_with_geometry}};
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
     return;
@@ -68,7 +69,9 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
         report.complexity_asked, report.quads_obtained,
         static_cast<double>(report.quads_obtained) / report.complexity_asked, report.nodes_obtained,
         static_cast<double>(report.nodes_obtained) / report.complexity_asked);
-    if (report.complexity_scale != 1.0)
+    if (report.complexity_with_geometry)
+      std::cout << "; N counts the solution's metric alone (intersected with --hausd's, not corrected)";
+    else if (report.complexity_scale != 1.0)
       std::cout << fmt::format("; meshed twice: {} quads, then {} in the metric scaled by {:.4g} ({} kept)",
                                report.quads_first, report.quads_scaled, report.complexity_scale,
                                report.scaled_kept ? "the second" : "the first");

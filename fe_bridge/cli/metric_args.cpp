@@ -83,7 +83,7 @@ void MetricArgs::add_to(CLI::App& app, Options which) {
                         ->check(number_in(0.0, big, true));
   tol_opt_ = app.add_option("--complexity-tol", bound.complexity_tol,
                             "quads obtained off N by more than this fraction: meshed once more in the metric "
-                            "scaled by N / quads (0: never)")
+                            "scaled by N / quads (0: never; not with --hausd)")
                  ->check(number_in(0.0, big));
   p_opt_ = app.add_option("--p", p, "Lp norm of the error: 1, 2 or inf")
                ->check(CLI::IsMember({"1", "2", "inf", "infinity"}));

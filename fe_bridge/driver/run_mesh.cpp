@@ -79,7 +79,10 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   double scale = 1.0, second_quads = 0.0;
   bool kept = false;
   MetricFieldPtr scaled;
-  if (counted &&
+  // With --hausd the metric is the solution's intersected with the geometry's: scaling it would
+  // break the chord tolerance, so N then counts the solution's metric alone, uncorrected.
+  const bool correctable = counted && !(job.metric.hausd > 0.0);
+  if (correctable &&
       complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol) != 1.0) {
     scale = complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol);
     scaled = std::make_shared<ScaledMetric>(mm.metric, scale);
@@ -109,6 +112,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
     report.quads_first = static_cast<long>(first_quads);
     report.quads_scaled = static_cast<long>(second_quads);
     report.scaled_kept = kept;
+    report.complexity_with_geometry = !correctable;
     report.quads_obtained = static_cast<long>(report.quality.n_quads);
     report.nodes_obtained = static_cast<long>(BoundaryNumbering(mm.model, curves.curves).size());
     for (const PatchReport& p : report.patches) report.nodes_obtained += p.n_surface_nodes;

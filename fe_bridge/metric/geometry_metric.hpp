@@ -9,6 +9,8 @@
 
 namespace aniquad {
 
+struct MetricSpec;  // fe_bridge/api/api.hpp
+
 struct GeometryMetricOptions {
   double hausd = 0.0;      ///< chord tolerance D; 0: 1e-3 of the model's diagonal
   double h_min = 0.0;      ///< 0: D (no element smaller than the tolerance)
@@ -34,5 +36,10 @@ struct GeometryMetricOptions {
 
 /// The field that is `a` ∩ `b` at every point (simultaneous reduction).
 [[nodiscard]] MetricFieldPtr intersect_fields(MetricFieldPtr a, MetricFieldPtr b);
+
+/// The geometry metric of a job's spec (spec.hausd, h_min, h_max, gradation) on `model`, with
+/// max_quads the job's limit: what `--hausd` adds to any other metric (mesh and adapt).
+[[nodiscard]] MetricFieldPtr geometry_metric_of(const CadModel& model, const MetricSpec& spec,
+                                                double max_quads);
 
 }  // namespace aniquad

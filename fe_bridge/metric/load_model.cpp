@@ -55,6 +55,16 @@ MetricFieldPtr make_metric(const MetricSpec& spec, std::vector<std::string>* war
   throw std::invalid_argument("the metric of a built-in case needs the case (--case NAME)");
 }
 
+MetricFieldPtr geometry_metric_of(const CadModel& model, const MetricSpec& spec, double max_quads) {
+  GeometryMetricOptions go;
+  go.hausd = spec.hausd;
+  go.h_min = spec.h_min;
+  go.h_max = spec.h_max;
+  go.gradation = spec.gradation;
+  go.max_quads = max_quads;
+  return geometry_metric(model, go);
+}
+
 ModelAndMetric load_model(const MeshJob& job) {
   ModelAndMetric out;
   if (!job.case_name.empty() && !job.geometry.empty())
@@ -78,15 +88,7 @@ ModelAndMetric load_model(const MeshJob& job) {
       spec.kind == MetricSpec::Kind::Geometry || spec.hausd != 0.0 ||
       (spec.kind == MetricSpec::Kind::Case && job.case_name.empty());  // a file with no metric
   MetricFieldPtr geometric;
-  if (from_geometry) {
-    GeometryMetricOptions go;
-    go.hausd = spec.hausd;
-    go.h_min = spec.h_min;
-    go.h_max = spec.h_max;
-    go.gradation = spec.gradation;
-    go.max_quads = job.pipeline.max_quads;
-    geometric = geometry_metric(out.model, go);
-  }
+  if (from_geometry) geometric = geometry_metric_of(out.model, spec, job.pipeline.max_quads);
   if (spec.kind != MetricSpec::Kind::Case && spec.kind != MetricSpec::Kind::Geometry) {
     out.metric = make_metric(spec, &out.warnings);
     if (geometric) out.metric = intersect_fields(out.metric, geometric);

@@ -136,6 +136,16 @@ TEST(CliAdapt, QuadsObtainedAreWithinTenPerCentOfTheComplexity) {
     ASSERT_EQ(r.rc, 0) << r.err;
     const auto c = nlohmann::json::parse(r.out)["complexity"];
     EXPECT_NEAR(c["quads"].get<double>() / 2000.0, 1.0, 0.10) << c.dump();
+    EXPECT_FALSE(c["with_geometry"].get<bool>());
+    // --hausd adds the curvature sizes (h = sqrt(8 D / k) = 0.04 here, finer than the layer's
+    // metric away from the layer): many more quads, and N is not corrected, so as to keep them.
+    const CliResult g = run_aniquad(
+        "--json adapt sp.h5 --geometry sphere.geo --field u --complexity 2000 --hausd 0.0002 -o spg.h5", dir);
+    ASSERT_EQ(g.rc, 0) << g.err;
+    const auto cg = nlohmann::json::parse(g.out)["complexity"];
+    EXPECT_TRUE(cg["with_geometry"].get<bool>()) << cg.dump();
+    EXPECT_EQ(cg["scale"].get<double>(), 1.0);
+    EXPECT_GT(cg["quads"].get<double>(), 2.0 * c["quads"].get<double>()) << cg.dump();
   }
   // An estimator option with a metric that is not from a solution is refused, this one too.
   const CliResult bad = run_aniquad("mesh --case plate --complexity-tol 0.1 -o p.h5", dir);
