@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "adapt/mesh_metric_field.hpp"
 #include "adapt/metric_build.hpp"
 #include "fe_bridge/api/complexity_count.hpp"
+#include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "fe_bridge/solver/poisson.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
@@ -122,10 +124,17 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   const auto first = static_cast<double>(qm.mesh.quads.size());
   r.quads_first = static_cast<long>(first);
   if (const double s = complexity_correction(target, first, o.metric.complexity_tol); s != 1.0) {
-    QuadMesh again = mesh(ScaledMetric(metric, s));
-    if (keep_scaled(target, first, qm.report.status == MeshStatus::Done,
-                    static_cast<double>(again.mesh.quads.size()), again.report.status == MeshStatus::Done)) {
-      qm = std::move(again);
+    std::optional<QuadMesh> again;
+    try {  // the second try can only improve the count: if it cannot be made, the first stands
+      again = mesh(ScaledMetric(metric, s));
+    } catch (const InternalError&) {
+      throw;
+    } catch (const std::exception&) {
+    }
+    if (again && keep_scaled(target, first, qm.report.status == MeshStatus::Done,
+                             static_cast<double>(again->mesh.quads.size()),
+                             again->report.status == MeshStatus::Done)) {
+      qm = std::move(*again);
       r.complexity_scale = s;
     }
   }

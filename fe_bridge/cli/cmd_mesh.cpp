@@ -71,6 +71,10 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
         static_cast<double>(report.nodes_obtained) / report.complexity_asked);
     if (report.complexity_with_geometry)
       std::cout << "; N counts the solution's metric alone (intersected with --hausd's, not corrected)";
+    else if (report.complexity_scale != 1.0 && report.quads_scaled == 0)
+      std::cout << fmt::format(
+          "; the job again in the metric scaled by {:.4g} stopped (the warning says why)",
+          report.complexity_scale);
     else if (report.complexity_scale != 1.0)
       std::cout << fmt::format("; meshed twice: {} quads, then {} in the metric scaled by {:.4g} ({} kept)",
                                report.quads_first, report.quads_scaled, report.complexity_scale,

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <optional>
+#include <string>
 
 #include "fe_bridge/api/api_mpi.hpp"
 #include "fe_bridge/api/complexity_count.hpp"
@@ -90,17 +92,33 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
                                         "scaled by {:.4g}",
                                         first_quads, job.metric.complexity,
                                         first_quads / job.metric.complexity, scale)));
-    StagesResult again = run_stages(mm.model, *scaled, job.pipeline, team, progress);
+    // The second try can only improve the count: if it fails (finer sizes over --max-quads,
+    // memory, a boundary not recovered; every rank throws the same, Team::collective) the first
+    // mesh stands and a warning says why.
+    std::optional<StagesResult> again;
+    std::string stopped;
+    try {
+      again = run_stages(mm.model, *scaled, job.pipeline, team, progress);
+    } catch (const InternalError&) {
+      throw;
+    } catch (const std::exception& e) {
+      stopped = e.what();
+    }
     // (Few quads, where the curves' segments decide the count, can move the other way.)
-    second_quads = static_cast<double>(again.report.quality.n_quads);
-    kept = keep_scaled(job.metric.complexity, first_quads, stages.report.status == MeshStatus::Done,
-                       second_quads, again.report.status == MeshStatus::Done);
+    second_quads = again ? static_cast<double>(again->report.quality.n_quads) : 0.0;
+    kept = again && keep_scaled(job.metric.complexity, first_quads, stages.report.status == MeshStatus::Done,
+                                second_quads, again->report.status == MeshStatus::Done);
     if (kept) {
-      stages = std::move(again);
+      stages = std::move(*again);
       if (!stages.metric) stages.metric = scaled;
-    } else {
+    } else if (again) {
       say(stage_info("quads",
                      fmt::format("{:.0f} quads in the scaled metric: the first mesh is kept", second_quads)));
+    } else {
+      stages.report.warnings.push_back(fmt::format(
+          "complexity: the job again in the metric scaled by {:.4g} stopped ({}): the first mesh, "
+          "{:.0f} quads for N = {:g}, is kept",
+          scale, stopped, first_quads, job.metric.complexity));
     }
   }
   MeshReport& report = stages.report;

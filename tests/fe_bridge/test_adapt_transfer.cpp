@@ -154,6 +154,41 @@ TEST(CliAdapt, QuadsObtainedAreWithinTenPerCentOfTheComplexity) {
       << bad.err;
 }
 
+// The second mesh of the complexity's correction can only help: when it cannot be made (here its
+// finer sizes ask for more than --max-quads, which the first's do not) the first mesh stands,
+// exit 0, and a warning says why.
+TEST(CliAdapt, ASecondMeshThatFailsKeepsTheFirst) {
+  const auto dir = test_dir();
+  std::ofstream(dir / "sphere.geo") << "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\n";
+  ASSERT_EQ(run_aniquad("-q mesh sphere.geo --metric-iso 0.03 -o sp.h5", dir).rc, 0);
+  OutputMesh prior = io::read_h5_mesh((dir / "sp.h5").string());
+  NodalField u{"u", 1, {}};
+  for (const Vec3& x : prior.nodes) u.values.push_back(std::tanh((x.z() + 0.5 * x.x() - 0.3) / 0.03));
+  prior.node_fields = {u};
+  io::write_h5(prior, (dir / "sp.h5").string());
+  const std::string cmd = "--json adapt sp.h5 --geometry sphere.geo --field u --complexity 10000 -o a.h5";
+  const CliResult free = run_aniquad(cmd, dir);
+  ASSERT_EQ(free.rc, 0) << free.err;
+  const auto c = nlohmann::json::parse(free.out)["complexity"];
+  ASSERT_GT(c["scale"].get<double>(), 1.05) << c.dump();  // the first mesh was short of N
+  ASSERT_TRUE(c["scaled_kept"].get<bool>()) << c.dump();
+  // The estimate of the first metric is about 1.01e4 quads, of the scaled one 1.1e4.
+  const CliResult r = run_aniquad(cmd + " --max-quads 10500", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto k = j["complexity"];
+  EXPECT_FALSE(k["scaled_kept"].get<bool>()) << k.dump();
+  EXPECT_EQ(k["quads_scaled"].get<long>(), 0);
+  EXPECT_EQ(k["quads"].get<long>(), c["quads_first"].get<long>());  // the first mesh, written
+  EXPECT_EQ(static_cast<long>(io::read_h5_mesh((dir / "a.h5").string()).quads.size()),
+            k["quads"].get<long>());
+  ASSERT_EQ(j["warnings"].size(), 1u) << j.dump();
+  const std::string w = j["warnings"][0].get<std::string>();
+  EXPECT_NE(w.find("the job again in the metric scaled by"), std::string::npos) << w;
+  EXPECT_NE(w.find("--max-quads"), std::string::npos) << w;
+  EXPECT_NE(w.find("is kept"), std::string::npos) << w;
+}
+
 FeMesh tri_mesh(int n) {
   return fe::tri_grid(n, n);
 }
