@@ -13,7 +13,6 @@
 #include "adapt/mesh_metric_field.hpp"
 #include "adapt/metric_build.hpp"
 #include "fe_bridge/api/complexity_count.hpp"
-#include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/solver/grid.hpp"
 #include "fe_bridge/solver/poisson.hpp"
 #include "fe_bridge/solver/test_problems.hpp"
@@ -124,13 +123,8 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   const auto first = static_cast<double>(qm.mesh.quads.size());
   r.quads_first = static_cast<long>(first);
   if (const double s = complexity_correction(target, first, o.metric.complexity_tol); s != 1.0) {
-    std::optional<QuadMesh> again;
-    try {  // the second try can only improve the count: if it cannot be made, the first stands
-      again = mesh(ScaledMetric(metric, s));
-    } catch (const InternalError&) {
-      throw;
-    } catch (const std::exception&) {
-    }
+    std::string stopped;  // if the second cannot be made, the first stands
+    std::optional<QuadMesh> again = second_mesh([&] { return mesh(ScaledMetric(metric, s)); }, stopped);
     if (again && keep_scaled(target, first, qm.report.status == MeshStatus::Done,
                              static_cast<double>(again->mesh.quads.size()),
                              again->report.status == MeshStatus::Done)) {

@@ -5,6 +5,11 @@
 // of the two meshes is kept. Used by the mesh and adapt commands (run_mesh) and by the
 // adaptive loop of the API.
 #include <cmath>
+#include <exception>
+#include <optional>
+#include <string>
+
+#include "fe_bridge/api/errors.hpp"
 
 namespace aniquad {
 
@@ -20,6 +25,22 @@ namespace aniquad {
 [[nodiscard]] inline bool keep_scaled(double asked, double first_quads, bool first_done, double second_quads,
                                       bool second_done) {
   return std::abs(second_quads - asked) < std::abs(first_quads - asked) && (second_done || !first_done);
+}
+
+/// The second mesh, make(): it can only improve the count, so a failure (finer sizes over
+/// --max-quads, memory, a boundary not recovered) gives nullopt and its message in `stopped`;
+/// an InternalError (a bug) still ends the job. Under MPI every rank throws the same
+/// (Team::collective), so every rank takes the same branch.
+template <class Make>
+[[nodiscard]] auto second_mesh(Make&& make, std::string& stopped) -> std::optional<decltype(make())> {
+  try {
+    return make();
+  } catch (const InternalError&) {
+    throw;
+  } catch (const std::exception& e) {
+    stopped = e.what();
+    return std::nullopt;
+  }
 }
 
 }  // namespace aniquad

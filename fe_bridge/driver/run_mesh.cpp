@@ -84,26 +84,17 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   // With --hausd the metric is the solution's intersected with the geometry's: scaling it would
   // break the chord tolerance, so N then counts the solution's metric alone, uncorrected.
   const bool correctable = counted && !(job.metric.hausd > 0.0);
-  if (correctable &&
-      complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol) != 1.0) {
+  if (correctable)
     scale = complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol);
+  if (scale != 1.0) {
     scaled = std::make_shared<ScaledMetric>(mm.metric, scale);
     say(stage_info("quads", fmt::format("{:.0f} quads for N = {:g} ({:.2f} N): the job again in the metric "
                                         "scaled by {:.4g}",
                                         first_quads, job.metric.complexity,
                                         first_quads / job.metric.complexity, scale)));
-    // The second try can only improve the count: if it fails (finer sizes over --max-quads,
-    // memory, a boundary not recovered; every rank throws the same, Team::collective) the first
-    // mesh stands and a warning says why.
-    std::optional<StagesResult> again;
     std::string stopped;
-    try {
-      again = run_stages(mm.model, *scaled, job.pipeline, team, progress);
-    } catch (const InternalError&) {
-      throw;
-    } catch (const std::exception& e) {
-      stopped = e.what();
-    }
+    std::optional<StagesResult> again =
+        second_mesh([&] { return run_stages(mm.model, *scaled, job.pipeline, team, progress); }, stopped);
     // (Few quads, where the curves' segments decide the count, can move the other way.)
     second_quads = again ? static_cast<double>(again->report.quality.n_quads) : 0.0;
     kept = again && keep_scaled(job.metric.complexity, first_quads, stages.report.status == MeshStatus::Done,
