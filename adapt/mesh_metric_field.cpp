@@ -39,6 +39,44 @@ struct MeshMetricField::Impl {
   std::vector<CellGeo> geo;
   PointCloud cloud;
   std::unique_ptr<PointTree> tree;
+  std::vector<int> nbr_offset;  ///< cell c's neighbours: nbr[nbr_offset[c] + k] across edge k
+  std::vector<int> nbr;         ///< -1 across a boundary (or non-manifold) edge
+
+  // Cell adjacency across edges: edge k of cell c joins its nodes k and k+1.
+  void build_neighbours() {
+    const std::size_t nc = mesh.n_cells();
+    nbr_offset.assign(nc + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) nbr_offset[c + 1] = nbr_offset[c] + mesh.cell_size(c);
+    nbr.assign(static_cast<std::size_t>(nbr_offset[nc]), -1);
+    struct Half {
+      int a, b, slot;
+      bool operator<(const Half& o) const {
+        return a != o.a ? a < o.a : (b != o.b ? b < o.b : slot < o.slot);
+      }
+    };
+    std::vector<Half> halves;
+    halves.reserve(nbr.size());
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int k = 0; k < mesh.cell_size(c); ++k) {
+        const int a = cell_node(mesh, c, k), b = cell_node(mesh, c, (k + 1) % mesh.cell_size(c));
+        halves.push_back({std::min(a, b), std::max(a, b), nbr_offset[c] + k});
+      }
+    std::sort(halves.begin(), halves.end());
+    std::vector<int> slot_cell(nbr.size());
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int k = 0; k < mesh.cell_size(c); ++k)
+        slot_cell[static_cast<std::size_t>(nbr_offset[c] + k)] = static_cast<int>(c);
+    for (std::size_t i = 0; i < halves.size();) {
+      std::size_t j = i;
+      while (j < halves.size() && halves[j].a == halves[i].a && halves[j].b == halves[i].b) ++j;
+      if (j - i == 2) {  // a manifold interior edge
+        const auto s0 = static_cast<std::size_t>(halves[i].slot),
+                   s1 = static_cast<std::size_t>(halves[i + 1].slot);
+        nbr[s0] = slot_cell[s1], nbr[s1] = slot_cell[s0];
+      }
+      i = j;
+    }
+  }
 
   void build_geo() {
     geo.resize(mesh.n_cells());
@@ -146,11 +184,47 @@ struct MeshMetricField::Impl {
     return b.cell < 0 || a.distance < b.distance || (a.distance == b.distance && a.cell < b.cell);
   }
 
+  // The edge through which the segment p0 → x leaves cell c, in the cell's plane (the first
+  // edge line it crosses outward), skipping edges whose neighbour is in `seen`; -1 if x is
+  // before every such crossing (x inside the cell's half-planes) or every way out was seen.
+  // `boundary` is set when the way out is a boundary edge (no neighbour).
+  int exit_edge(std::size_t c, const Vec3& p0, const Vec3& x, const std::vector<int>& seen,
+                bool& boundary) const {
+    const CellGeo& G = geo[c];
+    const Vec2 q0 = G.T.transpose() * (p0 - G.o), d = G.T.transpose() * (x - p0);
+    const int s = mesh.cell_size(c);
+    int best = -1;
+    double first = 1.0;  // a crossing beyond x does not count
+    for (int k = 0; k < s; ++k) {
+      const Vec2& a = G.p[static_cast<std::size_t>(k)];
+      const Vec2 e = G.p[static_cast<std::size_t>((k + 1) % s)] - a;
+      const Vec2 out(e.y(), -e.x());  // outward for a CCW cell
+      const double rate = out.dot(d);
+      if (rate <= 0.0) continue;
+      const double t = out.dot(a - q0) / rate;
+      if (t >= first) continue;
+      const int n = nbr[static_cast<std::size_t>(nbr_offset[c] + k)];
+      // the cells just seen (a straight walk does not come back; this only breaks short
+      // cycles of round-off, longer ones end at max_steps)
+      const auto from = seen.size() > 64 ? seen.end() - 64 : seen.begin();
+      if (n >= 0 && std::find(from, seen.end(), n) != seen.end()) continue;
+      best = k, first = t;
+    }
+    boundary = best >= 0 && nbr[static_cast<std::size_t>(nbr_offset[c] + best)] < 0;
+    return best;
+  }
+
+  // Point location: the cells around the 8 nearest nodes; if none holds x, a straight walk
+  // across cells from the centroid of the nearest of them to x (each step through the edge
+  // the segment leaves the current cell by, in that cell's plane). On a strongly anisotropic prior the
+  // nearest nodes are often not the holding cell's (a 100:1 quad has its corners far along its length), which
+  // the walk does not depend on. A walk stopped by the domain's boundary (a re-entrant corner between the
+  // start and x) falls back to the cells of the 32 and 128 nearest nodes; a point found in no cell (outside
+  // the mesh, or in the gap between two facets of a curved surface) takes the nearest cell seen from outside.
+  // Deterministic: the start and every step depend only on x.
   [[nodiscard]] Location locate(const Vec3& x) const {
     const std::size_t n = mesh.n_nodes();
-    std::vector<int> cells;
-    for (const std::size_t k : {std::size_t{8}, std::size_t{32}, std::size_t{128}}) {
-      cells = candidates(x, std::min(k, n));
+    auto best_inside = [&](const std::vector<int>& cells) {
       Location best;
       for (const int c : cells) {
         Location l;
@@ -158,19 +232,52 @@ struct MeshMetricField::Impl {
         if (weights_inside(static_cast<std::size_t>(c), x, l) && better(l, best))
           best = l, best.inside = true;
       }
-      if (best.cell >= 0 || k >= n) {
-        if (best.cell >= 0) return best;
-        break;
-      }
-    }
-    Location best;
-    for (const int c : cells) {
+      return best;
+    };
+    std::vector<int> seen = candidates(x, std::min<std::size_t>(8, n));
+    if (Location l = best_inside(seen); l.cell >= 0) return l;
+    Location nearest;
+    for (const int c : seen) {
       Location l;
       l.cell = c;
       weights_outside(static_cast<std::size_t>(c), x, l);
-      if (better(l, best)) best = l;
+      if (better(l, nearest)) nearest = l;
     }
-    return best;
+    bool stopped_at_boundary = false;
+    const Vec3 p0 = nearest.cell >= 0 ? graph.cell_centroid[static_cast<std::size_t>(nearest.cell)] : x;
+    const std::size_t max_steps = geo.size();
+    for (int c = nearest.cell, step = 0; c >= 0 && static_cast<std::size_t>(step) < max_steps; ++step) {
+      bool boundary = false;
+      const int k = exit_edge(static_cast<std::size_t>(c), p0, x, seen, boundary);
+      if (k < 0) break;  // x before every crossing (a non-convex quad's dent) or a cycle
+      if (boundary) {
+        stopped_at_boundary = true;
+        break;
+      }
+      c = nbr[static_cast<std::size_t>(nbr_offset[static_cast<std::size_t>(c)] + k)];
+      seen.push_back(c);
+      Location l;
+      l.cell = c;
+      if (weights_inside(static_cast<std::size_t>(c), x, l)) {
+        l.inside = true;
+        return l;
+      }
+      weights_outside(static_cast<std::size_t>(c), x, l);
+      if (better(l, nearest)) nearest = l;
+    }
+    if (stopped_at_boundary)
+      for (const std::size_t k : {std::size_t{32}, std::size_t{128}}) {
+        const std::vector<int> cells = candidates(x, std::min(k, n));
+        if (Location l = best_inside(cells); l.cell >= 0) return l;
+        for (const int c : cells) {
+          Location l;
+          l.cell = c;
+          weights_outside(static_cast<std::size_t>(c), x, l);
+          if (better(l, nearest)) nearest = l;
+        }
+        if (k >= n) break;
+      }
+    return nearest;
   }
 };
 
@@ -191,6 +298,7 @@ MeshMetricField::MeshMetricField(FeMesh mesh, std::vector<Mat3> metrics, std::st
   m.M = std::move(metrics);
   m.name = std::move(name);
   m.build_geo();
+  m.build_neighbours();
   m.cloud.pts = &m.mesh.nodes;
   m.tree = std::make_unique<PointTree>(3, m.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
 }

@@ -1,10 +1,10 @@
 #pragma once
 // A metric field stored at the nodes of a prior FE mesh: what the adaptive loop hands to the
-// background mesher. at(x) locates x (nanoflann kd-tree over the nodes, then the containing
-// cell among the cells around the nearest nodes; barycentric weights on triangles, inverse
-// bilinear ones on quads) and interpolates log-Euclidean, exp(Σ wᵢ log Mᵢ). A point outside
-// the mesh (or off a curved surface) takes the nearest cell's closest point. Queries are
-// const and thread-safe (no caches, no mutable state).
+// background mesher. at(x) locates x (nanoflann kd-tree over the nodes, the cells around the
+// nearest nodes, then a straight walk across cells by edge adjacency, so a stretched prior's
+// long cells are found too; barycentric weights on triangles, inverse bilinear ones on quads) and
+// interpolates log-Euclidean, exp(Σ wᵢ log Mᵢ). A point outside the mesh (or off a curved surface) takes the
+// nearest cell's closest point. Queries are const and thread-safe (no caches, no mutable state).
 #include <array>
 #include <memory>
 #include <string>

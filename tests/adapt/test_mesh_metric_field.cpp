@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <thread>
 
@@ -84,6 +85,50 @@ TEST(MeshMetricField, OutsideTakesTheNearestCell) {
   // off the plane: the projection's metric
   EXPECT_LT((field.at(Vec3(0.33, 0.61, 0.2)) - field.at(Vec3(0.33, 0.61, 0.0))).norm(),
             1e-9 * field.at(Vec3(0.33, 0.61, 0)).norm());
+}
+
+// A prior of long thin quads on the strip [0, 1] × [0, 0.01] (up to 12,500:1), each line of
+// interior nodes shifted along x by its own amount: the nodes nearest a point are mostly other
+// rows' (straight across, 1e-5 apart), not its cell's corners (up to 0.06 along the row).
+FeMesh stretched_sheared_grid(int nx, int ny) {
+  FeMesh m;
+  const double L = 1.0 / nx, H = 0.01 / ny;
+  for (int j = 0; j <= ny; ++j) {
+    const double shift = (0.05 + 0.9 * std::fmod(0.6180339887 * j, 1.0)) * L;
+    m.nodes.emplace_back(0.0, j * H, 0.0);
+    for (int i = 0; i < nx; ++i) m.nodes.emplace_back(i * L + shift, j * H, 0.0);
+    m.nodes.emplace_back(1.0, j * H, 0.0);
+  }
+  const auto id = [&](int i, int j) { return static_cast<std::int64_t>(j * (nx + 2) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i <= nx; ++i) m.add_cell({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  return m;
+}
+
+TEST(MeshMetricField, EveryPointInAStretchedPriorGetsItsOwnCell) {
+  const FeMesh m = stretched_sheared_grid(8, 1000);
+  const MeshMetricField field(m, std::vector<Mat3>(m.n_nodes(), Mat3::Identity()));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-0.95, 0.95);
+  std::size_t wrong = 0;
+  for (std::size_t c = 0; c < m.n_cells(); ++c)
+    for (int t = 0; t < 3; ++t) {
+      const double a = U(rng), b = U(rng);
+      const std::array<double, 4> w{(1 - a) * (1 - b) / 4, (1 + a) * (1 - b) / 4, (1 + a) * (1 + b) / 4,
+                                    (1 - a) * (1 + b) / 4};
+      const auto loc = field.locate(point_at(m, c, w));
+      if (loc.cell != static_cast<int>(c) || !loc.inside)
+        ++wrong;
+      else
+        for (int k = 0; k < 4; ++k)
+          EXPECT_NEAR(loc.w[static_cast<std::size_t>(k)], w[static_cast<std::size_t>(k)], 1e-8);
+    }
+  EXPECT_EQ(wrong, 0U) << "of " << 3 * m.n_cells() << " points";
+  // beyond the strip's end and side: the closest point of the mesh, from outside
+  const auto out = field.locate(Vec3(1.2, 0.005, 0.0));
+  EXPECT_FALSE(out.inside);
+  EXPECT_NEAR(out.distance, 0.2, 1e-12);
+  EXPECT_NEAR(field.locate(Vec3(0.5, 0.03, 0.0)).distance, 0.02, 1e-12);
 }
 
 TEST(MeshMetricField, ConcurrentQueriesAgreeWithSequentialOnes) {
