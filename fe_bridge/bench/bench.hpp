@@ -7,6 +7,7 @@
 #include <mpi.h>
 
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -64,6 +65,25 @@ struct SurfaceBenchOptions {
 /// with a defect or a leak that the independent edge count sees).
 [[nodiscard]] BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
                                              const std::function<void(std::string_view)>& progress = {});
+
+struct DistributionBenchOptions {
+  std::vector<std::string> cases{"plate", "wing", "nozzle", "cylinder"};
+  int samples = 20;                ///< perturbed parameter sets per case
+  double spread = 0.04;            ///< each perturbed parameter within ±spread (relative)
+  double cylinder_c = 0.0884;      ///< the cylinder case's c before perturbation (as in run_bench)
+  int gmsh_max_triangles = 25000;  ///< Blossom is super-linear: skipped above this per patch
+};
+
+/// Quality as distributions: every case over `samples` perturbed parameter sets (the scale and
+/// the case's own parameter — plate s, wing delta, cylinder c — within ±spread), aniquad on its
+/// unit background against the all-quad pipelines a Gmsh user runs on the same model and
+/// metric: the background at twice the size, Gmsh's simple or Blossom recombination with and
+/// without its topological clean-up, then its subdivision; the table prints the mean, worst
+/// and best of each measure (fraction of metric edge lengths in [1/√2, √2], fraction of quads
+/// with every metric angle in [45°, 135°], min metric scaled Jacobian, irregular interior
+/// vertices per quad), all measured in the unit metric, and whether each mesh is all-quad.
+[[nodiscard]] BenchResult run_bench_distributions(const DistributionBenchOptions& opt,
+                                                  const std::function<void(std::string_view)>& progress = {});
 
 struct MpiBenchOptions {
   int grid = 4;      ///< grid × grid unit squares (≥ 16 patches at 4)
@@ -131,6 +151,35 @@ struct SweepOptions {
   long gmsh1_max_triangles = 25000;   ///< per patch (Blossom is super-linear)
   bool fast = false;                  ///< use_fast_preset
 };
+
+/// One pipeline's figures on one parameter set.
+struct DistributionSample {
+  bool ran = false;
+  std::string note;  ///< why not
+  long quads = 0, triangles = 0, inverted = 0;
+  double unit_edges = 0.0;     ///< fraction of metric edge lengths in [1/√2, √2]
+  double angles_45_135 = 0.0;  ///< fraction of quads with every metric angle in [45°, 135°]
+  double min_sj = 0.0;         ///< smallest metric scaled Jacobian of a quad
+  double irregular_per_quad = 0.0;
+};
+
+struct DistributionCase {
+  std::string name;
+  std::vector<std::map<std::string, double>> params;  ///< per sample
+  std::vector<std::string> methods;
+  std::vector<std::vector<DistributionSample>> samples;  ///< [method][sample]
+};
+
+/// The parameter sets of the distribution bench for case `name`: scale on a uniform grid over
+/// [1 − spread, 1 + spread] of its default, the case's own parameter on a golden-ratio sequence
+/// over the same relative range. Deterministic.
+[[nodiscard]] std::vector<std::map<std::string, double>> perturbed_parameters(const std::string& name,
+                                                                              int samples, double spread,
+                                                                              double cylinder_c);
+[[nodiscard]] std::string format_distributions(const std::vector<DistributionCase>& cases,
+                                               const DistributionBenchOptions& opt);
+[[nodiscard]] nlohmann::json distributions_json(const std::vector<DistributionCase>& cases,
+                                                const DistributionBenchOptions& opt);
 
 /// c of sweep row k: 2^(−k/2) for the paper's 8 rows (k ≤ 7), then 2^(−3.5 − 0.6 (k − 7)).
 [[nodiscard]] double sweep_c(int k);

@@ -184,7 +184,7 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       "bench", "benchmark table: cases, stages, quality, Gmsh's recombination on the same triangles");
   bench->footer(
       "Examples:\n  aniquad bench\n  aniquad bench --sweep 12 --case cylinder\n  aniquad bench --surfaces\n"
-      "  aniquad bench --surfaces --corpus none");
+      "  aniquad bench --surfaces --corpus none\n  aniquad bench --distributions --samples 20");
   bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
   bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
   bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
@@ -205,6 +205,12 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->check(CLI::Range(0, 8));
   bench->add_option("--order", ba.order, "with --surfaces: every run with mesh's --order (1 or 2)")
       ->check(CLI::IsMember({1, 2}));
+  bench->add_flag("--distributions", ba.distributions,
+                  "quality as distributions over perturbed parameter sets (scale and the case's parameter "
+                  "within 4 %), against Gmsh's all-quad pipelines (background at twice the size, simple or "
+                  "Blossom recombination with and without its clean-up, subdivision)");
+  bench->add_option("--samples", ba.samples, "with --distributions: parameter sets per case (default 20)")
+      ->check(CLI::Range(1, 1000));
 
   // Every failure is one line "error: …" on stderr (rank 0); with --json also an object
   // {"status": "error", "exit_code": N, "error": "…"} on stdout, so a script parsing stdout

@@ -1,6 +1,7 @@
 // aniquad bench: the cases through the whole pipeline next to Gmsh's recombination of the same
 // triangles, the cylinder sweep (--sweep K), the MPI speedup row (--mpi, every rank), or the
-// validity on the surface over families and a CAD corpus (--surfaces).
+// validity on the surface over families and a CAD corpus (--surfaces), or quality as
+// distributions over perturbed inputs against Gmsh's all-quad pipelines (--distributions).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -31,6 +32,14 @@ int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm 
     if (args.surface_refinements >= 0) so.surface_refinements = args.surface_refinements;
     so.order = args.order;
     const BenchResult r = run_bench_surfaces(so, progress);
+    std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
+    return Done;
+  }
+  if (args.distributions) {
+    DistributionBenchOptions d;
+    if (!args.cases.empty()) d.cases = args.cases;
+    d.samples = args.samples;
+    const BenchResult r = run_bench_distributions(d, progress);
     std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
     return Done;
   }

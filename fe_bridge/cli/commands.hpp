@@ -77,6 +77,8 @@ struct BenchArgs {
   std::vector<std::string> corpus;  ///< with surfaces: CAD folders (default: OpenCASCADE's samples; none)
   int surface_refinements = -1;     ///< with surfaces: the mesh option's value (−1: its default)
   int order = 1;                    ///< with surfaces: the mesh option's --order
+  bool distributions = false;       ///< quality over perturbed parameter sets, Gmsh's all-quad pipelines
+  int samples = 20;                 ///< with distributions: parameter sets per case
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

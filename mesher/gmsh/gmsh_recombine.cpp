@@ -4,12 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
-#include "mesher/gmsh/detail.hpp"
 #include "mesher/core/stopwatch.hpp"
+#include "mesher/gmsh/detail.hpp"
 
 namespace aniquad {
 namespace {
@@ -62,29 +63,45 @@ void build(const std::vector<Vec2>& pts, const std::vector<std::array<int, 3>>& 
   gmsh::model::mesh::addElementsByType(1, 2, tri_tags, tri_nodes);
 }
 
+/// Signed area (shoelace) of a cell of p.
 template <std::size_t N>
-std::vector<std::array<int, N>> read_cells(int type, const std::unordered_map<std::size_t, int>& tag2index,
-                                           const std::vector<Vec2>& p) {
+double signed_area(const std::array<int, N>& c, const std::vector<Vec2>& p) {
+  double a = 0.0;
+  for (std::size_t j = 0; j < N; ++j) {
+    const Vec2& u = p[static_cast<std::size_t>(c[j])];
+    const Vec2& v = p[static_cast<std::size_t>(c[(j + 1) % N])];
+    a += u.x() * v.y() - v.x() * u.y();
+  }
+  return a;
+}
+
+template <std::size_t N>
+std::vector<std::array<int, N>> read_cells(int type, const std::unordered_map<std::size_t, int>& tag2index) {
   std::vector<std::size_t> elems, nodes;
   gmsh::model::mesh::getElementsByType(type, elems, nodes, -1);
   std::vector<std::array<int, N>> out(elems.size());
-  for (std::size_t e = 0; e < elems.size(); ++e) {
+  for (std::size_t e = 0; e < elems.size(); ++e)
     for (std::size_t j = 0; j < N; ++j) out[e][j] = tag2index.at(nodes[N * e + j]);
-    double a = 0.0;  // shoelace: Gmsh keeps the input orientation, but make sure
-    for (std::size_t j = 0; j < N; ++j) {
-      const Vec2& u = p[static_cast<std::size_t>(out[e][j])];
-      const Vec2& v = p[static_cast<std::size_t>(out[e][(j + 1) % N])];
-      a += u.x() * v.y() - v.x() * u.y();
-    }
-    if (a < 0.0) std::reverse(out[e].begin() + 1, out[e].end());
-  }
   return out;
+}
+
+/// Gmsh keeps the input's orientation; should the whole result come back clockwise, it is
+/// turned over as a whole. Never cell by cell: a cell Gmsh inverted stays inverted, so that
+/// it is counted as such (turning it alone would make its edges clash with its neighbours').
+void orient_counter_clockwise(std::vector<std::array<int, 4>>& quads, std::vector<std::array<int, 3>>& tris,
+                              const std::vector<Vec2>& p) {
+  long positive = 0, negative = 0;
+  for (const auto& q : quads) (signed_area(q, p) >= 0.0 ? positive : negative) += 1;
+  for (const auto& t : tris) (signed_area(t, p) >= 0.0 ? positive : negative) += 1;
+  if (negative <= positive) return;
+  for (auto& q : quads) std::reverse(q.begin() + 1, q.end());
+  for (auto& t : tris) std::reverse(t.begin() + 1, t.end());
 }
 
 }  // namespace
 
 GmshRecombineResult gmsh_recombine(const std::vector<Vec2>& pts, const std::vector<std::array<int, 3>>& tris,
-                                   int algorithm) {
+                                   int algorithm, int topology_passes) {
   if (algorithm < 0 || algorithm > 3)
     throw std::invalid_argument("gmsh_recombine: algorithm " + std::to_string(algorithm) +
                                 " is not 0, 1, 2 or 3");
@@ -100,6 +117,8 @@ GmshRecombineResult gmsh_recombine(const std::vector<Vec2>& pts, const std::vect
   // The subdivision places new nodes on the geometry unless linear, and a discrete surface
   // has no parametrisation to place them with.
   gmsh_detail::ScopedOption linear("Mesh.SecondOrderLinear", 1);
+  std::optional<gmsh_detail::ScopedOption> topology;
+  if (topology_passes >= 0) topology.emplace("Mesh.RecombineOptimizeTopology", topology_passes);
   GmshRecombineResult out;
   out.algorithm = algorithm;
   guarded("gmsh_recombine (algorithm " + std::to_string(algorithm) + ")", [&] {
@@ -122,8 +141,9 @@ GmshRecombineResult gmsh_recombine(const std::vector<Vec2>& pts, const std::vect
       tag2index.emplace(tags[k], static_cast<int>(tags[k] - 1));
       out.points[tags[k] - 1] = Vec2(xyz[3 * k], xyz[3 * k + 1]);
     }
-    out.quads = read_cells<4>(3, tag2index, out.points);
-    out.triangles = read_cells<3>(2, tag2index, out.points);
+    out.quads = read_cells<4>(3, tag2index);
+    out.triangles = read_cells<3>(2, tag2index);
+    orient_counter_clockwise(out.quads, out.triangles, out.points);
   });
   return out;
 }

@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "io/read_mesh.hpp"
+#include "mesher/cases/case.hpp"
 #include "mesher/core/metric.hpp"
 #include "tests/fe_bridge/cli_util.hpp"
 
@@ -127,6 +129,49 @@ TEST(CliSurface, BenchSurfacesFamiliesNoneSilent) {
   const CliResult bad = run_aniquad("bench --surfaces --corpus none --surface-refinements 9", dir);
   EXPECT_EQ(bad.rc, 1);
   EXPECT_NE(bad.err.find("--surface-refinements"), std::string::npos) << bad.err;
+}
+
+// Quality as distributions: every pipeline on every perturbed parameter set, each parameter
+// within ±4 % of the case's default, aniquad all-quad and uninverted everywhere, the summary's
+// worst ≤ mean ≤ best; the same figures twice (deterministic).
+TEST(CliBench, DistributionsOverPerturbedInputs) {
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("--json bench --distributions --samples 3 --case nozzle wing", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out)["distributions"];
+  ASSERT_EQ(j["cases"].size(), 2u);
+  for (const auto& c : j["cases"]) {
+    ASSERT_EQ(c["params"].size(), 3u);
+    const auto defaults = aniquad::case_parameters(c["case"].get<std::string>());
+    for (const auto& p : c["params"])
+      for (const auto& [k, v] : p.items())
+        EXPECT_LE(std::abs(v.get<double>() / defaults.at(k) - 1.0), 0.04 + 1e-12) << c["case"] << " " << k;
+    EXPECT_NE(c["params"][0]["scale"], c["params"][2]["scale"]);
+    ASSERT_EQ(c["methods"].size(), 5u);
+    EXPECT_EQ(c["methods"][0]["method"], "aniquad");
+    for (const auto& m : c["methods"]) {
+      ASSERT_EQ(m["samples"].size(), 3u);
+      for (const auto& s : m["samples"]) {
+        EXPECT_TRUE(s["ran"].get<bool>()) << m["method"] << s.dump();
+        EXPECT_GT(s["quads"].get<long>(), 0);
+        if (m["method"] == "aniquad") {
+          EXPECT_EQ(s["triangles"], 0);
+          EXPECT_EQ(s["inverted"], 0);
+          EXPECT_GT(s["min_sj"].get<double>(), 0.3);
+        }
+      }
+      for (const char* key : {"unit_edges", "angles_45_135", "min_sj"}) {
+        const auto& f = m["summary"][key];
+        EXPECT_LE(f["worst"].get<double>(), f["mean"].get<double>()) << key;
+        EXPECT_LE(f["mean"].get<double>(), f["best"].get<double>()) << key;
+      }
+    }
+  }
+  EXPECT_EQ(run_aniquad("--json bench --distributions --samples 3 --case nozzle wing", dir).out, r.out);
+  const CliResult table = run_aniquad("bench --distributions --samples 2 --case nozzle", dir);
+  ASSERT_EQ(table.rc, 0) << table.err;
+  EXPECT_NE(table.out.find("gmsh-blossom+sub"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("aniquad against the best Gmsh pipeline"), std::string::npos) << table.out;
 }
 
 // The sphere at 0.1 had two quads on the same four nodes at each pole (one folded), edges in

@@ -1,3 +1,4 @@
+#include <gmsh.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -76,6 +77,24 @@ TEST_P(GmshRecombine, ValidQuadsSameDomain) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, GmshRecombine, ::testing::Values(0, 1, 2, 3));
+
+// Mesh.RecombineOptimizeTopology: 0 turns Gmsh's clean-up off for the call only; a clockwise
+// input comes back counter-clockwise as a whole.
+TEST(GmshRecombine, TopologyPassesAreScopedAndOrientationIsGlobal) {
+  GmshSession session;
+  double before = -1.0;
+  gmsh::option::getNumber("Mesh.RecombineOptimizeTopology", before);
+  UvTriangulation bg = triangulate_uv({square(16)}, [](const Vec2& p) { return 0.04 + 0.04 * p.y(); });
+  const GmshRecombineResult plain = gmsh_recombine(bg.points, bg.triangles, 1, 0);
+  double after = -1.0;
+  gmsh::option::getNumber("Mesh.RecombineOptimizeTopology", after);
+  EXPECT_EQ(after, before);
+  EXPECT_FALSE(plain.quads.empty());
+  for (auto& t : bg.triangles) std::swap(t[1], t[2]);  // the same triangles, clockwise
+  const GmshRecombineResult flipped = gmsh_recombine(bg.points, bg.triangles, 3);
+  ASSERT_FALSE(flipped.quads.empty());
+  for (const auto& q : flipped.quads) EXPECT_GT(area(flipped.points, q), 0.0);
+}
 
 TEST(GmshRecombineErrors, BadAlgorithm) {
   GmshSession session;
