@@ -157,6 +157,7 @@ struct DistributionSample {
   bool ran = false;
   std::string note;  ///< why not
   long quads = 0, triangles = 0, inverted = 0;
+  long bad_on_surface = 0;     ///< faces invalid on the surface (check_on_surface)
   double unit_edges = 0.0;     ///< fraction of metric edge lengths in [1/√2, √2]
   double angles_45_135 = 0.0;  ///< fraction of quads with every metric angle in [45°, 135°]
   double min_sj = 0.0;         ///< smallest metric scaled Jacobian of a quad

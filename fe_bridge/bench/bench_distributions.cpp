@@ -1,7 +1,8 @@
 // run_bench_distributions(): quality as distributions over perturbed inputs, aniquad against
 // the all-quad pipelines a Gmsh user runs on the same model and metric. For each case and
 // each of K parameter sets (scale and the case's own parameter within ±spread):
-//   aniquad          the unit background (scale s) → SMT, its default options;
+//   aniquad          the unit background (scale s) → the mesh command's conversion (the SMT with
+//                      its default options, checked on the surface, with its repairs);
 //   gmsh-simple+sub  the background at twice the size (scale 2s) → Gmsh's simple recombination
 //   gmsh-blossom+sub   or Blossom, with its topological clean-up (Gmsh's default) or without
 //   (…-noopt)          it (Mesh.RecombineOptimizeTopology = 0) → Gmsh's subdivision
@@ -15,10 +16,13 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <numeric>
 
 #include "fe_bridge/bench/bench.hpp"
+#include "fe_bridge/driver/patch_work.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/cases/case.hpp"
+#include "mesher/core/surface_check.hpp"
 #include "mesher/gmsh/session.hpp"
 
 namespace aniquad {
@@ -74,14 +78,16 @@ DistributionSample run_one(const Pipeline& pl, const Case& unit, const Case& twi
   const Case& bg_case = pl.algorithm < 0 ? unit : twice;
   const CurveSet curves = discretise_curves(bg_case.model, *bg_case.metric, bopt);
   QualityReport total;
+  long bad_on_surface = 0;
   for (const PatchInfo& p : bg_case.model.patches) {
     Mesh bg = mesh_patch(bg_case.model, p.tag, curves, *bg_case.metric, bopt);
     bg.compact();
     const SurfaceMetric unit_metric(*unit.model.patch(p.tag).surface, *unit.metric);
-    if (pl.algorithm < 0) {
-      (void)convert_to_quads(bg, SmtOptions{}, &unit_metric);
-      bg.compact();
-      combine(total, quality_of(bg));
+    if (pl.algorithm < 0) {  // what the mesh command does: the checked conversion and its repairs
+      const CheckedConversion cc =
+          convert_checked(bg, SmtOptions{}, &unit_metric, unit.model.patch(p.tag).surface.get(), {});
+      combine(total, quality_of(cc.mesh));
+      bad_on_surface += cc.surface.n_bad_faces();
       continue;
     }
     if (pl.algorithm == 3 && bg.n_triangles() > gmsh_max_triangles) {
@@ -103,8 +109,15 @@ DistributionSample run_one(const Pipeline& pl, const Case& unit, const Case& twi
       q.set_metric(n, M);
     });
     combine(total, quality_of(q));
+    // Every node its own point (these patches have no seam): the classification mesh_from_gmsh
+    // gives a new boundary node next to a CAD point is its neighbour's curve parameter.
+    std::vector<std::int64_t> ids(static_cast<std::size_t>(q.n_nodes_allocated()));
+    std::iota(ids.begin(), ids.end(), 0);
+    bad_on_surface += check_on_surface(q, unit.model.patch(p.tag).surface.get(), {}, ids).n_bad_faces();
   }
-  return figures_of(total);
+  DistributionSample s = figures_of(total);
+  s.bad_on_surface = bad_on_surface;
+  return s;
 }
 
 }  // namespace
@@ -152,7 +165,7 @@ const std::vector<Measure>& measures() {
 }
 
 struct Summary {
-  int ran = 0, all_quad = 0, valid = 0;
+  int ran = 0, all_quad = 0, valid = 0, valid_on_surface = 0;
   double quads = 0.0;
   std::vector<double> mean, worst, best;
   std::string note;
@@ -172,6 +185,7 @@ Summary summarise(const std::vector<DistributionSample>& v) {
     ++s.ran;
     s.all_quad += d.triangles == 0;
     s.valid += d.inverted == 0;
+    s.valid_on_surface += d.bad_on_surface == 0;
     s.quads += double(d.quads);
     for (std::size_t k = 0; k < ms.size(); ++k) {
       const double x = d.*ms[k].field;
@@ -202,15 +216,16 @@ std::string format_distributions(const std::vector<DistributionCase>& cases,
     const std::string second = second_parameter(c.name);
     out += fmt::format("\n{}: {} sets, scale ±{:g} %{}\n", c.name, c.params.size(), 100.0 * opt.spread,
                        second.empty() ? "" : fmt::format(", {} ±{:g} %", second, 100.0 * opt.spread));
-    out += fmt::format("  {:24} {:>4} {:>4} {:>5} {:>7}", "method", "ran", "allq", "noinv", "quads");
+    out += fmt::format("  {:24} {:>4} {:>4} {:>5} {:>5} {:>7}", "method", "ran", "allq", "noinv", "surf",
+                       "quads");
     for (const Measure& m : ms) out += fmt::format(" | {:>6} {:>6} {:>6}", m.name, "worst", "best");
     out += "\n";
     std::vector<Summary> sums;
     for (std::size_t k = 0; k < c.methods.size(); ++k) {
       const Summary s = summarise(c.samples[k]);
       sums.push_back(s);
-      out += fmt::format("  {:24} {:>4} {:>4} {:>5} {:>7.0f}", c.methods[k], s.ran, s.all_quad, s.valid,
-                         s.quads);
+      out += fmt::format("  {:24} {:>4} {:>4} {:>5} {:>5} {:>7.0f}", c.methods[k], s.ran, s.all_quad, s.valid,
+                         s.valid_on_surface, s.quads);
       for (std::size_t j = 0; j < ms.size(); ++j)
         out += fmt::format(" | {:6.3f} {:6.3f} {:6.3f}", s.mean[j], s.worst[j], s.best[j]);
       if (s.ran < static_cast<int>(c.samples[k].size())) out += "  (" + s.note + ")";
@@ -264,6 +279,7 @@ nlohmann::json distributions_json(const std::vector<DistributionCase>& cases,
         js["quads"] = d.quads;
         js["triangles"] = d.triangles;
         js["inverted"] = d.inverted;
+        js["bad_on_surface"] = d.bad_on_surface;
         js["unit_edges"] = d.unit_edges;
         js["angles_45_135"] = d.angles_45_135;
         js["min_sj"] = d.min_sj;

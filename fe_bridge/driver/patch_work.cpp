@@ -9,6 +9,7 @@
 #include "fe_bridge/api/errors.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
+#include "mesher/core/quality.hpp"
 #include "mesher/core/stopwatch.hpp"
 #include "mesher/core/surface_check.hpp"
 #include "mesher/smt/cavity.hpp"
@@ -154,15 +155,15 @@ std::vector<SmtOptions> repair_ladder(const SmtOptions& asked) {
   return v;
 }
 
-/// The faces still bad on the surface re-filled (cavity.hpp) on a copy of the mesh, kept when
-/// the whole patch then has fewer bad faces; the compaction maps and node ids follow.
-void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMetric* pm,
-                     std::vector<std::int64_t>& ids) {
-  std::vector<int> bad;
-  for (const FaceDefect& d : t.surface.defects)
-    if (d.what != Defect::NonFinite && (bad.empty() || bad.back() != d.face)) bad.push_back(d.face);
+/// `edit` (re-fills, cavity.hpp; returns how many) on a copy of t's mesh; the copy is
+/// compacted, checked on the surface (unless `check` is false: then t.surface is left for the
+/// caller to renew) and handed to `keep` (the copy, its check); when kept, it replaces t's
+/// mesh and the compaction maps and node ids follow. Returns whether it was kept.
+template <class Edit, class Keep>
+bool refill_if(CheckedConversion& t, const Surface& surface, std::vector<std::int64_t>& ids, Edit&& edit,
+               Keep&& keep, bool check_surface = true) {
   Mesh copy = t.mesh;
-  if (requad_cavities(copy, surface, pm, bad) == 0) return;
+  if (edit(copy) == 0) return false;
   const CompactionMaps maps = copy.compact();
   std::vector<std::int64_t> ids_after;
   if (!ids.empty()) {
@@ -170,8 +171,8 @@ void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMe
     for (std::size_t i = 0; i < maps.node_old2new.size() && i < ids.size(); ++i)
       if (maps.node_old2new[i] >= 0) ids_after[static_cast<std::size_t>(maps.node_old2new[i])] = ids[i];
   }
-  SurfaceCheck check = check_on_surface(copy, &surface, {}, ids_after);
-  if (check.n_bad_faces() >= t.surface.n_bad_faces()) return;
+  SurfaceCheck check = check_surface ? check_on_surface(copy, &surface, {}, ids_after) : t.surface;
+  if (!keep(copy, check)) return false;
   for (std::vector<std::int32_t>* v : {&t.maps.node_old2new, &t.maps.face_old2new}) {
     const std::vector<std::int32_t>& second =
         v == &t.maps.node_old2new ? maps.node_old2new : maps.face_old2new;
@@ -182,6 +183,124 @@ void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMe
   t.surface = std::move(check);
   t.smt.n_quads = t.mesh.n_quads();
   ids = std::move(ids_after);
+  return true;
+}
+
+/// The faces still bad on the surface re-filled, kept when the whole patch then has fewer bad
+/// faces.
+void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMetric* pm,
+                     std::vector<std::int64_t>& ids) {
+  std::vector<int> bad;
+  for (const FaceDefect& d : t.surface.defects)
+    if (d.what != Defect::NonFinite && (bad.empty() || bad.back() != d.face)) bad.push_back(d.face);
+  const std::size_t before = t.surface.n_bad_faces();
+  (void)refill_if(
+      t, surface, ids, [&](Mesh& m) { return requad_cavities(m, surface, pm, bad); },
+      [&](const Mesh&, const SurfaceCheck& check) { return check.n_bad_faces() < before; });
+}
+
+/// The smallest scaled Jacobians of a mesh, ascending (at most k): compared lexicographically,
+/// a larger one is a better worst end.
+std::vector<double> worst_scaled_jacobians(const Mesh& m, std::size_t k) {
+  std::vector<double> v;
+  for (const double x : face_scaled_jacobians(m))
+    if (!std::isnan(x)) v.push_back(x);
+  const std::size_t n = std::min(k, v.size());
+  std::partial_sort(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n), v.end());
+  v.resize(n);
+  return v;
+}
+
+/// The worst-quality repair of a valid patch (SmtOptions::refill_below): for the quads whose
+/// metric scaled Jacobian is below `below`, worst first, the star of each irregular interior
+/// node of theirs (most irregular first), then each quad's own cavity, re-filled one at a time
+/// (cavity.hpp: with no node inside or round one new node, when that raises the region's
+/// smallest score, each new quad valid on the surface by the re-fill's own test); each re-fill
+/// is kept when the patch stays all quads and its 16 smallest scaled Jacobians get better
+/// (lexicographically), and each round is kept when the whole patch is then valid on the
+/// surface (check_on_surface; else the patch goes back to the round's start and the repair
+/// ends). Up to `rounds` rounds over the faces still below, each of at most 48 tries (a try
+/// copies the patch: O(faces)); not done on patches of more than 250,000 faces.
+void refill_worst(CheckedConversion& t, const Surface& surface, const PatchMetric* pm,
+                  std::vector<std::int64_t>& ids, double below, int rounds) {
+  constexpr std::size_t kWorst = 16;
+  constexpr int kTries = 48;
+  if (t.mesh.n_faces() > 250000) return;
+  for (int r = 0; r < rounds; ++r) {
+    const std::vector<double> sj = face_scaled_jacobians(t.mesh);
+    std::vector<int> bad;
+    for (std::size_t f = 0; f < sj.size(); ++f)
+      if (sj[f] < below) bad.push_back(static_cast<int>(f));
+    if (bad.empty()) return;
+    std::stable_sort(bad.begin(), bad.end(), [&](int a, int b) {
+      return sj[static_cast<std::size_t>(a)] < sj[static_cast<std::size_t>(b)];
+    });
+    // Candidates by their mesh position (xyz), which survives the compaction after a re-fill.
+    std::vector<Vec3> stars, cavities;
+    for (const int f : bad) {
+      std::vector<std::pair<int, NodeH>> corners;  // (−|valence − 4|, node)
+      for (const NodeH u : t.mesh.face_nodes(FaceH(f)))
+        if (!t.mesh.is_boundary(u)) {
+          const int dev = std::abs(static_cast<int>(t.mesh.faces_around(u).size()) - 4);
+          if (dev > 0) corners.emplace_back(-dev, u);
+        }
+      std::stable_sort(corners.begin(), corners.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& c : corners) stars.push_back(t.mesh.xyz(c.second));
+      cavities.push_back(t.mesh.xyz(t.mesh.face_nodes(FaceH(f))[0]));
+    }
+    bool any = false;
+    auto node_at = [](const Mesh& m, const Vec3& x) {
+      int found = -1;
+      m.for_each_node([&](NodeH u) {
+        if (found < 0 && m.xyz(u) == x) found = u.idx;
+      });
+      return found;
+    };
+    int tries = 0;
+    const CheckedConversion start = t;
+    const std::vector<std::int64_t> start_ids = ids;
+    auto try_one = [&](auto&& edit) {
+      ++tries;
+      const std::vector<double> before = worst_scaled_jacobians(t.mesh, kWorst);
+      const bool kept = refill_if(
+          t, surface, ids, edit,
+          [&](const Mesh& m, const SurfaceCheck&) {
+            return m.n_triangles() == 0 && worst_scaled_jacobians(m, kWorst) > before;
+          },
+          false);
+      any = any || kept;
+    };
+    std::vector<Vec3> done;
+    for (const Vec3& x : stars) {
+      if (tries >= kTries) break;
+      if (std::find(done.begin(), done.end(), x) != done.end()) continue;
+      done.push_back(x);
+      const int u = node_at(t.mesh, x);
+      if (u < 0) continue;
+      const std::array<int, 1> one{u};
+      try_one([&](Mesh& m) { return requad_node_stars(m, surface, pm, one); });
+    }
+    for (const Vec3& x : cavities) {
+      if (tries >= kTries) break;
+      const int u = node_at(t.mesh, x);
+      if (u < 0) continue;
+      const std::vector<FaceH> around = t.mesh.faces_around(NodeH(u));
+      std::vector<int> faces;
+      for (const FaceH f : around)
+        if (scaled_jacobian(t.mesh, f) < below) faces.push_back(f.idx);
+      if (faces.empty()) continue;
+      try_one([&](Mesh& m) { return requad_cavities(m, surface, pm, faces); });
+    }
+    if (!any) return;
+    SurfaceCheck check = check_on_surface(t.mesh, &surface, {}, ids);
+    if (!check.ok()) {
+      t = start;
+      ids = start_ids;
+      return;
+    }
+    t.surface = std::move(check);
+  }
 }
 
 }  // namespace
@@ -210,6 +329,8 @@ CheckedConversion convert_checked(const Mesh& background, const SmtOptions& opt,
         t.surface = check_on_surface(t.mesh, surface, {}, ids_after);
     }
     if (surface != nullptr && !t.surface.ok()) refill_cavities(t, *surface, pm, ids_after);
+    if (surface != nullptr && t.surface.ok() && t.smt.n_triangles_left == 0 && opt.refill_below > 0.0)
+      refill_worst(t, *surface, pm, ids_after, opt.refill_below, opt.refill_rounds);
     t.repairs = static_cast<int>(k);
     const bool better = k == 0 || (t.smt.n_triangles_left <= best.smt.n_triangles_left &&
                                    t.surface.n_bad_faces() < best.surface.n_bad_faces());

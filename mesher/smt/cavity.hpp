@@ -28,4 +28,11 @@ namespace aniquad {
 int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
                     std::span<const int> faces);
 
+/// The same for the star of each node listed (the faces round it, then one ring more): an
+/// interior node of a bad valence whose quads are slivers gets its star re-filled, with no
+/// node inside (the node is gone) or round one new node, when that raises the star's smallest
+/// score. Boundary, curve and deleted nodes are skipped. Returns the stars re-filled.
+int requad_node_stars(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
+                      std::span<const int> nodes);
+
 }  // namespace aniquad

@@ -110,6 +110,13 @@ struct SmtOptions {
   /// Run post_process() with post_options after the conversion.
   bool post = true;
   PostOptions post_options;
+  /// Worst-quality repair of the pipeline (fe_bridge's convert_checked, with the CAD surface;
+  /// not convert_to_quads itself): on a patch valid on the surface, the quads whose metric
+  /// scaled Jacobian is below refill_below get their cavity re-filled (cavity.hpp), kept when
+  /// the patch stays valid and all quads and its smallest scaled Jacobians rise; up to
+  /// refill_rounds rounds of at most 32 tries, on patches of at most 250,000 faces. 0: off.
+  double refill_below = 0.3;
+  int refill_rounds = 2;
   /// Called with the mesh after the n-th quad for every n listed (Fig. 16 pictures).
   std::vector<int> snapshot_at;
   std::function<void(const Mesh&, int n_quads)> snapshot;

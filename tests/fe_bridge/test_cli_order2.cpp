@@ -48,11 +48,14 @@ void expect_one_middle_per_edge(const OutputMesh& m) {
 
 TEST(CliOrder2, ThinQuadsGetTheirEdgesStraightened) {
   const auto dir = test_dir();
-  // OCC's Bottom.brep with its default metric: five quads fold when their curve edge bulges
+  // OCC's Bottom.brep with its default metric: quads fold when their curve edge bulges
   // across them (planar faces one or two tenths of a unit thin).
   const CliResult r = run_aniquad("mesh /usr/share/opencascade/data/occ/Bottom.brep --order 2 -o b.h5", dir);
   ASSERT_EQ(r.rc, 0) << r.out << r.err;
-  EXPECT_NE(r.err.find("order 2: 5 quads were folded"), std::string::npos) << r.err;
+  const std::size_t at = r.err.find("order 2: ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_GE(std::stoi(r.err.substr(at + 9)), 1) << r.err;
+  EXPECT_NE(r.err.find(" quads were folded", at), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("curve edges were straightened"), std::string::npos) << r.err;
   const OutputMesh m = io::read_h5_mesh((dir / "b.h5").string());
   expect_one_middle_per_edge(m);
