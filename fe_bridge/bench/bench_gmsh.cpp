@@ -30,7 +30,10 @@ NodeData node_data(const Mesh& bg, const std::vector<int>& live, const GmshRecom
 }
 
 /// A new node on the patch boundary (a subdivided boundary edge) lies on the curve of its
-/// boundary neighbours: classify it there, t midway between theirs.
+/// boundary neighbours: classify it there, t midway between theirs. Next to a CAD point (a
+/// Vertex neighbour, whose t on the curve is not known here) it takes its curve neighbour's
+/// t, so (tag, t) does not name it alone: a surface check of such a mesh must be given node
+/// ids (bench_distributions.cpp does).
 void classify_boundary(Mesh& m) {
   m.for_each_node([&](NodeH n) {
     if (m.cls(n).kind != NodeKind::Surface || !m.is_boundary(n)) return;
