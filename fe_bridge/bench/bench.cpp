@@ -19,11 +19,7 @@ namespace {
 using bench_detail::CaseRun;
 using bench_detail::cpu_now;
 using bench_detail::MethodFigures;
-QualityReport quality_of(const Mesh& m) {
-  QualityOptions qo;
-  qo.keep_values = false;
-  return measure_quality(m, qo);
-}
+using bench_detail::quality_of;
 
 struct PatchBg {
   int tag = -1;
@@ -106,6 +102,12 @@ CaseRun run_case(const std::string& label, const Case& c, const BenchOptions& op
 }  // namespace
 
 namespace bench_detail {
+
+QualityReport quality_of(const Mesh& m) {
+  QualityOptions qo;
+  qo.keep_values = false;
+  return measure_quality(m, qo);
+}
 
 double cpu_now() {
   timespec ts{};

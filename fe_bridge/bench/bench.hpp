@@ -114,6 +114,8 @@ struct CaseRun {
   std::vector<MethodFigures> gmsh;  ///< algorithms 0–3
 };
 
+/// The quality report of a mesh without its per-element values (every bench row's measures).
+[[nodiscard]] QualityReport quality_of(const Mesh& m);
 /// The live triangles of a background mesh as Gmsh's input (nodes densely numbered by index).
 void gmsh_input(const Mesh& bg, std::vector<Vec2>& pts, std::vector<std::array<int, 3>>& tris);
 /// CPU seconds of the calling thread (the stages are serial; robust to a machine loaded by others).

@@ -29,6 +29,7 @@ namespace aniquad {
 namespace {
 
 using bench_detail::DistributionSample;
+using bench_detail::quality_of;
 
 struct Pipeline {
   std::string name;
@@ -64,12 +65,6 @@ DistributionSample figures_of(const QualityReport& q) {
   s.min_sj = q.sj_quads.n > 0 ? q.sj_quads.min : std::numeric_limits<double>::quiet_NaN();
   s.irregular_per_quad = q.n_quads > 0 ? double(q.n_irregular_interior) / double(q.n_quads) : 0.0;
   return s;
-}
-
-QualityReport quality_of(const Mesh& m) {
-  QualityOptions qo;
-  qo.keep_values = false;
-  return measure_quality(m, qo);
 }
 
 /// One pipeline on one parameter set: every patch converted, the measures combined.

@@ -18,8 +18,8 @@
 namespace aniquad::bench_detail {
 namespace {
 
-// The paper's Table 1 (the paper's examples; README "What it gives today"): CPU seconds of the conversion and the quality
-// enhancement (the background mesh not included, §4.4) on a Pentium III 500 MHz.
+// The paper's Table 1 (the paper's examples; README "What it gives today"): CPU seconds of the conversion and
+// the quality enhancement (the background mesh not included, §4.4) on a Pentium III 500 MHz.
 constexpr std::array<long, 8> kPaperNT{188, 426, 816, 1684, 3380, 6496, 12354, 20654};
 constexpr std::array<long, 8> kPaperNQ{143, 248, 469, 867, 1708, 3196, 6086, 10249};
 constexpr std::array<double, 8> kPaperSeconds{0.16, 0.34, 0.65, 1.22, 2.53, 5.16, 10.16, 18.72};

@@ -194,9 +194,10 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
 
 /// A filling of a cavity: quads over loop indices (n = the centre).
 struct Filling {
-  std::vector<std::array<int, 4>> quads;  ///< loop indices; n, n + 1: the new nodes
+  std::vector<std::array<int, 4>> quads;
   Score score = kInvalid;
-  std::vector<Pt> centres;  ///< the new nodes inside (none, one or two)
+  bool has_centre = false;
+  Pt centre;
 };
 
 /// The best quadrangulation of the loop polygon with no node inside, by dynamic programming
@@ -305,7 +306,7 @@ Filling fill_with_fan(const Cavity& c, const Mesh& m, const Surface& surface, co
       }
       if (!moved) step *= 0.5;
     }
-    if (s > out.score) out.score = s, out.centres = {p};
+    if (s > out.score) out.score = s, out.centre = p, out.has_centre = true;
   }
   if (!out.score.valid()) return out;
   for (int k = parity; k < n + parity; k += 2) out.quads.push_back({k % n, (k + 1) % n, (k + 2) % n, n});
@@ -368,15 +369,14 @@ bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric*
     for (const int parity : {0, 1}) options.push_back(fill_with_fan(c, m, surface, *pm, parity));
   std::sort(options.begin(), options.end(),
             [](const Filling& a, const Filling& b) { return a.score > b.score; });
-
   for (const Filling& fl : options) {
     if (!fl.score.valid() || !(fl.score.min > now.min) || !leaves_no_doublet(m, c, fl)) continue;
     std::vector<NodeH> nodes = c.loop;
-    for (const Pt& p : fl.centres) {
+    if (fl.has_centre) {
       NodeData d;
-      d.uv = p.uv;
-      d.xyz = p.xyz;
-      d.M = p.M;
+      d.uv = fl.centre.uv;
+      d.xyz = fl.centre.xyz;
+      d.M = fl.centre.M;
       d.cls = m.cls(c.inner.front());
       nodes.push_back(m.add_node(d));
     }
@@ -393,24 +393,26 @@ bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric*
   return false;
 }
 
+/// Re-fills the cavity of `region`, grown by one ring of faces before each of `rings` tries
+/// (before the first only with grow_first): whether one was re-filled.
+bool refill_growing(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::vector<FaceH> region,
+                    int rings, bool grow_first) {
+  for (int ring = 0; ring < rings; ++ring) {
+    if (grow_first || ring > 0) region = grow(mesh, region);
+    const std::optional<Cavity> c = cavity_of(mesh, surface, region);
+    if (c && refill(mesh, *c, surface, metric)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
                     std::span<const int> faces) {
   int refilled = 0;
-  for (const int fi : faces) {
-    if (fi < 0 || fi >= mesh.n_faces_allocated() || mesh.is_deleted(FaceH(fi)) || !mesh.is_quad(FaceH(fi)))
-      continue;
-    std::vector<FaceH> region{FaceH(fi)};
-    for (int ring = 0; ring < 3; ++ring) {
-      region = grow(mesh, region);
-      const std::optional<Cavity> c = cavity_of(mesh, surface, region);
-      if (c && refill(mesh, *c, surface, metric)) {
-        ++refilled;
-        break;
-      }
-    }
-  }
+  for (const int fi : faces)
+    if (fi >= 0 && fi < mesh.n_faces_allocated() && !mesh.is_deleted(FaceH(fi)) && mesh.is_quad(FaceH(fi)))
+      refilled += refill_growing(mesh, surface, metric, {FaceH(fi)}, 3, true) ? 1 : 0;
   return refilled;
 }
 
@@ -421,16 +423,9 @@ int requad_node_stars(Mesh& mesh, const Surface& surface, const PatchMetric* met
     if (ni < 0 || ni >= mesh.n_nodes_allocated() || mesh.is_deleted(NodeH(ni))) continue;
     const NodeH u(ni);
     if (mesh.cls(u).kind != NodeKind::Surface || mesh.is_boundary(u)) continue;
-    std::vector<FaceH> region = mesh.faces_around(u);
-    std::sort(region.begin(), region.end(), [](FaceH a, FaceH b) { return a.idx < b.idx; });
-    for (int ring = 0; ring < 2; ++ring) {
-      if (ring > 0) region = grow(mesh, region);
-      const std::optional<Cavity> c = cavity_of(mesh, surface, region);
-      if (c && refill(mesh, *c, surface, metric)) {
-        ++refilled;
-        break;
-      }
-    }
+    std::vector<FaceH> star = mesh.faces_around(u);
+    std::sort(star.begin(), star.end(), [](FaceH a, FaceH b) { return a.idx < b.idx; });
+    refilled += refill_growing(mesh, surface, metric, std::move(star), 2, false) ? 1 : 0;
   }
   return refilled;
 }
