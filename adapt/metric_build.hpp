@@ -25,8 +25,13 @@ struct MetricOptions {
   /// h_max = the diagonal of the mesh's bounding box, h_min = 1e-6 h_max.
   double h_min = 0.0;
   double h_max = 0.0;
-  /// Largest ratio of the largest to the smallest size at a node (≥ 1).
-  double max_anisotropy = 1e3;
+  /// Largest ratio of the largest to the smallest size at a node (≥ 1). 300, not more, for the
+  /// error of a Galerkin solution: along a layer whose Hessian vanishes in the tangent direction
+  /// the tangential size is set by this bound (or by h_max), and cells as long as the domain
+  /// leave the solution's error spread outside the layer unresolved (example 05, δ = 0.01: with
+  /// 1e3 the L2 error stalls at 4–6e-4 from N = 4000 to 16,000, mostly outside the layer,
+  /// while the nodal interpolant's falls to 2e-6; with 300 the L2 rate is −1.1).
+  double max_anisotropy = 300.0;
 };
 
 struct MetricResult {

@@ -8,16 +8,18 @@
 //  (background triangles → SMT), transfers the solution onto the new nodes and solves again.
 //  Several N, a few fixed-point cycles each; then uniform n × n grids spanning the same range.
 //
-//  Prints every cycle (errors, seconds per stage), the table of adapted errors against the
-//  uniform curve interpolated at the same node count (log–log), the fitted convergence rates,
-//  and plots error vs nodes (log–log) to OUT/convergence.png.
+//  Prints every cycle (errors, the error outside the layer, seconds per stage), the table of
+//  adapted errors against the uniform curve interpolated at the same node count (log–log), each
+//  N's cycles as a sample (worst and mean L2, smallest ratio), the fitted convergence rates (last
+//  cycles, and every cycle), and plots error vs nodes (log–log) to OUT/convergence.png.
 //
-//  Run:   ./05_adaptive_loop --out out/     (N = 250 … 8000, 3 cycles each, 2 more at N = 250)
+//  Run:   ./05_adaptive_loop --out out/     (N = 500 … 32000, 3 cycles each, 2 more at N = 500)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
 //  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N)  --delta D  --gradation B
 //  --hmax H  --max-anisotropy A  --p P
 //           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,7 +36,11 @@ using namespace aniquad;
 namespace {
 
 struct Args {
-  AdaptiveLoopOptions loop;
+  AdaptiveLoopOptions loop = [] {
+    AdaptiveLoopOptions o;
+    o.complexities = {500, 1000, 2000, 4000, 8000, 16000, 32000};  // the adaptive-loop issue's range
+    return o;
+  }();
   std::string out = "out";
   bool verbose = false;
 };
@@ -90,20 +96,24 @@ void print_cycles(const AdaptiveLoopResult& r) {
   std::printf("coarse %dx%d grid: %ld nodes, L2 %.3e, H1 %.3e\n\n", r.coarse.n, r.coarse.n, r.coarse.n_nodes,
               r.coarse.l2, r.coarse.h1);
   std::printf(
-      "every cycle (interp L2: nodal interpolant of u; transfer L2: previous u_h on the new nodes)\n");
+      "every cycle (L2 far: the error where |x + y - 1| > 5 sqrt(2) delta, u = +-1 to 1e-6; interp L2: "
+      "nodal\n"
+      " interpolant of u; transfer L2: previous u_h on the new nodes)\n");
   std::printf(
       "(C(graded): the metric's complexity after gradation; 1st: the quads of the first mesh, meshed again\n"
-      " in the metric scaled by N / 1st when off N by more than 5 %%; quads/N: the mesh kept)\n");
-  std::printf("%6s %3s %9s %6s %6s %6s %4s %4s %10s %10s %10s %10s | seconds: %6s %6s %6s %6s\n", "N", "cyc",
-              "C(graded)", "nodes", "1st", "quads", "tris", "ncvx", "L2", "H1", "interp L2", "transf L2",
-              "metric", "mesh", "transf", "solve");
+      " in the metric scaled by N / 1st when off N by more than 5 %%, a third time from the two counts when\n"
+      " still off (m: meshes made); quads: the mesh nearest N, kept)\n");
+  std::printf("%6s %3s %9s %6s %6s %1s %6s %4s %4s %10s %10s %10s %10s %10s | seconds: %6s %6s %6s %6s\n",
+              "N", "cyc", "C(graded)", "nodes", "1st", "m", "quads", "tris", "ncvx", "L2", "L2 far", "H1",
+              "interp L2", "transf L2", "metric", "mesh", "transf", "solve");
   for (const CycleRecord& c : r.cycles)
     std::printf(
-        "%6.0f %3d %9.0f %6ld %6ld %6ld %4ld %4ld %10.3e %10.3e %10.3e %10.3e |          %6.2f %6.2f %6.2f "
-        "%6.2f%s\n",
-        c.target, c.cycle, c.complexity, c.n_nodes, c.quads_first, c.n_quads, c.n_triangles, c.n_nonconvex,
-        c.l2, c.h1, c.interp_l2, c.transfer_l2, c.seconds_metric, c.seconds_mesh, c.seconds_transfer,
-        c.seconds_solve, c.partial ? ("  (partial: " + c.message + ")").c_str() : "");
+        "%6.0f %3d %9.0f %6ld %6ld %1d %6ld %4ld %4ld %10.3e %10.3e %10.3e %10.3e %10.3e |          %6.2f "
+        "%6.2f "
+        "%6.2f %6.2f%s\n",
+        c.target, c.cycle, c.complexity, c.n_nodes, c.quads_first, c.meshings, c.n_quads, c.n_triangles,
+        c.n_nonconvex, c.l2, c.l2_far, c.h1, c.interp_l2, c.transfer_l2, c.seconds_metric, c.seconds_mesh,
+        c.seconds_transfer, c.seconds_solve, c.partial ? ("  (partial: " + c.message + ")").c_str() : "");
 }
 
 /// log e at log n, piecewise linear in log–log through the uniform points (the end segments
@@ -116,6 +126,30 @@ double on_curve(const std::vector<UniformRecord>& uni, double n, bool h1) {
   const double t = std::log(n / static_cast<double>(a.n_nodes)) /
                    std::log(static_cast<double>(b.n_nodes) / static_cast<double>(a.n_nodes));
   return std::exp(std::log(ea) + t * (std::log(eb) - std::log(ea)));
+}
+
+/// Each N's cycles as a sample: the worst L2 error over them and its ratio to the uniform curve
+/// (the first N's warm-up cycles, which start from the coarse grid, left out).
+void print_worst(const AdaptiveLoopResult& r, const std::vector<UniformRecord>& uni, int warmup) {
+  std::printf(
+      "\nevery cycle of each N (the first N without its %d warm-up cycles): L2 error, worst and geometric "
+      "mean, and the smallest ratio to the uniform curve\n",
+      warmup);
+  std::printf("%8s %6s | %10s %10s %8s\n", "N target", "cycles", "worst L2", "mean L2", "min ratio");
+  std::size_t i = 0;
+  for (bool first = true; i < r.cycles.size(); first = false) {
+    const double n = r.cycles[i].target;
+    double worst = 0.0, log_sum = 0.0, min_ratio = 1e300;
+    int k = 0;
+    for (; i < r.cycles.size() && r.cycles[i].target == n; ++i) {
+      const CycleRecord& c = r.cycles[i];
+      if (first && c.cycle < warmup) continue;
+      worst = std::max(worst, c.l2), log_sum += std::log(c.l2), ++k;
+      min_ratio = std::min(min_ratio, on_curve(uni, static_cast<double>(c.n_nodes), false) / c.l2);
+    }
+    if (k > 0)
+      std::printf("%8.0f %6d | %10.3e %10.3e %8.1f\n", n, k, worst, std::exp(log_sum / k), min_ratio);
+  }
 }
 
 void print_table(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni) {
@@ -157,7 +191,8 @@ void plot(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>
   io::draw_loglog({al, ul, ah, uh, s1, s2}, path, o);
 }
 
-void print_rates(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni) {
+void print_rates(const std::vector<CycleRecord>& last, const std::vector<CycleRecord>& all,
+                 const std::vector<UniformRecord>& uni) {
   std::vector<long> an, un;
   std::vector<double> al, ah, ul, uh;
   for (const CycleRecord& c : last) an.push_back(c.n_nodes), al.push_back(c.l2), ah.push_back(c.h1);
@@ -172,6 +207,16 @@ void print_rates(const std::vector<CycleRecord>& last, const std::vector<Uniform
         fit_rates({an.begin() + 1, an.end()}, {al.begin() + 1, al.end()}, {ah.begin() + 1, ah.end()});
     std::printf("  adapted, without the first N: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate);
   }
+  {  // every cycle of every N after the first as a point: the rate of the distribution, not of one sample
+    std::vector<long> cn;
+    std::vector<double> cl, ch;
+    for (const CycleRecord& c : all)
+      if (c.target != all.front().target) cn.push_back(c.n_nodes), cl.push_back(c.l2), ch.push_back(c.h1);
+    if (last.size() >= 3) {
+      const RateFit fc = fit_rates(cn, cl, ch);
+      std::printf("  adapted, every cycle without the first N: L2 %.2f  H1 %.2f\n", fc.l2_rate, fc.h1_rate);
+    }
+  }
   const RateFit fu = fit_rates(un, ul, uh);
   std::printf("  uniform, all grids:    L2 %.2f  H1 %.2f\n", fu.l2_rate, fu.h1_rate);
 }
@@ -183,12 +228,12 @@ void print_counts(const std::vector<CycleRecord>& all) {
   const auto [lo, hi] =
       std::minmax_element(all.begin(), all.end(),
                           [&](const CycleRecord& a, const CycleRecord& b) { return ratio(a) < ratio(b); });
-  long scaled = 0;
-  for (const CycleRecord& c : all) scaled += c.complexity_scale != 1.0;
+  long scaled = 0, third = 0;
+  for (const CycleRecord& c : all) scaled += c.complexity_scale != 1.0, third += c.meshings == 3;
   std::printf(
-      "\nquads / N over every cycle: %.3f (N %.0f cycle %d) to %.3f (N %.0f cycle %d); %ld of %zu meshed "
-      "again in the scaled metric and kept\n",
-      ratio(*lo), lo->target, lo->cycle, ratio(*hi), hi->target, hi->cycle, scaled, all.size());
+      "\nquads / N over every cycle: %.3f (N %.0f cycle %d) to %.3f (N %.0f cycle %d); %ld of %zu with a "
+      "scaled metric's mesh kept, %ld meshed three times\n",
+      ratio(*lo), lo->target, lo->cycle, ratio(*hi), hi->target, hi->cycle, scaled, all.size(), third);
 }
 
 }  // namespace
@@ -213,7 +258,8 @@ int main(int argc, char** argv) {
   print_cycles(r);
   const std::vector<CycleRecord> last = r.last_cycles();
   print_table(last, r.uniform);
-  print_rates(last, r.uniform);
+  print_worst(r, r.uniform, opt.warmup_cycles);
+  print_rates(last, r.cycles, r.uniform);
   print_counts(r.cycles);
   const std::string png = args.out + "/convergence.png";
   plot(last, r.uniform, png, opt.delta);

@@ -49,6 +49,7 @@ ap.add_argument("--delta", type=float, default=0.01)
 ap.add_argument("--surface", choices=["square", "cylinder"], default="square")
 ap.add_argument("--order", type=int, choices=[1, 2], default=None,
                 help="geometry order of the quads (default: 1 on the square, 2 on the cylinder)")
+ap.add_argument("--adapt-args", default="", help="more options for `aniquad adapt`, e.g. \"--max-anisotropy 1000\"")
 ap.add_argument("--small", action="store_true")
 args = ap.parse_args()
 if args.small:
@@ -165,7 +166,7 @@ for k, N in enumerate(plan):
         if N is not None and plan[k + 1] != N:
             last.append((nn, l2, h1))
         run("adapt", f"cycle{k}.h5", "--geometry", geo, "--field", "u", "--complexity",
-            f"{plan[k + 1]:g}", *order, "-o", f"cycle{k + 1}.h5")
+            f"{plan[k + 1]:g}", *order, *args.adapt_args.split(), "-o", f"cycle{k + 1}.h5")
 last.append((nn, l2, h1))
 if len(targets) > 1:  # error against nodes over the N: least-squares slopes in log-log
     n, e2, e1 = (np.log([t[i] for t in last]) for i in range(3))

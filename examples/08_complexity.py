@@ -3,7 +3,8 @@
 A prior solution with a thin layer, on a flat and on a curved CAD surface, and
 `aniquad mesh … --metric-from` / `aniquad adapt … --complexity N` for several N. Prints, per
 case and N, the quads and nodes obtained against N, and whether the job was meshed a second
-time in the metric scaled by N / quads (README: "--complexity N is the number of quads asked").
+time in the metric scaled by N / quads, and a third from the two counts (README: "--complexity N
+is the number of quads asked").
 
   1. square: u = tanh((x cos30° + y sin30° − 0.6)/0.02) on the unit square, sampled on a
      mesh of about 58k nodes (`aniquad mesh square.geo --metric-iso 0.004`);
@@ -74,9 +75,12 @@ for name, geo, h, u, command in cases:
                else ["adapt", prior, "--geometry", geo])
         j = json.loads(run("--json", *cmd, "--field", "u", "--complexity", str(N), "-o", f"{name}_{N}.h5"))
         k = j["complexity"]
+        which = {1: "first", 2: "second", 3: "third"}[k["kept"]]
         how = ("once" if k["scale"] == 1.0 else
                f"twice: {k['quads_first']}, then {k['quads_scaled']} in the metric x {k['scale']:.3f}"
-               f" ({'second' if k['scaled_kept'] else 'first'} kept)")
+               f" ({which} kept)" if k["quads_third"] == 0 else
+               f"three times: {k['quads_first']}, {k['quads_scaled']} (x {k['scale']:.3f}),"
+               f" {k['quads_third']} (x {k['scale_third']:.3f}) ({which} kept)")
         print(f"{name:8} {n_prior:7d} {N:6d} {k['quads']:6d} {k['quads'] / N:5.2f} {k['nodes']:6d}"
               f" {k['nodes'] / N:5.2f}  {how}")
         worst = max(worst, abs(k["quads"] / N - 1.0))

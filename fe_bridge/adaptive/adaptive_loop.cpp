@@ -26,6 +26,8 @@ namespace aniquad {
 
 namespace {
 
+constexpr int kCountTries = 3;  // meshes per cycle at most, for the count
+
 void check_options(const AdaptiveLoopOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("adaptive loop: " + what); };
   if (!(o.delta > 0.0)) bad("delta = " + std::to_string(o.delta) + " must be > 0");
@@ -119,18 +121,27 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
                                : mesh_quads(square, m, o.pipeline);
   };
   QuadMesh qm = mesh(*metric);
-  // N counts quads: off by more than the tolerance, once more in the scaled metric (as run_mesh).
+  // N counts quads: off by more than the tolerance, again in the scaled metric (as run_mesh),
+  // and a third time from the two counts when the second is still off; the nearest kept.
   const auto first = static_cast<double>(qm.mesh.quads.size());
   r.quads_first = static_cast<long>(first);
-  if (const double s = complexity_correction(target, first, o.metric.complexity_tol); s != 1.0) {
-    std::string stopped;  // if the second cannot be made, the first stands
+  const double tol = o.metric.complexity_tol;
+  double s_prev = 1.0, q_prev = first, kept_q = first;
+  bool kept_done = qm.report.status == MeshStatus::Done;
+  for (double s = complexity_correction(target, first, tol); s != 1.0 && r.meshings < kCountTries;) {
+    std::string stopped;  // if a try cannot be made, the meshes before it stand
     std::optional<QuadMesh> again = second_mesh([&] { return mesh(ScaledMetric(metric, s)); }, stopped);
-    if (again && keep_scaled(target, first, qm.report.status == MeshStatus::Done,
-                             static_cast<double>(again->mesh.quads.size()),
-                             again->report.status == MeshStatus::Done)) {
+    if (!again) break;
+    ++r.meshings;
+    const auto q = static_cast<double>(again->mesh.quads.size());
+    const bool done = again->report.status == MeshStatus::Done;
+    if (keep_scaled(target, kept_q, kept_done, q, done)) {
       qm = std::move(*again);
-      r.complexity_scale = s;
+      r.complexity_scale = s, kept_q = q, kept_done = done;
     }
+    if (complexity_correction(target, q, tol) == 1.0) break;
+    const double s_next = next_complexity_scale(target, s_prev, q_prev, s, q);
+    s_prev = s, q_prev = q, s = s_next;
   }
   r.partial = qm.report.status == MeshStatus::Partial;
   r.message = qm.report.message;
@@ -155,6 +166,10 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
   t0 = Clock::now();
   const fe::SolveResult s = fe::solve_poisson(next, prob.f, prob.u, quad);
   const fe::ErrorNorms e = fe::errors(next, s.u, prob.u, prob.grad, quad);
+  const double far = 5.0 * o.delta * std::sqrt(2.0);  // |x + y − 1| = √2 × distance to the line
+  r.l2_far = fe::errors(next, s.u, prob.u, prob.grad, quad, [far](const Vec3& x) {
+               return std::abs(x.x() + x.y() - 1.0) > far;
+             }).l2;
   r.seconds_solve = seconds_since(t0);
   r.l2 = e.l2;
   r.h1 = e.h1;

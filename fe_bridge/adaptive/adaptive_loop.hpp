@@ -55,9 +55,14 @@ struct CycleRecord {
   int cycle = 0;                                   ///< 0-based within N
   double complexity = 0.0;                         ///< ∫ √det M on the prior mesh after gradation
   long n_nodes = 0, n_quads = 0, n_triangles = 0;  ///< of the new mesh (triangles: partial SMT)
-  long quads_first = 0;              ///< the first mesh's quads (= n_quads unless scaled and kept)
-  double complexity_scale = 1.0;     ///< the metric's factor of the mesh kept (complexity_count.hpp)
-  double l2 = 0.0, h1 = 0.0;         ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
+  long quads_first = 0;           ///< the first mesh's quads (= n_quads unless scaled and kept)
+  double complexity_scale = 1.0;  ///< the metric's factor of the mesh kept (complexity_count.hpp)
+  int meshings = 1;               ///< meshes made for the count (≤ 3: first, scaled, secant)
+  double l2 = 0.0, h1 = 0.0;      ///< ‖u − u_h‖_L2, |u − u_h|_H1 on the new mesh
+  /// ‖u − u_h‖_L2 away from the layer only (distance to x + y = 1 above 5δ, where u is ±1 to
+  /// 1e-6 and the nodal interpolant's error is below 1e-8): the Galerkin error that the layer
+  /// spreads over the domain, what limits the L2 rate when the cells along the layer are long.
+  double l2_far = 0.0;
   double transfer_l2 = 0.0;          ///< ‖u − T(u_h^prev)‖_L2: the transferred previous solution
   double transfer_max_change = 0.0;  ///< max |T(u_h^prev) − u_h| over the new nodes
   double interp_l2 = 0.0;            ///< ‖u − I_h u‖_L2 of the nodal interpolant on the new mesh

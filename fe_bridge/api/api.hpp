@@ -44,8 +44,8 @@ struct MetricSpec {
   double complexity_tol = 0.05;
   double p = 2.0;                   ///< FromSolution: Lp norm (1, 2 or inf)
   double h_min = 0.0, h_max = 0.0;  ///< FromSolution: size bounds (0 = automatic)
-  double max_anisotropy = 1e3;
-  double gradation = 1.3;  ///< FromSolution, Geometry: size gradation (≤ 0: none)
+  double max_anisotropy = 300.0;    ///< FromSolution: largest size ratio (adapt::MetricOptions' why)
+  double gradation = 1.3;           ///< FromSolution, Geometry: size gradation (≤ 0: none)
   /// Chord tolerance of the geometry's own curvature metric (fe_bridge/metric/geometry_metric.hpp),
   /// bounded by h_min / h_max: with Kind::Geometry the metric (0: 1e-3 of the model's
   /// diagonal), with another kind intersected with it (0: not used). A geometry file with no
@@ -128,6 +128,12 @@ struct MeshReport {
   double complexity_scale = 1.0;
   long quads_first = 0, quads_scaled = 0;
   bool scaled_kept = false;
+  /// When the second was still off by more than the tolerance: a third mesh in the metric scaled
+  /// by scale_third (next_complexity_scale, from the two counts; 0: none) and its quads; kept
+  /// says which of the meshes is written (1, 2 or 3: the nearest N, complete where one is).
+  double scale_third = 0.0;
+  long quads_third = 0;
+  int kept = 1;
   /// The solution's metric was intersected with the geometry's (--hausd): not corrected.
   bool complexity_with_geometry = false;
 };

@@ -4,6 +4,7 @@
 // a tolerance runs once more in the metric scaled by N / quads (ScaledMetric), and the nearer
 // of the two meshes is kept. Used by the mesh and adapt commands (run_mesh) and by the
 // adaptive loop of the API.
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <optional>
@@ -18,6 +19,17 @@ namespace aniquad {
 [[nodiscard]] inline double complexity_correction(double asked, double quads, double tol) {
   if (!(tol > 0.0) || !(quads > 0.0) || !(asked > 0.0)) return 1.0;
   return std::abs(quads / asked - 1.0) > tol ? asked / quads : 1.0;
+}
+
+/// The factor for a third try from the two before it (factors s0, s1 gave q0, q1 quads): the
+/// count modelled as C · s^a through both, a held within [0.5, 2] (the count is not a smooth
+/// function of the factor: a few per cent of noise), so s1 · (asked / q1)^(1/a).
+[[nodiscard]] inline double next_complexity_scale(double asked, double s0, double q0, double s1, double q1) {
+  double a = 1.0;
+  if (s0 > 0.0 && s1 > 0.0 && q0 > 0.0 && q1 > 0.0 && std::abs(std::log(s1 / s0)) > 1e-6)
+    a = std::log(q1 / q0) / std::log(s1 / s0);
+  if (!(a >= 0.5 && a <= 2.0)) a = std::clamp(std::isfinite(a) ? a : 1.0, 0.5, 2.0);
+  return s1 * std::pow(asked / q1, 1.0 / a);
 }
 
 /// Whether the mesh made in the scaled metric replaces the first: nearer N, and complete

@@ -41,11 +41,17 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                                            {"defect", to_string(d.what)},
                                            {"value", d.value}});
     if (report.complexity_asked > 0)
-      j["complexity"] = {
-          {"asked", report.complexity_asked},  {"quads", report.quads_obtained},
-          {"nodes", report.nodes_obtained},    {"scale", report.complexity_scale},
-          {"quads_first", report.quads_first}, {"quads_scaled", report.quads_scaled},
-          {"scaled_kept", report.scaled_kept}, {"with_geometry", report.complexity_with_geometry}};
+      j["complexity"] = {{"asked", report.complexity_asked},
+                         {"quads", report.quads_obtained},
+                         {"nodes", report.nodes_obtained},
+                         {"scale", report.complexity_scale},
+                         {"quads_first", report.quads_first},
+                         {"quads_scaled", report.quads_scaled},
+                         {"scaled_kept", report.scaled_kept},
+                         {"scale_third", report.scale_third},
+                         {"quads_third", report.quads_third},
+                         {"kept", report.kept},
+                         {"with_geometry", report.complexity_with_geometry}};
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
     return;
@@ -75,6 +81,16 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
       std::cout << fmt::format(
           "; the job again in the metric scaled by {:.4g} stopped (the warning says why)",
           report.complexity_scale);
+    else if (report.complexity_scale != 1.0 && report.quads_third > 0)
+      std::cout << fmt::format(
+          "; meshed three times: {} quads, then {} in the metric scaled by {:.4g}, then {} scaled by {:.4g} "
+          "({} "
+          "kept)",
+          report.quads_first, report.quads_scaled, report.complexity_scale, report.quads_third,
+          report.scale_third,
+          report.kept == 3   ? "the third"
+          : report.kept == 2 ? "the second"
+                             : "the first");
     else if (report.complexity_scale != 1.0)
       std::cout << fmt::format("; meshed twice: {} quads, then {} in the metric scaled by {:.4g} ({} kept)",
                                report.quads_first, report.quads_scaled, report.complexity_scale,

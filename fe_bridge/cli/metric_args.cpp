@@ -89,7 +89,7 @@ void MetricArgs::add_to(CLI::App& app, Options which) {
                ->check(CLI::IsMember({"1", "2", "inf", "infinity"}));
   app.add_option("--hmin", bound.h_min, "smallest size (0: automatic)")->check(number_in(0.0, big));
   app.add_option("--hmax", bound.h_max, "largest size (0: automatic)")->check(number_in(0.0, big));
-  app.add_option("--max-anisotropy", bound.max_anisotropy, "largest size ratio at a node")
+  app.add_option("--max-anisotropy", bound.max_anisotropy, "largest size ratio at a node (default 300)")
       ->check(number_in(1.0, big));
   app.add_option("--gradation", bound.gradation, "size gradation beta (0: none)")
       ->check(number_in(1.0, big, false, true));

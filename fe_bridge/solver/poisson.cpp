@@ -242,7 +242,7 @@ SolveResult solve_poisson(const FeMesh& m, const ScalarFn& f, const ScalarFn& g,
 }
 
 ErrorNorms errors(const FeMesh& m, const std::vector<double>& uh, const ScalarFn& u, const GradFn& grad_u,
-                  const Quadrature& quad) {
+                  const Quadrature& quad, const RegionFn& where) {
   check_mesh(m);
   check_quadrature(quad);
   if (uh.size() != m.n_nodes())
@@ -260,6 +260,7 @@ ErrorNorms errors(const FeMesh& m, const std::vector<double>& uh, const ScalarFn
         gv += uk * e.grad[static_cast<std::size_t>(k)];
       }
       const Vec3 x(e.x.x(), e.x.y(), 0.0);
+      if (where && !where(x)) continue;
       l2 += q.w * e.detJ * std::pow(u(x) - v, 2);
       h1 += q.w * e.detJ * (grad_u(x) - gv).squaredNorm();
     }

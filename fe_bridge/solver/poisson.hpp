@@ -61,11 +61,17 @@ struct Quadrature {
 [[nodiscard]] SolveResult solve_poisson(const FeMesh& mesh, const ScalarFn& f, const ScalarFn& g,
                                         const Quadrature& quad = {});
 
+/// Where an error norm is integrated: true at the points that count (empty: everywhere).
+using RegionFn = std::function<bool(const Vec3&)>;
+
 /// L2 and H1-seminorm errors of the FE function uh against the exact solution, by Gauss
-/// quadrature (3×3 on quads, 7 points degree 5 on triangles, on each piece of `quad`). Throws
-/// SolverError on an invalid mesh or "solution has 3 values, mesh has 4 nodes".
+/// quadrature (3×3 on quads, 7 points degree 5 on triangles, on each piece of `quad`),
+/// restricted to the quadrature points where `where` holds when it is given (the error away
+/// from a layer, say). Throws SolverError on an invalid mesh or "solution has 3 values, mesh
+/// has 4 nodes".
 [[nodiscard]] ErrorNorms errors(const FeMesh& mesh, const std::vector<double>& uh, const ScalarFn& u,
-                                const GradFn& grad_u, const Quadrature& quad = {});
+                                const GradFn& grad_u, const Quadrature& quad = {},
+                                const RegionFn& where = {});
 
 /// Nodes on the boundary (an edge used by exactly one cell), ascending.
 [[nodiscard]] std::vector<int> boundary_nodes(const FeMesh& mesh);

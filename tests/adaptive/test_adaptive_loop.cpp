@@ -171,6 +171,10 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
   long triangles = 0, partial = 0;
   o.on_cycle = [&](const CycleRecord& c) {
     triangles += c.n_triangles, partial += c.partial;
+    EXPECT_GE(c.meshings, 1);
+    EXPECT_LE(c.meshings, 3);
+    EXPECT_GT(c.l2_far, 0.0);  // the error spread outside the layer: part of the whole
+    EXPECT_LT(c.l2_far, c.l2);
     if (c.target >= 500)
       EXPECT_NEAR(static_cast<double>(c.n_quads) / c.target, 1.0, 0.10)
           << "N " << c.target << " cycle " << c.cycle;
@@ -188,7 +192,18 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
                 0.1 * last[i].n_nodes);
     EXPECT_LT((i == 0 ? 3.0 : 10.0) * last[i].l2, r.uniform[i].l2);
   }
-  EXPECT_LT(last.back().l2, quick ? 2e-3 : 5e-4);
+  // The L2 floor of the adaptive-loop issue: with the anisotropy bound at 1e3 (the old default)
+  // the last N = 4000 cycle was at 6.5e-4, most of it outside the layer; at 300, 1.6–2.3e-4.
+  EXPECT_LT(last.back().l2, quick ? 2e-3 : 4e-4);
+  // Every cycle after the first N as a sample (not the last one alone): the L2 rate against
+  // nodes at least the optimal Q1 rate's −1 less 0.15 (−1.55 measured).
+  std::vector<long> n;
+  std::vector<double> l2, h1;
+  for (const CycleRecord& c : r.cycles)
+    if (c.target != o.complexities.front()) n.push_back(c.n_nodes), l2.push_back(c.l2), h1.push_back(c.h1);
+  const RateFit fit = fit_rates(n, l2, h1);
+  EXPECT_LT(fit.l2_rate, -0.85);
+  EXPECT_LT(fit.h1_rate, -0.5);
 }
 
 TEST(AdaptiveLoop, IsDeterministic) {

@@ -87,7 +87,8 @@ TEST(CliAdapt, ReportsTheComplexityAskedAndWhatItGave) {
 
 // --complexity N asks for N quads: on a layer rotated by 30° (the adaptive-loop issue's case)
 // the quads obtained are within 10 % of N; off by more than --complexity-tol the job ran
-// twice and the report says so; --complexity-tol 0 meshes once.
+// again (a third time when the second is off too) and the report says so; --complexity-tol 0
+// meshes once.
 TEST(CliAdapt, QuadsObtainedAreWithinTenPerCentOfTheComplexity) {
   const auto dir = test_dir();
   io::write_h5(
@@ -106,10 +107,17 @@ TEST(CliAdapt, QuadsObtainedAreWithinTenPerCentOfTheComplexity) {
     EXPECT_NEAR(quads / N, 1.0, 0.10) << c.dump();
     EXPECT_NEAR(c["nodes"].get<double>() / N, 1.0, 0.15) << c.dump();
     const double scale = c["scale"].get<double>();
-    if (std::abs(first / N - 1.0) > 0.05) {  // meshed twice: the factor is N / first
+    if (std::abs(first / N - 1.0) > 0.05) {  // meshed again: the factor is N / first
       EXPECT_NEAR(scale, N / first, 1e-9 * scale);
-      EXPECT_EQ(c["scaled_kept"].get<bool>(),
-                std::abs(c["quads_scaled"].get<double>() - N) < std::abs(first - N));
+      const auto second = c["quads_scaled"].get<double>(), third = c["quads_third"].get<double>();
+      // a third time only when the second is off too; the mesh written is the nearest N
+      EXPECT_EQ(third > 0, std::abs(second / N - 1.0) > 0.05) << c.dump();
+      if (third > 0) EXPECT_GT(c["scale_third"].get<double>(), 0.0);
+      const int kept = c["kept"].get<int>();
+      EXPECT_EQ(quads, kept == 1 ? first : kept == 2 ? second : third) << c.dump();
+      for (const double q : {first, second, third})
+        if (q > 0) EXPECT_LE(std::abs(quads - N), std::abs(q - N)) << c.dump();
+      EXPECT_EQ(c["scaled_kept"].get<bool>(), kept > 1);
     } else {
       EXPECT_EQ(scale, 1.0);
       EXPECT_EQ(first, quads);
