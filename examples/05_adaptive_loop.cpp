@@ -15,8 +15,10 @@
 //
 //  Run:   ./05_adaptive_loop --out out/     (N = 500 … 32000, 3 cycles each, 2 more at N = 500)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
-//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N)  --delta D  --gradation B
-//  --hmax H  --max-anisotropy A  --p P
+//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N run)  --delta D --gradation
+//  B
+//  --hmax H  --max-anisotropy A  --p P  --descending (the N from the largest down: each starts from
+//  the finer mesh above it; for thin layers, δ = 0.001, that the small N cannot find upwards)
 //           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
 #include <algorithm>
@@ -25,6 +27,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -60,6 +63,8 @@ Args parse(int argc, char** argv) {
     if (k == "--small") {
       a.loop.complexities = {250, 500, 1000};
       a.loop.cycles = 2;
+    } else if (k == "--descending") {
+      a.loop.descending = true;
     } else if (k == "--verbose") {
       a.verbose = true;
     } else if (k == "--out" && has) {
@@ -83,7 +88,7 @@ Args parse(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s [--small] [--out DIR] [--delta D] [--n N1,N2,..] [--cycles K] [--warmup W] "
-                   "[--gradation B] [--hmax H] [--max-anisotropy A] [--p P] [--verbose]\n",
+                   "[--gradation B] [--hmax H] [--max-anisotropy A] [--p P] [--descending] [--verbose]\n",
                    argv[0]);
       std::exit(1);
     }
@@ -129,27 +134,26 @@ double on_curve(const std::vector<UniformRecord>& uni, double n, bool h1) {
 }
 
 /// Each N's cycles as a sample: the worst L2 error over them and its ratio to the uniform curve
-/// (the first N's warm-up cycles, which start from the coarse grid, left out).
+/// (the warm-up cycles of the N run first, which start from the coarse grid, left out); N ascending.
 void print_worst(const AdaptiveLoopResult& r, const std::vector<UniformRecord>& uni, int warmup) {
   std::printf(
-      "\nevery cycle of each N (the first N without its %d warm-up cycles): L2 error, worst and geometric "
-      "mean, and the smallest ratio to the uniform curve\n",
+      "\nevery cycle of each N (the first N run without its %d warm-up cycles): L2 error, worst and "
+      "geometric mean, and the smallest ratio to the uniform curve\n",
       warmup);
   std::printf("%8s %6s | %10s %10s %8s\n", "N target", "cycles", "worst L2", "mean L2", "min ratio");
-  std::size_t i = 0;
-  for (bool first = true; i < r.cycles.size(); first = false) {
-    const double n = r.cycles[i].target;
+  struct Sample {
     double worst = 0.0, log_sum = 0.0, min_ratio = 1e300;
     int k = 0;
-    for (; i < r.cycles.size() && r.cycles[i].target == n; ++i) {
-      const CycleRecord& c = r.cycles[i];
-      if (first && c.cycle < warmup) continue;
-      worst = std::max(worst, c.l2), log_sum += std::log(c.l2), ++k;
-      min_ratio = std::min(min_ratio, on_curve(uni, static_cast<double>(c.n_nodes), false) / c.l2);
-    }
-    if (k > 0)
-      std::printf("%8.0f %6d | %10.3e %10.3e %8.1f\n", n, k, worst, std::exp(log_sum / k), min_ratio);
+  };
+  std::map<double, Sample> by_n;
+  for (const CycleRecord& c : r.cycles) {
+    if (c.target == r.cycles.front().target && c.cycle < warmup) continue;
+    Sample& s = by_n[c.target];
+    s.worst = std::max(s.worst, c.l2), s.log_sum += std::log(c.l2), ++s.k;
+    s.min_ratio = std::min(s.min_ratio, on_curve(uni, static_cast<double>(c.n_nodes), false) / c.l2);
   }
+  for (const auto& [n, s] : by_n)
+    std::printf("%8.0f %6d | %10.3e %10.3e %8.1f\n", n, s.k, s.worst, std::exp(s.log_sum / s.k), s.min_ratio);
 }
 
 void print_table(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>& uni) {
@@ -192,7 +196,7 @@ void plot(const std::vector<CycleRecord>& last, const std::vector<UniformRecord>
 }
 
 void print_rates(const std::vector<CycleRecord>& last, const std::vector<CycleRecord>& all,
-                 const std::vector<UniformRecord>& uni) {
+                 const std::vector<UniformRecord>& uni, int warmup) {
   std::vector<long> an, un;
   std::vector<double> al, ah, ul, uh;
   for (const CycleRecord& c : last) an.push_back(c.n_nodes), al.push_back(c.l2), ah.push_back(c.h1);
@@ -202,19 +206,24 @@ void print_rates(const std::vector<CycleRecord>& last, const std::vector<CycleRe
     const RateFit fa = fit_rates(an, al, ah);
     std::printf("  adapted, all N:        L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate);
   }
-  if (an.size() >= 3) {  // without the first N, which starts from the coarse grid
+  // Without the smallest N: upwards it is the one that starts from the coarse grid; either way
+  // the one furthest from the asymptotic regime.
+  if (an.size() >= 3) {
     const RateFit fa =
         fit_rates({an.begin() + 1, an.end()}, {al.begin() + 1, al.end()}, {ah.begin() + 1, ah.end()});
-    std::printf("  adapted, without the first N: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate);
+    std::printf("  adapted, without the smallest N: L2 %.2f  H1 %.2f\n", fa.l2_rate, fa.h1_rate);
   }
-  {  // every cycle of every N after the first as a point: the rate of the distribution, not of one sample
+  {  // every cycle but the warm-up ones, of every N but the smallest, as a point: the rate of the
+     // distribution, not of one sample
     std::vector<long> cn;
     std::vector<double> cl, ch;
     for (const CycleRecord& c : all)
-      if (c.target != all.front().target) cn.push_back(c.n_nodes), cl.push_back(c.l2), ch.push_back(c.h1);
+      if (c.target != last.front().target && !(c.target == all.front().target && c.cycle < warmup))
+        cn.push_back(c.n_nodes), cl.push_back(c.l2), ch.push_back(c.h1);
     if (last.size() >= 3) {
       const RateFit fc = fit_rates(cn, cl, ch);
-      std::printf("  adapted, every cycle without the first N: L2 %.2f  H1 %.2f\n", fc.l2_rate, fc.h1_rate);
+      std::printf("  adapted, every cycle without the smallest N: L2 %.2f  H1 %.2f\n", fc.l2_rate,
+                  fc.h1_rate);
     }
   }
   const RateFit fu = fit_rates(un, ul, uh);
@@ -259,7 +268,7 @@ int main(int argc, char** argv) {
   const std::vector<CycleRecord> last = r.last_cycles();
   print_table(last, r.uniform);
   print_worst(r, r.uniform, opt.warmup_cycles);
-  print_rates(last, r.cycles, r.uniform);
+  print_rates(last, r.cycles, r.uniform, opt.warmup_cycles);
   print_counts(r.cycles);
   const std::string png = args.out + "/convergence.png";
   plot(last, r.uniform, png, opt.delta);

@@ -186,6 +186,8 @@ std::vector<CycleRecord> AdaptiveLoopResult::last_cycles() const {
   std::vector<CycleRecord> out;
   for (std::size_t i = 0; i < cycles.size(); ++i)
     if (i + 1 == cycles.size() || cycles[i + 1].target != cycles[i].target) out.push_back(cycles[i]);
+  std::stable_sort(out.begin(), out.end(),
+                   [](const CycleRecord& a, const CycleRecord& b) { return a.target < b.target; });
   return out;
 }
 
@@ -273,9 +275,10 @@ AdaptiveLoopResult run_adaptive_loop(const AdaptiveLoopOptions& o) {
   State st{fe::quad_grid(o.coarse_n, o.coarse_n), {}};
   st.u = fe::solve_poisson(st.mesh, prob.f, prob.u, quadrature(o)).u;
   res.coarse = uniform_run(o.coarse_n, prob, quadrature(o));
-  for (std::size_t t = 0; t < o.complexities.size(); ++t)
+  const std::size_t n_targets = o.complexities.size();
+  for (std::size_t t = 0; t < n_targets; ++t)
     for (int k = 0, n = o.cycles + (t == 0 ? o.warmup_cycles : 0); k < n; ++k) {
-      const double target = o.complexities[t];
+      const double target = o.complexities[o.descending ? n_targets - 1 - t : t];
       res.cycles.push_back(cycle(st, square, o, target, prob));
       res.cycles.back().cycle = k;
       if (o.on_cycle) o.on_cycle(res.cycles.back());

@@ -11,7 +11,8 @@
 //     solve (Q1), errors vs the exact solution    L2, H1 seminorm
 // Each N continues from the last mesh of the previous N (a continuation in N: the first N
 // starts from the coarse grid, whose h ≫ δ barely sees the layer, and needs its cycles to
-// find it; later N start from a mesh that already resolves it).
+// find it; later N start from a mesh that already resolves it). `descending` runs the N from
+// the largest down, for layers the small N cannot find on their own.
 #include <functional>
 #include <string_view>
 #include <vector>
@@ -33,6 +34,12 @@ struct AdaptiveLoopOptions {
   /// from the previous N's adapted mesh, so the first needs longer to converge (δ = 0.01,
   /// N = 250: after 3 cycles the L2 error is 7× below the uniform grid's, after 5 cycles 22×).
   int warmup_cycles = 2;
+  /// Run the complexities from the largest down (the list itself still ascends): each N then
+  /// starts from the mesh of the N above it, whose solution already resolves the layer, and the
+  /// warm-up cycles go to the largest N, the one that starts from the coarse grid. Upwards, a
+  /// thin layer (δ = 0.001) is not found at the small N: their meshes cannot resolve it, so
+  /// their solutions hand an under-resolved Hessian to the next N.
+  bool descending = false;
   /// The metric of every cycle (api.hpp's one specification): its Lp norm, size bounds,
   /// anisotropy and gradation; kind and complexity are the loop's (FromSolution, each N).
   MetricSpec metric;
@@ -94,7 +101,7 @@ struct AdaptiveLoopResult {
   std::vector<UniformRecord> uniform;  ///< the reference grids, ascending n
   FeMesh final_mesh;                   ///< the last adapted mesh
   std::vector<double> final_u;         ///< its solution
-  /// The last cycle of each N (what tables and plots show), in the order of complexities.
+  /// The last cycle of each N (what tables and plots show), N ascending.
   [[nodiscard]] std::vector<CycleRecord> last_cycles() const;
 };
 

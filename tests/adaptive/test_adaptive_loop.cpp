@@ -225,6 +225,34 @@ TEST(AdaptiveLoop, IsDeterministic) {
   }
 }
 
+// descending: the largest N first (with the warm-up cycles, from the coarse grid), each smaller
+// N from the finer mesh above it; the tables still see the N ascending.
+TEST(AdaptiveLoop, DescendingRunsTheLargestNFirst) {
+  AdaptiveLoopOptions o;
+  o.complexities = {300, 600};
+  o.cycles = 1;
+  o.warmup_cycles = 1;
+  o.descending = true;
+  const AdaptiveLoopResult r = run_adaptive_loop(o);
+  ASSERT_EQ(r.cycles.size(), 3U);
+  EXPECT_EQ(r.cycles[0].target, 600.0);
+  EXPECT_EQ(r.cycles[1].target, 600.0);
+  EXPECT_EQ(r.cycles[1].cycle, 1);
+  EXPECT_EQ(r.cycles[2].target, 300.0);
+  EXPECT_EQ(r.cycles[2].cycle, 0);
+  const std::vector<CycleRecord> last = r.last_cycles();
+  ASSERT_EQ(last.size(), 2U);
+  EXPECT_EQ(last[0].target, 300.0);
+  EXPECT_EQ(last[1].target, 600.0);
+  for (const CycleRecord& c : r.cycles) {
+    EXPECT_EQ(c.n_triangles, 0);
+    EXPECT_NEAR(static_cast<double>(c.n_quads) / c.target, 1.0, 0.15) << c.target;
+  }
+  // the small N starts from the finer mesh: its solution is at least as good as the
+  // large N's first cycle from the coarse grid
+  EXPECT_LT(r.cycles[2].l2, r.cycles[0].l2);
+}
+
 TEST(AdaptiveLoop, RejectsBadOptions) {
   AdaptiveLoopOptions o;
   o.delta = 0.0;
