@@ -1,12 +1,14 @@
 // smt_bench: robustness over seeded random cases and a size sweep of the SMT.
 //   smt_bench [n_random=2000] [max_quads=1000000] [--level] [--verbose] [--worst] [--passes N] [--nopost]
-//             [--unguarded] [--no-transition] [--front-split] [--fast]
-// Prints: all-quad %, inverted, failures over the random family; then for the graded
+//             [--unguarded] [--no-transition] [--front-split] [--fast] [--gmsh]
+// Prints: all-quad %, inverted, failures over the random family (--gmsh: with Gmsh's all-quad
+// pipelines on the same cases, means of the figures side by side); then for the graded
 // (cylinder-like) structured anisotropic triangulations NQ, seconds, quads/s, the fitted
 // exponent k of t ∝ NQ^k, the process's peak RSS (input mesh included; sizes grow, so the
 // largest case sets it) per quad, and quality figures (mesher/core/quality.hpp).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -16,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "fe_bridge/bench/bench.hpp"
+#include "mesher/core/patch_metric.hpp"
 #include "mesher/core/quality.hpp"
 #include "mesher/core/surface_check.hpp"
 #include "mesher/core/validate.hpp"
@@ -66,6 +70,63 @@ void print_worst(const Mesh& m, int seed) {
   std::printf("\n");
 }
 
+// The metric of a triangulation, linear in each triangle (the nearest node's outside): the
+// metric of the nodes Gmsh's subdivision adds to a random case, whose field is given only at
+// the triangles' nodes.
+class TriangleMetric : public PatchMetric {
+ public:
+  explicit TriangleMetric(const Mesh& m) : m_(m) {}
+  void eval(const Vec2& uv, Vec3* xyz, Mat2* M) const override {
+    if (xyz) *xyz = Vec3(uv.x(), uv.y(), 0.0);
+    if (!M) return;
+    bool found = false;
+    m_.for_each_face([&](FaceH f) {
+      if (found) return;
+      const auto ns = m_.face_nodes(f);
+      const Vec2 a = m_.uv(ns[0]), b = m_.uv(ns[1]), c = m_.uv(ns[2]);
+      const double d = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+      const double l1 = ((uv - a).x() * (c - a).y() - (uv - a).y() * (c - a).x()) / d;
+      const double l2 = ((b - a).x() * (uv - a).y() - (b - a).y() * (uv - a).x()) / d;
+      const double eps = -1e-12;
+      if (l1 < eps || l2 < eps || 1.0 - l1 - l2 < eps) return;
+      *M = (1.0 - l1 - l2) * m_.metric(ns[0]) + l1 * m_.metric(ns[1]) + l2 * m_.metric(ns[2]);
+      found = true;
+    });
+    if (found) return;
+    double best = 1e300;
+    m_.for_each_node([&](NodeH n) {
+      if ((m_.uv(n) - uv).squaredNorm() < best) best = (m_.uv(n) - uv).squaredNorm(), *M = m_.metric(n);
+    });
+  }
+
+ private:
+  const Mesh& m_;
+};
+
+/// Means over the random family of one pipeline's all-quad, uninverted meshes.
+struct FamilyFigures {
+  int runs = 0, broken = 0, all_quad = 0, uninverted = 0, measured = 0;
+  double len = 0, ang = 0, sj = 0, irr = 0, worst_sj = 2.0;
+  void add(const Mesh& m) {
+    ++runs;
+    int inv = 0;
+    m.for_each_face([&](FaceH f) { inv += is_face_valid_uv(m, f) ? 0 : 1; });
+    all_quad += m.n_triangles() == 0, uninverted += inv == 0;
+    if (m.n_triangles() != 0 || inv != 0) return;
+    ++measured;
+    const QualityReport q = bench_detail::quality_of(m);
+    len += q.fraction_length_in_sqrt2(), ang += q.fraction_quads_45_135(), sj += q.min_scaled_jacobian();
+    worst_sj = std::min(worst_sj, q.min_scaled_jacobian());
+    irr +=
+        static_cast<double>(q.n_irregular_interior) / std::max<double>(1.0, static_cast<double>(q.n_quads));
+  }
+  void print(const char* name) const {
+    const double n = std::max(1, measured);
+    std::printf("  %-44s %5d %6d %6d %6d | %7.4f %7.4f %7.4f %7.4f %7.4f\n", name, runs, broken, all_quad,
+                uninverted, len / n, ang / n, sj / n, worst_sj, irr / n);
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,6 +134,7 @@ int main(int argc, char** argv) {
   int max_quads = 1000000;
   bool verbose = false;
   bool worst = false;
+  bool with_gmsh = false;
   SmtOptions opt;
   std::vector<std::string> pos;
   for (int i = 1; i < argc; ++i) {
@@ -84,6 +146,8 @@ int main(int argc, char** argv) {
       worst = true;
     else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
       opt.smoothing_passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--gmsh"))
+      with_gmsh = true;
     else if (!std::strcmp(argv[i], "--fast"))
       use_fast_preset(opt);
     else if (!std::strcmp(argv[i], "--nopost"))
@@ -104,6 +168,7 @@ int main(int argc, char** argv) {
   if (!pos.empty()) n_random = std::atoi(pos[0].c_str());
   if (pos.size() > 1) max_quads = std::atoi(pos[1].c_str());
 
+  FamilyFigures aniquad_row, gmsh_rows[2];
   int all_quad = 0, inverted = 0, failures = 0, invalid = 0, off_surface = 0;
   long total_quads = 0;
   SmtCounts sum;
@@ -112,7 +177,27 @@ int main(int argc, char** argv) {
   for (int s = 1; s <= n_random; ++s) {
     Mesh m = test::random_trimesh(static_cast<std::uint64_t>(s),
                                   test::random_tri_family(static_cast<std::uint64_t>(s)));
+    if (with_gmsh) {
+      // A Gmsh user after all quads meshes at twice the size, recombines and subdivides: the
+      // same triangles are that background for the metric 4 M (edges twice as long in it), and
+      // Gmsh's quads are measured in 4 M, as aniquad's in M.
+      Mesh bg = m;
+      bg.for_each_node([&](NodeH n) { bg.set_metric(n, 4.0 * bg.metric(n)); });
+      const TriangleMetric field(bg);
+      std::vector<Vec2> pts;
+      std::vector<std::array<int, 3>> tris;
+      bench_detail::gmsh_input(bg, pts, tris);
+      for (int k = 0; k < 2; ++k) {
+        try {
+          gmsh_rows[k].add(bench_detail::mesh_from_gmsh(bg, gmsh_recombine(pts, tris, k + 2), field, 1));
+        } catch (const std::exception& e) {  // Gmsh's elements are no mesh (an edge used twice one way)
+          ++gmsh_rows[k].runs, ++gmsh_rows[k].broken;
+          if (verbose) std::printf("  seed %d: gmsh alg %d: %s\n", s, k + 2, e.what());
+        }
+      }
+    }
     const SmtResult r = convert_to_quads(m, opt);
+    if (with_gmsh) aniquad_row.add(m);
     int inv = 0;
     m.for_each_face([&](FaceH f) { inv += is_face_valid_uv(m, f) ? 0 : 1; });
     const ValidationReport vr = validate(m);
@@ -168,6 +253,18 @@ int main(int argc, char** argv) {
       "  mean over the all-quad cases: lengths in [1/√2,√2] %.4f, quads in [45°,135°] %.4f, min SJ %.4f, "
       "irregular interior nodes %.1f\n",
       q_len / q_n, q_ang / q_n, q_sj / q_n, q_irr / q_n);
+  if (with_gmsh) {
+    std::printf(
+        "  against Gmsh's all-quad pipelines on the same cases (the triangles as their background at twice "
+        "the "
+        "size, recombination, subdivision, measured in 4 M); broken: elements that are no mesh (an edge used "
+        "twice one way); means over the all-quad, uninverted meshes\n");
+    std::printf("  %-44s %5s %6s %6s %6s | %7s %7s %7s %7s %7s\n", "", "runs", "broken", "allq", "noinv",
+                "L√2", "A45", "minSJ", "worstSJ", "irr/q");
+    aniquad_row.print("aniquad (the triangles in M)");
+    gmsh_rows[0].print("Gmsh simple + subdivision (alg 2)");
+    gmsh_rows[1].print("Gmsh Blossom + subdivision (alg 3)");
+  }
   std::printf("size sweep (graded anisotropic triangulations, local smoothing on):\n");
   std::printf("  %10s %10s %10s %12s %10s %12s\n", "NT", "NQ", "seconds", "quads/s", "fallback",
               "peakRSS B/q");
