@@ -26,8 +26,6 @@ namespace aniquad {
 
 namespace {
 
-constexpr int kCountTries = 3;  // meshes per cycle at most, for the count
-
 void check_options(const AdaptiveLoopOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("adaptive loop: " + what); };
   if (!(o.delta > 0.0)) bad("delta = " + std::to_string(o.delta) + " must be > 0");
@@ -121,28 +119,20 @@ CycleRecord cycle(State& st, const CadModel& square, const AdaptiveLoopOptions& 
                                : mesh_quads(square, m, o.pipeline);
   };
   QuadMesh qm = mesh(*metric);
-  // N counts quads: off by more than the tolerance, again in the scaled metric (as run_mesh),
-  // and a third time from the two counts when the second is still off; the nearest kept.
-  const auto first = static_cast<double>(qm.mesh.quads.size());
-  r.quads_first = static_cast<long>(first);
-  const double tol = o.metric.complexity_tol;
-  double s_prev = 1.0, q_prev = first, kept_q = first;
-  bool kept_done = qm.report.status == MeshStatus::Done;
-  for (double s = complexity_correction(target, first, tol); s != 1.0 && r.meshings < kCountTries;) {
-    std::string stopped;  // if a try cannot be made, the meshes before it stand
-    std::optional<QuadMesh> again = second_mesh([&] { return mesh(ScaledMetric(metric, s)); }, stopped);
-    if (!again) break;
-    ++r.meshings;
-    const auto q = static_cast<double>(again->mesh.quads.size());
-    const bool done = again->report.status == MeshStatus::Done;
-    if (keep_scaled(target, kept_q, kept_done, q, done)) {
-      qm = std::move(*again);
-      r.complexity_scale = s, kept_q = q, kept_done = done;
-    }
-    if (complexity_correction(target, q, tol) == 1.0) break;
-    const double s_next = next_complexity_scale(target, s_prev, q_prev, s, q);
-    s_prev = s, q_prev = q, s = s_next;
-  }
+  // N counts quads: off by more than the tolerance, again in the scaled metric, and a third
+  // time from the two counts when the second is still off; the nearest kept (as run_mesh).
+  r.quads_first = static_cast<long>(qm.mesh.quads.size());
+  std::size_t kept = 0;
+  const std::vector<CountTry> tries = correct_count(
+      target, o.metric.complexity_tol, kCountMeshes, qm, kept,
+      [&](double s) {
+        std::string stopped;  // if a try cannot be made, the meshes before it stand
+        return second_mesh([&] { return mesh(ScaledMetric(metric, s)); }, stopped);
+      },
+      [](const QuadMesh& m) { return static_cast<double>(m.mesh.quads.size()); },
+      [](const QuadMesh& m) { return m.report.status == MeshStatus::Done; });
+  r.meshings = static_cast<int>(tries.size());
+  r.complexity_scale = tries[kept].scale;
   r.partial = qm.report.status == MeshStatus::Partial;
   r.message = qm.report.message;
   FeMesh next = to_fe_mesh(qm.mesh);

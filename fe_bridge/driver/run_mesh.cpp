@@ -78,61 +78,40 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
   // count is global).
   const bool counted =
       job.metric.kind == MetricSpec::Kind::FromSolution && job.pipeline.stage == Stage::Quads;
-  const double first_quads = static_cast<double>(stages.report.quality.n_quads);
-  double scale = 1.0, second_quads = 0.0;
-  bool kept = false;
   // With --hausd the metric is the solution's intersected with the geometry's: scaling it would
   // break the chord tolerance, so N then counts the solution's metric alone, uncorrected.
   const bool correctable = counted && !(job.metric.hausd > 0.0);
-  if (correctable)
-    scale = complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol);
-  // Still off after the second: a third time, the factor from the two counts; the nearest kept.
-  double scale_third = 0.0, third_quads = 0.0;
-  int kept_try = 1;
-  auto try_scaled = [&](double s, int which) -> double {  // the quads, 0 when it stopped
-    auto field = std::make_shared<ScaledMetric>(mm.metric, s);
-    std::string stopped;
-    std::optional<StagesResult> again =
-        second_mesh([&] { return run_stages(mm.model, *field, job.pipeline, team, progress); }, stopped);
-    if (!again) {
-      stages.report.warnings.push_back(fmt::format(
-          "complexity: the job again in the metric scaled by {:.4g} stopped ({}): the mesh of {:.0f} quads "
-          "for N = {:g} is kept",
-          s, stopped, static_cast<double>(stages.report.quality.n_quads), job.metric.complexity));
-      return 0.0;
-    }
-    // (Few quads, where the curves' segments decide the count, can move the other way.)
-    const auto q = static_cast<double>(again->report.quality.n_quads);
-    if (keep_scaled(job.metric.complexity, static_cast<double>(stages.report.quality.n_quads),
-                    stages.report.status == MeshStatus::Done, q, again->report.status == MeshStatus::Done)) {
-      stages = std::move(*again);
-      if (!stages.metric) stages.metric = field;
-      kept_try = which;
-    } else {
-      say(stage_info("quads",
-                     fmt::format("{:.0f} quads in the metric scaled by {:.4g}: the mesh of {} quads is "
-                                 "kept",
-                                 q, s, stages.report.quality.n_quads)));
-    }
-    return q;
-  };
-  if (scale != 1.0) {
+  const double first_quads = static_cast<double>(stages.report.quality.n_quads);
+  const double scale =
+      correctable ? complexity_correction(job.metric.complexity, first_quads, job.metric.complexity_tol)
+                  : 1.0;
+  if (scale != 1.0)
     say(stage_info("quads", fmt::format("{:.0f} quads for N = {:g} ({:.2f} N): the job again in the metric "
                                         "scaled by {:.4g}",
                                         first_quads, job.metric.complexity,
                                         first_quads / job.metric.complexity, scale)));
-    second_quads = try_scaled(scale, 2);
-    if (second_quads > 0.0 &&
-        complexity_correction(job.metric.complexity, second_quads, job.metric.complexity_tol) != 1.0) {
-      scale_third = next_complexity_scale(job.metric.complexity, 1.0, first_quads, scale, second_quads);
-      say(stage_info("quads",
-                     fmt::format("{:.0f} quads in the metric scaled by {:.4g}: a third time, scaled by "
-                                 "{:.4g}",
-                                 second_quads, scale, scale_third)));
-      third_quads = try_scaled(scale_third, 3);
-    }
-    kept = kept_try > 1;
-  }
+  std::size_t kept = 0;
+  const std::vector<CountTry> tries = correct_count(
+      job.metric.complexity, correctable ? job.metric.complexity_tol : 0.0, kCountMeshes, stages, kept,
+      [&](double s) {
+        auto field = std::make_shared<ScaledMetric>(mm.metric, s);
+        std::string stopped;
+        std::optional<StagesResult> again =
+            second_mesh([&] { return run_stages(mm.model, *field, job.pipeline, team, progress); }, stopped);
+        if (!again)
+          stages.report.warnings.push_back(fmt::format(
+              "complexity: the job again in the metric scaled by {:.4g} stopped ({}): the mesh of "
+              "{:.0f} quads for N = {:g} is kept",
+              s, stopped, static_cast<double>(stages.report.quality.n_quads), job.metric.complexity));
+        else if (!again->metric)
+          again->metric = field;  // kept alive with the mesh it made
+        return again;
+      },
+      [](const StagesResult& r) { return static_cast<double>(r.report.quality.n_quads); },
+      [](const StagesResult& r) { return r.report.status == MeshStatus::Done; });
+  if (tries.size() > 1)
+    say(stage_info("quads", fmt::format("{} meshes for N = {:g}, the one of {:.0f} quads kept", tries.size(),
+                                        job.metric.complexity, tries[kept].quads)));
   MeshReport& report = stages.report;
   report.warnings.insert(report.warnings.begin(), mm.warnings.begin(), mm.warnings.end());
   const CurveSet& curves = stages.curves;
@@ -140,11 +119,11 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
     report.complexity_asked = job.metric.complexity;
     report.complexity_scale = scale;
     report.quads_first = static_cast<long>(first_quads);
-    report.quads_scaled = static_cast<long>(second_quads);
-    report.scaled_kept = kept;
-    report.scale_third = third_quads > 0.0 ? scale_third : 0.0;
-    report.quads_third = static_cast<long>(third_quads);
-    report.kept = kept_try;
+    report.quads_scaled = tries.size() > 1 ? static_cast<long>(tries[1].quads) : 0;
+    report.scaled_kept = kept > 0;
+    report.scale_third = tries.size() > 2 ? tries[2].scale : 0.0;
+    report.quads_third = tries.size() > 2 ? static_cast<long>(tries[2].quads) : 0;
+    report.kept = static_cast<int>(kept) + 1;
     report.complexity_with_geometry = !correctable;
     report.quads_obtained = static_cast<long>(report.quality.n_quads);
     report.nodes_obtained = static_cast<long>(BoundaryNumbering(mm.model, curves.curves).size());
