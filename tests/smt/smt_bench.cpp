@@ -18,9 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "adapt/mesh_metric_field.hpp"
 #include "fe_bridge/bench/bench.hpp"
-#include "mesher/core/patch_metric.hpp"
+#include "mesher/background/surface_metric.hpp"
 #include "mesher/core/quality.hpp"
+#include "mesher/core/surface.hpp"
 #include "mesher/core/surface_check.hpp"
 #include "mesher/core/validate.hpp"
 #include "mesher/smt/smt.hpp"
@@ -70,38 +72,27 @@ void print_worst(const Mesh& m, int seed) {
   std::printf("\n");
 }
 
-// The metric of a triangulation, linear in each triangle (the nearest node's outside): the
-// metric of the nodes Gmsh's subdivision adds to a random case, whose field is given only at
-// the triangles' nodes.
-class TriangleMetric : public PatchMetric {
- public:
-  explicit TriangleMetric(const Mesh& m) : m_(m) {}
-  void eval(const Vec2& uv, Vec3* xyz, Mat2* M) const override {
-    if (xyz) *xyz = Vec3(uv.x(), uv.y(), 0.0);
-    if (!M) return;
-    bool found = false;
-    m_.for_each_face([&](FaceH f) {
-      if (found) return;
-      const auto ns = m_.face_nodes(f);
-      const Vec2 a = m_.uv(ns[0]), b = m_.uv(ns[1]), c = m_.uv(ns[2]);
-      const double d = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-      const double l1 = ((uv - a).x() * (c - a).y() - (uv - a).y() * (c - a).x()) / d;
-      const double l2 = ((b - a).x() * (uv - a).y() - (b - a).y() * (uv - a).x()) / d;
-      const double eps = -1e-12;
-      if (l1 < eps || l2 < eps || 1.0 - l1 - l2 < eps) return;
-      *M = (1.0 - l1 - l2) * m_.metric(ns[0]) + l1 * m_.metric(ns[1]) + l2 * m_.metric(ns[2]);
-      found = true;
-    });
-    if (found) return;
-    double best = 1e300;
-    m_.for_each_node([&](NodeH n) {
-      if ((m_.uv(n) - uv).squaredNorm() < best) best = (m_.uv(n) - uv).squaredNorm(), *M = m_.metric(n);
-    });
-  }
-
- private:
-  const Mesh& m_;
-};
+// The metric of a random case's triangles as a field on the plane (the project's own
+// interpolation, log-Euclidean in the containing triangle): what the nodes Gmsh's subdivision
+// adds get, the case's metric being given only at the triangles' nodes.
+adapt::MeshMetricField triangle_metric(const Mesh& m) {
+  FeMesh fe;
+  std::vector<Mat3> M;
+  std::vector<std::int64_t> id(static_cast<std::size_t>(m.n_nodes_allocated()), -1);
+  m.for_each_node([&](NodeH n) {
+    id[static_cast<std::size_t>(n.idx)] = static_cast<std::int64_t>(fe.nodes.size());
+    fe.nodes.push_back(m.xyz(n));
+    Mat3 M3 = Mat3::Identity();  // the plane's normal direction: any size, never used
+    M3.topLeftCorner<2, 2>() = m.metric(n);
+    M.push_back(M3);
+  });
+  m.for_each_face([&](FaceH f) {
+    const auto ns = m.face_nodes(f);
+    fe.add_cell({id[static_cast<std::size_t>(ns[0].idx)], id[static_cast<std::size_t>(ns[1].idx)],
+                 id[static_cast<std::size_t>(ns[2].idx)]});
+  });
+  return {std::move(fe), std::move(M), "random case"};
+}
 
 /// Means over the random family of one pipeline's all-quad, uninverted meshes.
 struct FamilyFigures {
@@ -183,7 +174,9 @@ int main(int argc, char** argv) {
       // Gmsh's quads are measured in 4 M, as aniquad's in M.
       Mesh bg = m;
       bg.for_each_node([&](NodeH n) { bg.set_metric(n, 4.0 * bg.metric(n)); });
-      const TriangleMetric field(bg);
+      const adapt::MeshMetricField field3(triangle_metric(bg));
+      const PlaneXY plane;
+      const SurfaceMetric field(plane, field3);
       std::vector<Vec2> pts;
       std::vector<std::array<int, 3>> tris;
       bench_detail::gmsh_input(bg, pts, tris);
