@@ -15,10 +15,10 @@
 //
 //  Run:   ./05_adaptive_loop --out out/     (N = 500 … 32000, 3 cycles each, 2 more at N = 500)
 //         ./05_adaptive_loop --small        (N = 250, 500, 1000, 2 cycles: the smoke test)
-//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N run)  --delta D --gradation
-//  B
-//  --hmax H  --max-anisotropy A  --p P  --descending (the N from the largest down: each starts from
-//  the finer mesh above it; for thin layers, δ = 0.001, that the small N cannot find upwards)
+//  Options: --n 250,500,1000  --cycles K  --warmup W (extra cycles at the first N run)  --delta D
+//           --gradation B  --hmax H  --max-anisotropy A  --p P
+//           --descending (the N from the largest down: each starts from the finer mesh above it;
+//           for thin layers, δ = 0.001, that the small N cannot find upwards)
 //           --verbose (a line per pipeline stage, on stderr)
 // ---------------------------------------------------------------------------------------
 #include <algorithm>
@@ -133,6 +133,11 @@ double on_curve(const std::vector<UniformRecord>& uni, double n, bool h1) {
   return std::exp(std::log(ea) + t * (std::log(eb) - std::log(ea)));
 }
 
+/// A warm-up cycle: one of the first N run's extra cycles, which start from the coarse grid.
+bool warm_up(const CycleRecord& c, const std::vector<CycleRecord>& all, int warmup) {
+  return c.target == all.front().target && c.cycle < warmup;
+}
+
 /// Each N's cycles as a sample: the worst L2 error over them and its ratio to the uniform curve
 /// (the warm-up cycles of the N run first, which start from the coarse grid, left out); N ascending.
 void print_worst(const AdaptiveLoopResult& r, const std::vector<UniformRecord>& uni, int warmup) {
@@ -147,7 +152,7 @@ void print_worst(const AdaptiveLoopResult& r, const std::vector<UniformRecord>& 
   };
   std::map<double, Sample> by_n;
   for (const CycleRecord& c : r.cycles) {
-    if (c.target == r.cycles.front().target && c.cycle < warmup) continue;
+    if (warm_up(c, r.cycles, warmup)) continue;
     Sample& s = by_n[c.target];
     s.worst = std::max(s.worst, c.l2), s.log_sum += std::log(c.l2), ++s.k;
     s.min_ratio = std::min(s.min_ratio, on_curve(uni, static_cast<double>(c.n_nodes), false) / c.l2);
@@ -218,7 +223,7 @@ void print_rates(const std::vector<CycleRecord>& last, const std::vector<CycleRe
     std::vector<long> cn;
     std::vector<double> cl, ch;
     for (const CycleRecord& c : all)
-      if (c.target != last.front().target && !(c.target == all.front().target && c.cycle < warmup))
+      if (c.target != last.front().target && !warm_up(c, all, warmup))
         cn.push_back(c.n_nodes), cl.push_back(c.l2), ch.push_back(c.h1);
     if (last.size() >= 3) {
       const RateFit fc = fit_rates(cn, cl, ch);
