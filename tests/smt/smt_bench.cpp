@@ -248,10 +248,9 @@ int main(int argc, char** argv) {
       q_len / q_n, q_ang / q_n, q_sj / q_n, q_irr / q_n);
   if (with_gmsh) {
     std::printf(
-        "  against Gmsh's all-quad pipelines on the same cases (the triangles as their background at twice "
-        "the "
-        "size, recombination, subdivision, measured in 4 M); broken: elements that are no mesh (an edge used "
-        "twice one way); means over the all-quad, uninverted meshes\n");
+        "  against Gmsh's all-quad pipelines on the same cases (the triangles as their background at "
+        "twice the size, recombination, subdivision, measured in 4 M); broken: elements that are no "
+        "mesh (an edge used twice one way); means over the all-quad, uninverted meshes\n");
     std::printf("  %-44s %5s %6s %6s %6s | %7s %7s %7s %7s %7s\n", "", "runs", "broken", "allq", "noinv",
                 "L√2", "A45", "minSJ", "worstSJ", "irr/q");
     aniquad_row.print("aniquad (the triangles in M)");
