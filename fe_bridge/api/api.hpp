@@ -69,6 +69,10 @@ struct PipelineOptions {
   /// Geometry order of the output quads: 1 (bilinear, 4 nodes) or 2 (9 nodes, the edge and
   /// centre nodes on the CAD surface; order2.hpp). Stage::Quads with a CAD model only.
   int order = 1;
+  /// A patch whose expected quads (∫ √det M) exceed this is cut into sub-patches of at most
+  /// about this many (subpatch.hpp), meshed and converted separately (on several ranks under
+  /// MPI) and stitched; the pieces depend on the metric alone, never on the rank count. 0: never.
+  double subpatch_quads = 200000.0;
 };
 
 /// The largest job this machine's memory holds: half of its physical memory at 1500 bytes a
@@ -105,6 +109,12 @@ struct PatchReport {
   /// patch mesh's. A defect left after the repairs makes the run Partial.
   SurfaceCheck surface;
   int repairs = 0;  ///< conversions re-run because the one before failed the surface check
+  /// Pieces the patch was cut into (sub-patches, PipelineOptions::subpatch_quads), each meshed
+  /// and converted on its own rank; 1: whole. Then rank is the rank that stitched them, the
+  /// seconds are the pieces' sums and seconds_seam the stitch, the seam band's post-processing
+  /// and the whole patch's surface check.
+  int sub_patches = 1;
+  double seconds_seam = 0.0;
 };
 
 struct MeshReport {

@@ -45,6 +45,10 @@ constexpr const char* kOrder =
 constexpr const char* kRefinements =
     "rounds of the last surface repair: the job meshed again with the sizes halved round the faces "
     "still invalid on the surface (0: none)";
+constexpr const char* kSubpatch =
+    "cut a patch expected above this many quads into sub-patches of about this many, meshed separately "
+    "(on several ranks under mpirun) and stitched; the cut depends on the metric, never on the ranks "
+    "(0: never; default 200000)";
 constexpr const char* kMaxQuads =
     "refuse a job estimated above this many quads or curve segments, before it allocates (0: half of the "
     "machine's memory at 1500 bytes a quad)";
@@ -105,6 +109,8 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   mesh->add_option("--max-quads", job.pipeline.max_quads, kMaxQuads)
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
   mesh->add_option("--order", job.pipeline.order, kOrder)->check(CLI::IsMember({1, 2}));
+  mesh->add_option("--subpatch-quads", job.pipeline.subpatch_quads, kSubpatch)
+      ->check(number_in(0.0, std::numeric_limits<double>::max()));
   mesh->add_option("--surface-refinements", job.pipeline.surface_refinements, kRefinements)
       ->check(CLI::Range(0, 8));
 
@@ -151,6 +157,8 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
   adapt->add_option("--surface-refinements", ad.surface_refinements, kRefinements)->check(CLI::Range(0, 8));
   adapt->add_option("--order", ad.order, kOrder)->check(CLI::IsMember({1, 2}));
+  adapt->add_option("--subpatch-quads", ad.subpatch_quads, kSubpatch)
+      ->check(number_in(0.0, std::numeric_limits<double>::max()));
 
   // ---- quality ----
   QualityArgs qa;

@@ -152,6 +152,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   job.pipeline.max_quads = args.max_quads;
   job.pipeline.surface_refinements = args.surface_refinements;
   job.pipeline.order = args.order;
+  job.pipeline.subpatch_quads = args.subpatch_quads;
   job.picture = args.picture;
   args.smt.apply(job.pipeline.smt);
   const FieldTransfer transfer(prior.mesh);

@@ -50,6 +50,7 @@ struct AdaptArgs {
   double max_quads = 0.0;       ///< PipelineOptions::max_quads
   int surface_refinements = 2;  ///< PipelineOptions::surface_refinements
   int order = 1;                ///< PipelineOptions::order
+  double subpatch_quads = PipelineOptions{}.subpatch_quads;  ///< PipelineOptions::subpatch_quads
 };
 
 struct QualityArgs {

@@ -111,6 +111,8 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.surface.p5_sj);
   pk.put(r.surface.sj_hist);
   pk.put(r.repairs);
+  pk.put(r.sub_patches);
+  pk.put(r.seconds_seam);
 }
 
 PatchReport unpack_report(Unpacker& up) {
@@ -149,6 +151,8 @@ PatchReport unpack_report(Unpacker& up) {
   r.surface.p5_sj = up.get<double>();
   r.surface.sj_hist = up.get<decltype(r.surface.sj_hist)>();
   r.repairs = up.get<int>();
+  r.sub_patches = up.get<int>();
+  r.seconds_seam = up.get<double>();
   return r;
 }
 

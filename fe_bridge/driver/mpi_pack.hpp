@@ -68,6 +68,7 @@ class Unpacker {
     for (std::uint64_t i = 0; i < n; ++i) v.push_back(get<T>());
     return v;
   }
+  [[nodiscard]] bool done() const { return p_ >= end_; }
   std::string get_str() {
     const auto n = get<std::uint64_t>();
     need(n);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <array>
 #include <map>
 
 #include "fe_bridge/api/errors.hpp"
@@ -131,6 +132,208 @@ PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet&
   w.mesh = on_patch(patch_tag, [&] { return mesh_patch(model, patch_tag, curves, metric, opt); });
   w.report.n_background_triangles = w.mesh.n_triangles();
   w.report.seconds_background = seconds_since(t0);
+  return w;
+}
+
+PatchWork background_piece(const CadModel& model, const SubPatches& sub, std::size_t k,
+                           const MetricField& metric, const BackgroundOptions& opt) {
+  PatchWork w;
+  w.patch = sub.patch;
+  w.report.patch = sub.patch;
+  w.report.sub_patches = static_cast<int>(sub.pieces.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  w.mesh = on_patch(sub.patch, [&] { return mesh_patch_loops(model, sub.patch, sub.pieces[k], metric, opt); });
+  w.report.n_background_triangles = w.mesh.n_triangles();
+  w.report.seconds_background = seconds_since(t0);
+  return w;
+}
+
+namespace {
+
+/// Fixed nodes of a seam band while it is post-processed: {Curve, kBandTag, their index in
+/// the patch}.
+constexpr int kBandTag = kCutTagBase - 1000000;
+
+/// The band of `rings` rings of faces round `seeds` post-processed as its own mesh, its outer
+/// nodes (and the patch's boundary nodes) fixed; the patch rebuilt from the faces outside and
+/// the band's new faces.
+Mesh post_band(const Mesh& m, std::span<const int> seeds, int rings, const PostOptions& post,
+               const PatchMetric* pm) {
+  const auto nn = static_cast<std::size_t>(m.n_nodes_allocated());
+  std::vector<char> near(nn, 0), in_band(static_cast<std::size_t>(m.n_faces_allocated()), 0);
+  for (const int u : seeds) near[static_cast<std::size_t>(u)] = 1;
+  for (int r = 0; r < rings; ++r) {
+    std::vector<char> next = near;
+    m.for_each_face([&](FaceH f) {
+      const auto fn = m.face_nodes(f);
+      bool touch = false;
+      for (int i = 0; i < m.face_size(f); ++i) touch = touch || near[static_cast<std::size_t>(fn[i].idx)] != 0;
+      if (!touch) return;
+      in_band[static_cast<std::size_t>(f.idx)] = 1;
+      for (int i = 0; i < m.face_size(f); ++i) next[static_cast<std::size_t>(fn[i].idx)] = 1;
+    });
+    near = std::move(next);
+  }
+  // No pinch: a node whose band faces form more than one run round it takes all its faces
+  // (else the band would not be a manifold mesh there).
+  for (bool again = true; again;) {
+    again = false;
+    m.for_each_node([&](NodeH u) {
+      if (near[static_cast<std::size_t>(u.idx)] == 0) return;
+      const std::vector<FaceH> round = m.faces_around(u);
+      const bool closed = !m.is_boundary(u);
+      int runs = 0;
+      for (std::size_t k = 0; k < round.size(); ++k) {
+        const bool here = in_band[static_cast<std::size_t>(round[k].idx)] != 0;
+        const bool before = k > 0 ? in_band[static_cast<std::size_t>(round[k - 1].idx)] != 0
+                                  : (closed && in_band[static_cast<std::size_t>(round.back().idx)] != 0);
+        if (here && !before) ++runs;
+      }
+      if (runs <= 1) return;
+      for (const FaceH f : round) {
+        in_band[static_cast<std::size_t>(f.idx)] = 1;
+        for (const NodeH v : m.face_nodes(f))
+          if (v.is_valid()) near[static_cast<std::size_t>(v.idx)] = 1;
+      }
+      again = true;
+    });
+  }
+  // A node of a band face is fixed when a face outside uses it or it is on the patch boundary.
+  std::vector<char> used(nn, 0), outside(nn, 0);
+  m.for_each_face([&](FaceH f) {
+    const auto fn = m.face_nodes(f);
+    for (int i = 0; i < m.face_size(f); ++i)
+      (in_band[static_cast<std::size_t>(f.idx)] != 0 ? used : outside)[static_cast<std::size_t>(fn[i].idx)] = 1;
+  });
+  std::vector<NodeData> nodes;
+  std::vector<int> band_id(nn, -1);
+  m.for_each_node([&](NodeH u) {
+    const auto i = static_cast<std::size_t>(u.idx);
+    if (used[i] == 0) return;
+    NodeData d{m.uv(u), m.xyz(u), m.metric(u), m.cls(u), static_cast<std::int8_t>(m.pole(u))};
+    if (outside[i] != 0 || d.cls.kind != NodeKind::Surface || m.is_boundary(u))
+      d.cls = Classification{NodeKind::Curve, kBandTag, static_cast<double>(u.idx)};
+    band_id[i] = static_cast<int>(nodes.size());
+    nodes.push_back(d);
+  });
+  std::vector<std::vector<int>> faces, kept;
+  m.for_each_face([&](FaceH f) {
+    const auto fn = m.face_nodes(f);
+    std::vector<int> face;
+    const bool band = in_band[static_cast<std::size_t>(f.idx)] != 0;
+    for (int i = 0; i < m.face_size(f); ++i)
+      face.push_back(band ? band_id[static_cast<std::size_t>(fn[i].idx)] : fn[i].idx);
+    (band ? faces : kept).push_back(std::move(face));
+  });
+  Mesh band = Mesh::from_index_faces(std::move(nodes), faces);
+  (void)post_process(band, post, pm);
+  // The patch again: its nodes outside the band's interior, then the band's own.
+  std::vector<NodeData> all;
+  std::vector<int> id(nn, -1);
+  m.for_each_node([&](NodeH u) {
+    const auto i = static_cast<std::size_t>(u.idx);
+    if (used[i] != 0 && m.cls(u).kind == NodeKind::Surface && outside[i] == 0 && !m.is_boundary(u)) return;
+    id[i] = static_cast<int>(all.size());
+    all.push_back({m.uv(u), m.xyz(u), m.metric(u), m.cls(u), static_cast<std::int8_t>(m.pole(u))});
+  });
+  for (std::vector<int>& f : kept)
+    for (int& v : f) v = id[static_cast<std::size_t>(v)];
+  std::vector<int> from_band(static_cast<std::size_t>(band.n_nodes_allocated()), -1);
+  band.for_each_node([&](NodeH u) {
+    const Classification& c = band.cls(u);
+    if (c.kind == NodeKind::Curve && c.tag == kBandTag) {
+      from_band[static_cast<std::size_t>(u.idx)] = id[static_cast<std::size_t>(c.t)];
+    } else {
+      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
+      all.push_back({band.uv(u), band.xyz(u), band.metric(u), band.cls(u), static_cast<std::int8_t>(band.pole(u))});
+    }
+  });
+  band.for_each_face([&](FaceH f) {
+    const auto fn = band.face_nodes(f);
+    std::vector<int> face;
+    for (int i = 0; i < band.face_size(f); ++i) face.push_back(from_band[static_cast<std::size_t>(fn[i].idx)]);
+    kept.push_back(std::move(face));
+  });
+  return Mesh::from_index_faces(std::move(all), kept);
+}
+
+void add_counts(SmtCounts& a, const SmtCounts& b) {
+  a.quads_front += b.quads_front;
+  a.quads_closing += b.quads_closing;
+  a.quads_pole += b.quads_pole;
+  a.quads_pairing += b.quads_pairing;
+  a.fallback_rings += b.fallback_rings;
+  a.fallback_moves += b.fallback_moves;
+  a.fallback_paths += b.fallback_paths;
+  a.swaps += b.swaps;
+  a.splits += b.splits;
+  a.recoveries += b.recoveries;
+  a.seams += b.seams;
+  a.transition_seams += b.transition_seams;
+  a.front_splits += b.front_splits;
+  a.node_deletions += b.node_deletions;
+  a.enhancement_swaps += b.enhancement_swaps;
+  a.failed_bases += b.failed_bases;
+  a.smooth_floating += b.smooth_floating;
+  a.smooth_row += b.smooth_row;
+  a.smooth_area += b.smooth_area;
+  a.smooth_rejected += b.smooth_rejected;
+}
+
+}  // namespace
+
+PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, const MetricField& metric,
+                       const PipelineOptions& opt, int seam_rings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PatchWork w;
+  w.patch = pieces.front().patch;
+  PatchReport& r = w.report;
+  r.patch = w.patch;
+  r.rank = pieces.front().report.rank;
+  r.sub_patches = static_cast<int>(pieces.size());
+  std::vector<Mesh> meshes;
+  bool all_quads = true;
+  for (PatchWork& p : pieces) {
+    const PatchReport& q = p.report;
+    r.expected_quads += q.expected_quads;
+    r.n_background_triangles += q.n_background_triangles;
+    r.seconds_background += q.seconds_background;
+    r.seconds_quads += q.seconds_quads;
+    r.repairs += q.repairs;
+    r.smt.n_quads += q.smt.n_quads;
+    r.smt.n_triangles_left += q.smt.n_triangles_left;
+    add_counts(r.smt.counts, q.smt.counts);
+    r.smt.seconds_front += q.smt.seconds_front;
+    r.smt.seconds_fallback += q.smt.seconds_fallback;
+    r.smt.seconds_post += q.smt.seconds_post;
+    if (q.smt.status != SmtStatus::Done && r.smt.status == SmtStatus::Done) {
+      r.smt.status = q.smt.status;
+      r.smt.message = q.smt.message;
+    }
+    all_quads = all_quads && p.mesh.n_triangles() == 0;
+    meshes.push_back(std::move(p.mesh));
+  }
+  std::vector<int> cut;
+  w.mesh = on_patch(w.patch, [&] { return stitch_pieces(meshes, w.patch, &cut); });
+  meshes.clear();
+  const PatchInfo& info = model.patch(w.patch);
+  const Surface* surface = info.surface.get();
+  bool checked = false;
+  if (opt.stage == Stage::Quads && all_quads && seam_rings > 0 && !cut.empty() && opt.smt.post) {
+    SurfaceMetric sm(*surface, metric);
+    Mesh banded = on_patch(w.patch, [&] { return post_band(w.mesh, cut, seam_rings, opt.smt.post_options, &sm); });
+    SurfaceCheck check = check_on_surface(banded, surface, {}, {});
+    if (check.ok()) {
+      w.mesh = std::move(banded);
+      r.surface = std::move(check);
+      checked = true;
+    }
+  }
+  if (!checked) r.surface = check_on_surface(w.mesh, surface, {}, {});
+  r.smt.n_quads = w.mesh.n_quads();
+  r.smt.n_triangles_left = w.mesh.n_triangles();
+  r.seconds_seam = seconds_since(t0);
+  r.seconds_quads += r.seconds_seam;
   return w;
 }
 

@@ -3,6 +3,7 @@
 #include <span>
 
 #include "fe_bridge/api/api.hpp"
+#include "mesher/background/subpatch.hpp"
 #include "mesher/core/mesh.hpp"
 #include "mesher/core/surface_check.hpp"
 
@@ -19,6 +20,21 @@ struct PatchWork {
 /// input.
 [[nodiscard]] PatchWork background_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
                                          const MetricField& metric, const BackgroundOptions& opt);
+
+/// Stage 1 on piece k of a patch cut into sub-patches (decompose_patch): its background
+/// triangles from the piece's boundary loops.
+[[nodiscard]] PatchWork background_piece(const CadModel& model, const SubPatches& sub, std::size_t k,
+                                         const MetricField& metric, const BackgroundOptions& opt);
+
+/// The pieces of one patch after stage 2 (each compacted, in piece order) as one patch
+/// (stitch_pieces): when every piece is all quads, the band of `seam_rings` rings of faces
+/// round the former cut nodes post-processed once more as its own mesh (its outer nodes fixed:
+/// opt.smt.post_options, moves on the surface), kept when the patch is then valid on the
+/// surface; the whole patch checked on the surface. The report: the pieces' counts and seconds
+/// summed (SMT status Partial when one piece's is), sub_patches, seconds_seam; quality is left
+/// to finish_patch_report.
+[[nodiscard]] PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model,
+                                     const MetricField& metric, const PipelineOptions& opt, int seam_rings = 4);
 
 /// A conversion checked on the surface (surface_check.hpp), compacted.
 struct CheckedConversion {

@@ -34,6 +34,44 @@ std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks) {
   return owner;
 }
 
+/// One unit of stages 1 and 2: a whole patch (of == 1) or piece `piece` of `of`.
+struct WorkItem {
+  std::size_t patch;
+  int piece;
+  int of;
+};
+
+/// Every rank's item reports, by item index (every rank learns all).
+std::vector<PatchReport> gather_item_reports(const Team& team, const std::vector<PatchWork>& work,
+                                             const std::vector<std::size_t>& my_items, std::size_t n_items) {
+  Packer pk;
+  for (std::size_t k = 0; k < work.size(); ++k) {
+    pk.put(static_cast<std::uint64_t>(my_items[k]));
+    pack_report(pk, work[k].report);
+  }
+  std::vector<PatchReport> out(n_items);
+  for (const auto& bytes : team.allgather(pk.bytes)) {
+    Unpacker up(bytes.data(), bytes.size());
+    while (!up.done()) {
+      const auto j = static_cast<std::size_t>(up.get<std::uint64_t>());
+      out[j] = unpack_report(up);
+    }
+  }
+  return out;
+}
+
+/// The largest of every rank's x.
+double max_over_ranks(const Team& team, double x) {
+  Packer pk;
+  pk.put(x);
+  double m = x;
+  for (const auto& bytes : team.allgather(pk.bytes)) {
+    Unpacker up(bytes.data(), bytes.size());
+    m = std::max(m, up.get<double>());
+  }
+  return m;
+}
+
 /// Every rank's patch reports, in source order (every rank learns all).
 std::vector<PatchReport> gather_reports(const Team& team, const std::vector<PatchWork>& mine,
                                         const std::vector<int>& tags) {
@@ -61,8 +99,9 @@ double slowest_rank(const std::vector<PatchReport>& patches, int n_ranks, Second
   return *std::max_element(per_rank.begin(), per_rank.end());
 }
 
-std::string on_ranks(std::size_t n_patches, int size) {
-  return fmt::format("{} patches on {} rank{}", n_patches, size, size > 1 ? "s" : "");
+std::string on_ranks(std::size_t n_patches, std::size_t n_items, int size) {
+  return fmt::format("{} patches{} on {} rank{}", n_patches,
+                     n_items == n_patches ? "" : fmt::format(" ({} pieces)", n_items), size, size > 1 ? "s" : "");
 }
 
 }  // namespace
@@ -98,8 +137,31 @@ void ModelPatches::prepare(StagesResult& out, const ProgressFn& say) {
                  fmt::format("{} discretised, {} got one more segment for parity", out.curves.curves.size(),
                              out.curves.parity_added.size())));
   cost_.clear();
-  for (const PatchInfo& p : model_.patches)
+  sub_.clear();
+  for (const PatchInfo& p : model_.patches) {
     cost_.push_back(expected_quads(model_, p.tag, out.curves, metric_));
+    SubPatches sp;
+    if (opt_.subpatch_quads > 0.0 && cost_.back() > opt_.subpatch_quads)
+      sp = on_patch(p.tag, [&] { return decompose_patch(model_, p.tag, out.curves, metric_, opt_.subpatch_quads); });
+    else
+      sp.pieces.resize(1);  // whole (background() makes its loops)
+    sub_.push_back(std::move(sp));
+  }
+}
+
+PatchWork ModelPatches::background_piece(std::size_t i, int k) {
+  if (sub_[i].pieces.size() <= 1) return background(i);
+  return aniquad::background_piece(model_, sub_[i], static_cast<std::size_t>(k), metric_, opt_.background);
+}
+
+PatchWork ModelPatches::stitch(std::size_t, std::vector<PatchWork>& pieces) {
+  PatchWork w = stitch_patch(pieces, model_, metric_, opt_);
+  finish_patch_report(w.report, w.mesh, metric_);
+  return w;
+}
+
+PatchWork PatchSource::stitch(std::size_t i, std::vector<PatchWork>&) {
+  throw std::logic_error("patch index " + std::to_string(i) + ": this source cuts no patch into pieces");
 }
 
 PatchWork ModelPatches::background(std::size_t i) {
@@ -270,51 +332,117 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
   team.collective([&] { source.prepare(out, say); });
   const std::vector<int> tags = source.tags();
   const auto n_patches = tags.size();
-  std::vector<double> cost(n_patches);
-  for (std::size_t i = 0; i < n_patches; ++i) cost[i] = source.cost(i);
-  out.owner = deal_patches(cost, size);
+  // The work items: every patch, or each of its pieces (sub-patches), dealt to the ranks by
+  // expected quads; a cut patch is stitched by the rank of its first piece.
+  std::vector<WorkItem> items;
+  std::vector<double> item_cost;
+  for (std::size_t i = 0; i < n_patches; ++i) {
+    const int n = source.pieces(i);
+    for (int k = 0; k < n; ++k) {
+      items.push_back({i, k, n});
+      item_cost.push_back(source.cost(i) / n);
+    }
+  }
+  const std::vector<int> item_owner = deal_patches(item_cost, size);
+  out.owner.assign(n_patches, 0);
+  for (std::size_t j = 0; j < items.size(); ++j)
+    if (items[j].piece == 0) out.owner[items[j].patch] = item_owner[j];
   const bool quads = source.makes_quads();
-  auto index_of = [&](int tag) {
-    return static_cast<std::size_t>(std::find(tags.begin(), tags.end(), tag) - tags.begin());
-  };
 
-  // Stage by stage over this rank's patches; rank 0 tells its own patches as they are done,
-  // the other ranks' when every rank has done the stage.
+  // Stage by stage over this rank's items; rank 0 tells its own as they are done, the other
+  // ranks' when every rank has done the stage.
   const std::string first = source.first_stage();
-  say(stage_start(first, on_ranks(n_patches, size)));
-  std::vector<PatchWork>& mine = out.mine;
+  say(stage_start(first, on_ranks(n_patches, items.size(), size)));
+  std::vector<PatchWork> work;      // this rank's items
+  std::vector<std::size_t> my_items;  // their indices into items
   team.collective([&] {
-    for (std::size_t i = 0; i < n_patches; ++i) {
-      if (out.owner[i] != rank) continue;
-      PatchWork w = source.background(i);
+    for (std::size_t j = 0; j < items.size(); ++j) {
+      if (item_owner[j] != rank) continue;
+      PatchWork w = items[j].of == 1 ? source.background(items[j].patch)
+                                     : source.background_piece(items[j].patch, items[j].piece);
       w.report.rank = rank;
-      w.report.expected_quads = cost[i];
-      say(source.background_event(i, w.report));
-      mine.push_back(std::move(w));
+      w.report.expected_quads = item_cost[j];
+      if (items[j].piece == 0) say(source.background_event(items[j].patch, w.report));
+      work.push_back(std::move(w));
+      my_items.push_back(j);
     }
   });
-  report.patches = gather_reports(team, mine, tags);
+  std::vector<PatchReport> item_reports = gather_item_reports(team, work, my_items, items.size());
   long n_triangles = 0;
-  for (const PatchReport& p : report.patches) {
-    if (p.rank != 0) say(source.background_event(index_of(p.patch), p));
-    n_triangles += p.n_background_triangles;
+  for (std::size_t j = 0; j < items.size(); ++j) {
+    if (item_owner[j] != 0 && items[j].piece == 0)
+      say(source.background_event(items[j].patch, item_reports[j]));
+    n_triangles += item_reports[j].n_background_triangles;
   }
   report.seconds_background =
-      slowest_rank(report.patches, size, [](const PatchReport& p) { return p.seconds_background; });
+      slowest_rank(item_reports, size, [](const PatchReport& p) { return p.seconds_background; });
   say(stage_done(first, report.seconds_background,
                  fmt::format("{} triangles (seconds: the slowest rank)", n_triangles),
                  {{"triangles", static_cast<double>(n_triangles)}}));
 
-  if (quads) say(stage_start("quads", on_ranks(n_patches, size)));
+  if (quads) say(stage_start("quads", on_ranks(n_patches, items.size(), size)));
   team.collective([&] {
-    for (PatchWork& w : mine) {
-      source.quads(w);
-      if (quads) {
-        say(quads_event(w.report));
-        say(post_event(w.report));
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      source.quads(work[k]);
+      if (quads && items[my_items[k]].of == 1) {
+        say(quads_event(work[k].report));
+        say(post_event(work[k].report));
       }
     }
   });
+  item_reports = gather_item_reports(team, work, my_items, items.size());
+  std::vector<double> seam_seconds(static_cast<std::size_t>(size), 0.0);
+  std::vector<PatchWork>& mine = out.mine;
+  if (items.size() == n_patches) {
+    mine = std::move(work);
+  } else {
+    // The pieces of each cut patch to the rank that stitches it (every rank sends its pieces
+    // of the patches it does not stitch), then the patches in source order.
+    Packer pk;
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      const WorkItem& it = items[my_items[k]];
+      if (it.of == 1 || out.owner[it.patch] == rank) continue;
+      pk.put(static_cast<std::uint64_t>(my_items[k]));
+      pack_mesh(pk, work[k].mesh);
+      pack_report(pk, work[k].report);
+    }
+    std::map<std::size_t, PatchWork> pieces;  // item index → its work, for the patches this rank stitches
+    for (std::size_t k = 0; k < work.size(); ++k) pieces.emplace(my_items[k], std::move(work[k]));
+    for (const auto& bytes : team.allgather(pk.bytes)) {
+      Unpacker up(bytes.data(), bytes.size());
+      while (!up.done()) {
+        const auto j = static_cast<std::size_t>(up.get<std::uint64_t>());
+        PatchWork w;
+        w.patch = tags[items[j].patch];
+        w.mesh = unpack_mesh(up);
+        w.report = unpack_report(up);
+        if (out.owner[items[j].patch] == rank) pieces.emplace(j, std::move(w));
+      }
+    }
+    team.collective([&] {
+      std::size_t j = 0;
+      for (std::size_t i = 0; i < n_patches; ++i) {
+        const int n = source.pieces(i);
+        if (out.owner[i] == rank) {
+          if (n == 1) {
+            mine.push_back(std::move(pieces.at(j)));
+          } else {
+            std::vector<PatchWork> parts;
+            for (int k = 0; k < n; ++k) parts.push_back(std::move(pieces.at(j + static_cast<std::size_t>(k))));
+            PatchWork w = source.stitch(i, parts);
+            w.report.rank = rank;
+            seam_seconds[static_cast<std::size_t>(rank)] += w.report.seconds_seam;
+            if (quads) {
+              say(quads_event(w.report));
+              say(post_event(w.report));
+            }
+            mine.push_back(std::move(w));
+          }
+        }
+        j += static_cast<std::size_t>(n);
+      }
+    });
+  }
   report.patches = gather_reports(team, mine, tags);
   if (quads)
     for (const PatchReport& p : report.patches)
@@ -322,20 +450,22 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
         say(quads_event(p));
         say(post_event(p));
       }
+  // The stage's seconds: the slowest rank's pieces, then the stitching (every rank waits for it).
+  const double seam_max = items.size() == n_patches ? 0.0 : max_over_ranks(team, seam_seconds[static_cast<std::size_t>(rank)]);
   report.seconds_quads =
-      slowest_rank(report.patches, size, [](const PatchReport& p) { return p.seconds_quads; });
+      slowest_rank(item_reports, size, [](const PatchReport& p) { return p.seconds_quads; }) + seam_max;
   finish_report(report);
   if (quads) {
     say(stage_done(
         "quads",
-        slowest_rank(report.patches, size,
+        slowest_rank(item_reports, size,
                      [](const PatchReport& p) { return p.smt.seconds_front + p.smt.seconds_fallback; }),
         fmt::format("{} quads, {} triangles left", report.quality.n_quads, report.quality.n_triangles),
         {{"quads", static_cast<double>(report.quality.n_quads)},
          {"triangles_left", static_cast<double>(report.quality.n_triangles)}}));
     say(stage_done(
-        "post", slowest_rank(report.patches, size, [](const PatchReport& p) { return p.smt.seconds_post; }),
-        "clean-up and smoothing"));
+        "post", slowest_rank(item_reports, size, [](const PatchReport& p) { return p.smt.seconds_post; }) + seam_max,
+        items.size() == n_patches ? "clean-up and smoothing" : "clean-up and smoothing, the sub-patches' seams"));
   }
   return out;
 }

@@ -81,6 +81,14 @@ class PatchSource {
   virtual void quads(PatchWork& w) = 0;
   /// Whether stage 2 makes quads (else the job stops at the background triangles).
   [[nodiscard]] virtual bool makes_quads() const = 0;
+  /// Patch i is cut into this many pieces (sub-patches), each taken through stages 1 and 2 on
+  /// its own (on any rank), then stitched (stitch) on the rank that owns the patch. 1: whole.
+  [[nodiscard]] virtual int pieces(std::size_t) const { return 1; }
+  /// Stage 1 on piece k of patch i (pieces(i) > 1).
+  [[nodiscard]] virtual PatchWork background_piece(std::size_t i, int) { return background(i); }
+  /// Patch i's pieces after stage 2, in piece order, stitched into the patch's work (report
+  /// finished as quads() finishes it).
+  [[nodiscard]] virtual PatchWork stitch(std::size_t i, std::vector<PatchWork>& pieces);
 };
 
 /// A CAD model's patches: curves + parity, then Gmsh's background triangles in the metric.
@@ -96,6 +104,11 @@ class ModelPatches final : public PatchSource {
   [[nodiscard]] ProgressEvent background_event(std::size_t i, const PatchReport& r) const override;
   void quads(PatchWork& w) override;
   [[nodiscard]] bool makes_quads() const override { return opt_.stage == Stage::Quads; }
+  [[nodiscard]] int pieces(std::size_t i) const override {
+    return i < sub_.size() ? static_cast<int>(sub_[i].pieces.size()) : 1;
+  }
+  [[nodiscard]] PatchWork background_piece(std::size_t i, int k) override;
+  [[nodiscard]] PatchWork stitch(std::size_t i, std::vector<PatchWork>& pieces) override;
 
  private:
   const CadModel& model_;
@@ -103,6 +116,7 @@ class ModelPatches final : public PatchSource {
   const PipelineOptions& opt_;
   const CurveSet* curves_ = nullptr;  ///< prepare()'s, in the StagesResult
   std::vector<double> cost_;
+  std::vector<SubPatches> sub_;  ///< per patch (prepare()'s): its pieces (one: whole)
 };
 
 /// Refuses a job larger than opt.max_quads (or half of the machine's memory at 1500 bytes a

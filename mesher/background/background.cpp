@@ -88,14 +88,6 @@ void check_closed(const CadModel& model, const PatchInfo& patch, const std::vect
   }
 }
 
-/// One boundary node of a patch, before it enters the store.
-struct BoundaryNode {
-  Vec2 uv;
-  Vec3 xyz;
-  Classification cls;
-  int pole_free = -1;  ///< a pole: the (u,v) coordinate along which its degenerate curve runs
-};
-
 /// The nodes of one boundary loop, in loop order, each curve use contributing its nodes but
 /// the last (the next use's first). A degenerate curve (cone apex, sphere pole: a whole side
 /// of the (u,v) rectangle at one 3D point) becomes ONE node, a pole, at the middle of its
@@ -343,20 +335,41 @@ CurveSet discretise_curves(const CadModel& model, const MetricField& field, cons
   return out;
 }
 
-Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& field,
-                const BackgroundOptions& opt, bg::RemeshStats* stats, BackgroundSeconds* seconds) {
+std::vector<std::vector<BoundaryNode>> patch_boundary(const CadModel& model, int patch_tag,
+                                                      const CurveSet& curves) {
   const PatchInfo& patch = model.patch(patch_tag);
   const std::string what = model.source + ": patch " + std::to_string(patch_tag);
   if (!patch.surface) throw std::runtime_error(what + " has no surface");
   if (patch.loops.empty()) throw std::runtime_error(what + " has no boundary loop");
+  std::vector<std::vector<BoundaryNode>> out;
+  for (const auto& loop : patch.loops) {
+    check_closed(model, patch, loop, what);
+    out.push_back(loop_nodes(model, patch, loop, curves, what));
+  }
+  return out;
+}
+
+Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, const MetricField& field,
+                const BackgroundOptions& opt, bg::RemeshStats* stats, BackgroundSeconds* seconds) {
+  const auto t0 = thread_cpu_seconds();
+  const std::vector<std::vector<BoundaryNode>> loops = patch_boundary(model, patch_tag, curves);
+  if (seconds != nullptr) seconds->initial += cpu_seconds_since(t0);
+  return mesh_patch_loops(model, patch_tag, loops, field, opt, stats, seconds);
+}
+
+Mesh mesh_patch_loops(const CadModel& model, int patch_tag, std::span<const std::vector<BoundaryNode>> boundary,
+                      const MetricField& field, const BackgroundOptions& opt, bg::RemeshStats* stats,
+                      BackgroundSeconds* seconds) {
+  const PatchInfo& patch = model.patch(patch_tag);
+  const std::string what = model.source + ": patch " + std::to_string(patch_tag);
+  if (!patch.surface) throw std::runtime_error(what + " has no surface");
   const SurfaceMetric sm(*patch.surface, field);
   auto t0 = thread_cpu_seconds();
   bg::TriStore s;
   std::vector<std::vector<int>> loops;
-  for (const auto& loop : patch.loops) {
-    check_closed(model, patch, loop, what);
+  for (const std::vector<BoundaryNode>& loop : boundary) {
     std::vector<int> ids;
-    for (const BoundaryNode& b : loop_nodes(model, patch, loop, curves, what)) {
+    for (const BoundaryNode& b : loop) {
       Mat2 M;
       sm.eval(b.uv, nullptr, &M);
       const int free = b.pole_free >= 0

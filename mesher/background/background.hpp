@@ -4,6 +4,7 @@
 // has an even number of segments, then per patch an initial triangulation of the boundary
 // nodes in (u,v) remeshed by aniquad's own metric-driven remesher (remesh.hpp).
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,14 @@ struct BackgroundResult {
   std::vector<std::string> warnings;
 };
 
+/// One boundary node of a patch, before it enters the remesher's store.
+struct BoundaryNode {
+  Vec2 uv;
+  Vec3 xyz;
+  Classification cls;
+  int pole_free = -1;  ///< a pole: the (u,v) coordinate along which its degenerate curve runs
+};
+
 /// Discretises every curve of the model from the metric and solves the global parity.
 /// Throws std::runtime_error naming the patch when one cannot be made even.
 /// `seconds` (optional) receives the curve and parity times.
@@ -83,6 +92,19 @@ struct BackgroundResult {
 [[nodiscard]] Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves,
                               const MetricField& field, const BackgroundOptions& opt = {},
                               bg::RemeshStats* stats = nullptr, BackgroundSeconds* seconds = nullptr);
+
+/// The boundary nodes of a patch whose curves are discretised in `curves`, loop by loop in the
+/// model's loop order (mesh_patch's; poles as described there). Throws std::runtime_error
+/// naming the patch on a broken boundary.
+[[nodiscard]] std::vector<std::vector<BoundaryNode>> patch_boundary(const CadModel& model, int patch_tag,
+                                                                    const CurveSet& curves);
+
+/// mesh_patch on boundary loops at hand (patch_boundary's, or a sub-patch's: subpatch.hpp),
+/// the surface and (u,v) chart of patch `patch_tag`.
+[[nodiscard]] Mesh mesh_patch_loops(const CadModel& model, int patch_tag,
+                                    std::span<const std::vector<BoundaryNode>> loops, const MetricField& field,
+                                    const BackgroundOptions& opt = {}, bg::RemeshStats* stats = nullptr,
+                                    BackgroundSeconds* seconds = nullptr);
 
 /// Everything: curves, parity, every patch.
 [[nodiscard]] BackgroundResult mesh_background(const CadModel& model, const MetricField& field,
