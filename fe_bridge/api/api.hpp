@@ -72,7 +72,7 @@ struct PipelineOptions {
   /// A patch whose expected quads (∫ √det M) exceed this is cut into sub-patches of at most
   /// about this many (subpatch.hpp), meshed and converted separately (on several ranks under
   /// MPI) and stitched; the pieces depend on the metric alone, never on the rank count. 0: never.
-  double subpatch_quads = 200000.0;
+  double subpatch_quads = 50000.0;
 };
 
 /// The largest job this machine's memory holds: half of its physical memory at 1500 bytes a
@@ -115,6 +115,24 @@ struct PatchReport {
   /// and the whole patch's surface check.
   int sub_patches = 1;
   double seconds_seam = 0.0;
+  /// A stitched patch: each piece's rank, expected quads, seconds (stage 1, stage 2), quads and
+  /// conversions re-run by the surface check (repairs).
+  struct Piece {
+    int rank = 0;
+    double expected_quads = 0.0, seconds_background = 0.0, seconds_quads = 0.0;
+    long quads = 0;
+    int repairs = 0;
+  };
+  std::vector<Piece> pieces;
+  /// A stitched patch: the figures of the quads in the band round the former cuts and of the
+  /// others (in the patch's (u,v) metric): quads, fraction of their edges of metric length in
+  /// [1/√2, √2], of quads with every metric angle in [45°, 135°], min and mean scaled
+  /// Jacobian, fraction of their interior nodes not of valence 4.
+  struct Region {
+    long quads = 0;
+    double unit_edges = 0.0, a45 = 0.0, min_sj = 0.0, mean_sj = 0.0, irregular = 0.0;
+  };
+  Region seam, off_seam;
 };
 
 struct MeshReport {

@@ -95,6 +95,23 @@ struct MpiBenchOptions {
 [[nodiscard]] BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
                                         const std::function<void(std::string_view)>& progress = {});
 
+struct SubpatchBenchOptions {
+  double c = 0.0083;              ///< the cylinder case's c (0.0083: about 1M quads on its one patch)
+  double subpatch_quads = 50000;  ///< PipelineOptions::subpatch_quads of the cut runs
+  std::string dir = ".";          ///< where the cut runs' files are written (and compared)
+};
+
+/// Sub-patch decomposition (PipelineOptions::subpatch_quads) on the cylinder case's one patch,
+/// through run_mesh: the patch whole at P = 1, cut at P = 1, then cut at P = 2 and P = 4 where
+/// comm has the ranks (sub-communicators of its first ranks), each cut run written to `dir` and
+/// read back: whether the files are identical (nodes, quads, patch and curve tags); wall and
+/// stage seconds, speed-up; each rank's share of the pieces; the speed-up predicted for
+/// P = 2 … 64 from the measured seconds of each piece and the pipeline's dealing (the slowest
+/// rank's sum plus the stitch); the quality of the cut patch against the whole one, and of the
+/// seam band against the rest. Collective over comm; the result is complete on rank 0.
+[[nodiscard]] BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
+                                             const std::function<void(std::string_view)>& progress = {});
+
 namespace bench_detail {
 
 /// The figures of one method on one case.

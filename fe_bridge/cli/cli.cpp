@@ -48,7 +48,7 @@ constexpr const char* kRefinements =
 constexpr const char* kSubpatch =
     "cut a patch expected above this many quads into sub-patches of about this many, meshed separately "
     "(on several ranks under mpirun) and stitched; the cut depends on the metric, never on the ranks "
-    "(0: never; default 200000)";
+    "(0: never; default 50000)";
 constexpr const char* kMaxQuads =
     "refuse a job estimated above this many quads or curve segments, before it allocates (0: half of the "
     "machine's memory at 1500 bytes a quad)";
@@ -192,7 +192,8 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       "bench", "benchmark table: cases, stages, quality, Gmsh's recombination on the same triangles");
   bench->footer(
       "Examples:\n  aniquad bench\n  aniquad bench --sweep 12 --case cylinder\n  aniquad bench --surfaces\n"
-      "  aniquad bench --surfaces --corpus none\n  aniquad bench --distributions --samples 20");
+      "  aniquad bench --surfaces --corpus none\n  aniquad bench --distributions --samples 20\n"
+      "  mpirun -np 2 aniquad bench --subpatch");
   bench->add_option("--case", ba.cases, "cases to run (default: plate wing nozzle cylinder)");
   bench->add_option("--sweep", ba.sweep, "cylinder sweep steps k (c = 2^(-k/2)), 0: none");
   bench->add_flag("--no-gmsh", ba.no_gmsh, "skip Gmsh's recombination");
@@ -217,6 +218,19 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
                   "quality as distributions over perturbed parameter sets (scale and the case's parameter "
                   "within 4 %), against Gmsh's all-quad pipelines (background at twice the size, simple or "
                   "Blossom recombination with and without its clean-up, subdivision)");
+  bench->add_flag("--subpatch", ba.subpatch,
+                  "sub-patch decomposition: the cylinder's one patch whole and cut, at P = 1, 2 (and 4) "
+                  "(mpirun -np 2 aniquad bench --subpatch)");
+  bench
+      ->add_option("--c", ba.subpatch_options.c,
+                   "with --subpatch: the cylinder's c (default 0.0083: ~1M quads)")
+      ->check(number_in(1e-4, 10.0));
+  bench
+      ->add_option("--subpatch-quads", ba.subpatch_options.subpatch_quads,
+                   "with --subpatch: the cut runs' --subpatch-quads (default 50000)")
+      ->check(number_in(1.0, std::numeric_limits<double>::max()));
+  bench->add_option("--dir", ba.subpatch_options.dir,
+                    "with --subpatch: where the cut runs' files go (default .)");
   bench->add_option("--samples", ba.samples, "with --distributions: parameter sets per case (default 20)")
       ->check(CLI::Range(1, 1000));
 

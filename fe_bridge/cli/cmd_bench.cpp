@@ -23,6 +23,11 @@ int run_bench_command(const BenchArgs& args, const CommonArgs& common, MPI_Comm 
     if (root) std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
     return Done;
   }
+  if (args.subpatch) {
+    const BenchResult r = run_bench_subpatch(args.subpatch_options, comm, progress);
+    if (root) std::cout << (common.json ? r.json.dump(2) + "\n" : r.table);
+    return Done;
+  }
   if (!root) return Done;
   if (args.surfaces) {
     SurfaceBenchOptions so;

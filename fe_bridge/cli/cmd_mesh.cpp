@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "fe_bridge/cli/cli.hpp"
 #include "fe_bridge/cli/commands.hpp"
@@ -52,6 +53,27 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                          {"quads_third", report.quads_third},
                          {"kept", report.kept},
                          {"with_geometry", report.complexity_with_geometry}};
+    j["patches"] = nlohmann::json::array();
+    for (const PatchReport& p : report.patches) {
+      nlohmann::json e = {{"patch", p.patch},
+                          {"rank", p.rank},
+                          {"expected_quads", p.expected_quads},
+                          {"sub_patches", p.sub_patches}};
+      if (p.sub_patches > 1) {
+        e["seconds_seam"] = p.seconds_seam;
+        for (const PatchReport::Piece& q : p.pieces)
+          e["pieces"].push_back({{"rank", q.rank},
+                                 {"expected_quads", q.expected_quads},
+                                 {"seconds_background", q.seconds_background},
+                                 {"seconds_quads", q.seconds_quads},
+                                 {"quads", q.quads},
+                                 {"repairs", q.repairs}});
+        for (const auto& [name, g] : {std::pair{"seam", p.seam}, std::pair{"off_seam", p.off_seam}})
+          e[name] = {{"quads", g.quads},   {"unit_edges", g.unit_edges}, {"a45", g.a45},
+                     {"min_sj", g.min_sj}, {"mean_sj", g.mean_sj},       {"irregular", g.irregular}};
+      }
+      j["patches"].push_back(std::move(e));
+    }
     j["files"] = report.files;
     std::cout << j.dump(2) << "\n";
     return;
@@ -69,6 +91,20 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
       "({} rank{})\n",
       report.seconds_model, report.seconds_curves, report.seconds_background, report.seconds_quads,
       report.seconds_write, report.seconds_total, report.n_ranks, report.n_ranks > 1 ? "s" : "");
+  for (const PatchReport& p : report.patches)
+    if (p.sub_patches > 1) {
+      std::set<int> ranks;
+      for (const PatchReport::Piece& q : p.pieces) ranks.insert(q.rank);
+      std::cout << fmt::format(
+          "patch {}: cut into {} sub-patches on {} rank{}, stitched on rank {} in {:.2f} s; seam band {} "
+          "quads "
+          "(L.71-1.41 {:.1f}%, ang45-135 {:.1f}%, minSJ {:.3f}, irreg {:.1f}%), the rest {} quads ({:.1f}%, "
+          "{:.1f}%, {:.3f}, {:.1f}%) in the (u,v) metric\n",
+          p.patch, p.sub_patches, ranks.size(), ranks.size() == 1 ? "" : "s", p.rank, p.seconds_seam,
+          p.seam.quads, 100 * p.seam.unit_edges, 100 * p.seam.a45, p.seam.min_sj, 100 * p.seam.irregular,
+          p.off_seam.quads, 100 * p.off_seam.unit_edges, 100 * p.off_seam.a45, p.off_seam.min_sj,
+          100 * p.off_seam.irregular);
+    }
   if (report.complexity_asked > 0) {  // N = ∫√det M of the graded metric (adapt/adapt.hpp)
     std::cout << fmt::format(
         "complexity: asked N = {:g}, obtained {} quads ({:.2f} N) and {} nodes ({:.2f} N)",

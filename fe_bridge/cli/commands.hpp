@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fe_bridge/api/api_mpi.hpp"
+#include "fe_bridge/bench/bench.hpp"
 
 namespace aniquad::cli {
 
@@ -47,9 +48,9 @@ struct AdaptArgs {
   SmtFlags smt;
   bool picture = false;
   bool trust_geo = false;
-  double max_quads = 0.0;       ///< PipelineOptions::max_quads
-  int surface_refinements = 2;  ///< PipelineOptions::surface_refinements
-  int order = 1;                ///< PipelineOptions::order
+  double max_quads = 0.0;                                    ///< PipelineOptions::max_quads
+  int surface_refinements = 2;                               ///< PipelineOptions::surface_refinements
+  int order = 1;                                             ///< PipelineOptions::order
   double subpatch_quads = PipelineOptions{}.subpatch_quads;  ///< PipelineOptions::subpatch_quads
 };
 
@@ -80,6 +81,8 @@ struct BenchArgs {
   int order = 1;                    ///< with surfaces: the mesh option's --order
   bool distributions = false;       ///< quality over perturbed parameter sets, Gmsh's all-quad pipelines
   int samples = 20;                 ///< with distributions: parameter sets per case
+  bool subpatch = false;            ///< sub-patch decomposition on the cylinder (run under mpirun)
+  SubpatchBenchOptions subpatch_options;
 };
 
 int run_mesh_command(const MeshJob& job, const CommonArgs& common, MPI_Comm comm);

@@ -95,7 +95,8 @@ class GivenNumbering final : public NodeNumbering {
       w.mesh.for_each_edge([&](EdgeH e) {
         if (!w.mesh.is_boundary(e)) return;
         const HalfedgeH h = Mesh::halfedge(e, 0);
-        std::array<std::int64_t, 2> ab{id(w.mesh.cls(w.mesh.from_node(h))), id(w.mesh.cls(w.mesh.to_node(h)))};
+        std::array<std::int64_t, 2> ab{id(w.mesh.cls(w.mesh.from_node(h))),
+                                       id(w.mesh.cls(w.mesh.to_node(h)))};
         if (ab[0] > ab[1]) std::swap(ab[0], ab[1]);
         if (seen.insert(ab).second) edges_.push_back({ab[0], ab[1], w.patch});
       });
@@ -134,14 +135,17 @@ class GivenPatches final : public PatchSource {
   }
   void prepare(StagesResult&, const ProgressFn&) override {}
   [[nodiscard]] double cost(std::size_t i) const override {
-    return 0.5 * static_cast<double>(std::next(faces_.begin(), static_cast<std::ptrdiff_t>(i))->second.size());
+    return 0.5 *
+           static_cast<double>(std::next(faces_.begin(), static_cast<std::ptrdiff_t>(i))->second.size());
   }
   [[nodiscard]] std::string first_stage() const override { return "chart"; }
   [[nodiscard]] PatchWork background(std::size_t i) override {
     const auto& [tag, faces] = *std::next(faces_.begin(), static_cast<std::ptrdiff_t>(i));
     const auto t0 = Clock::now();
     Charted ch = on_patch(tag, [&] { return chart(tag, in_, faces, metric_, opt_); });
-    PatchWork w{tag, std::move(ch.cp.mesh), {}};
+    PatchWork w;
+    w.patch = tag;
+    w.mesh = std::move(ch.cp.mesh);
     w.report.patch = tag;
     w.report.n_background_triangles = w.mesh.n_triangles();
     w.report.seconds_background = seconds_since(t0);

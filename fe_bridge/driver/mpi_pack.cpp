@@ -113,6 +113,9 @@ void pack_report(Packer& pk, const PatchReport& r) {
   pk.put(r.repairs);
   pk.put(r.sub_patches);
   pk.put(r.seconds_seam);
+  pk.put_vec(r.pieces);
+  pk.put(r.seam);
+  pk.put(r.off_seam);
 }
 
 PatchReport unpack_report(Unpacker& up) {
@@ -153,6 +156,9 @@ PatchReport unpack_report(Unpacker& up) {
   r.repairs = up.get<int>();
   r.sub_patches = up.get<int>();
   r.seconds_seam = up.get<double>();
+  r.pieces = up.get_vec<PatchReport::Piece>();
+  r.seam = up.get<PatchReport::Region>();
+  r.off_seam = up.get<PatchReport::Region>();
   return r;
 }
 

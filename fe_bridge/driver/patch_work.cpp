@@ -1,10 +1,10 @@
 #include "fe_bridge/driver/patch_work.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <array>
 #include <map>
 
 #include "fe_bridge/api/errors.hpp"
@@ -140,9 +140,11 @@ PatchWork background_piece(const CadModel& model, const SubPatches& sub, std::si
   PatchWork w;
   w.patch = sub.patch;
   w.report.patch = sub.patch;
+  w.piece = static_cast<int>(k);
   w.report.sub_patches = static_cast<int>(sub.pieces.size());
   const auto t0 = std::chrono::steady_clock::now();
-  w.mesh = on_patch(sub.patch, [&] { return mesh_patch_loops(model, sub.patch, sub.pieces[k], metric, opt); });
+  w.mesh =
+      on_patch(sub.patch, [&] { return mesh_patch_loops(model, sub.patch, sub.pieces[k], metric, opt); });
   w.report.n_background_triangles = w.mesh.n_triangles();
   w.report.seconds_background = seconds_since(t0);
   return w;
@@ -154,11 +156,9 @@ namespace {
 /// the patch}.
 constexpr int kBandTag = kCutTagBase - 1000000;
 
-/// The band of `rings` rings of faces round `seeds` post-processed as its own mesh, its outer
-/// nodes (and the patch's boundary nodes) fixed; the patch rebuilt from the faces outside and
-/// the band's new faces.
-Mesh post_band(const Mesh& m, std::span<const int> seeds, int rings, const PostOptions& post,
-               const PatchMetric* pm) {
+/// The faces within `rings` rings of `seeds` (per face, 1: in), closed so that no node has
+/// band faces in more than one run round it (the band is then a manifold mesh).
+std::vector<char> band_faces(const Mesh& m, std::span<const int> seeds, int rings) {
   const auto nn = static_cast<std::size_t>(m.n_nodes_allocated());
   std::vector<char> near(nn, 0), in_band(static_cast<std::size_t>(m.n_faces_allocated()), 0);
   for (const int u : seeds) near[static_cast<std::size_t>(u)] = 1;
@@ -167,15 +167,14 @@ Mesh post_band(const Mesh& m, std::span<const int> seeds, int rings, const PostO
     m.for_each_face([&](FaceH f) {
       const auto fn = m.face_nodes(f);
       bool touch = false;
-      for (int i = 0; i < m.face_size(f); ++i) touch = touch || near[static_cast<std::size_t>(fn[i].idx)] != 0;
+      for (int i = 0; i < m.face_size(f); ++i)
+        touch = touch || near[static_cast<std::size_t>(fn[i].idx)] != 0;
       if (!touch) return;
       in_band[static_cast<std::size_t>(f.idx)] = 1;
       for (int i = 0; i < m.face_size(f); ++i) next[static_cast<std::size_t>(fn[i].idx)] = 1;
     });
     near = std::move(next);
   }
-  // No pinch: a node whose band faces form more than one run round it takes all its faces
-  // (else the band would not be a manifold mesh there).
   for (bool again = true; again;) {
     again = false;
     m.for_each_node([&](NodeH u) {
@@ -198,12 +197,22 @@ Mesh post_band(const Mesh& m, std::span<const int> seeds, int rings, const PostO
       again = true;
     });
   }
+  return in_band;
+}
+
+/// The band (band_faces) post-processed as its own mesh, its outer nodes (and the patch's
+/// boundary nodes) fixed; the patch rebuilt from the faces outside and the band's new faces
+/// (those last: `band` gets the result's per-face flags).
+Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOptions& post,
+               const PatchMetric* pm, std::vector<char>& band_flags) {
+  const auto nn = static_cast<std::size_t>(m.n_nodes_allocated());
   // A node of a band face is fixed when a face outside uses it or it is on the patch boundary.
   std::vector<char> used(nn, 0), outside(nn, 0);
   m.for_each_face([&](FaceH f) {
     const auto fn = m.face_nodes(f);
     for (int i = 0; i < m.face_size(f); ++i)
-      (in_band[static_cast<std::size_t>(f.idx)] != 0 ? used : outside)[static_cast<std::size_t>(fn[i].idx)] = 1;
+      (in_band[static_cast<std::size_t>(f.idx)] != 0 ? used : outside)[static_cast<std::size_t>(fn[i].idx)] =
+          1;
   });
   std::vector<NodeData> nodes;
   std::vector<int> band_id(nn, -1);
@@ -238,6 +247,7 @@ Mesh post_band(const Mesh& m, std::span<const int> seeds, int rings, const PostO
   });
   for (std::vector<int>& f : kept)
     for (int& v : f) v = id[static_cast<std::size_t>(v)];
+  const std::size_t n_outside = kept.size();
   std::vector<int> from_band(static_cast<std::size_t>(band.n_nodes_allocated()), -1);
   band.for_each_node([&](NodeH u) {
     const Classification& c = band.cls(u);
@@ -245,16 +255,59 @@ Mesh post_band(const Mesh& m, std::span<const int> seeds, int rings, const PostO
       from_band[static_cast<std::size_t>(u.idx)] = id[static_cast<std::size_t>(c.t)];
     } else {
       from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
-      all.push_back({band.uv(u), band.xyz(u), band.metric(u), band.cls(u), static_cast<std::int8_t>(band.pole(u))});
+      all.push_back(
+          {band.uv(u), band.xyz(u), band.metric(u), band.cls(u), static_cast<std::int8_t>(band.pole(u))});
     }
   });
   band.for_each_face([&](FaceH f) {
     const auto fn = band.face_nodes(f);
     std::vector<int> face;
-    for (int i = 0; i < band.face_size(f); ++i) face.push_back(from_band[static_cast<std::size_t>(fn[i].idx)]);
+    for (int i = 0; i < band.face_size(f); ++i)
+      face.push_back(from_band[static_cast<std::size_t>(fn[i].idx)]);
     kept.push_back(std::move(face));
   });
+  band_flags.assign(kept.size(), 1);
+  std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(n_outside), 0);
   return Mesh::from_index_faces(std::move(all), kept);
+}
+
+/// PatchReport::Region of the quads whose flag is `which`.
+PatchReport::Region region_figures(const Mesh& m, const std::vector<char>& flags, char which) {
+  PatchReport::Region g;
+  long edges = 0, unit = 0, a45 = 0, nodes = 0, irregular = 0;
+  double sj_sum = 0.0;
+  g.min_sj = 1.0;
+  auto mine = [&](FaceH f) { return f.is_valid() && flags[static_cast<std::size_t>(f.idx)] == which; };
+  m.for_each_face([&](FaceH f) {
+    if (!mine(f) || !m.is_quad(f)) return;
+    ++g.quads;
+    const FaceAngles a = metric_angles(m, f);
+    if (a.min >= 45.0 && a.max <= 135.0) ++a45;
+    const double sj = scaled_jacobian(m, f);
+    sj_sum += sj;
+    g.min_sj = std::min(g.min_sj, sj);
+  });
+  m.for_each_edge([&](EdgeH e) {
+    if (!mine(m.face(Mesh::halfedge(e, 0))) && !mine(m.face(Mesh::halfedge(e, 1)))) return;
+    ++edges;
+    const double l = metric_edge_length(m, e);
+    if (l >= std::sqrt(0.5) && l <= std::sqrt(2.0)) ++unit;
+  });
+  m.for_each_node([&](NodeH u) {
+    if (m.is_boundary(u)) return;
+    const std::vector<FaceH> round = m.faces_around(u);
+    if (std::none_of(round.begin(), round.end(), mine)) return;
+    ++nodes;
+    if (round.size() != 4) ++irregular;
+  });
+  const auto frac = [](long a, long b) {
+    return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+  };
+  g.unit_edges = frac(unit, edges);
+  g.a45 = frac(a45, g.quads);
+  g.mean_sj = g.quads > 0 ? sj_sum / static_cast<double>(g.quads) : 0.0;
+  g.irregular = frac(irregular, nodes);
+  return g;
 }
 
 void add_counts(SmtCounts& a, const SmtCounts& b) {
@@ -295,6 +348,8 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   bool all_quads = true;
   for (PatchWork& p : pieces) {
     const PatchReport& q = p.report;
+    r.pieces.push_back(
+        {q.rank, q.expected_quads, q.seconds_background, q.seconds_quads, p.mesh.n_quads(), q.repairs});
     r.expected_quads += q.expected_quads;
     r.n_background_triangles += q.n_background_triangles;
     r.seconds_background += q.seconds_background;
@@ -321,13 +376,22 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   bool checked = false;
   if (opt.stage == Stage::Quads && all_quads && seam_rings > 0 && !cut.empty() && opt.smt.post) {
     SurfaceMetric sm(*surface, metric);
-    Mesh banded = on_patch(w.patch, [&] { return post_band(w.mesh, cut, seam_rings, opt.smt.post_options, &sm); });
+    std::vector<char> flags;
+    Mesh banded = on_patch(w.patch, [&] {
+      return post_band(w.mesh, band_faces(w.mesh, cut, seam_rings), opt.smt.post_options, &sm, flags);
+    });
     SurfaceCheck check = check_on_surface(banded, surface, {}, {});
     if (check.ok()) {
       w.mesh = std::move(banded);
       r.surface = std::move(check);
+      w.seam = std::move(flags);
       checked = true;
     }
+  }
+  if (!checked && seam_rings > 0) w.seam = band_faces(w.mesh, cut, seam_rings);
+  if (!w.seam.empty()) {
+    r.seam = region_figures(w.mesh, w.seam, 1);
+    r.off_seam = region_figures(w.mesh, w.seam, 0);
   }
   if (!checked) r.surface = check_on_surface(w.mesh, surface, {}, {});
   r.smt.n_quads = w.mesh.n_quads();
@@ -548,9 +612,15 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
   // Test hook: ANIQUAD_TEST_FAIL_PATCH=TAG fails that patch's conversion, on the one rank
   // that owns it (the MPI tests show every rank then stops with the same error, none hangs).
   if (const char* fail = std::getenv("ANIQUAD_TEST_FAIL_PATCH");
-      fail != nullptr && std::atoi(fail) == w.patch)
-    throw std::runtime_error("patch " + std::to_string(w.patch) +
-                             ": failed on purpose (ANIQUAD_TEST_FAIL_PATCH)");
+      fail != nullptr && std::atoi(fail) == w.patch) {
+    const char* piece = std::getenv("ANIQUAD_TEST_FAIL_PIECE");
+    if (piece == nullptr)
+      throw std::runtime_error("patch " + std::to_string(w.patch) +
+                               ": failed on purpose (ANIQUAD_TEST_FAIL_PATCH)");
+    if (std::atoi(piece) == w.piece)
+      throw std::runtime_error("patch " + std::to_string(w.patch) + " piece " + std::to_string(w.piece) +
+                               ": failed on purpose (ANIQUAD_TEST_FAIL_PIECE)");
+  }
   if (opt.stage != Stage::Quads) {
     w.mesh.compact();
     return;

@@ -13,6 +13,10 @@ struct PatchWork {
   int patch = -1;
   Mesh mesh;           ///< compacted
   PatchReport report;  ///< without quality (filled where the patch is written)
+  /// A patch stitched from sub-patches (stitch_patch), on the rank that stitched it: per face
+  /// of mesh, 1 when it is in the band round the former cuts (for the seam's quality figures).
+  std::vector<char> seam;
+  int piece = -1;  ///< a sub-patch: its index among the patch's pieces (−1: the whole patch)
 };
 
 /// Stage 1 on one patch whose curves are discretised in `curves`: its background triangles
@@ -34,7 +38,8 @@ struct PatchWork {
 /// summed (SMT status Partial when one piece's is), sub_patches, seconds_seam; quality is left
 /// to finish_patch_report.
 [[nodiscard]] PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model,
-                                     const MetricField& metric, const PipelineOptions& opt, int seam_rings = 4);
+                                     const MetricField& metric, const PipelineOptions& opt,
+                                     int seam_rings = 4);
 
 /// A conversion checked on the surface (surface_check.hpp), compacted.
 struct CheckedConversion {
@@ -56,7 +61,8 @@ struct CheckedConversion {
 
 /// Stage 2 on a patch after background_patch: SMT + post-processing when opt.stage is Quads,
 /// then compaction. Never throws for a patch that could not be finished (status Partial in
-/// report.smt). ANIQUAD_TEST_FAIL_PATCH=TAG (a test hook) makes patch TAG throw.
+/// report.smt). ANIQUAD_TEST_FAIL_PATCH=TAG (a test hook) makes patch TAG throw; with
+/// ANIQUAD_TEST_FAIL_PIECE=K only its piece K (a sub-patch, on the one rank that has it).
 void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
 
 /// Stage 2 on a background that is at hand (quads_patch's, and convert_triangles' charted

@@ -17,9 +17,7 @@
 #include "mesher/core/stopwatch.hpp"
 
 namespace aniquad {
-namespace {
 
-/// Largest expected work first, each to the least loaded rank; ties on patch order / rank.
 std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks) {
   std::vector<int> order(cost.size());
   std::iota(order.begin(), order.end(), 0);
@@ -33,6 +31,8 @@ std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks) {
   }
   return owner;
 }
+
+namespace {
 
 /// One unit of stages 1 and 2: a whole patch (of == 1) or piece `piece` of `of`.
 struct WorkItem {
@@ -101,7 +101,8 @@ double slowest_rank(const std::vector<PatchReport>& patches, int n_ranks, Second
 
 std::string on_ranks(std::size_t n_patches, std::size_t n_items, int size) {
   return fmt::format("{} patches{} on {} rank{}", n_patches,
-                     n_items == n_patches ? "" : fmt::format(" ({} pieces)", n_items), size, size > 1 ? "s" : "");
+                     n_items == n_patches ? "" : fmt::format(" ({} pieces)", n_items), size,
+                     size > 1 ? "s" : "");
 }
 
 }  // namespace
@@ -142,7 +143,8 @@ void ModelPatches::prepare(StagesResult& out, const ProgressFn& say) {
     cost_.push_back(expected_quads(model_, p.tag, out.curves, metric_));
     SubPatches sp;
     if (opt_.subpatch_quads > 0.0 && cost_.back() > opt_.subpatch_quads)
-      sp = on_patch(p.tag, [&] { return decompose_patch(model_, p.tag, out.curves, metric_, opt_.subpatch_quads); });
+      sp = on_patch(p.tag,
+                    [&] { return decompose_patch(model_, p.tag, out.curves, metric_, opt_.subpatch_quads); });
     else
       sp.pieces.resize(1);  // whole (background() makes its loops)
     sub_.push_back(std::move(sp));
@@ -155,8 +157,13 @@ PatchWork ModelPatches::background_piece(std::size_t i, int k) {
 }
 
 PatchWork ModelPatches::stitch(std::size_t, std::vector<PatchWork>& pieces) {
+  const auto t0 = Clock::now();
   PatchWork w = stitch_patch(pieces, model_, metric_, opt_);
   finish_patch_report(w.report, w.mesh, metric_);
+  // The stitch's seconds include the stitched patch's quality (on one rank, like the stitch).
+  const double quality = seconds_since(t0) - w.report.seconds_seam;
+  w.report.seconds_seam += quality;
+  w.report.seconds_quads += quality;
   return w;
 }
 
@@ -340,7 +347,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
     const int n = source.pieces(i);
     for (int k = 0; k < n; ++k) {
       items.push_back({i, k, n});
-      item_cost.push_back(source.cost(i) / n);
+      item_cost.push_back(n == 1 ? source.cost(i) : source.piece_cost(i, k));
     }
   }
   const std::vector<int> item_owner = deal_patches(item_cost, size);
@@ -353,7 +360,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
   // ranks' when every rank has done the stage.
   const std::string first = source.first_stage();
   say(stage_start(first, on_ranks(n_patches, items.size(), size)));
-  std::vector<PatchWork> work;      // this rank's items
+  std::vector<PatchWork> work;        // this rank's items
   std::vector<std::size_t> my_items;  // their indices into items
   team.collective([&] {
     for (std::size_t j = 0; j < items.size(); ++j) {
@@ -428,7 +435,8 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
             mine.push_back(std::move(pieces.at(j)));
           } else {
             std::vector<PatchWork> parts;
-            for (int k = 0; k < n; ++k) parts.push_back(std::move(pieces.at(j + static_cast<std::size_t>(k))));
+            for (int k = 0; k < n; ++k)
+              parts.push_back(std::move(pieces.at(j + static_cast<std::size_t>(k))));
             PatchWork w = source.stitch(i, parts);
             w.report.rank = rank;
             seam_seconds[static_cast<std::size_t>(rank)] += w.report.seconds_seam;
@@ -451,7 +459,8 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
         say(post_event(p));
       }
   // The stage's seconds: the slowest rank's pieces, then the stitching (every rank waits for it).
-  const double seam_max = items.size() == n_patches ? 0.0 : max_over_ranks(team, seam_seconds[static_cast<std::size_t>(rank)]);
+  const double seam_max =
+      items.size() == n_patches ? 0.0 : max_over_ranks(team, seam_seconds[static_cast<std::size_t>(rank)]);
   report.seconds_quads =
       slowest_rank(item_reports, size, [](const PatchReport& p) { return p.seconds_quads; }) + seam_max;
   finish_report(report);
@@ -464,8 +473,10 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
         {{"quads", static_cast<double>(report.quality.n_quads)},
          {"triangles_left", static_cast<double>(report.quality.n_triangles)}}));
     say(stage_done(
-        "post", slowest_rank(item_reports, size, [](const PatchReport& p) { return p.smt.seconds_post; }) + seam_max,
-        items.size() == n_patches ? "clean-up and smoothing" : "clean-up and smoothing, the sub-patches' seams"));
+        "post",
+        slowest_rank(item_reports, size, [](const PatchReport& p) { return p.smt.seconds_post; }) + seam_max,
+        items.size() == n_patches ? "clean-up and smoothing"
+                                  : "clean-up and smoothing, the sub-patches' seams"));
   }
   return out;
 }

@@ -84,6 +84,8 @@ class PatchSource {
   /// Patch i is cut into this many pieces (sub-patches), each taken through stages 1 and 2 on
   /// its own (on any rank), then stitched (stitch) on the rank that owns the patch. 1: whole.
   [[nodiscard]] virtual int pieces(std::size_t) const { return 1; }
+  /// Piece k's expected quads (balances the ranks; default: an equal share of cost(i)).
+  [[nodiscard]] virtual double piece_cost(std::size_t i, int) const { return cost(i) / pieces(i); }
   /// Stage 1 on piece k of patch i (pieces(i) > 1).
   [[nodiscard]] virtual PatchWork background_piece(std::size_t i, int) { return background(i); }
   /// Patch i's pieces after stage 2, in piece order, stitched into the patch's work (report
@@ -107,6 +109,9 @@ class ModelPatches final : public PatchSource {
   [[nodiscard]] int pieces(std::size_t i) const override {
     return i < sub_.size() ? static_cast<int>(sub_[i].pieces.size()) : 1;
   }
+  [[nodiscard]] double piece_cost(std::size_t i, int k) const override {
+    return pieces(i) > 1 ? sub_[i].piece_cost[static_cast<std::size_t>(k)] : cost_[i];
+  }
   [[nodiscard]] PatchWork background_piece(std::size_t i, int k) override;
   [[nodiscard]] PatchWork stitch(std::size_t i, std::vector<PatchWork>& pieces) override;
 
@@ -122,6 +127,10 @@ class ModelPatches final : public PatchSource {
 /// Refuses a job larger than opt.max_quads (or half of the machine's memory at 1500 bytes a
 /// quad) before anything is allocated, naming the metric and the estimate.
 void check_job_size(const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
+
+/// The dealing of work items to ranks: largest expected cost first, each to the least loaded
+/// rank (ties: item order, then the lower rank). Per item, its rank.
+[[nodiscard]] std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks);
 
 /// Runs the stages on every rank of `team` (each must call it): the source prepared (for a
 /// model: the job size checked, the curves discretised, on every rank, identical), the patches

@@ -1,5 +1,7 @@
 #include "mesher/background/subpatch.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -7,9 +9,6 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
-
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 #include "mesher/background/surface_metric.hpp"
 
@@ -21,8 +20,9 @@ using Loop = std::vector<BoundaryNode>;
 constexpr double kPi = 3.14159265358979323846;
 /// The complexity of a piece: its (u,v) bounding box sampled on this many cells a side.
 constexpr int kGrid = 48;
-/// A cut makes at its ends no corner smaller than this (in the metric at the end node).
-constexpr double kMinCutAngle = kPi / 6.0;
+/// A cut makes at its ends no corner smaller than this (15°, in the metric at the end node; a
+/// rotated 8:1 metric already makes the unit square's own corners 17°).
+constexpr double kMinCutAngle = kPi / 12.0;
 /// Recursion depth: at most 2^kMaxDepth pieces.
 constexpr int kMaxDepth = 10;
 
@@ -45,7 +45,9 @@ bool inside(const Loop& poly, const Vec2& q) {
   return in;
 }
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// Whether the open segments ab and cd cross (touching at an end does not count).
 bool crosses(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
@@ -189,7 +191,8 @@ class Decomposer {
     const std::size_t n = poly.size();
     const int along_a = static_cast<int>(cut->q - cut->p);  // segments p → q on the boundary
     int segments = std::max(1, static_cast<int>(std::lround(cut->length)));
-    if ((along_a + segments) % 2 != 0) segments = (cut->length >= segments || segments == 1) ? segments + 1 : segments - 1;
+    if ((along_a + segments) % 2 != 0)
+      segments = (cut->length >= segments || segments == 1) ? segments + 1 : segments - 1;
     const int id = static_cast<int>(out_.cut_segments.size());
     out_.cut_segments.push_back(segments);
     // Nodes at equal metric length along p → q.

@@ -27,7 +27,7 @@ struct SubPatches {
   /// Each piece's boundary, one loop each, counter-clockwise in (u,v); one piece (the patch's
   /// own loops) when it is not cut.
   std::vector<std::vector<std::vector<BoundaryNode>>> pieces;
-  std::vector<int> cut_segments;  ///< per cut, its segments
+  std::vector<int> cut_segments;   ///< per cut, its segments
   std::vector<double> piece_cost;  ///< per piece, ∫ √det M (its expected quads)
 };
 
@@ -36,7 +36,8 @@ struct SubPatches {
 /// straight (u,v) segment between two of its boundary nodes that halves its complexity, the
 /// candidates being the lines u = const and v = const through its median, snapped to the
 /// nearest boundary nodes; of the two, the cut with the smaller metric length (both must cross
-/// the piece's boundary exactly twice and stay inside it). A cut gets about unit metric
+/// the piece's boundary exactly twice, stay inside it and make no corner under 15° in the
+/// metric at its ends). A cut gets about unit metric
 /// segments, one more or less so that both new pieces have an even boundary (the patch's is
 /// even after the global parity solve, so each piece's is: a local parity solve). Not cut (one
 /// piece): max_quads ≤ 0, a patch within the bound, with more than one loop, a pole or a

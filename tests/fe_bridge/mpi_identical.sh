@@ -83,6 +83,26 @@ print("order 2 nozzle: topology", f[0]["/Mesh/topology"].shape, "differ:", bad)
 sys.exit(1 if bad or f[0]["/Mesh/topology"].shape[1] != 9 else 0)
 PY
 
+# Sub-patches: the cylinder's one patch cut into 16 pieces (--subpatch-quads 5000), dealt over
+# the ranks and stitched by one: the same file at P = 1, 2, 4 (metric and quality included), and a
+# piece's failure on one rank ends every rank with the same message.
+for p in 1 2 4; do
+  timeout 120 "$mpiexec" --oversubscribe -np $p "$exe" --json mesh --case cylinder --param c=0.04 \
+    --subpatch-quads 5000 -o sub_np$p.h5 > sub$p.out 2> sub$p.err || { cat sub$p.err; fail "subpatch np=$p exited $?"; }
+done
+/usr/bin/python3 - <<'PY' || fail "subpatch datasets differ"
+import h5py, json, numpy as np, sys
+f = [h5py.File(f"sub_np{p}.h5", "r") for p in (1, 2, 4)]
+names = ["/Mesh/geometry", "/Mesh/topology", "/Mesh/patch", "/Mesh/metric", "/Mesh/quality", "/Boundary/edges",
+         "/Boundary/curve"]
+bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if not np.array_equal(f[0][n][()], g[n][()])]
+r = [json.load(open(f"sub{p}.out")) for p in (1, 2, 4)]
+pieces = [x["patches"][0]["sub_patches"] for x in r]
+ranks = [sorted({q["rank"] for q in x["patches"][0]["pieces"]}) for x in r]
+print("subpatch cylinder: quads", f[0]["/Mesh/topology"].shape[0], "pieces", pieces, "piece ranks", ranks, "differ:", bad)
+sys.exit(1 if bad or pieces != [16, 16, 16] or ranks != [[0], [0, 1], [0, 1, 2, 3]] else 0)
+PY
+
 # The MPI batch form of the adaptive loop: `aniquad adapt` on a multi-patch prior (a capped
 # cylinder, 3 patches, two fields) at N = 5000, where the first mesh is more than 5 % off N and
 # the job is meshed again in the scaled metric (the count is global): the same file at P = 1, 2, 4,

@@ -74,6 +74,43 @@ TEST(MpiErrors, AFailureOnOneRankStopsEveryRankWithTheSameError) {
   }
 }
 
+TEST(MpiErrors, AFailureOnOneRanksSubPatchStopsEveryRankWithTheSameError) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "aniquad_mpi_errors_sub";
+  if (rank() == 0) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  const std::string out = (dir / "c.h5").string();
+  const std::vector<std::string> job{
+      "-q", "mesh", "--case", "cylinder", "--param", "c=0.06", "--subpatch-quads", "3000", "-o", out};
+  // The cylinder's one patch in 8 pieces dealt over both ranks: pieces 0 and 7 failed in turn.
+  setenv("ANIQUAD_TEST_FAIL_PATCH", "1", 1);
+  for (const int piece : {0, 7}) {
+    SCOPED_TRACE("piece " + std::to_string(piece));
+    setenv("ANIQUAD_TEST_FAIL_PIECE", std::to_string(piece).c_str(), 1);
+    std::string error;
+    const int rc = aniquad::cli::run(job, MPI_COMM_WORLD, &error);
+    const auto codes = all_strings(std::to_string(rc));
+    const auto errors = all_strings(error);
+    for (std::size_t r = 0; r < codes.size(); ++r) {
+      EXPECT_EQ(codes[r], "1") << "rank " << r;
+      EXPECT_EQ(errors[r], errors[0]) << "rank " << r;
+    }
+    EXPECT_EQ(errors[0].rfind("patch 1 piece " + std::to_string(piece) + ": failed on purpose", 0), 0u)
+        << errors[0];
+    EXPECT_FALSE(fs::exists(out));
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+  unsetenv("ANIQUAD_TEST_FAIL_PIECE");
+  unsetenv("ANIQUAD_TEST_FAIL_PATCH");
+  EXPECT_EQ(aniquad::cli::run(job, MPI_COMM_WORLD), 0);
+  if (rank() == 0) {
+    EXPECT_TRUE(fs::exists(out));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
