@@ -463,7 +463,9 @@ void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMe
   const std::size_t before = t.surface.n_bad_faces();
   (void)refill_if(
       t, surface, ids, [&](Mesh& m) { return requad_cavities(m, surface, pm, bad); },
-      [&](const Mesh&, const SurfaceCheck& check) { return check.n_bad_faces() < before; });
+      [&](const Mesh&, const SurfaceCheck& check) {
+        return static_cast<std::size_t>(check.n_bad_faces()) < before;
+      });
 }
 
 /// The smallest scaled Jacobians of a mesh, ascending (at most k): compared lexicographically,

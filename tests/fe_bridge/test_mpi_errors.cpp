@@ -39,14 +39,21 @@ std::vector<std::string> all_strings(const std::string& mine) {
   return out;
 }
 
-TEST(MpiErrors, AFailureOnOneRankStopsEveryRankWithTheSameError) {
+/// An empty folder in the temporary directory (made by rank 0, every rank waits for it).
+std::filesystem::path fresh_dir(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "aniquad_mpi_errors";
+  const fs::path dir = fs::temp_directory_path() / name;
   if (rank() == 0) {
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
   MPI_Barrier(MPI_COMM_WORLD);
+  return dir;
+}
+
+TEST(MpiErrors, AFailureOnOneRankStopsEveryRankWithTheSameError) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fresh_dir("aniquad_mpi_errors");
   const std::string out = (dir / "n.h5").string();
   // The nozzle's three patches are dealt over both ranks: each is failed in turn, on its owner.
   for (int patch = 1; patch <= 3; ++patch) {
@@ -76,12 +83,7 @@ TEST(MpiErrors, AFailureOnOneRankStopsEveryRankWithTheSameError) {
 
 TEST(MpiErrors, AFailureOnOneRanksSubPatchStopsEveryRankWithTheSameError) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "aniquad_mpi_errors_sub";
-  if (rank() == 0) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  MPI_Barrier(MPI_COMM_WORLD);
+  const fs::path dir = fresh_dir("aniquad_mpi_errors_sub");
   const std::string out = (dir / "c.h5").string();
   const std::vector<std::string> job{
       "-q", "mesh", "--case", "cylinder", "--param", "c=0.06", "--subpatch-quads", "3000", "-o", out};
