@@ -175,27 +175,30 @@ std::vector<char> band_faces(const Mesh& m, std::span<const int> seeds, int ring
     });
     near = std::move(next);
   }
-  for (bool again = true; again;) {
-    again = false;
-    m.for_each_node([&](NodeH u) {
-      if (near[static_cast<std::size_t>(u.idx)] == 0) return;
-      const std::vector<FaceH> round = m.faces_around(u);
-      const bool closed = !m.is_boundary(u);
-      int runs = 0;
-      for (std::size_t k = 0; k < round.size(); ++k) {
-        const bool here = in_band[static_cast<std::size_t>(round[k].idx)] != 0;
-        const bool before = k > 0 ? in_band[static_cast<std::size_t>(round[k - 1].idx)] != 0
-                                  : (closed && in_band[static_cast<std::size_t>(round.back().idx)] != 0);
-        if (here && !before) ++runs;
-      }
-      if (runs <= 1) return;
-      for (const FaceH f : round) {
-        in_band[static_cast<std::size_t>(f.idx)] = 1;
-        for (const NodeH v : m.face_nodes(f))
-          if (v.is_valid()) near[static_cast<std::size_t>(v.idx)] = 1;
-      }
-      again = true;
-    });
+  // A worklist: the band's nodes, then the nodes of every face a closure adds (their runs change).
+  std::vector<int> work;
+  m.for_each_node([&](NodeH u) {
+    if (near[static_cast<std::size_t>(u.idx)] != 0) work.push_back(u.idx);
+  });
+  while (!work.empty()) {
+    const NodeH u(work.back());
+    work.pop_back();
+    const std::vector<FaceH> round = m.faces_around(u);
+    const bool closed = !m.is_boundary(u);
+    int runs = 0;
+    for (std::size_t k = 0; k < round.size(); ++k) {
+      const bool here = in_band[static_cast<std::size_t>(round[k].idx)] != 0;
+      const bool before = k > 0 ? in_band[static_cast<std::size_t>(round[k - 1].idx)] != 0
+                                : (closed && in_band[static_cast<std::size_t>(round.back().idx)] != 0);
+      if (here && !before) ++runs;
+    }
+    if (runs <= 1) continue;
+    for (const FaceH f : round) {
+      if (in_band[static_cast<std::size_t>(f.idx)] != 0) continue;
+      in_band[static_cast<std::size_t>(f.idx)] = 1;
+      for (const NodeH v : m.face_nodes(f))
+        if (v.is_valid()) work.push_back(v.idx);
+    }
   }
   return in_band;
 }
