@@ -67,7 +67,19 @@ struct Builder {
       }
       if (!moved) return t;
     }
-    throw std::runtime_error(what + ": point location did not terminate");
+    // The walk can circle among near-degenerate triangles (long runs of collinear boundary
+    // nodes): then the triangle whose smallest signed edge area towards q is the largest.
+    int best = -1;
+    double best_min = -1e300;
+    for (int u = 0; u < static_cast<int>(s.tv.size()); ++u) {
+      if (s.tdead[static_cast<std::size_t>(u)]) continue;
+      double worst = 1e300;
+      for (int k = 0; k < 3; ++k)
+        worst = std::min(worst, orient(s.p[s.tv[u][nx3(k)]], s.p[s.tv[u][pv3(k)]], q));
+      if (worst > best_min) best_min = worst, best = u;
+    }
+    if (best < 0) throw std::runtime_error(what + ": point location found no triangle");
+    return best;
   }
 
   void insert(int m, int& hint) {

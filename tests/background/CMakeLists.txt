@@ -1,5 +1,6 @@
 file(GLOB background_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 aniquad_test(NAME background_tests SOURCES ${background_test_sources} DEPS aniquad::background)
+target_compile_definitions(background_tests PRIVATE ANIQUAD_BACKGROUND_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(TARGET aniquad_cases)
   add_executable(background_bench background_bench.cpp)
   target_link_libraries(background_bench PRIVATE aniquad::background aniquad::cases aniquad::process)

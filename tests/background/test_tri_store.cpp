@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include "mesher/background/initial_tri.hpp"
@@ -121,6 +122,37 @@ TEST(TriStore, OpenLoopIsAnErrorNamingThePatch) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("patch 9"), std::string::npos) << e.what();
   }
+}
+
+// A boundary on which the insertion's walk circles among flat triangles (data/walk_cycle_loop.txt:
+// the (u,v) boundary nodes of the unit square an adaptive cycle at N = 32,000 made from a metric
+// intersected over two cycles, δ = 0.001; it stopped with "point location did not terminate"):
+// the walk's fallback finds the triangle, and the loop is triangulated.
+TEST(TriStore, ABoundaryWhoseWalkCirclesIsTriangulated) {
+  std::ifstream in(ANIQUAD_BACKGROUND_TEST_DATA "/walk_cycle_loop.txt");
+  ASSERT_TRUE(in) << "walk_cycle_loop.txt missing";
+  int n = 0;
+  in >> n;
+  ASSERT_GT(n, 3);
+  TriStore s;
+  std::vector<int> loop;
+  double area = 0.0;
+  std::vector<Vec2> pts;
+  for (int i = 0; i < n; ++i) {
+    double x = 0, y = 0;
+    in >> x >> y;
+    pts.emplace_back(x, y);
+    loop.push_back(s.add_vertex(pts.back(), Mat2::Identity(), Vec3::Zero(), {NodeKind::Curve, 1, 0.0}, true));
+  }
+  ASSERT_TRUE(in);
+  for (int i = 0, j = n - 1; i < n; j = i++)
+    area += 0.5 * (pts[j].x() * pts[i].y() - pts[i].x() * pts[j].y());
+  triangulate_loops(s, {loop}, "walk cycle");
+  expect_consistent(s);
+  EXPECT_NEAR(total_area(s), area, 1e-12);
+  int live = 0;
+  for (std::size_t t = 0; t < s.tv.size(); ++t) live += s.tdead[t] ? 0 : 1;
+  EXPECT_EQ(live, n - 2);
 }
 
 }  // namespace
