@@ -222,7 +222,7 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
   m.for_each_node([&](NodeH u) {
     const auto i = static_cast<std::size_t>(u.idx);
     if (used[i] == 0) return;
-    NodeData d{m.uv(u), m.xyz(u), m.metric(u), m.cls(u), static_cast<std::int8_t>(m.pole(u))};
+    NodeData d = m.node_data(u);
     if (outside[i] != 0 || d.cls.kind != NodeKind::Surface || m.is_boundary(u))
       d.cls = Classification{NodeKind::Curve, kBandTag, static_cast<double>(u.idx)};
     band_id[i] = static_cast<int>(nodes.size());
@@ -246,7 +246,7 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
     const auto i = static_cast<std::size_t>(u.idx);
     if (used[i] != 0 && m.cls(u).kind == NodeKind::Surface && outside[i] == 0 && !m.is_boundary(u)) return;
     id[i] = static_cast<int>(all.size());
-    all.push_back({m.uv(u), m.xyz(u), m.metric(u), m.cls(u), static_cast<std::int8_t>(m.pole(u))});
+    all.push_back(m.node_data(u));
   });
   for (std::vector<int>& f : kept)
     for (int& v : f) v = id[static_cast<std::size_t>(v)];
@@ -258,8 +258,7 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
       from_band[static_cast<std::size_t>(u.idx)] = id[static_cast<std::size_t>(c.t)];
     } else {
       from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
-      all.push_back(
-          {band.uv(u), band.xyz(u), band.metric(u), band.cls(u), static_cast<std::int8_t>(band.pole(u))});
+      all.push_back(band.node_data(u));
     }
   });
   band.for_each_face([&](FaceH f) {

@@ -398,9 +398,10 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
     }
   });
   item_reports = gather_item_reports(team, work, my_items, items.size());
-  std::vector<double> seam_seconds(static_cast<std::size_t>(size), 0.0);
+  const bool any_cut = items.size() != n_patches;
+  double seam_seconds = 0.0;  // this rank's stitching
   std::vector<PatchWork>& mine = out.mine;
-  if (items.size() == n_patches) {
+  if (!any_cut) {
     mine = std::move(work);
   } else {
     // The pieces of each cut patch to the rank that stitches it (every rank sends its pieces
@@ -439,7 +440,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
               parts.push_back(std::move(pieces.at(j + static_cast<std::size_t>(k))));
             PatchWork w = source.stitch(i, parts);
             w.report.rank = rank;
-            seam_seconds[static_cast<std::size_t>(rank)] += w.report.seconds_seam;
+            seam_seconds += w.report.seconds_seam;
             if (quads) {
               say(quads_event(w.report));
               say(post_event(w.report));
@@ -459,8 +460,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
         say(post_event(p));
       }
   // The stage's seconds: the slowest rank's pieces, then the stitching (every rank waits for it).
-  const double seam_max =
-      items.size() == n_patches ? 0.0 : max_over_ranks(team, seam_seconds[static_cast<std::size_t>(rank)]);
+  const double seam_max = any_cut ? max_over_ranks(team, seam_seconds) : 0.0;
   report.seconds_quads =
       slowest_rank(item_reports, size, [](const PatchReport& p) { return p.seconds_quads; }) + seam_max;
   finish_report(report);
@@ -475,8 +475,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
     say(stage_done(
         "post",
         slowest_rank(item_reports, size, [](const PatchReport& p) { return p.smt.seconds_post; }) + seam_max,
-        items.size() == n_patches ? "clean-up and smoothing"
-                                  : "clean-up and smoothing, the sub-patches' seams"));
+        !any_cut ? "clean-up and smoothing" : "clean-up and smoothing, the sub-patches' seams"));
   }
   return out;
 }

@@ -357,9 +357,9 @@ Mesh mesh_patch(const CadModel& model, int patch_tag, const CurveSet& curves, co
   return mesh_patch_loops(model, patch_tag, loops, field, opt, stats, seconds);
 }
 
-Mesh mesh_patch_loops(const CadModel& model, int patch_tag, std::span<const std::vector<BoundaryNode>> boundary,
-                      const MetricField& field, const BackgroundOptions& opt, bg::RemeshStats* stats,
-                      BackgroundSeconds* seconds) {
+Mesh mesh_patch_loops(const CadModel& model, int patch_tag,
+                      std::span<const std::vector<BoundaryNode>> boundary, const MetricField& field,
+                      const BackgroundOptions& opt, bg::RemeshStats* stats, BackgroundSeconds* seconds) {
   const PatchInfo& patch = model.patch(patch_tag);
   const std::string what = model.source + ": patch " + std::to_string(patch_tag);
   if (!patch.surface) throw std::runtime_error(what + " has no surface");

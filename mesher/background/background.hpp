@@ -102,9 +102,9 @@ struct BoundaryNode {
 /// mesh_patch on boundary loops at hand (patch_boundary's, or a sub-patch's: subpatch.hpp),
 /// the surface and (u,v) chart of patch `patch_tag`.
 [[nodiscard]] Mesh mesh_patch_loops(const CadModel& model, int patch_tag,
-                                    std::span<const std::vector<BoundaryNode>> loops, const MetricField& field,
-                                    const BackgroundOptions& opt = {}, bg::RemeshStats* stats = nullptr,
-                                    BackgroundSeconds* seconds = nullptr);
+                                    std::span<const std::vector<BoundaryNode>> loops,
+                                    const MetricField& field, const BackgroundOptions& opt = {},
+                                    bg::RemeshStats* stats = nullptr, BackgroundSeconds* seconds = nullptr);
 
 /// Everything: curves, parity, every patch.
 [[nodiscard]] BackgroundResult mesh_background(const CadModel& model, const MetricField& field,

@@ -264,7 +264,7 @@ Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>
   for (const Mesh& m : pieces) {
     std::vector<int> id(static_cast<std::size_t>(m.n_nodes_allocated()), -1);
     m.for_each_node([&](NodeH u) {
-      NodeData d{m.uv(u), m.xyz(u), m.metric(u), m.cls(u), static_cast<std::int8_t>(m.pole(u))};
+      NodeData d = m.node_data(u);
       int& slot = id[static_cast<std::size_t>(u.idx)];
       if (d.cls.kind != NodeKind::Surface) {
         const auto key = std::make_tuple(d.cls, d.uv.x(), d.uv.y());

@@ -78,6 +78,10 @@ class Mesh {
   /// NodeData::pole of the node (-1: not a pole).
   [[nodiscard]] int pole(NodeH n) const { return pole_[n.idx]; }
   [[nodiscard]] bool is_pole(NodeH n) const { return pole_[n.idx] >= 0; }
+  /// Everything add_node() takes, of node n (to copy it into another mesh).
+  [[nodiscard]] NodeData node_data(NodeH n) const {
+    return {uv_[n.idx], xyz_[n.idx], M_[n.idx], cls_[n.idx], pole_[n.idx]};
+  }
   void set_uv(NodeH n, const Vec2& p) { uv_[n.idx] = p; }
   void set_xyz(NodeH n, const Vec3& p) { xyz_[n.idx] = p; }
   void set_metric(NodeH n, const Mat2& M) { M_[n.idx] = M; }
