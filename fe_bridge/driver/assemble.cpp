@@ -217,8 +217,12 @@ OutputMesh assemble(std::span<const PatchOutput> patches, const NodeNumbering& n
     // The scaled Jacobian on the surface, as the report measures it (output_quality.hpp); in
     // (u,v) without a field (a quad of a pole's fan is degenerate there, not on the surface).
     std::vector<double> sj;
-    if (opt.with_quality && metric != nullptr)
-      sj = patch_quality_on_surface(m, po.patch, *metric, gid, true).face_scaled_jacobian;
+    if (opt.with_quality && metric != nullptr) {
+      if (po.face_sj != nullptr && po.face_sj->size() == static_cast<std::size_t>(m.n_faces()))
+        sj = *po.face_sj;
+      else
+        sj = patch_quality_on_surface(m, po.patch, *metric, gid, true).face_scaled_jacobian;
+    }
     std::size_t k_face = 0;
     m.for_each_face([&](FaceH f) {
       const auto fn = m.face_nodes(f);

@@ -73,6 +73,9 @@ struct PatchOutput {
   int patch = -1;
   int orientation = 1;  ///< PatchInfo::orientation: −1 reverses the quads so they face outward
   const Mesh* mesh = nullptr;
+  /// Per face of mesh (for_each_face order): its scaled Jacobian on the surface as the report
+  /// measured it (PatchWork::face_sj); null or of another size: measured here.
+  const std::vector<double>* face_sj = nullptr;
 };
 
 struct AssembleOptions {

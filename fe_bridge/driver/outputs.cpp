@@ -128,7 +128,8 @@ std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric
                                         const MetricField& metric, const CurveSet& curves,
                                         const MeshReport& report, const std::vector<Mesh>& to_write,
                                         const std::vector<int>& writer, MPI_Comm comm,
-                                        const std::function<void(OutputMesh&)>& decorate) {
+                                        const std::function<void(OutputMesh&)>& decorate,
+                                        const std::vector<std::vector<double>>& face_sj) {
   const int rank = mpi_rank(comm);
   const int size = mpi_size(comm);
   if (is_msh(job.output) && size > 1)
@@ -148,7 +149,8 @@ std::vector<CurvedDefect> write_outputs(const MeshJob& job, const ModelAndMetric
       quad_offset += p.quality.n_quads;
       tri_offset += p.quality.n_triangles;
     } else if (writer[i] == rank) {
-      outs.push_back({p.patch, mm.model.patch(p.patch).orientation, &to_write[i]});
+      outs.push_back({p.patch, mm.model.patch(p.patch).orientation, &to_write[i],
+                      i < face_sj.size() ? &face_sj[i] : nullptr});
       if (job.picture) {
         const QualityReport q = measure_quality(to_write[i], qo);
         lengths.insert(lengths.end(), q.edge_lengths.begin(), q.edge_lengths.end());

@@ -228,16 +228,17 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
     band_id[i] = static_cast<int>(nodes.size());
     nodes.push_back(d);
   });
-  std::vector<std::vector<int>> faces, kept;
+  std::vector<std::array<int, 4>> faces, kept;
+  kept.reserve(static_cast<std::size_t>(m.n_faces()));
   m.for_each_face([&](FaceH f) {
     const auto fn = m.face_nodes(f);
-    std::vector<int> face;
+    std::array<int, 4> face{-1, -1, -1, -1};
     const bool band = in_band[static_cast<std::size_t>(f.idx)] != 0;
     for (int i = 0; i < m.face_size(f); ++i)
-      face.push_back(band ? band_id[static_cast<std::size_t>(fn[i].idx)] : fn[i].idx);
-    (band ? faces : kept).push_back(std::move(face));
+      face[static_cast<std::size_t>(i)] = band ? band_id[static_cast<std::size_t>(fn[i].idx)] : fn[i].idx;
+    (band ? faces : kept).push_back(face);
   });
-  Mesh band = Mesh::from_index_faces(std::move(nodes), faces);
+  Mesh band = Mesh::from_face_array(std::move(nodes), faces);
   (void)post_process(band, post, pm);
   // The patch again: its nodes outside the band's interior, then the band's own.
   std::vector<NodeData> all;
@@ -248,8 +249,9 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
     id[i] = static_cast<int>(all.size());
     all.push_back(m.node_data(u));
   });
-  for (std::vector<int>& f : kept)
-    for (int& v : f) v = id[static_cast<std::size_t>(v)];
+  for (std::array<int, 4>& f : kept)
+    for (int& v : f)
+      if (v >= 0) v = id[static_cast<std::size_t>(v)];
   const std::size_t n_outside = kept.size();
   std::vector<int> from_band(static_cast<std::size_t>(band.n_nodes_allocated()), -1);
   band.for_each_node([&](NodeH u) {
@@ -263,52 +265,67 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
   });
   band.for_each_face([&](FaceH f) {
     const auto fn = band.face_nodes(f);
-    std::vector<int> face;
+    std::array<int, 4> face{-1, -1, -1, -1};
     for (int i = 0; i < band.face_size(f); ++i)
-      face.push_back(from_band[static_cast<std::size_t>(fn[i].idx)]);
-    kept.push_back(std::move(face));
+      face[static_cast<std::size_t>(i)] = from_band[static_cast<std::size_t>(fn[i].idx)];
+    kept.push_back(face);
   });
   band_flags.assign(kept.size(), 1);
   std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(n_outside), 0);
-  return Mesh::from_index_faces(std::move(all), kept);
+  return Mesh::from_face_array(std::move(all), kept);
 }
 
-/// PatchReport::Region of the quads whose flag is `which`.
-PatchReport::Region region_figures(const Mesh& m, const std::vector<char>& flags, char which) {
-  PatchReport::Region g;
-  long edges = 0, unit = 0, a45 = 0, nodes = 0, irregular = 0;
-  double sj_sum = 0.0;
-  g.min_sj = 1.0;
-  auto mine = [&](FaceH f) { return f.is_valid() && flags[static_cast<std::size_t>(f.idx)] == which; };
+/// PatchReport::Region of the quads flagged 0 and of those flagged 1 (one pass; an edge or a
+/// node between the two counts in both).
+std::array<PatchReport::Region, 2> region_figures(const Mesh& m, const std::vector<char>& flags) {
+  std::array<PatchReport::Region, 2> g;
+  std::array<long, 2> edges{}, unit{}, a45{}, nodes{}, irregular{};
+  std::array<double, 2> sj_sum{};
+  g[0].min_sj = g[1].min_sj = 1.0;
+  const auto flag = [&](FaceH f) { return flags[static_cast<std::size_t>(f.idx)] != 0 ? 1 : 0; };
+  std::vector<std::uint8_t> touch(static_cast<std::size_t>(m.n_nodes_allocated()),
+                                  0);  // bit k: a face flagged k
   m.for_each_face([&](FaceH f) {
-    if (!mine(f) || !m.is_quad(f)) return;
-    ++g.quads;
+    const int k = flag(f);
+    for (const NodeH u : m.face_nodes(f))
+      if (u.is_valid()) touch[static_cast<std::size_t>(u.idx)] |= static_cast<std::uint8_t>(1 << k);
+    if (!m.is_quad(f)) return;
+    ++g[k].quads;
     const FaceAngles a = metric_angles(m, f);
-    if (a.min >= 45.0 && a.max <= 135.0) ++a45;
+    if (a.min >= 45.0 && a.max <= 135.0) ++a45[k];
     const double sj = scaled_jacobian(m, f);
-    sj_sum += sj;
-    g.min_sj = std::min(g.min_sj, sj);
+    sj_sum[k] += sj;
+    g[k].min_sj = std::min(g[k].min_sj, sj);
   });
   m.for_each_edge([&](EdgeH e) {
-    if (!mine(m.face(Mesh::halfedge(e, 0))) && !mine(m.face(Mesh::halfedge(e, 1)))) return;
-    ++edges;
+    int in = 0;  // bit k: a face flagged k
+    for (int i = 0; i < 2; ++i) {
+      const FaceH f = m.face(Mesh::halfedge(e, i));
+      if (f.is_valid()) in |= 1 << flag(f);
+    }
+    if (in == 0) return;
     const double l = metric_edge_length(m, e);
-    if (l >= std::sqrt(0.5) && l <= std::sqrt(2.0)) ++unit;
+    const bool is_unit = l >= std::sqrt(0.5) && l <= std::sqrt(2.0);
+    for (int k = 0; k < 2; ++k)
+      if ((in & (1 << k)) != 0) ++edges[k], unit[k] += is_unit;
   });
   m.for_each_node([&](NodeH u) {
     if (m.is_boundary(u)) return;
-    const std::vector<FaceH> round = m.faces_around(u);
-    if (std::none_of(round.begin(), round.end(), mine)) return;
-    ++nodes;
-    if (round.size() != 4) ++irregular;
+    const std::uint8_t in = touch[static_cast<std::size_t>(u.idx)];
+    if (in == 0) return;
+    const bool odd = m.valence(u) != 4;  // inside: its faces are its edges
+    for (int k = 0; k < 2; ++k)
+      if ((in & (1 << k)) != 0) ++nodes[k], irregular[k] += odd;
   });
   const auto frac = [](long a, long b) {
     return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
   };
-  g.unit_edges = frac(unit, edges);
-  g.a45 = frac(a45, g.quads);
-  g.mean_sj = g.quads > 0 ? sj_sum / static_cast<double>(g.quads) : 0.0;
-  g.irregular = frac(irregular, nodes);
+  for (std::size_t k = 0; k < 2; ++k) {
+    g[k].unit_edges = frac(unit[k], edges[k]);
+    g[k].a45 = frac(a45[k], g[k].quads);
+    g[k].mean_sj = g[k].quads > 0 ? sj_sum[k] / static_cast<double>(g[k].quads) : 0.0;
+    g[k].irregular = frac(irregular[k], nodes[k]);
+  }
   return g;
 }
 
@@ -392,8 +409,9 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   }
   if (!checked && seam_rings > 0) w.seam = band_faces(w.mesh, cut, seam_rings);
   if (!w.seam.empty()) {
-    r.seam = region_figures(w.mesh, w.seam, 1);
-    r.off_seam = region_figures(w.mesh, w.seam, 0);
+    const auto regions = region_figures(w.mesh, w.seam);
+    r.seam = regions[1];
+    r.off_seam = regions[0];
   }
   if (!checked) r.surface = check_on_surface(w.mesh, surface, {}, {});
   r.smt.n_quads = w.mesh.n_quads();

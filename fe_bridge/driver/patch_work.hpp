@@ -17,6 +17,9 @@ struct PatchWork {
   /// of mesh, 1 when it is in the band round the former cuts (for the seam's quality figures).
   std::vector<char> seam;
   int piece = -1;  ///< a sub-patch: its index among the patch's pieces (−1: the whole patch)
+  /// Per face of mesh (for_each_face order): its scaled Jacobian on the surface as the report
+  /// measured it (finish_patch_report), for the file's /Mesh/quality; empty: not measured.
+  std::vector<double> face_sj;
 };
 
 /// Stage 1 on one patch whose curves are discretised in `curves`: its background triangles

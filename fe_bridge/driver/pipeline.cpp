@@ -159,7 +159,7 @@ PatchWork ModelPatches::background_piece(std::size_t i, int k) {
 PatchWork ModelPatches::stitch(std::size_t, std::vector<PatchWork>& pieces) {
   const auto t0 = Clock::now();
   PatchWork w = stitch_patch(pieces, model_, metric_, opt_);
-  finish_patch_report(w.report, w.mesh, metric_);
+  finish_patch_report(w.report, w.mesh, metric_, {}, true, &w.face_sj);
   // The stitch's seconds include the stitched patch's quality (on one rank, like the stitch).
   const double quality = seconds_since(t0) - w.report.seconds_seam;
   w.report.seconds_seam += quality;
@@ -181,7 +181,8 @@ ProgressEvent ModelPatches::background_event(std::size_t, const PatchReport& r) 
 
 void ModelPatches::quads(PatchWork& w) {
   quads_patch(w, model_, metric_, opt_);
-  finish_patch_report(w.report, w.mesh, metric_);
+  // A piece's quality is not measured: the stitched patch's is (stitch()).
+  finish_patch_report(w.report, w.mesh, metric_, {}, w.piece < 0, w.piece < 0 ? &w.face_sj : nullptr);
 }
 
 namespace {

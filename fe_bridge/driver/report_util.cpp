@@ -17,8 +17,20 @@ std::string version_string() {
 }
 
 void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& metric,
-                         std::span<const std::int64_t> node_ids) {
-  r.quality = on_patch(r.patch, [&] { return patch_quality_on_surface(mesh, r.patch, metric, node_ids); });
+                         std::span<const std::int64_t> node_ids, bool with_quality,
+                         std::vector<double>* face_sj) {
+  if (with_quality) {
+    r.quality = on_patch(r.patch, [&] {
+      return patch_quality_on_surface(mesh, r.patch, metric, node_ids, face_sj != nullptr);
+    });
+    if (face_sj != nullptr) *face_sj = std::move(r.quality.face_scaled_jacobian);
+    // The report travels between ranks: no per-face vectors in it.
+    r.quality.face_scaled_jacobian = {};
+    r.quality.face_min_angle = {};
+    r.quality.face_max_angle = {};
+    r.quality.face_aspect = {};
+    r.quality.edge_lengths = {};
+  }
   const PatchCounts counts = count_patch(mesh);
   r.n_surface_nodes = counts.surface_nodes;
   r.n_order2_nodes = counts.order2_nodes;

@@ -11,10 +11,14 @@
 namespace aniquad {
 
 /// Fills the patch's quality, on the surface as `aniquad quality` measures the written file
-/// (patch_quality_on_surface; node_ids as there); throws std::logic_error when the SMT refused
-/// its input (the parity solve guarantees even boundaries, so that is a bug, exit code 3).
+/// (patch_quality_on_surface; node_ids as there; not with with_quality false: a sub-patch,
+/// whose stitched patch is measured instead), and its node counts; with face_sj, each face's
+/// scaled Jacobian of that measure too (for_each_face order: the file's /Mesh/quality, which
+/// the writer then need not measure again); throws std::logic_error when the SMT
+/// refused its input (the parity solve guarantees even boundaries, so that is a bug, exit code 3).
 void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& metric,
-                         std::span<const std::int64_t> node_ids = {});
+                         std::span<const std::int64_t> node_ids = {}, bool with_quality = true,
+                         std::vector<double>* face_sj = nullptr);
 /// Totals the patches' quality and sets the status (Partial when any patch is) and message.
 void finish_report(MeshReport& report);
 

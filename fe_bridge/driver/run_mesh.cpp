@@ -139,6 +139,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
     // Move every patch mesh to its writer.
     const std::vector<int> writer = writer_of(report.patches, size);
     std::vector<Mesh> to_write(n_patches);
+    std::vector<std::vector<double>> face_sj(n_patches);  // the report's, so the writer need not measure
     std::vector<std::vector<char>> outgoing(n_patches);
     std::vector<int> dest(n_patches, -1);
     for (PatchWork& w : mine) {
@@ -146,9 +147,11 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
       while (mm.model.patches[i].tag != w.patch) ++i;
       if (writer[i] == rank) {
         to_write[i] = std::move(w.mesh);
+        face_sj[i] = std::move(w.face_sj);
       } else {
         Packer mp;
         pack_mesh(mp, w.mesh);
+        mp.put_vec(w.face_sj);
         outgoing[i] = std::move(mp.bytes);
         dest[i] = writer[i];
       }
@@ -159,10 +162,11 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
     exchange_bytes(comm, outgoing, dest, source, [&](std::size_t i, const std::vector<char>& bytes) {
       Unpacker up(bytes.data(), bytes.size());
       to_write[i] = unpack_mesh(up);
+      face_sj[i] = up.get_vec<double>();
     });
     const std::vector<CurvedDefect> curved =
         write_outputs(job, mm, stages.metric ? *stages.metric : *mm.metric, curves, report, to_write, writer,
-                      comm, decorate);
+                      comm, decorate, face_sj);
     add_curved_defects(report, curved);
     report.seconds_write = seconds_since(t0);
     if (rank == 0) report.files = output_files(job);

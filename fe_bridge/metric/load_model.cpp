@@ -46,7 +46,8 @@ MetricFieldPtr make_metric(const MetricSpec& spec, std::vector<std::string>* war
       return std::make_shared<ConstantMetric>(M);
     }
     case MetricSpec::Kind::FromSolution:
-      if (spec.fields.empty()) return metric_from_prior(PriorSolution{spec.solution, {}, {}}, spec, warnings);
+      if (spec.fields.empty())
+        return metric_from_prior(PriorSolution{spec.solution, {}, {}, {}}, spec, warnings);
       return metric_from_prior(read_prior_solution(spec.solution), spec, warnings);
     case MetricSpec::Kind::Case:
     case MetricSpec::Kind::Geometry:

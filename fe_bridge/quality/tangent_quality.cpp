@@ -36,28 +36,45 @@ struct LocalIds {
   std::vector<std::int64_t> global;  ///< local → global, ascending
   std::vector<std::vector<int>> faces;
 
-  explicit LocalIds(const std::vector<std::vector<std::int64_t>>& fs) {
-    for (const auto& f : fs) global.insert(global.end(), f.begin(), f.end());
-    std::sort(global.begin(), global.end());
-    global.erase(std::unique(global.begin(), global.end()), global.end());
+  LocalIds(const std::vector<std::vector<std::int64_t>>& fs, std::size_t n_global) {
+    std::size_t uses = 0;
+    for (const auto& f : fs) uses += f.size();
+    std::vector<int> local;  // global → local, when the file's nodes are few against the uses
+    if (n_global <= 8 * uses + 1024) {
+      local.assign(n_global, -1);
+      for (const auto& f : fs)
+        for (std::int64_t g : f) local[static_cast<std::size_t>(g)] = 0;
+      for (std::size_t g = 0; g < n_global; ++g)
+        if (local[g] == 0) {
+          local[g] = static_cast<int>(global.size());
+          global.push_back(static_cast<std::int64_t>(g));
+        }
+    } else {
+      for (const auto& f : fs) global.insert(global.end(), f.begin(), f.end());
+      std::sort(global.begin(), global.end());
+      global.erase(std::unique(global.begin(), global.end()), global.end());
+    }
     faces.reserve(fs.size());
     for (const auto& f : fs) {
       std::vector<int> l;
       l.reserve(f.size());
       for (std::int64_t g : f)
-        l.push_back(static_cast<int>(std::lower_bound(global.begin(), global.end(), g) - global.begin()));
+        l.push_back(local.empty()
+                        ? static_cast<int>(std::lower_bound(global.begin(), global.end(), g) - global.begin())
+                        : local[static_cast<std::size_t>(g)]);
       faces.push_back(std::move(l));
     }
   }
 };
 
-/// Every face on its own in its tangent plane (nodes duplicated per face).
+/// Faces [begin, end) each on its own in its tangent plane (nodes duplicated per face).
 Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces, const LocalIds& ids,
-               const std::vector<Vec3>& normal) {
+               const std::vector<Vec3>& normal, std::size_t begin, std::size_t end) {
   std::vector<NodeData> nd;
-  std::vector<std::vector<NodeH>> lf;
-  lf.reserve(faces.size());
-  for (std::size_t k = 0; k < faces.size(); ++k) {
+  std::vector<std::vector<int>> lf;
+  lf.reserve(end - begin);
+  nd.reserve(4 * (end - begin));
+  for (std::size_t k = begin; k < end; ++k) {
     const auto& f = faces[k];
     Vec3 n = Vec3::Zero(), c = Vec3::Zero();
     for (std::size_t i = 0; i < f.size(); ++i)
@@ -72,36 +89,41 @@ Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>
     const bool with_nodes = area.dot(n) > 0.0;
     if (with_nodes || n.squaredNorm() == 0) n = area;
     const auto [e1, e2] = frame(n.normalized());
-    std::vector<NodeH> v;
+    std::vector<int> v;
+    v.reserve(f.size());
     for (std::int64_t g : f) {
       const Vec3& x = m.nodes[static_cast<std::size_t>(g)];
       NodeData d;
       d.uv = Vec2((x - c).dot(e1), (x - c).dot(e2));
       d.xyz = x;
       d.M = metric::surface_metric(metric::from_voigt(m.node_metric[static_cast<std::size_t>(g)]), e1, e2);
-      v.emplace_back(static_cast<int>(nd.size()));
+      v.push_back(static_cast<int>(nd.size()));
       nd.push_back(d);
     }
     lf.push_back(std::move(v));
   }
-  return Mesh::from_faces(std::move(nd), lf);
+  return Mesh::from_index_faces(std::move(nd), lf);
 }
+
+/// Faces measured in chunks of this many (each chunk's face mesh stays small: a face mesh of a
+/// whole large patch costs more in its allocation than in its measures).
+constexpr std::size_t kChunk = 16384;
 
 }  // namespace
 
 QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces,
                                     bool keep_face_values) {
-  const LocalIds ids(faces);
+  const LocalIds ids(faces, m.nodes.size());
   const std::size_t n_nodes = ids.global.size();
   std::vector<Vec3> normal(n_nodes, Vec3::Zero());
-  std::vector<std::pair<int, int>> edges;  // every face's edges, (smaller, larger) local id
+  std::vector<std::uint64_t> edges;  // every face's edges, (smaller, larger) local id in one word
   for (std::size_t k = 0; k < faces.size(); ++k) {
     const Vec3 a = vector_area(m, faces[k]);
     const std::vector<int>& f = ids.faces[k];
     for (std::size_t i = 0; i < f.size(); ++i) {
       normal[static_cast<std::size_t>(f[i])] += a;
-      const int p = f[i], q = f[(i + 1) % f.size()];
-      edges.emplace_back(std::min(p, q), std::max(p, q));
+      const auto p = static_cast<std::uint32_t>(f[i]), q = static_cast<std::uint32_t>(f[(i + 1) % f.size()]);
+      edges.push_back(static_cast<std::uint64_t>(std::min(p, q)) << 32 | std::max(p, q));
     }
   }
   std::sort(edges.begin(), edges.end());
@@ -109,18 +131,21 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
     int a, b, n;
   };
   std::vector<EdgeUse> edge_uses;
-  for (const auto& e : edges) {
-    if (!edge_uses.empty() && edge_uses.back().a == e.first && edge_uses.back().b == e.second)
+  for (const std::uint64_t e : edges) {
+    const int a = static_cast<int>(e >> 32), b = static_cast<int>(e & 0xffffffffU);
+    if (!edge_uses.empty() && edge_uses.back().a == a && edge_uses.back().b == b)
       ++edge_uses.back().n;
     else
-      edge_uses.push_back({e.first, e.second, 1});
+      edge_uses.push_back({a, b, 1});
   }
   for (Vec3& n : normal)
     if (n.squaredNorm() > 0) n.normalize();
   QualityOptions qo;
   qo.keep_values = keep_face_values;
-  QualityReport r = measure_quality(face_mesh(m, faces, ids, normal), qo);
-  r.edge_lengths.clear();  // the face mesh's (each edge once per face); lengths below
+  QualityReport r = measure_quality(face_mesh(m, faces, ids, normal, 0, std::min(kChunk, faces.size())), qo);
+  for (std::size_t b = kChunk; b < faces.size(); b += kChunk)
+    combine(r, measure_quality(face_mesh(m, faces, ids, normal, b, std::min(b + kChunk, faces.size())), qo));
+  r.edge_lengths.clear();  // the face meshes' (each edge once per face); lengths below
   // Nodes and edges from the connectivity: a node is interior when none of its edges is open.
   std::vector<int> valence(n_nodes, 0);
   std::vector<char> on_boundary(n_nodes, 0);
@@ -136,12 +161,21 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
   r.n_edges = r.n_length_in_sqrt2 = r.n_length_in_2 = 0;
   r.length = Stats{};
   r.length_hist = Histogram(0.0, qo.length_max, qo.length_bins);
+  // Each node's tangent frame and its metric restricted to it, once.
+  struct Tangent {
+    Vec3 e1, e2;
+    Mat2 M;
+  };
+  std::vector<Tangent> tangent(n_nodes);
+  for (std::size_t l = 0; l < n_nodes; ++l) {
+    const auto [e1, e2] = frame(normal[l]);
+    tangent[l] = {e1, e2,
+                  metric::surface_metric(
+                      metric::from_voigt(m.node_metric[static_cast<std::size_t>(ids.global[l])]), e1, e2)};
+  }
   auto end_length = [&](int l, const Vec3& d) {
-    const auto [e1, e2] = frame(normal[static_cast<std::size_t>(l)]);
-    const Mat2 M = metric::surface_metric(
-        metric::from_voigt(m.node_metric[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(l)])]),
-        e1, e2);
-    return metric::length(Vec2(d.dot(e1), d.dot(e2)), M);
+    const Tangent& t = tangent[static_cast<std::size_t>(l)];
+    return metric::length(Vec2(d.dot(t.e1), d.dot(t.e2)), t.M);
   };
   for (const EdgeUse& e : edge_uses) {
     const Vec3 d = m.nodes[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(e.b)])] -

@@ -11,13 +11,13 @@
 namespace aniquad {
 
 const NodalField& PriorSolution::field(const std::string& name) const {
-  std::string names;
+  std::string listed;
   for (const NodalField& f : fields) {
     if (f.name == name) return f;
-    names += (names.empty() ? "" : ", ") + f.name;
+    listed += (listed.empty() ? "" : ", ") + f.name;
   }
   throw std::invalid_argument(path + ": no field '" + name +
-                              "' (fields: " + (names.empty() ? "none" : names) + ")");
+                              "' (fields: " + (listed.empty() ? "none" : listed) + ")");
 }
 
 PriorSolution read_prior_solution(const std::string& path) {

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -258,7 +259,12 @@ SubPatches decompose_patch(const CadModel& model, int patch_tag, const CurveSet&
 
 Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>* cut_nodes) {
   std::vector<NodeData> nodes;
-  std::vector<std::vector<int>> faces;
+  std::vector<std::array<int, 4>> faces;
+  std::size_t n_nodes = 0, n_faces = 0;
+  for (const Mesh& m : pieces)
+    n_nodes += static_cast<std::size_t>(m.n_nodes()), n_faces += static_cast<std::size_t>(m.n_faces());
+  nodes.reserve(n_nodes);
+  faces.reserve(n_faces);
   std::map<std::tuple<Classification, double, double>, int> shared;  // boundary node → merged id
   std::vector<char> was_cut;
   for (const Mesh& m : pieces) {
@@ -280,10 +286,11 @@ Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>
       was_cut.push_back(cut ? 1 : 0);
     });
     m.for_each_face([&](FaceH f) {
-      std::vector<int> face;
+      std::array<int, 4> face{-1, -1, -1, -1};
       const auto fn = m.face_nodes(f);
-      for (int i = 0; i < m.face_size(f); ++i) face.push_back(id[static_cast<std::size_t>(fn[i].idx)]);
-      faces.push_back(std::move(face));
+      for (int i = 0; i < m.face_size(f); ++i)
+        face[static_cast<std::size_t>(i)] = id[static_cast<std::size_t>(fn[i].idx)];
+      faces.push_back(face);
     });
   }
   if (cut_nodes != nullptr) {
@@ -291,7 +298,7 @@ Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>
     for (std::size_t i = 0; i < was_cut.size(); ++i)
       if (was_cut[i] != 0) cut_nodes->push_back(static_cast<int>(i));
   }
-  return Mesh::from_index_faces(std::move(nodes), faces);
+  return Mesh::from_face_array(std::move(nodes), faces);
 }
 
 }  // namespace aniquad

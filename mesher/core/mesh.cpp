@@ -195,6 +195,12 @@ Mesh Mesh::from_triangles(std::vector<NodeData> nodes, std::span<const std::arra
       [&](std::size_t f, int i) { return tris[f][static_cast<std::size_t>(i)]; });
 }
 
+Mesh Mesh::from_face_array(std::vector<NodeData> nodes, std::span<const std::array<int, 4>> faces) {
+  return build(
+      std::move(nodes), faces.size(), [&](std::size_t f) { return faces[f][3] < 0 ? 3 : 4; },
+      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)]; });
+}
+
 HalfedgeH Mesh::find_halfedge(NodeH a, NodeH b) const {
   const HalfedgeH h0 = halfedge(a);
   if (!h0.is_valid()) return {};

@@ -58,6 +58,9 @@ class Mesh {
   static Mesh from_index_faces(std::vector<NodeData> nodes, std::span<const std::vector<int>> faces);
   /// Same as from_faces, for triangles only (no per-face allocation: the background stage).
   static Mesh from_triangles(std::vector<NodeData> nodes, std::span<const std::array<int, 3>> tris);
+  /// Same as from_faces, each face four node ids, a triangle's fourth −1 (no per-face
+  /// allocation: the stitch of sub-patches, a patch rebuilt).
+  static Mesh from_face_array(std::vector<NodeData> nodes, std::span<const std::array<int, 4>> faces);
 
   // ---- sizes (allocated = including deleted) ----
   [[nodiscard]] int n_nodes_allocated() const { return static_cast<int>(uv_.size()); }

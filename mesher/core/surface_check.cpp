@@ -159,66 +159,101 @@ struct Checker {
   }
 
   void topology() {
+    // Every face's edge uses bucketed by the smaller identity of their ends (a counting sort:
+    // O(faces)), each bucket then sorted by (larger identity, face); each face's identities
+    // sorted (its key: two faces with one key are copies).
+    const auto nf = static_cast<std::size_t>(m.n_faces_allocated());
+    const std::size_t ni = ident.size();
     struct Use {
-      int a, b, face;
+      int b, face;
       bool forward;
     };
-    std::vector<Use> uses;
-    std::vector<std::pair<std::array<int, 4>, int>> keys;
+    std::vector<std::array<int, 4>> key(nf, {-1, -1, -1, -1});  // a triangle's fourth stays -1
+    std::vector<std::int64_t> start(ni + 1, 0);
     m.for_each_face([&](FaceH f) {
       const int k = m.face_size(f);
       const auto fn = m.face_nodes(f);
-      std::array<int, 4> key{-1, -1, -1, -1};  // a triangle's fourth stays -1: sorted first
+      std::array<int, 4>& fk = key[static_cast<std::size_t>(f.idx)];
       for (int j = 0; j < k; ++j) {
         const int a = ident[static_cast<std::size_t>(fn[j].idx)];
         const int b = ident[static_cast<std::size_t>(fn[(j + 1) % k].idx)];
         if (a == b) add(f.idx, Defect::CollapsedEdge);  // a seam's two sides joined
-        uses.push_back({std::min(a, b), std::max(a, b), f.idx, a < b});
-        key[static_cast<std::size_t>(j)] = a;
+        ++start[static_cast<std::size_t>(std::min(a, b)) + 1];
+        fk[static_cast<std::size_t>(j)] = a;
       }
-      std::sort(key.begin(), key.end());
-      keys.emplace_back(key, f.idx);
+      std::sort(fk.begin(), fk.end());
     });
-    std::sort(keys.begin(), keys.end());
-    for (std::size_t i = 1; i < keys.size(); ++i)
-      if (keys[i].first == keys[i - 1].first) {
-        add(keys[i - 1].second, Defect::DuplicateFace);
-        add(keys[i].second, Defect::DuplicateFace);
-      }
-    std::sort(uses.begin(), uses.end(), [](const Use& x, const Use& y) {
-      return std::tie(x.a, x.b, x.face) < std::tie(y.a, y.b, y.face);
-    });
-    std::map<std::pair<int, int>, int> shared;        // face pair → edges in common
-    std::vector<std::uint8_t> open(ident.size(), 0);  // per identity: has an edge of one face
-    std::vector<int> n_faces(ident.size(), 0);
-    for (std::size_t i = 0; i < uses.size();) {
-      std::size_t j = i;
-      while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
-      const std::size_t n = j - i;
-      if (n == 1) open[static_cast<std::size_t>(uses[i].a)] = open[static_cast<std::size_t>(uses[i].b)] = 1;
-      if (n > 2 || (n == 2 && uses[i].forward == uses[i + 1].forward))
-        for (std::size_t k = i; k < j; ++k) add(uses[k].face, Defect::NonManifoldEdge);
-      if (n == 2) ++shared[{uses[i].face, uses[i + 1].face}];
-      i = j;
+    for (std::size_t i = 0; i < ni; ++i) start[i + 1] += start[i];
+    std::vector<Use> uses(static_cast<std::size_t>(start[ni]));
+    {
+      std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+      m.for_each_face([&](FaceH f) {
+        const int k = m.face_size(f);
+        const auto fn = m.face_nodes(f);
+        for (int j = 0; j < k; ++j) {
+          const int a = ident[static_cast<std::size_t>(fn[j].idx)];
+          const int b = ident[static_cast<std::size_t>(fn[(j + 1) % k].idx)];
+          uses[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] = {std::max(a, b),
+                                                                                              f.idx, a < b};
+        }
+      });
     }
-    for (const auto& [pair, n] : shared)
-      if (n > 1) {
-        add(pair.first, Defect::SharedEdges);
-        add(pair.second, Defect::SharedEdges);
+    // Per face, the faces it shares an edge with (one entry per shared edge): two or more
+    // entries of one face are two faces with two edges in common.
+    std::vector<std::array<int, 4>> partner(nf, {-1, -1, -1, -1});
+    std::vector<std::uint8_t> n_partners(nf, 0);
+    const auto add_partner = [&](int f, int g) {
+      auto& n = n_partners[static_cast<std::size_t>(f)];
+      if (n < 4) partner[static_cast<std::size_t>(f)][n++] = g;
+    };
+    std::vector<std::uint8_t> open(ni, 0);  // per identity: has an edge of one face
+    for (std::size_t a = 0; a < ni; ++a) {
+      const auto lo = uses.begin() + start[a], hi = uses.begin() + start[a + 1];
+      std::sort(lo, hi,
+                [](const Use& x, const Use& y) { return std::tie(x.b, x.face) < std::tie(y.b, y.face); });
+      for (auto i = lo; i < hi;) {
+        auto j = i;
+        while (j < hi && j->b == i->b) ++j;
+        const auto n = j - i;
+        if (n == 1) open[a] = open[static_cast<std::size_t>(i->b)] = 1;
+        if (n > 2 || (n == 2 && i->forward == (i + 1)->forward))
+          for (auto k = i; k < j; ++k) add(k->face, Defect::NonManifoldEdge);
+        if (n == 2) {
+          add_partner(i->face, (i + 1)->face);
+          if ((i + 1)->face != i->face) add_partner((i + 1)->face, i->face);
+        }
+        // Copies share their edges (two 4-cycles on one 4 nodes have two edges in common).
+        for (auto x = i; x < j; ++x)
+          for (auto y = x + 1; y < j; ++y)
+            if (x->face != y->face &&
+                key[static_cast<std::size_t>(x->face)] == key[static_cast<std::size_t>(y->face)]) {
+              add(x->face, Defect::DuplicateFace);
+              add(y->face, Defect::DuplicateFace);
+            }
+        i = j;
       }
+    }
+    for (std::size_t f = 0; f < nf; ++f)
+      for (int x = 0; x < n_partners[f]; ++x)
+        for (int y = x + 1; y < n_partners[f]; ++y)
+          if (partner[f][static_cast<std::size_t>(x)] == partner[f][static_cast<std::size_t>(y)]) {
+            add(static_cast<int>(f), Defect::SharedEdges);
+            add(partner[f][static_cast<std::size_t>(x)], Defect::SharedEdges);
+          }
     // Doublets: a node every edge of which has two faces, with two faces around it.
-    std::vector<std::vector<int>> faces_at(ident.size());
+    std::vector<int> n_faces(ni, 0);
+    m.for_each_face([&](FaceH f) {
+      const auto fn = m.face_nodes(f);
+      for (int j = 0; j < m.face_size(f); ++j)
+        ++n_faces[static_cast<std::size_t>(ident[static_cast<std::size_t>(fn[j].idx)])];
+    });
     m.for_each_face([&](FaceH f) {
       const auto fn = m.face_nodes(f);
       for (int j = 0; j < m.face_size(f); ++j) {
         const auto id = static_cast<std::size_t>(ident[static_cast<std::size_t>(fn[j].idx)]);
-        ++n_faces[id];
-        if (faces_at[id].size() < 3) faces_at[id].push_back(f.idx);
+        if (n_faces[id] == 2 && open[id] == 0) add(f.idx, Defect::Doublet);
       }
     });
-    for (std::size_t id = 0; id < ident.size(); ++id)
-      if (n_faces[id] == 2 && !open[id])
-        for (int f : faces_at[id]) add(f, Defect::Doublet);
   }
 
   void finish(std::vector<double>& sj) {

@@ -175,9 +175,10 @@ TEST(AdaptiveLoop, ExampleLoopToN4000) {
     EXPECT_LE(c.meshings, 3);
     EXPECT_GT(c.l2_far, 0.0);  // the error spread outside the layer: part of the whole
     EXPECT_LT(c.l2_far, c.l2);
-    if (c.target >= 500)
+    if (c.target >= 500) {
       EXPECT_NEAR(static_cast<double>(c.n_quads) / c.target, 1.0, 0.10)
           << "N " << c.target << " cycle " << c.cycle;
+    }
   };
   const AdaptiveLoopResult r = run_adaptive_loop(o);
   EXPECT_EQ(triangles, 0);
