@@ -85,6 +85,15 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
 
   MeshJob whole = job;
   whole.pipeline.subpatch_quads = 0.0;
+  // A warm-up, not timed: the cut run on every rank, so that every timed row finds each rank's
+  // allocator in the same state (its heap grown once: no row pays first-touch page faults that
+  // another does not).
+  {
+    MeshJob warm = job;
+    warm.pipeline.subpatch_quads = opt.subpatch_quads;
+    Run r = timed_run("warm-up", warm, mm, comm, size);
+    say(r);
+  }
   std::vector<Run> runs;
   runs.push_back(timed_run("whole", whole, mm, comm, 1));
   say(runs.back());

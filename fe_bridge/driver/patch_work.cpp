@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <optional>
 
 #include "fe_bridge/api/errors.hpp"
+#include "fe_bridge/quality/output_quality.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
 #include "mesher/core/quality.hpp"
@@ -352,7 +354,77 @@ void add_counts(SmtCounts& a, const SmtCounts& b) {
   a.smooth_rejected += b.smooth_rejected;
 }
 
+/// Per node of m, whether a face flagged in `band` uses it.
+std::vector<char> band_nodes(const Mesh& m, const std::vector<char>& band) {
+  std::vector<char> near(static_cast<std::size_t>(m.n_nodes_allocated()), 0);
+  m.for_each_face([&](FaceH f) {
+    if (band[static_cast<std::size_t>(f.idx)] == 0) return;
+    for (const NodeH u : m.face_nodes(f))
+      if (u.is_valid()) near[static_cast<std::size_t>(u.idx)] = 1;
+  });
+  return near;
+}
+
+/// The stitched patch's quality from its pieces' far sides (in piece order) and its own near
+/// side round the band w.seam (patch_quality_side); w.face_sj merged in face order. Leaves the
+/// report's quality unset (and w.face_sj empty) when the far faces do not add up to the patch's
+/// (then finish_patch_report measures the whole patch).
+void join_far_sides(PatchWork& w, const MetricField& metric, std::vector<QualityReport>& far,
+                    const std::vector<double>& far_sj) {
+  const Mesh& m = w.mesh;
+  const std::vector<char> near = band_nodes(m, w.seam);
+  const std::optional<QualityReport> side = patch_quality_side(m, metric, near, true, true);
+  if (!side) return;
+  std::vector<double> sj;
+  sj.reserve(static_cast<std::size_t>(m.n_faces()));
+  std::size_t k_far = 0, k_near = 0;
+  bool fits = true;
+  m.for_each_face([&](FaceH f) {
+    bool close = false;
+    for (const NodeH u : m.face_nodes(f))
+      close = close || (u.is_valid() &&
+                        (near[static_cast<std::size_t>(u.idx)] != 0 || m.cls(u).kind != NodeKind::Surface));
+    const std::vector<double>& from = close ? side->face_scaled_jacobian : far_sj;
+    std::size_t& k = close ? k_near : k_far;
+    if (k < from.size())
+      sj.push_back(from[k++]);
+    else
+      fits = false;
+  });
+  if (!fits || k_far != far_sj.size() || k_near != side->face_scaled_jacobian.size()) return;
+  QualityReport q = std::move(far.front());
+  for (std::size_t i = 1; i < far.size(); ++i) combine(q, far[i]);
+  combine(q, *side);
+  q.face_scaled_jacobian = {};
+  q.face_min_angle = {};
+  q.face_max_angle = {};
+  q.face_aspect = {};
+  q.edge_lengths = {};
+  w.report.quality = std::move(q);
+  w.face_sj = std::move(sj);
+  w.quality_from_sides = true;
+}
+
 }  // namespace
+
+void measure_piece_far_side(PatchWork& w, const MetricField& metric, int seam_rings) {
+  w.far_side_measured = false;
+  std::vector<int> cut;
+  w.mesh.for_each_node([&](NodeH u) {
+    if (is_cut_node(w.mesh.cls(u))) cut.push_back(u.idx);
+  });
+  w.seam = band_faces(w.mesh, cut, seam_rings);
+  std::optional<QualityReport> far = on_patch(
+      w.patch, [&] { return patch_quality_side(w.mesh, metric, band_nodes(w.mesh, w.seam), false, true); });
+  if (!far) return;
+  w.face_sj = std::move(far->face_scaled_jacobian);
+  far->face_min_angle = {};
+  far->face_max_angle = {};
+  far->face_aspect = {};
+  far->edge_lengths = {};
+  w.report.quality = std::move(*far);
+  w.far_side_measured = true;
+}
 
 PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, const MetricField& metric,
                        const PipelineOptions& opt, int seam_rings) {
@@ -365,7 +437,18 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   r.sub_patches = static_cast<int>(pieces.size());
   std::vector<Mesh> meshes;
   bool all_quads = true;
+  // The pieces' far sides (measure_piece_far_side), when every piece has one.
+  bool far_sides = true;
+  std::vector<char> piece_bands;
+  std::vector<double> far_sj;
+  std::vector<QualityReport> far_quality;
   for (PatchWork& p : pieces) {
+    far_sides = far_sides && p.far_side_measured;
+    if (far_sides) {
+      piece_bands.insert(piece_bands.end(), p.seam.begin(), p.seam.end());
+      far_sj.insert(far_sj.end(), p.face_sj.begin(), p.face_sj.end());
+      far_quality.push_back(std::move(p.report.quality));
+    }
     const PatchReport& q = p.report;
     r.pieces.push_back(
         {q.rank, q.expected_quads, q.seconds_background, q.seconds_quads, p.mesh.n_quads(), q.repairs});
@@ -396,9 +479,10 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   if (opt.stage == Stage::Quads && all_quads && seam_rings > 0 && !cut.empty() && opt.smt.post) {
     SurfaceMetric sm(*surface, metric);
     std::vector<char> flags;
-    Mesh banded = on_patch(w.patch, [&] {
-      return post_band(w.mesh, band_faces(w.mesh, cut, seam_rings), opt.smt.post_options, &sm, flags);
-    });
+    const std::vector<char> band = band_faces(w.mesh, cut, seam_rings);
+    far_sides = far_sides && band == piece_bands;  // the pieces saw the band the patch has
+    Mesh banded =
+        on_patch(w.patch, [&] { return post_band(w.mesh, band, opt.smt.post_options, &sm, flags); });
     SurfaceCheck check = check_on_surface(banded, surface, {}, {});
     if (check.ok()) {
       w.mesh = std::move(banded);
@@ -407,7 +491,12 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
       checked = true;
     }
   }
-  if (!checked && seam_rings > 0) w.seam = band_faces(w.mesh, cut, seam_rings);
+  if (!checked && seam_rings > 0) {
+    w.seam = band_faces(w.mesh, cut, seam_rings);
+    far_sides = far_sides && w.seam == piece_bands;
+  }
+  if (far_sides && !w.seam.empty())
+    on_patch(w.patch, [&] { join_far_sides(w, metric, far_quality, far_sj); });
   if (!w.seam.empty()) {
     const auto regions = region_figures(w.mesh, w.seam);
     r.seam = regions[1];

@@ -20,6 +20,12 @@ struct PatchWork {
   /// Per face of mesh (for_each_face order): its scaled Jacobian on the surface as the report
   /// measured it (finish_patch_report), for the file's /Mesh/quality; empty: not measured.
   std::vector<double> face_sj;
+  /// A piece: its far side measured (measure_piece_far_side): report.quality and face_sj are
+  /// that side's, seam the piece's own band.
+  bool far_side_measured = false;
+  /// A stitched patch: its report's quality and face_sj joined from its pieces' far sides and
+  /// its own near side (else measured as a whole).
+  bool quality_from_sides = false;
 };
 
 /// Stage 1 on one patch whose curves are discretised in `curves`: its background triangles
@@ -33,13 +39,22 @@ struct PatchWork {
 [[nodiscard]] PatchWork background_piece(const CadModel& model, const SubPatches& sub, std::size_t k,
                                          const MetricField& metric, const BackgroundOptions& opt);
 
+/// A piece after stage 2: its band of `seam_rings` rings round its cut nodes (as stitch_patch
+/// finds it in the stitched patch) in w.seam, and the far side of its quality
+/// (patch_quality_side: the faces, nodes and edges away from the band and the CAD, which the
+/// stitch leaves as they are) in w.report.quality and w.face_sj, so that the stitching rank
+/// measures the near side only; w.far_side_measured tells (not for a planar piece).
+void measure_piece_far_side(PatchWork& w, const MetricField& metric, int seam_rings = 4);
+
 /// The pieces of one patch after stage 2 (each compacted, in piece order) as one patch
 /// (stitch_pieces): when every piece is all quads, the band of `seam_rings` rings of faces
 /// round the former cut nodes post-processed once more as its own mesh (its outer nodes fixed:
 /// opt.smt.post_options, moves on the surface), kept when the patch is then valid on the
 /// surface; the whole patch checked on the surface. The report: the pieces' counts and seconds
-/// summed (SMT status Partial when one piece's is), sub_patches, seconds_seam; quality is left
-/// to finish_patch_report.
+/// summed (SMT status Partial when one piece's is), sub_patches, seconds_seam, seam and
+/// off_seam; when every piece has its far side measured (measure_piece_far_side) on the band
+/// the stitched patch has, its quality joined from those and its own near side (face_sj too,
+/// quality_from_sides set), else left to finish_patch_report.
 [[nodiscard]] PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model,
                                      const MetricField& metric, const PipelineOptions& opt,
                                      int seam_rings = 4);

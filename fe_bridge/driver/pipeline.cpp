@@ -159,7 +159,9 @@ PatchWork ModelPatches::background_piece(std::size_t i, int k) {
 PatchWork ModelPatches::stitch(std::size_t, std::vector<PatchWork>& pieces) {
   const auto t0 = Clock::now();
   PatchWork w = stitch_patch(pieces, model_, metric_, opt_);
-  finish_patch_report(w.report, w.mesh, metric_, {}, true, &w.face_sj);
+  // Measured from the pieces' far sides and its own near side, or else as a whole here.
+  const bool measured = w.face_sj.size() == static_cast<std::size_t>(w.mesh.n_faces());
+  finish_patch_report(w.report, w.mesh, metric_, {}, !measured, measured ? nullptr : &w.face_sj);
   // The stitch's seconds include the stitched patch's quality (on one rank, like the stitch).
   const double quality = seconds_since(t0) - w.report.seconds_seam;
   w.report.seconds_seam += quality;
@@ -181,8 +183,9 @@ ProgressEvent ModelPatches::background_event(std::size_t, const PatchReport& r) 
 
 void ModelPatches::quads(PatchWork& w) {
   quads_patch(w, model_, metric_, opt_);
-  // A piece's quality is not measured: the stitched patch's is (stitch()).
+  // A piece: the far side of its quality (the stitch measures the near side, stitch()).
   finish_patch_report(w.report, w.mesh, metric_, {}, w.piece < 0, w.piece < 0 ? &w.face_sj : nullptr);
+  if (w.piece >= 0 && opt_.stage == Stage::Quads) measure_piece_far_side(w, metric_);
 }
 
 namespace {
@@ -414,6 +417,9 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
       pk.put(static_cast<std::uint64_t>(my_items[k]));
       pack_mesh(pk, work[k].mesh);
       pack_report(pk, work[k].report);
+      pk.put(static_cast<char>(work[k].far_side_measured));
+      pk.put_vec(work[k].seam);
+      pk.put_vec(work[k].face_sj);
     }
     std::map<std::size_t, PatchWork> pieces;  // item index → its work, for the patches this rank stitches
     for (std::size_t k = 0; k < work.size(); ++k) pieces.emplace(my_items[k], std::move(work[k]));
@@ -425,6 +431,9 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
         w.patch = tags[items[j].patch];
         w.mesh = unpack_mesh(up);
         w.report = unpack_report(up);
+        w.far_side_measured = up.get<char>() != 0;
+        w.seam = up.get_vec<char>();
+        w.face_sj = up.get_vec<double>();
         if (out.owner[items[j].patch] == rank) pieces.emplace(j, std::move(w));
       }
     }

@@ -68,6 +68,74 @@ QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const Metric
   return without_cad(om, patch, faces, qo);
 }
 
+std::optional<QualityReport> patch_quality_side(const Mesh& mesh, const MetricField& metric,
+                                                const std::vector<char>& near, bool near_side,
+                                                bool keep_face_values) {
+  const auto nn = static_cast<std::size_t>(mesh.n_nodes_allocated());
+  std::vector<char> close(nn, 0);  // near, or on the CAD
+  mesh.for_each_node([&](NodeH n) {
+    const auto i = static_cast<std::size_t>(n.idx);
+    close[i] = static_cast<char>((i < near.size() && near[i] != 0) || mesh.cls(n).kind != NodeKind::Surface);
+  });
+  const auto touches = [&](FaceH f, const std::vector<char>& mark) {
+    for (const NodeH u : mesh.face_nodes(f))
+      if (u.is_valid() && mark[static_cast<std::size_t>(u.idx)] != 0) return true;
+    return false;
+  };
+  // The faces given to the measure: every face for the far side; for the near side the faces
+  // round its nodes and round their neighbours (an edge's far end needs its own normal).
+  std::vector<char> given(static_cast<std::size_t>(mesh.n_faces_allocated()), 1);
+  if (near_side) {
+    std::vector<char> ring = close;
+    mesh.for_each_face([&](FaceH f) {
+      if (!touches(f, close)) return;
+      for (const NodeH u : mesh.face_nodes(f))
+        if (u.is_valid()) ring[static_cast<std::size_t>(u.idx)] = 1;
+    });
+    mesh.for_each_face(
+        [&](FaceH f) { given[static_cast<std::size_t>(f.idx)] = static_cast<char>(touches(f, ring)); });
+  }
+  OutputMesh om;
+  std::vector<std::int64_t> id(nn, -1);
+  std::map<Classification, std::int64_t> cad;
+  std::vector<char> node_in;
+  mesh.for_each_node([&](NodeH n) {
+    const auto i = static_cast<std::size_t>(n.idx);
+    const std::int64_t next = static_cast<std::int64_t>(om.nodes.size());
+    const std::int64_t k =
+        mesh.cls(n).kind != NodeKind::Surface ? cad.emplace(mesh.cls(n), next).first->second : next;
+    id[i] = k;
+    if (k == next) {
+      om.nodes.push_back(mesh.xyz(n));
+      om.node_metric.push_back({});  // filled below for the nodes the side uses
+      node_in.push_back(static_cast<char>((close[i] != 0) == near_side));
+    }
+  });
+  std::vector<std::vector<std::int64_t>> faces;
+  TangentPart part;
+  part.edge_either = near_side;
+  std::vector<char> used(om.nodes.size(), 0);
+  mesh.for_each_face([&](FaceH f) {
+    if (given[static_cast<std::size_t>(f.idx)] == 0) return;
+    std::vector<std::int64_t> g;
+    for (int j = 0; j < mesh.face_size(f); ++j) {
+      g.push_back(id[static_cast<std::size_t>(mesh.face_nodes(f)[j].idx)]);
+      used[static_cast<std::size_t>(g.back())] = 1;
+    }
+    faces.push_back(std::move(g));
+    part.face.push_back(static_cast<char>(touches(f, close) == near_side));
+  });
+  std::vector<Vec3> pts;
+  for (std::size_t k = 0; k < om.nodes.size(); ++k)
+    if (used[k] != 0) {
+      pts.push_back(om.nodes[k]);
+      om.node_metric[k] = metric::to_voigt(metric.at(om.nodes[k]));
+    }
+  if (pts.empty() || fit_plane(pts).is_planar(1e-6)) return std::nullopt;
+  part.node = std::move(node_in);
+  return tangent_plane_quality(om, faces, keep_face_values, &part);
+}
+
 std::map<int, QualityReport> quality_of_output(const OutputMesh& m, const CadModel* model) {
   if (m.node_metric.size() != m.nodes.size())
     throw std::invalid_argument("the mesh file has no per-node metric");

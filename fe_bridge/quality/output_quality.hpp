@@ -2,6 +2,7 @@
 // The quality report of a mesh file (`aniquad quality`): the measures of mesher/core/quality
 // in the metric stored at the nodes, patch by patch, in the (u,v) space the mesh was made in.
 #include <map>
+#include <optional>
 #include <span>
 
 #include "mesher/core/cad_model.hpp"
@@ -34,5 +35,18 @@ namespace aniquad {
 [[nodiscard]] QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const MetricField& metric,
                                                      std::span<const std::int64_t> node_ids = {},
                                                      bool keep_face_values = false);
+
+/// One side of patch_quality_on_surface cut in two, for a patch stitched from sub-patches
+/// (patch_work.cpp), each side measured where its faces are. `near` (per allocated node of
+/// mesh) marks the nodes near the seams; a node on a CAD curve or point counts as near too (a
+/// periodic seam joins such nodes of two pieces). The far side: the faces none of whose nodes is
+/// near, the nodes not near, the edges between two of them; the near side: the other faces,
+/// nodes and edges. When every far node has the same faces in the mesh its side is measured in
+/// as in the patch, the two sides' reports combined (combine()) are the patch's, up to the order
+/// of the sums; per-face values (keep_face_values) in for_each_face order of the side's faces.
+/// nullopt for a planar mesh (a planar patch is measured in its best-fit plane, as a whole).
+[[nodiscard]] std::optional<QualityReport> patch_quality_side(const Mesh& mesh, const MetricField& metric,
+                                                              const std::vector<char>& near, bool near_side,
+                                                              bool keep_face_values);
 
 }  // namespace aniquad

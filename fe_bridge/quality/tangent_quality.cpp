@@ -67,14 +67,16 @@ struct LocalIds {
   }
 };
 
-/// Faces [begin, end) each on its own in its tangent plane (nodes duplicated per face).
+/// Faces which[begin, end) each on its own in its tangent plane (nodes duplicated per face).
 Mesh face_mesh(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces, const LocalIds& ids,
-               const std::vector<Vec3>& normal, std::size_t begin, std::size_t end) {
+               const std::vector<Vec3>& normal, const std::vector<std::size_t>& which, std::size_t begin,
+               std::size_t end) {
   std::vector<NodeData> nd;
   std::vector<std::vector<int>> lf;
   lf.reserve(end - begin);
   nd.reserve(4 * (end - begin));
-  for (std::size_t k = begin; k < end; ++k) {
+  for (std::size_t w = begin; w < end; ++w) {
+    const std::size_t k = which[w];
     const auto& f = faces[k];
     Vec3 n = Vec3::Zero(), c = Vec3::Zero();
     for (std::size_t i = 0; i < f.size(); ++i)
@@ -112,10 +114,17 @@ constexpr std::size_t kChunk = 16384;
 }  // namespace
 
 QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::vector<std::int64_t>>& faces,
-                                    bool keep_face_values) {
+                                    bool keep_face_values, const TangentPart* part) {
   const LocalIds ids(faces, m.nodes.size());
   const std::size_t n_nodes = ids.global.size();
   std::vector<Vec3> normal(n_nodes, Vec3::Zero());
+  std::vector<std::size_t> measured;  // the faces measured, in order
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    if (part == nullptr || part->face[k] != 0) measured.push_back(k);
+  const auto counted = [&](int l) {  // a node counted (its global id in the part)
+    return part == nullptr ||
+           part->node[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(l)])] != 0;
+  };
   std::vector<std::uint64_t> edges;  // every face's edges, (smaller, larger) local id in one word
   for (std::size_t k = 0; k < faces.size(); ++k) {
     const Vec3 a = vector_area(m, faces[k]);
@@ -142,9 +151,10 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
     if (n.squaredNorm() > 0) n.normalize();
   QualityOptions qo;
   qo.keep_values = keep_face_values;
-  QualityReport r = measure_quality(face_mesh(m, faces, ids, normal, 0, std::min(kChunk, faces.size())), qo);
-  for (std::size_t b = kChunk; b < faces.size(); b += kChunk)
-    combine(r, measure_quality(face_mesh(m, faces, ids, normal, b, std::min(b + kChunk, faces.size())), qo));
+  const std::size_t nm = measured.size();
+  QualityReport r = measure_quality(face_mesh(m, faces, ids, normal, measured, 0, std::min(kChunk, nm)), qo);
+  for (std::size_t b = kChunk; b < nm; b += kChunk)
+    combine(r, measure_quality(face_mesh(m, faces, ids, normal, measured, b, std::min(b + kChunk, nm)), qo));
   r.edge_lengths.clear();  // the face meshes' (each edge once per face); lengths below
   // Nodes and edges from the connectivity: a node is interior when none of its edges is open.
   std::vector<int> valence(n_nodes, 0);
@@ -154,10 +164,12 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
       ++valence[static_cast<std::size_t>(l)];
       on_boundary[static_cast<std::size_t>(l)] = on_boundary[static_cast<std::size_t>(l)] || e.n == 1;
     }
-  r.n_nodes = static_cast<std::int64_t>(n_nodes);
-  r.n_interior_nodes = r.n_irregular_interior = 0;
-  for (std::size_t l = 0; l < n_nodes; ++l)
+  r.n_nodes = r.n_interior_nodes = r.n_irregular_interior = 0;
+  for (std::size_t l = 0; l < n_nodes; ++l) {
+    if (!counted(static_cast<int>(l))) continue;
+    ++r.n_nodes;
     if (valence[l] > 0 && !on_boundary[l]) ++r.n_interior_nodes, r.n_irregular_interior += valence[l] != 4;
+  }
   r.n_edges = r.n_length_in_sqrt2 = r.n_length_in_2 = 0;
   r.length = Stats{};
   r.length_hist = Histogram(0.0, qo.length_max, qo.length_bins);
@@ -168,6 +180,8 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
   };
   std::vector<Tangent> tangent(n_nodes);
   for (std::size_t l = 0; l < n_nodes; ++l) {
+    if (part != nullptr && !counted(static_cast<int>(l)) && !part->edge_either)
+      continue;  // no edge of its counted
     const auto [e1, e2] = frame(normal[l]);
     tangent[l] = {e1, e2,
                   metric::surface_metric(
@@ -178,6 +192,9 @@ QualityReport tangent_plane_quality(const OutputMesh& m, const std::vector<std::
     return metric::length(Vec2(d.dot(t.e1), d.dot(t.e2)), t.M);
   };
   for (const EdgeUse& e : edge_uses) {
+    if (part != nullptr &&
+        (part->edge_either ? !counted(e.a) && !counted(e.b) : !counted(e.a) || !counted(e.b)))
+      continue;
     const Vec3 d = m.nodes[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(e.b)])] -
                    m.nodes[static_cast<std::size_t>(ids.global[static_cast<std::size_t>(e.a)])];
     const double l = 0.5 * (end_length(e.a, d) + end_length(e.b, d));

@@ -25,8 +25,20 @@ namespace aniquad {
 /// patch is not cut at a seam here, so its seam nodes count once and as interior.
 /// Precondition: m.node_metric holds every node's metric.
 /// With keep_face_values, the report's per-face vectors are filled in the order of `faces`.
+/// A part of the patch measured alone (the two sides of a patch stitched from sub-patches):
+/// the faces k with face[k] set (node normals still from every face given), the nodes with
+/// node[global id] set, and the edges with both ends among them (edge_either: one end).
+struct TangentPart {
+  std::vector<char> face;  ///< per face of `faces`
+  std::vector<char> node;  ///< per node of the file
+  bool edge_either = false;
+};
+
+/// With `part`, the measures of that part only: counts, sums and per-face values of the faces,
+/// nodes and edges in it (the per-face values in the order of `faces`).
 [[nodiscard]] QualityReport tangent_plane_quality(const OutputMesh& m,
                                                   const std::vector<std::vector<std::int64_t>>& faces,
-                                                  bool keep_face_values = false);
+                                                  bool keep_face_values = false,
+                                                  const TangentPart* part = nullptr);
 
 }  // namespace aniquad

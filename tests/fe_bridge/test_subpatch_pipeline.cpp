@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "fe_bridge/api/api.hpp"
+#include "fe_bridge/driver/pipeline.hpp"
+#include "fe_bridge/quality/output_quality.hpp"
 #include "mesher/cases/case.hpp"
 #include "mesher/gmsh/session.hpp"
 
@@ -52,6 +54,45 @@ TEST(SubPatchPipeline, CylinderCutIntoPiecesIsOneValidPatchWithAnInvisibleSeam) 
   const QuadMesh again = mesh_quads(c.model, *c.metric, opt);
   EXPECT_EQ(again.mesh.nodes, cut.mesh.nodes);
   EXPECT_EQ(again.mesh.quads, cut.mesh.quads);
+}
+
+// The stitched patch's quality is joined from the pieces' far sides (measured on their own
+// ranks) and the stitch's near side round the band: the same report as the whole patch's
+// measure (counts, histograms, extremes exactly; means to round-off) and the same per-face
+// scaled Jacobians (the file's /Mesh/quality), exactly.
+TEST(SubPatchPipeline, StitchedQualityFromThePiecesEqualsTheWholePatchsMeasure) {
+  GmshSession session;
+  const Case c = make_case("cylinder", {{"c", 0.04}});
+  PipelineOptions opt;
+  opt.subpatch_quads = 5000.0;
+  const StagesResult s = run_stages(c.model, *c.metric, opt, SerialTeam{});
+  ASSERT_EQ(s.mine.size(), 1U);
+  const PatchWork& w = s.mine[0];
+  ASSERT_GE(w.report.sub_patches, 8);
+  EXPECT_TRUE(w.quality_from_sides);
+  const QualityReport whole = patch_quality_on_surface(w.mesh, w.patch, *c.metric, {}, true);
+  const QualityReport& q = w.report.quality;
+  EXPECT_EQ(q.n_nodes, whole.n_nodes);
+  EXPECT_EQ(q.n_quads, whole.n_quads);
+  EXPECT_EQ(q.n_triangles, whole.n_triangles);
+  EXPECT_EQ(q.n_inverted, whole.n_inverted);
+  EXPECT_EQ(q.n_interior_nodes, whole.n_interior_nodes);
+  EXPECT_EQ(q.n_irregular_interior, whole.n_irregular_interior);
+  EXPECT_EQ(q.n_edges, whole.n_edges);
+  EXPECT_EQ(q.n_length_in_sqrt2, whole.n_length_in_sqrt2);
+  EXPECT_EQ(q.n_length_in_2, whole.n_length_in_2);
+  EXPECT_EQ(q.n_quads_45_135, whole.n_quads_45_135);
+  EXPECT_EQ(q.n_quads_60_120, whole.n_quads_60_120);
+  EXPECT_EQ(q.length_hist.counts, whole.length_hist.counts);
+  EXPECT_EQ(q.min_angle_hist.counts, whole.min_angle_hist.counts);
+  EXPECT_EQ(q.max_angle_hist.counts, whole.max_angle_hist.counts);
+  EXPECT_EQ(q.length.min, whole.length.min);
+  EXPECT_EQ(q.length.max, whole.length.max);
+  EXPECT_EQ(q.min_scaled_jacobian(), whole.min_scaled_jacobian());
+  EXPECT_NEAR(q.length.mean(), whole.length.mean(), 1e-12);
+  EXPECT_NEAR(q.mean_scaled_jacobian(), whole.mean_scaled_jacobian(), 1e-12);
+  EXPECT_NEAR(q.angle.mean(), whole.angle.mean(), 1e-9);
+  EXPECT_EQ(w.face_sj, whole.face_scaled_jacobian);
 }
 
 }  // namespace
