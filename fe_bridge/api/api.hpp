@@ -144,6 +144,9 @@ struct MeshReport {
   double seconds_model = 0.0, seconds_curves = 0.0, seconds_background = 0.0, seconds_quads = 0.0,
          seconds_write = 0.0, seconds_total = 0.0;
   int n_ranks = 1;
+  /// Per rank: the process's peak resident memory in bytes when the job ended (getrusage; a
+  /// high-water mark of the whole process, earlier jobs in it included). Filled by run_mesh.
+  std::vector<long> peak_rss_bytes;
   std::vector<std::string> files;     ///< written
   std::vector<std::string> warnings;  ///< e.g. the metric's (a constant field, N unreachable)
   /// A metric from a prior solution: the complexity N asked (0: none), and the quads and nodes

@@ -1,6 +1,7 @@
 // aniquad mesh / aniquad quality.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -31,6 +32,7 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
     j["seconds"] = {{"model", report.seconds_model},           {"curves", report.seconds_curves},
                     {"background", report.seconds_background}, {"quads", report.seconds_quads},
                     {"write", report.seconds_write},           {"total", report.seconds_total}};
+    j["peak_rss_bytes"] = report.peak_rss_bytes;
     j["parity_added"] = report.parity_added;
     j["warnings"] = report.warnings;
     j["invalid_on_surface"] = nlohmann::json::array();
@@ -91,6 +93,15 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
       "({} rank{})\n",
       report.seconds_model, report.seconds_curves, report.seconds_background, report.seconds_quads,
       report.seconds_write, report.seconds_total, report.n_ranks, report.n_ranks > 1 ? "s" : "");
+  if (!report.peak_rss_bytes.empty()) {
+    std::string ranks;
+    for (std::size_t r = 0; r < report.peak_rss_bytes.size(); ++r)
+      ranks += fmt::format("{}rank {} {:.2f} GB", r > 0 ? ", " : "", r, report.peak_rss_bytes[r] / 1e9);
+    const long top = *std::max_element(report.peak_rss_bytes.begin(), report.peak_rss_bytes.end());
+    std::cout << fmt::format(
+        "peak memory: {} ({:.0f} bytes per quad on the largest, its fixed part included)\n", ranks,
+        static_cast<double>(top) / static_cast<double>(std::max<std::int64_t>(1, report.quality.n_quads)));
+  }
   for (const PatchReport& p : report.patches)
     if (p.sub_patches > 1) {
       std::set<int> ranks;

@@ -3,6 +3,7 @@
 // runs of patches in model order — so the file is the same whatever the number of ranks; io/
 // writes it collectively.
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -173,6 +174,11 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
     say(stage_done("write", report.seconds_write, fmt::format("{} files", output_files(job).size())));
   }
   report.seconds_total = seconds_since(t_start);
+  rusage use{};
+  ::getrusage(RUSAGE_SELF, &use);
+  long peak = use.ru_maxrss * 1024L;  // kB on Linux
+  report.peak_rss_bytes.assign(static_cast<std::size_t>(size), 0);
+  MPI_Allgather(&peak, 1, MPI_LONG, report.peak_rss_bytes.data(), 1, MPI_LONG, comm);
   return std::move(report);
 }
 

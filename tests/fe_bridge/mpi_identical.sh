@@ -99,8 +99,15 @@ bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if not np.array_equa
 r = [json.load(open(f"sub{p}.out")) for p in (1, 2, 4)]
 pieces = [x["patches"][0]["sub_patches"] for x in r]
 ranks = [sorted({q["rank"] for q in x["patches"][0]["pieces"]}) for x in r]
-print("subpatch cylinder: quads", f[0]["/Mesh/topology"].shape[0], "pieces", pieces, "piece ranks", ranks, "differ:", bad)
-sys.exit(1 if bad or pieces != [16, 16, 16] or ranks != [[0], [0, 1], [0, 1, 2, 3]] else 0)
+# The report's quality (joined from the pieces' far sides and the stitch's near side) is the
+# same at every P; every rank's peak memory is reported.
+same_quality = all(x["quality"] == r[0]["quality"] for x in r[1:])
+peaks = [x["peak_rss_bytes"] for x in r]
+peaks_ok = [len(q) for q in peaks] == [1, 2, 4] and all(v > 0 for q in peaks for v in q)
+print("subpatch cylinder: quads", f[0]["/Mesh/topology"].shape[0], "pieces", pieces, "piece ranks", ranks, "differ:", bad,
+      "same report quality:", same_quality, "peaks:", peaks)
+sys.exit(1 if bad or pieces != [16, 16, 16] or ranks != [[0], [0, 1], [0, 1, 2, 3]] or not same_quality
+         or not peaks_ok else 0)
 PY
 
 # The MPI batch form of the adaptive loop: `aniquad adapt` on a multi-patch prior (a capped
