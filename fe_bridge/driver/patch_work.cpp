@@ -45,45 +45,13 @@ std::vector<std::vector<Vec2>> boundary_polygons(const CadModel& model, const Pa
   return loops;
 }
 
-bool inside(const std::vector<std::vector<Vec2>>& loops, const Vec2& q) {
-  bool in = false;  // even-odd rule over all loops
-  for (const auto& poly : loops)
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-      const Vec2& a = poly[i];
-      const Vec2& b = poly[j];
-      if ((a.y() > q.y()) != (b.y() > q.y()) &&
-          q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
-        in = !in;
-    }
-  return in;
-}
-
-/// ∫ √det M du dv over the patch's (u,v) domain bounded by `loops`, sampled on a 24 × 24 grid.
+/// ∫ √det M du dv over the patch's (u,v) domain bounded by `loops`, sampled on a 24 × 24 grid
+/// (sample_complexity); at least 1.
 double complexity(const PatchInfo& p, const std::vector<std::vector<Vec2>>& loops,
                   const MetricField& metric) {
-  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-  for (const auto& poly : loops)
-    for (const Vec2& q : poly) {
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-  constexpr int n = 24;
-  const Vec2 step = (hi - lo) / n;
-  std::vector<Vec2> uv;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const Vec2 q = lo + Vec2((i + 0.5) * step.x(), (j + 0.5) * step.y());
-      if (inside(loops, q)) uv.push_back(q);
-    }
-  if (uv.empty()) return 1.0;
-  SurfaceMetric sm(*p.surface, metric);
-  std::vector<Vec3> xyz(uv.size());
-  std::vector<Mat2> M(uv.size());
-  sm.eval_batch(uv, xyz, M);
-  double c = 0.0;
-  for (const Mat2& Mk : M) c += std::sqrt(std::max(0.0, Mk(0, 0) * Mk(1, 1) - Mk(0, 1) * Mk(1, 0)));
+  const SurfaceMetric sm(*p.surface, metric);
   // A unit quad has metric area 1: the complexity is the expected number of quads.
-  return std::max(1.0, c * step.x() * step.y());
+  return std::max(1.0, sample_complexity(loops, sm, 24).total);
 }
 
 }  // namespace

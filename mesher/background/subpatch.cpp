@@ -34,16 +34,16 @@ double signed_area(const Loop& l) {
   return 0.5 * a;
 }
 
+std::vector<Vec2> points(const Loop& poly) {
+  std::vector<Vec2> p;
+  p.reserve(poly.size());
+  for (const BoundaryNode& b : poly) p.push_back(b.uv);
+  return p;
+}
+
 bool inside(const Loop& poly, const Vec2& q) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2& a = poly[i].uv;
-    const Vec2& b = poly[j].uv;
-    if ((a.y() > q.y()) != (b.y() > q.y()) &&
-        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
+  const std::vector<Vec2> p = points(poly);
+  return inside_loops({&p, 1}, q);
 }
 
 double cross(const Vec2& a, const Vec2& b) {
@@ -68,34 +68,11 @@ double interior_angle(const Vec2& to_next, const Vec2& to_prev, const Mat2& M) {
   return t;
 }
 
-struct Samples {
-  std::vector<Vec2> uv;
-  std::vector<double> w;  ///< √det M × cell area
-  double total = 0.0;
-};
+using Samples = ComplexitySamples;
 
 Samples sample(const Loop& poly, const SurfaceMetric& sm) {
-  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-  for (const BoundaryNode& b : poly) {
-    lo = lo.cwiseMin(b.uv);
-    hi = hi.cwiseMax(b.uv);
-  }
-  const Vec2 step = (hi - lo) / kGrid;
-  Samples s;
-  for (int j = 0; j < kGrid; ++j)
-    for (int i = 0; i < kGrid; ++i) {
-      const Vec2 q = lo + Vec2((i + 0.5) * step.x(), (j + 0.5) * step.y());
-      if (inside(poly, q)) s.uv.push_back(q);
-    }
-  std::vector<Vec3> xyz(s.uv.size());
-  std::vector<Mat2> M(s.uv.size());
-  sm.eval_batch(s.uv, xyz, M);
-  for (const Mat2& m : M) {
-    const double w = std::sqrt(std::max(0.0, m.determinant())) * step.x() * step.y();
-    s.w.push_back(w);
-    s.total += w;
-  }
-  return s;
+  const std::vector<Vec2> p = points(poly);
+  return sample_complexity({&p, 1}, sm, kGrid);
 }
 
 /// Metric length of the straight (u,v) segment a → b, and the cumulative length at `n`

@@ -2,6 +2,7 @@
 // The PatchMetric of a CAD patch: r(u,v) from its Surface, M(u,v) = Jᵀ M3D(r(u,v)) J with
 // J = [r_u r_v] (eq. A3) from the MetricField.
 #include <span>
+#include <vector>
 
 #include "mesher/core/metric_field.hpp"
 #include "mesher/core/patch_metric.hpp"
@@ -21,5 +22,19 @@ class SurfaceMetric final : public PatchMetric {
   const Surface& surface_;
   const MetricField& field_;
 };
+
+/// Whether (u,v) point q is inside the domain bounded by `loops` (the even-odd rule over all).
+[[nodiscard]] bool inside_loops(std::span<const std::vector<Vec2>> loops, const Vec2& q);
+
+/// The complexity ∫ √det M du dv (the expected number of unit quads) of the domain bounded by
+/// `loops`: sampled at the centres of the cells of an n × n grid over their bounding box that are
+/// inside it, each sample weighing √det M × the cell's area.
+struct ComplexitySamples {
+  std::vector<Vec2> uv;
+  std::vector<double> w;
+  double total = 0.0;  ///< the sum of w
+};
+[[nodiscard]] ComplexitySamples sample_complexity(std::span<const std::vector<Vec2>> loops,
+                                                  const SurfaceMetric& sm, int n);
 
 }  // namespace aniquad
