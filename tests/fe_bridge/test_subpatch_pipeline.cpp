@@ -95,5 +95,25 @@ TEST(SubPatchPipeline, StitchedQualityFromThePiecesEqualsTheWholePatchsMeasure) 
   EXPECT_EQ(w.face_sj, whole.face_scaled_jacobian);
 }
 
+// A planar patch is measured in its best-fit plane as a whole, cut or not (its pieces, smaller,
+// could read as curved against their own extent): the report is the whole patch's measure.
+TEST(SubPatchPipeline, APlanarCutPatchIsMeasuredWhole) {
+  GmshSession session;
+  const Case c = make_case("plate", {});
+  PipelineOptions opt;
+  opt.subpatch_quads = 150.0;
+  const StagesResult s = run_stages(c.model, *c.metric, opt, SerialTeam{});
+  ASSERT_EQ(s.mine.size(), 1U);
+  const PatchWork& w = s.mine[0];
+  ASSERT_GE(w.report.sub_patches, 2);
+  EXPECT_FALSE(w.quality_from_sides);
+  const QualityReport whole = patch_quality_on_surface(w.mesh, w.patch, *c.metric, {}, true);
+  EXPECT_EQ(w.report.quality.n_quads, whole.n_quads);
+  EXPECT_EQ(w.report.quality.n_edges, whole.n_edges);
+  EXPECT_EQ(w.report.quality.length.sum, whole.length.sum);
+  EXPECT_EQ(w.report.quality.sj_quads.sum, whole.sj_quads.sum);
+  EXPECT_EQ(w.face_sj, whole.face_scaled_jacobian);
+}
+
 }  // namespace
 }  // namespace aniquad
