@@ -9,7 +9,6 @@
 #include <optional>
 
 #include "fe_bridge/api/errors.hpp"
-#include "fe_bridge/chart/planar.hpp"
 #include "fe_bridge/quality/output_quality.hpp"
 #include "mesher/background/surface_metric.hpp"
 #include "mesher/core/metric.hpp"
@@ -343,13 +342,7 @@ void join_far_sides(PatchWork& w, const MetricField& metric, std::vector<Quality
   const Mesh& m = w.mesh;
   // A planar patch is measured in its best-fit plane, as a whole (patch_quality_on_surface):
   // its pieces, smaller, may read as curved against their own extent.
-  std::vector<Vec3> corners;
-  corners.reserve(4 * static_cast<std::size_t>(m.n_faces()));
-  m.for_each_face([&](FaceH f) {
-    for (const NodeH u : m.face_nodes(f))
-      if (u.is_valid()) corners.push_back(m.xyz(u));
-  });
-  if (corners.empty() || fit_plane(corners).is_planar(1e-6)) return;
+  if (measured_in_a_plane(m)) return;
   const std::vector<char> near = band_nodes(m, w.seam);
   const std::optional<QualityReport> side = patch_quality_side(m, metric, near, true, true);
   if (!side) return;

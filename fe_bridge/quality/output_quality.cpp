@@ -68,6 +68,16 @@ QualityReport patch_quality_on_surface(const Mesh& mesh, int patch, const Metric
   return without_cad(om, patch, faces, qo);
 }
 
+bool measured_in_a_plane(const Mesh& mesh) {
+  std::vector<Vec3> corners;  // as without_cad() fits its plane: every face's corners
+  corners.reserve(4 * static_cast<std::size_t>(mesh.n_faces()));
+  mesh.for_each_face([&](FaceH f) {
+    for (const NodeH u : mesh.face_nodes(f))
+      if (u.is_valid()) corners.push_back(mesh.xyz(u));
+  });
+  return corners.empty() || fit_plane(corners).is_planar(1e-6);
+}
+
 std::optional<QualityReport> patch_quality_side(const Mesh& mesh, const MetricField& metric,
                                                 const std::vector<char>& near, bool near_side,
                                                 bool keep_face_values) {

@@ -36,6 +36,10 @@ namespace aniquad {
                                                      std::span<const std::int64_t> node_ids = {},
                                                      bool keep_face_values = false);
 
+/// Whether patch_quality_on_surface measures this mesh in its best-fit plane (a planar patch;
+/// also for a mesh without faces), not in its tangent planes.
+[[nodiscard]] bool measured_in_a_plane(const Mesh& mesh);
+
 /// One side of patch_quality_on_surface cut in two, for a patch stitched from sub-patches
 /// (patch_work.cpp), each side measured where its faces are. `near` (per allocated node of
 /// mesh) marks the nodes near the seams; a node on a CAD curve or point counts as near too (a
