@@ -60,13 +60,20 @@ TEST(SubPatchPipeline, CylinderCutIntoPiecesIsOneValidPatchWithAnInvisibleSeam) 
 // ranks) and the stitch's near side round the band: the same report as the whole patch's
 // measure (counts, histograms, extremes exactly; means to round-off) and the same per-face
 // scaled Jacobians (the file's /Mesh/quality), exactly.
+/// Stages 1 and 2 of a built-in case's one patch, cut at `subpatch_quads`, on one rank.
+StagesResult cut_case(const Case& c, double subpatch_quads) {
+  PipelineOptions opt;
+  opt.subpatch_quads = subpatch_quads;
+  StagesResult s = run_stages(c.model, *c.metric, opt, SerialTeam{});
+  EXPECT_EQ(s.mine.size(), 1U);
+  return s;
+}
+
 TEST(SubPatchPipeline, StitchedQualityFromThePiecesEqualsTheWholePatchsMeasure) {
   GmshSession session;
   const Case c = make_case("cylinder", {{"c", 0.04}});
-  PipelineOptions opt;
-  opt.subpatch_quads = 5000.0;
-  const StagesResult s = run_stages(c.model, *c.metric, opt, SerialTeam{});
-  ASSERT_EQ(s.mine.size(), 1U);
+  const StagesResult s = cut_case(c, 5000.0);
+  ASSERT_FALSE(s.mine.empty());
   const PatchWork& w = s.mine[0];
   ASSERT_GE(w.report.sub_patches, 8);
   EXPECT_TRUE(w.quality_from_sides);
@@ -100,10 +107,8 @@ TEST(SubPatchPipeline, StitchedQualityFromThePiecesEqualsTheWholePatchsMeasure) 
 TEST(SubPatchPipeline, APlanarCutPatchIsMeasuredWhole) {
   GmshSession session;
   const Case c = make_case("plate", {});
-  PipelineOptions opt;
-  opt.subpatch_quads = 150.0;
-  const StagesResult s = run_stages(c.model, *c.metric, opt, SerialTeam{});
-  ASSERT_EQ(s.mine.size(), 1U);
+  const StagesResult s = cut_case(c, 150.0);
+  ASSERT_FALSE(s.mine.empty());
   const PatchWork& w = s.mine[0];
   ASSERT_GE(w.report.sub_patches, 2);
   EXPECT_FALSE(w.quality_from_sides);
