@@ -350,11 +350,9 @@ void join_far_sides(PatchWork& w, const MetricField& metric, std::vector<Quality
   sj.reserve(static_cast<std::size_t>(m.n_faces()));
   std::size_t k_far = 0, k_near = 0;
   bool fits = true;
+  const std::vector<char> near_faces = near_side_faces(m, near);
   m.for_each_face([&](FaceH f) {
-    bool close = false;
-    for (const NodeH u : m.face_nodes(f))
-      close = close || (u.is_valid() &&
-                        (near[static_cast<std::size_t>(u.idx)] != 0 || m.cls(u).kind != NodeKind::Surface));
+    const bool close = near_faces[static_cast<std::size_t>(f.idx)] != 0;
     const std::vector<double>& from = close ? side->face_scaled_jacobian : far_sj;
     std::size_t& k = close ? k_near : k_far;
     if (k < from.size())
@@ -366,11 +364,7 @@ void join_far_sides(PatchWork& w, const MetricField& metric, std::vector<Quality
   QualityReport q = std::move(far.front());
   for (std::size_t i = 1; i < far.size(); ++i) combine(q, far[i]);
   combine(q, *side);
-  q.face_scaled_jacobian = {};
-  q.face_min_angle = {};
-  q.face_max_angle = {};
-  q.face_aspect = {};
-  q.edge_lengths = {};
+  (void)take_face_values(q);
   w.report.quality = std::move(q);
   w.face_sj = std::move(sj);
   w.quality_from_sides = true;
@@ -388,11 +382,7 @@ void measure_piece_far_side(PatchWork& w, const MetricField& metric, int seam_ri
   std::optional<QualityReport> far = on_patch(
       w.patch, [&] { return patch_quality_side(w.mesh, metric, band_nodes(w.mesh, w.seam), false, true); });
   if (!far) return;
-  w.face_sj = std::move(far->face_scaled_jacobian);
-  far->face_min_angle = {};
-  far->face_max_angle = {};
-  far->face_aspect = {};
-  far->edge_lengths = {};
+  w.face_sj = take_face_values(*far);
   w.report.quality = std::move(*far);
   w.far_side_measured = true;
 }
@@ -447,11 +437,14 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   const PatchInfo& info = model.patch(w.patch);
   const Surface* surface = info.surface.get();
   bool checked = false;
+  std::vector<char> band;  // round the cuts, in the stitched patch
+  if (seam_rings > 0) {
+    band = band_faces(w.mesh, cut, seam_rings);
+    far_sides = far_sides && band == piece_bands;  // the pieces saw the band the patch has
+  }
   if (opt.stage == Stage::Quads && all_quads && seam_rings > 0 && !cut.empty() && opt.smt.post) {
     SurfaceMetric sm(*surface, metric);
     std::vector<char> flags;
-    const std::vector<char> band = band_faces(w.mesh, cut, seam_rings);
-    far_sides = far_sides && band == piece_bands;  // the pieces saw the band the patch has
     Mesh banded =
         on_patch(w.patch, [&] { return post_band(w.mesh, band, opt.smt.post_options, &sm, flags); });
     SurfaceCheck check = check_on_surface(banded, surface, {}, {});
@@ -462,10 +455,7 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
       checked = true;
     }
   }
-  if (!checked && seam_rings > 0) {
-    w.seam = band_faces(w.mesh, cut, seam_rings);
-    far_sides = far_sides && w.seam == piece_bands;
-  }
+  if (!checked) w.seam = std::move(band);
   if (far_sides && !w.seam.empty())
     on_patch(w.patch, [&] { join_far_sides(w, metric, far_quality, far_sj); });
   if (!w.seam.empty()) {

@@ -23,13 +23,8 @@ void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& me
     r.quality = on_patch(r.patch, [&] {
       return patch_quality_on_surface(mesh, r.patch, metric, node_ids, face_sj != nullptr);
     });
-    if (face_sj != nullptr) *face_sj = std::move(r.quality.face_scaled_jacobian);
-    // The report travels between ranks: no per-face vectors in it.
-    r.quality.face_scaled_jacobian = {};
-    r.quality.face_min_angle = {};
-    r.quality.face_max_angle = {};
-    r.quality.face_aspect = {};
-    r.quality.edge_lengths = {};
+    std::vector<double> sj = take_face_values(r.quality);  // the report travels between ranks
+    if (face_sj != nullptr) *face_sj = std::move(sj);
   }
   const PatchCounts counts = count_patch(mesh);
   r.n_surface_nodes = counts.surface_nodes;

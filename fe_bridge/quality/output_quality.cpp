@@ -78,32 +78,52 @@ bool measured_in_a_plane(const Mesh& mesh) {
   return corners.empty() || fit_plane(corners).is_planar(1e-6);
 }
 
-std::optional<QualityReport> patch_quality_side(const Mesh& mesh, const MetricField& metric,
-                                                const std::vector<char>& near, bool near_side,
-                                                bool keep_face_values) {
-  const auto nn = static_cast<std::size_t>(mesh.n_nodes_allocated());
-  std::vector<char> close(nn, 0);  // near, or on the CAD
+namespace {
+
+/// Per allocated node: near, or on the CAD (the near side's nodes).
+std::vector<char> near_side_nodes(const Mesh& mesh, const std::vector<char>& near) {
+  std::vector<char> close(static_cast<std::size_t>(mesh.n_nodes_allocated()), 0);
   mesh.for_each_node([&](NodeH n) {
     const auto i = static_cast<std::size_t>(n.idx);
     close[i] = static_cast<char>((i < near.size() && near[i] != 0) || mesh.cls(n).kind != NodeKind::Surface);
   });
-  const auto touches = [&](FaceH f, const std::vector<char>& mark) {
-    for (const NodeH u : mesh.face_nodes(f))
-      if (u.is_valid() && mark[static_cast<std::size_t>(u.idx)] != 0) return true;
-    return false;
-  };
+  return close;
+}
+
+bool touches(const Mesh& mesh, FaceH f, const std::vector<char>& mark) {
+  for (const NodeH u : mesh.face_nodes(f))
+    if (u.is_valid() && mark[static_cast<std::size_t>(u.idx)] != 0) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<char> near_side_faces(const Mesh& mesh, const std::vector<char>& near) {
+  const std::vector<char> close = near_side_nodes(mesh, near);
+  std::vector<char> out(static_cast<std::size_t>(mesh.n_faces_allocated()), 0);
+  mesh.for_each_face(
+      [&](FaceH f) { out[static_cast<std::size_t>(f.idx)] = static_cast<char>(touches(mesh, f, close)); });
+  return out;
+}
+
+std::optional<QualityReport> patch_quality_side(const Mesh& mesh, const MetricField& metric,
+                                                const std::vector<char>& near, bool near_side,
+                                                bool keep_face_values) {
+  const auto nn = static_cast<std::size_t>(mesh.n_nodes_allocated());
+  const std::vector<char> close = near_side_nodes(mesh, near);
+  const std::vector<char> close_face = near_side_faces(mesh, near);
   // The faces given to the measure: every face for the far side; for the near side the faces
   // round its nodes and round their neighbours (an edge's far end needs its own normal).
   std::vector<char> given(static_cast<std::size_t>(mesh.n_faces_allocated()), 1);
   if (near_side) {
     std::vector<char> ring = close;
     mesh.for_each_face([&](FaceH f) {
-      if (!touches(f, close)) return;
+      if (close_face[static_cast<std::size_t>(f.idx)] == 0) return;
       for (const NodeH u : mesh.face_nodes(f))
         if (u.is_valid()) ring[static_cast<std::size_t>(u.idx)] = 1;
     });
     mesh.for_each_face(
-        [&](FaceH f) { given[static_cast<std::size_t>(f.idx)] = static_cast<char>(touches(f, ring)); });
+        [&](FaceH f) { given[static_cast<std::size_t>(f.idx)] = static_cast<char>(touches(mesh, f, ring)); });
   }
   OutputMesh om;
   std::vector<std::int64_t> id(nn, -1);
@@ -133,7 +153,7 @@ std::optional<QualityReport> patch_quality_side(const Mesh& mesh, const MetricFi
       used[static_cast<std::size_t>(g.back())] = 1;
     }
     faces.push_back(std::move(g));
-    part.face.push_back(static_cast<char>(touches(f, close) == near_side));
+    part.face.push_back(static_cast<char>((close_face[static_cast<std::size_t>(f.idx)] != 0) == near_side));
   });
   std::vector<Vec3> pts;
   for (std::size_t k = 0; k < om.nodes.size(); ++k)

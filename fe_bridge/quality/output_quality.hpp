@@ -40,6 +40,10 @@ namespace aniquad {
 /// also for a mesh without faces), not in its tangent planes.
 [[nodiscard]] bool measured_in_a_plane(const Mesh& mesh);
 
+/// Per face of mesh (allocated), 1 when it is on the near side of patch_quality_side: one of
+/// its nodes is near (per allocated node) or on a CAD curve or point.
+[[nodiscard]] std::vector<char> near_side_faces(const Mesh& mesh, const std::vector<char>& near);
+
 /// One side of patch_quality_on_surface cut in two, for a patch stitched from sub-patches
 /// (patch_work.cpp), each side measured where its faces are. `near` (per allocated node of
 /// mesh) marks the nodes near the seams; a node on a CAD curve or point counts as near too (a

@@ -148,6 +148,16 @@ void combine(QualityReport& t, const QualityReport& p) {
   append(t.face_aspect, p.face_aspect);
 }
 
+std::vector<double> take_face_values(QualityReport& r) {
+  std::vector<double> sj = std::move(r.face_scaled_jacobian);
+  r.face_scaled_jacobian = {};
+  r.face_min_angle = {};
+  r.face_max_angle = {};
+  r.face_aspect = {};
+  r.edge_lengths = {};
+  return sj;
+}
+
 double QualityReport::fraction_length_in_sqrt2() const {
   return ratio(n_length_in_sqrt2, n_edges);
 }

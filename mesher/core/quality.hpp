@@ -155,5 +155,8 @@ struct TriangleAspect {
 /// total (no histogram bins yet) takes part's binning. Throws std::invalid_argument when the
 /// histogram binnings differ.
 void combine(QualityReport& total, const QualityReport& part);
+/// Empties r's raw per-edge and per-face vectors (a report that travels between ranks keeps its
+/// counts, statistics and histograms only) and returns its per-face scaled Jacobians.
+std::vector<double> take_face_values(QualityReport& r);
 
 }  // namespace aniquad
