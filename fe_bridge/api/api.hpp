@@ -73,6 +73,11 @@ struct PipelineOptions {
   /// about this many (subpatch.hpp), meshed and converted separately (on several ranks under
   /// MPI) and stitched; the pieces depend on the metric alone, never on the rank count. 0: never.
   double subpatch_quads = 50000.0;
+  /// On more than one rank, the work items (patches and pieces) are taken by whichever rank is
+  /// free first, largest expected quads first (the ranks' loads follow the real cost); false:
+  /// dealt beforehand by expected quads alone (each rank's share known in advance). The result
+  /// is the same either way.
+  bool dynamic_dealing = true;
 };
 
 /// The largest job this machine's memory holds: half of its physical memory at 1500 bytes a
@@ -147,6 +152,10 @@ struct MeshReport {
   /// Per rank: the process's peak resident memory in bytes when the job ended (getrusage; a
   /// high-water mark of the whole process, earlier jobs in it included). Filled by run_mesh.
   std::vector<long> peak_rss_bytes;
+  /// Per rank: the seconds it spent on its work items (backgrounds and conversions of patches
+  /// and pieces; under the dynamic dealing from its first ticket to the end of its last item,
+  /// else its two stage loops), without the stitch; the spread is the dealing's imbalance.
+  std::vector<double> rank_item_seconds;
   std::vector<std::string> files;     ///< written
   std::vector<std::string> warnings;  ///< e.g. the metric's (a constant field, N unreachable)
   /// A metric from a prior solution: the complexity N asked (0: none), and the quads and nodes

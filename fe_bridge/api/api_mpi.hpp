@@ -9,8 +9,9 @@
 
 namespace aniquad {
 
-/// Runs a job on every rank of `comm` (patches dealt to ranks by expected quad count, output
-/// written collectively); the same files whatever the number of ranks. Every rank must call
+/// Runs a job on every rank of `comm` (patches and pieces taken by the ranks as they are free,
+/// largest expected quads first, or dealt beforehand: PipelineOptions::dynamic_dealing; output
+/// written collectively); the same files whatever the number of ranks and the dealing. Every rank must call
 /// it; every rank returns the same report, or every rank throws the same error. `progress` is
 /// called on rank 0 only: its own patches as they are done, the other ranks' patches when the
 /// stage is done everywhere.

@@ -88,6 +88,7 @@ struct DistributionBenchOptions {
 struct MpiBenchOptions {
   int grid = 4;      ///< grid × grid unit squares (≥ 16 patches at 4)
   double h = 0.012;  ///< isotropic size
+  int repeats = 3;   ///< rounds of the P = 1 and P = n runs in turn; each row its fastest
 };
 
 /// The MPI speedup row: the grid model through run_mesh on a 1-rank sub-communicator of comm
@@ -99,11 +100,15 @@ struct SubpatchBenchOptions {
   double c = 0.0083;              ///< the cylinder case's c (0.0083: about 1M quads on its one patch)
   double subpatch_quads = 50000;  ///< PipelineOptions::subpatch_quads of the cut runs
   std::string dir = ".";          ///< where the cut runs' files are written (and compared)
+  /// The cut runs are made this many times in turn (P = 1, 2, …, then again); each row is its
+  /// fastest (the machine's speed drifts between rows; the first round warms every rank up).
+  int repeats = 2;
 };
 
 /// Sub-patch decomposition (PipelineOptions::subpatch_quads) on the cylinder case's one patch,
 /// through run_mesh: the patch whole at P = 1, cut at P = 1, then cut at P = 2 and P = 4 where
-/// comm has the ranks (sub-communicators of its first ranks), each cut run written to `dir` and
+/// comm has the ranks (sub-communicators of its first ranks), and at P = 2 with the items dealt
+/// beforehand (PipelineOptions::dynamic_dealing off), each cut run written to `dir` and
 /// read back: whether the files are identical (nodes, quads, patch and curve tags); wall and
 /// stage seconds, speed-up; each rank's share of the pieces; the speed-up predicted for
 /// P = 2 … 64 from the measured seconds of each piece and the pipeline's dealing (the slowest
@@ -113,6 +118,11 @@ struct SubpatchBenchOptions {
                                              const std::function<void(std::string_view)>& progress = {});
 
 namespace bench_detail {
+
+/// A barrier over comm that waits without spinning (MPI_Ibarrier tested every millisecond):
+/// a rank idle during another's timed run must not take the core time a spinning MPI_Barrier
+/// takes from it on a small machine (on 2 cores it made a one-rank row 8 % slower).
+void idle_barrier(MPI_Comm comm);
 
 /// The figures of one method on one case.
 struct MethodFigures {

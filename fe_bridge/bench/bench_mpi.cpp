@@ -5,7 +5,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "fe_bridge/api/api_mpi.hpp"
 #include "fe_bridge/bench/bench.hpp"
@@ -19,6 +23,7 @@ struct MpiRun {
   int ranks = 0;
   long nq = 0, triangles_left = 0;
   double wall = 0.0, curves = 0.0, background = 0.0, quads = 0.0;
+  std::vector<double> busy;  ///< per rank: seconds on its patches (MeshReport::rank_item_seconds)
 };
 
 CadModel grid_model(int n) {
@@ -47,10 +52,21 @@ MpiRun timed_run(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm) {
   r.curves = rep.seconds_curves;
   r.nq = rep.quality.n_quads;
   r.triangles_left = rep.quality.n_triangles;
+  r.busy = rep.rank_item_seconds;
   return r;
 }
 
 }  // namespace
+
+void bench_detail::idle_barrier(MPI_Comm comm) {
+  MPI_Request req = MPI_REQUEST_NULL;
+  MPI_Ibarrier(comm, &req);
+  for (int done = 0;;) {
+    MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+    if (done != 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
 
 BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
                           const std::function<void(std::string_view)>& progress) {
@@ -71,14 +87,21 @@ BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
   // P = 1: rank 0 alone on its own communicator, the others wait.
   MPI_Comm one = MPI_COMM_NULL;
   MPI_Comm_split(comm, rank == 0 ? 0 : MPI_UNDEFINED, rank, &one);
-  MpiRun serial;
-  if (one != MPI_COMM_NULL) {
-    serial = timed_run(job, mm, one);
-    MPI_Comm_free(&one);
+  // The two runs in turn, `repeats` rounds, each the fastest of its rounds (the machine's speed
+  // drifts between runs; the first round warms up).
+  MpiRun serial, par;
+  for (int round = 0; round < std::max(1, opt.repeats); ++round) {
+    if (one != MPI_COMM_NULL) {
+      MpiRun s = timed_run(job, mm, one);
+      if (round == 0 || s.wall < serial.wall) serial = std::move(s);
+    }
+    bench_detail::idle_barrier(comm);
+    if (progress && rank == 0) progress(fmt::format("bench --mpi: P=1 done in {:.3f} s", serial.wall));
+    MpiRun p = timed_run(job, mm, comm);
+    if (progress && rank == 0) progress(fmt::format("bench --mpi: P={} done in {:.3f} s", size, p.wall));
+    if (round == 0 || p.wall < par.wall) par = std::move(p);
   }
-  if (progress && rank == 0) progress(fmt::format("bench --mpi: P=1 done in {:.3f} s", serial.wall));
-  const MpiRun par = timed_run(job, mm, comm);
-  if (progress && rank == 0) progress(fmt::format("bench --mpi: P={} done in {:.3f} s", size, par.wall));
+  if (one != MPI_COMM_NULL) MPI_Comm_free(&one);
 
   BenchResult out;
   out.table = fmt::format("MPI speedup: {} ({} patches), run_mesh without output\n", mm.description,
@@ -95,6 +118,19 @@ BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
       "its patches)\n",
       size, speedup, serial.background / std::max(par.background, 1e-12),
       serial.wall / std::max(par.wall, 1e-12));
+  if (!par.busy.empty()) {
+    const double top = *std::max_element(par.busy.begin(), par.busy.end());
+    double idle = 0.0;
+    std::string busy;
+    for (std::size_t r = 0; r < par.busy.size(); ++r) {
+      idle += top - par.busy[r];
+      busy += fmt::format("{}{:.2f}", r > 0 ? " / " : "", par.busy[r]);
+    }
+    idle /= std::max(1e-12, top * static_cast<double>(par.busy.size()));
+    out.table += fmt::format("P={}: ranks busy {} s (idle {:.1f} %); each row the fastest of {} rounds\n",
+                             size, busy, 100 * idle, std::max(1, opt.repeats));
+    out.json["idle"] = idle;
+  }
   for (const MpiRun& r : {serial, par})
     out.json["runs"].push_back({{"ranks", r.ranks},
                                 {"NQ", r.nq},

@@ -42,7 +42,7 @@ Run timed_run(const std::string& name, const MeshJob& job, const ModelAndMetric&
     r.wall = MPI_Wtime() - t0;
     MPI_Comm_free(&sub);
   }
-  MPI_Barrier(comm);
+  bench_detail::idle_barrier(comm);  // the ranks not in the run wait without spinning
   return r;
 }
 
@@ -85,10 +85,11 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
 
   MeshJob whole = job;
   whole.pipeline.subpatch_quads = 0.0;
-  // A warm-up, not timed: the cut run on every rank, so that every timed row finds each rank's
-  // allocator in the same state (its heap grown once: no row pays first-touch page faults that
-  // another does not).
-  {
+  // With one round only, a warm-up first, not timed: the cut run on every rank, so that every
+  // timed row finds each rank's allocator in the same state (its heap grown once: no row pays
+  // first-touch page faults that another does not). With more, the first round does that.
+  const int repeats = std::max(1, opt.repeats);
+  if (repeats == 1) {
     MeshJob warm = job;
     warm.pipeline.subpatch_quads = opt.subpatch_quads;
     Run r = timed_run("warm-up", warm, mm, comm, size);
@@ -97,16 +98,31 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
   std::vector<Run> runs;
   runs.push_back(timed_run("whole", whole, mm, comm, 1));
   say(runs.back());
-  std::vector<int> counts{1};
+  // The cut rows: P = 1, 2 (4) dealt by tickets, then P = 2 dealt beforehand by expected quads
+  // (the dealing before the tickets, for the gain of the dynamic one on the same machine).
+  struct Row {
+    std::string name;
+    int ranks;
+    bool dynamic;
+  };
+  std::vector<Row> rows{{"cut", 1, true}};
   for (const int p : {2, 4})
-    if (p <= size) counts.push_back(p);
-  for (const int p : counts) {
-    MeshJob cut = job;
-    cut.pipeline.subpatch_quads = opt.subpatch_quads;
-    cut.output = (std::filesystem::path(opt.dir) / fmt::format("subpatch_np{}.h5", p)).string();
-    runs.push_back(timed_run("cut", cut, mm, comm, p));
-    say(runs.back());
-  }
+    if (p <= size) rows.push_back({"cut", p, true});
+  if (size >= 2) rows.push_back({"static", 2, false});
+  std::vector<Run> best(rows.size());
+  for (int round = 0; round < repeats; ++round)
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      MeshJob cut = job;
+      cut.pipeline.subpatch_quads = opt.subpatch_quads;
+      cut.pipeline.dynamic_dealing = rows[k].dynamic;
+      cut.output = (std::filesystem::path(opt.dir) /
+                    fmt::format("subpatch_np{}{}.h5", rows[k].ranks, rows[k].dynamic ? "" : "_static"))
+                       .string();
+      Run r = timed_run(rows[k].name, cut, mm, comm, rows[k].ranks);
+      say(r);
+      if (round == 0 || r.wall < best[k].wall) best[k] = std::move(r);
+    }
+  for (Run& r : best) runs.push_back(std::move(r));
   BenchResult out;
   if (rank != 0) return out;
 
@@ -140,18 +156,22 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
                                 {"status", r.report.status == MeshStatus::Done ? "done" : "partial"}});
   }
   out.table += fmt::format(
-      "(speed-up: the cut run at P = 1 over the row's wall time; whole over cut at P = 1: {:.2f})\n",
-      w.wall / std::max(c1.wall, 1e-12));
+      "(speed-up: the cut run at P = 1 over the row's wall time; whole over cut at P = 1: {:.2f}; each cut "
+      "row the fastest of {} rounds; static: the items dealt beforehand by expected quads)\n",
+      w.wall / std::max(c1.wall, 1e-12), repeats);
   std::string ps;
-  for (std::size_t k = 1; k < runs.size(); ++k) ps += fmt::format("{}{}", k > 1 ? ", " : "", runs[k].ranks);
+  for (std::size_t k = 1; k < runs.size(); ++k)
+    ps += fmt::format("{}{}{}", k > 1 ? ", " : "", runs[k].ranks, runs[k].name == "static" ? " static" : "");
   out.table += fmt::format("files of the cut runs at P = {}: {}\n", ps,
                            runs.size() > 2 ? (identical ? "identical" : "DIFFER") : "(one run)");
 
-  // Each rank's share at the largest P run.
-  const Run& last = runs.back();
-  if (last.ranks > 1) {
+  // Each rank's share at the largest P of the dynamic dealing, and at P = 2 dealt beforehand.
+  for (std::size_t k = 2; k < runs.size(); ++k) {
+    const Run& last = runs[k];
+    if (k + 1 < runs.size() && runs[k + 1].name == "cut") continue;
     const PatchReport& pl = last.report.patches.at(0);
-    out.table += fmt::format("shares at P = {}:", last.ranks);
+    out.table +=
+        fmt::format("shares at P = {}{}:", last.ranks, last.name == "static" ? " dealt beforehand" : "");
     for (int r = 0; r < last.ranks; ++r) {
       int n = 0;
       double q = 0.0, s = 0.0;
@@ -163,12 +183,23 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
         }
       out.table += fmt::format(" rank {}: {} pieces, {:.1f}% of the expected quads, {:.2f} s;", r, n,
                                100 * q / std::max(pl.expected_quads, 1e-12), s);
-      out.json["shares"].push_back({{"rank", r}, {"pieces", n}, {"expected_quads", q}, {"seconds", s}});
+      out.json[last.name == "static" ? "shares_static" : "shares"].push_back(
+          {{"rank", r}, {"pieces", n}, {"expected_quads", q}, {"seconds", s}});
     }
-    out.table += fmt::format(" stitch {:.2f} s on rank {}\n", pl.seconds_seam, pl.rank);
+    const std::vector<double>& t = last.report.rank_item_seconds;
+    const double top = t.empty() ? 0.0 : *std::max_element(t.begin(), t.end());
+    double idle = 0.0;
+    for (const double x : t) idle += top - x;
+    idle /= std::max(1e-12, top * static_cast<double>(t.size()));
+    std::string busy;
+    for (std::size_t r = 0; r < t.size(); ++r) busy += fmt::format("{}{:.2f}", r > 0 ? " / " : "", t[r]);
+    out.table += fmt::format(" ranks busy {} s (idle {:.1f} %); stitch {:.2f} s on rank {}\n", busy,
+                             100 * idle, pl.seconds_seam, pl.rank);
+    out.json[last.name == "static" ? "idle_static" : "idle"] = idle;
   }
 
-  // Predicted: the measured P = 1 seconds of each piece, dealt as the pipeline deals them.
+  // Predicted: the measured P = 1 seconds of each piece, dealt as the pipeline deals them
+  // (tickets, largest expected quads first, each taken by the rank free first).
   std::vector<double> cost, secs;
   for (const PatchReport::Piece& piece : pc.pieces) {
     cost.push_back(piece.expected_quads);
@@ -177,7 +208,7 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
   const double serial = std::accumulate(secs.begin(), secs.end(), 0.0) + pc.seconds_seam;
   out.table += "predicted from the P = 1 pieces' seconds and the dealing (slowest rank + stitch):";
   for (const int p : {2, 4, 8, 16, 32, 64}) {
-    const std::vector<int> owner = deal_patches(cost, p);
+    const std::vector<int> owner = deal_dynamically(cost, secs, p);
     std::vector<double> load(static_cast<std::size_t>(p), 0.0);
     for (std::size_t k = 0; k < secs.size(); ++k) load[static_cast<std::size_t>(owner[k])] += secs[k];
     const double makespan = *std::max_element(load.begin(), load.end()) + pc.seconds_seam;

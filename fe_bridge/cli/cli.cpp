@@ -113,6 +113,11 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
   mesh->add_option("--surface-refinements", job.pipeline.surface_refinements, kRefinements)
       ->check(CLI::Range(0, 8));
+  mesh->add_option_function<std::string>(
+          "--dealing", [&job](const std::string& d) { job.pipeline.dynamic_dealing = d == "dynamic"; },
+          "under mpirun: dynamic (default: each patch or piece taken by the rank free first, largest "
+          "first) or static (dealt beforehand by expected quads); the mesh is the same either way")
+      ->check(CLI::IsMember({"dynamic", "static"}));
 
   // ---- convert ----
   ConvertArgs conv;
@@ -231,6 +236,10 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->check(number_in(1.0, std::numeric_limits<double>::max()));
   bench->add_option("--dir", ba.subpatch_options.dir,
                     "with --subpatch: where the cut runs' files go (default .)");
+  bench
+      ->add_option("--repeat", ba.subpatch_options.repeats,
+                   "with --subpatch: rounds of the cut runs, each row its fastest (default 2)")
+      ->check(CLI::Range(1, 20));
   bench->add_option("--samples", ba.samples, "with --distributions: parameter sets per case (default 20)")
       ->check(CLI::Range(1, 1000));
 

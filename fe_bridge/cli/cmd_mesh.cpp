@@ -33,6 +33,7 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
                     {"background", report.seconds_background}, {"quads", report.seconds_quads},
                     {"write", report.seconds_write},           {"total", report.seconds_total}};
     j["peak_rss_bytes"] = report.peak_rss_bytes;
+    j["rank_item_seconds"] = report.rank_item_seconds;
     j["parity_added"] = report.parity_added;
     j["warnings"] = report.warnings;
     j["invalid_on_surface"] = nlohmann::json::array();
@@ -101,6 +102,17 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
     std::cout << fmt::format(
         "peak memory: {} ({:.0f} bytes per quad on the largest, its fixed part included)\n", ranks,
         static_cast<double>(top) / static_cast<double>(std::max<std::int64_t>(1, report.quality.n_quads)));
+  }
+  if (report.rank_item_seconds.size() > 1) {
+    const std::vector<double>& t = report.rank_item_seconds;
+    std::string ranks;
+    for (std::size_t r = 0; r < t.size(); ++r)
+      ranks += fmt::format("{}rank {} {:.2f} s", r > 0 ? ", " : "", r, t[r]);
+    const double top = *std::max_element(t.begin(), t.end());
+    double idle = 0.0;
+    for (const double x : t) idle += top - x;
+    std::cout << fmt::format("work items per rank: {} (idle while the slowest works: {:.1f} %)\n", ranks,
+                             100 * idle / std::max(1e-12, top * static_cast<double>(t.size())));
   }
   for (const PatchReport& p : report.patches)
     if (p.sub_patches > 1) {

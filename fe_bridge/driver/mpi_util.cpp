@@ -1,6 +1,7 @@
 #include "fe_bridge/driver/mpi_util.hpp"
 
 #include <exception>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -92,6 +93,47 @@ void exchange_bytes(MPI_Comm comm, const std::vector<std::vector<char>>& outgoin
     on_receive(i, bytes);
   }
   MPI_Waitall(static_cast<int>(reqs.size()), reqs.data(), MPI_STATUSES_IGNORE);
+}
+
+namespace {
+
+class MpiTickets final : public Tickets {
+ public:
+  explicit MpiTickets(MPI_Comm comm) {
+    const bool root = mpi_rank(comm) == 0;
+    long* base = nullptr;
+    MPI_Win_allocate(root ? static_cast<MPI_Aint>(sizeof(long)) : 0, sizeof(long), MPI_INFO_NULL, comm, &base,
+                     &win_);
+    if (root) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win_);
+      *base = 0;
+      MPI_Win_unlock(0, win_);
+    }
+    MPI_Barrier(comm);
+    MPI_Win_lock_all(0, win_);
+  }
+  MpiTickets(const MpiTickets&) = delete;
+  MpiTickets& operator=(const MpiTickets&) = delete;
+  ~MpiTickets() override {
+    MPI_Win_unlock_all(win_);
+    MPI_Win_free(&win_);
+  }
+  [[nodiscard]] long next() override {
+    const long one = 1;
+    long ticket = 0;
+    MPI_Fetch_and_op(&one, &ticket, MPI_LONG, 0, 0, MPI_SUM, win_);
+    MPI_Win_flush(0, win_);
+    return ticket;
+  }
+
+ private:
+  MPI_Win win_ = MPI_WIN_NULL;
+};
+
+}  // namespace
+
+std::unique_ptr<Tickets> MpiTeam::tickets() const {
+  return std::make_unique<MpiTickets>(comm_);
 }
 
 std::vector<double> gather_doubles(MPI_Comm comm, const std::vector<double>& mine) {

@@ -40,6 +40,9 @@ class MpiTeam final : public Team {
   [[nodiscard]] std::vector<std::vector<char>> allgather(const std::vector<char>& mine) const override {
     return allgather_bytes(comm_, mine);
   }
+  /// On a one-sided window of rank 0 (MPI_Fetch_and_op in a passive-target epoch; with Open
+  /// MPI on one node the window is shared memory, so rank 0 need not be in MPI to serve it).
+  [[nodiscard]] std::unique_ptr<Tickets> tickets() const override;
 
  private:
   MPI_Comm comm_;

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <map>
 #include <optional>
+#include <sstream>
+#include <string>
 
 #include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/quality/output_quality.hpp"
@@ -689,7 +691,10 @@ void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric,
     if (piece == nullptr)
       throw std::runtime_error("patch " + std::to_string(w.patch) +
                                ": failed on purpose (ANIQUAD_TEST_FAIL_PATCH)");
-    if (std::atoi(piece) == w.piece)
+    std::vector<int> listed;
+    std::stringstream in(piece);
+    for (std::string k; std::getline(in, k, ',');) listed.push_back(std::atoi(k.c_str()));
+    if (std::find(listed.begin(), listed.end(), w.piece) != listed.end())
       throw std::runtime_error("patch " + std::to_string(w.patch) + " piece " + std::to_string(w.piece) +
                                ": failed on purpose (ANIQUAD_TEST_FAIL_PIECE)");
   }

@@ -80,7 +80,7 @@ struct CheckedConversion {
 /// Stage 2 on a patch after background_patch: SMT + post-processing when opt.stage is Quads,
 /// then compaction. Never throws for a patch that could not be finished (status Partial in
 /// report.smt). ANIQUAD_TEST_FAIL_PATCH=TAG (a test hook) makes patch TAG throw; with
-/// ANIQUAD_TEST_FAIL_PIECE=K only its piece K (a sub-patch, on the one rank that has it).
+/// ANIQUAD_TEST_FAIL_PIECE=K[,K2…] only those pieces (sub-patches, on the ranks that take them).
 void quads_patch(PatchWork& w, const CadModel& model, const MetricField& metric, const PipelineOptions& opt);
 
 /// Stage 2 on a background that is at hand (quads_patch's, and convert_triangles' charted

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -19,17 +20,51 @@
 namespace aniquad {
 
 std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks) {
+  return deal_dynamically(cost, cost, n_ranks);
+}
+
+std::vector<int> patch_writers(const std::vector<double>& expected_quads, int n_ranks) {
+  double total = 0.0;
+  for (const double q : expected_quads) total += 1.0 + q;
+  std::vector<int> w(expected_quads.size());
+  double acc = 0.0;
+  for (std::size_t i = 0; i < expected_quads.size(); ++i) {
+    const double mid = acc + 0.5 * (1.0 + expected_quads[i]);
+    w[i] = std::min(n_ranks - 1, static_cast<int>(mid / total * n_ranks));
+    acc += 1.0 + expected_quads[i];
+  }
+  return w;
+}
+
+std::vector<int> deal_dynamically(const std::vector<double>& cost, const std::vector<double>& seconds,
+                                  int n_ranks) {
   std::vector<int> order(cost.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost[a] > cost[b]; });
-  std::vector<double> load(static_cast<std::size_t>(n_ranks), 0.0);
+  std::vector<double> busy(static_cast<std::size_t>(n_ranks), 0.0);  // each rank free from then on
   std::vector<int> owner(cost.size());
   for (int i : order) {
-    const auto r = std::min_element(load.begin(), load.end()) - load.begin();
+    const auto r = std::min_element(busy.begin(), busy.end()) - busy.begin();
     owner[i] = static_cast<int>(r);
-    load[r] += cost[i];
+    busy[r] += seconds[i];
   }
   return owner;
+}
+
+namespace {
+
+class LocalTickets final : public Tickets {
+ public:
+  [[nodiscard]] long next() override { return next_++; }
+
+ private:
+  long next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Tickets> SerialTeam::tickets() const {
+  return std::make_unique<LocalTickets>();
 }
 
 namespace {
@@ -60,16 +95,22 @@ std::vector<PatchReport> gather_item_reports(const Team& team, const std::vector
   return out;
 }
 
-/// The largest of every rank's x.
-double max_over_ranks(const Team& team, double x) {
+/// Every rank's x, in rank order.
+std::vector<double> all_ranks(const Team& team, double x) {
   Packer pk;
   pk.put(x);
-  double m = x;
+  std::vector<double> all;
   for (const auto& bytes : team.allgather(pk.bytes)) {
     Unpacker up(bytes.data(), bytes.size());
-    m = std::max(m, up.get<double>());
+    all.push_back(up.get<double>());
   }
-  return m;
+  return all;
+}
+
+/// The largest of every rank's x.
+double max_over_ranks(const Team& team, double x) {
+  const std::vector<double> all = all_ranks(team, x);
+  return *std::max_element(all.begin(), all.end());
 }
 
 /// Every rank's patch reports, in source order (every rank learns all).
@@ -343,8 +384,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
   team.collective([&] { source.prepare(out, say); });
   const std::vector<int> tags = source.tags();
   const auto n_patches = tags.size();
-  // The work items: every patch, or each of its pieces (sub-patches), dealt to the ranks by
-  // expected quads; a cut patch is stitched by the rank of its first piece.
+  // The work items: every patch, or each of its pieces (sub-patches), with their expected quads.
   std::vector<WorkItem> items;
   std::vector<double> item_cost;
   for (std::size_t i = 0; i < n_patches; ++i) {
@@ -354,54 +394,129 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
       item_cost.push_back(n == 1 ? source.cost(i) : source.piece_cost(i, k));
     }
   }
-  const std::vector<int> item_owner = deal_patches(item_cost, size);
   out.owner.assign(n_patches, 0);
-  for (std::size_t j = 0; j < items.size(); ++j)
-    if (items[j].piece == 0) out.owner[items[j].patch] = item_owner[j];
   const bool quads = source.makes_quads();
-
-  // Stage by stage over this rank's items; rank 0 tells its own as they are done, the other
-  // ranks' when every rank has done the stage.
   const std::string first = source.first_stage();
   say(stage_start(first, on_ranks(n_patches, items.size(), size)));
-  std::vector<PatchWork> work;        // this rank's items
+  std::vector<PatchWork> work;        // this rank's items, in item order
   std::vector<std::size_t> my_items;  // their indices into items
-  team.collective([&] {
+  std::vector<PatchReport> item_reports;
+  // The background of item j on this rank (rank 0 tells its own as it is done).
+  const auto background = [&](std::size_t j) {
+    PatchWork w = items[j].of == 1 ? source.background(items[j].patch)
+                                   : source.background_piece(items[j].patch, items[j].piece);
+    w.report.rank = rank;
+    w.report.expected_quads = item_cost[j];
+    if (items[j].piece == 0) say(source.background_event(items[j].patch, w.report));
+    return w;
+  };
+  // The other ranks' backgrounds told, the stage's figures, and the next stage started.
+  const auto background_done = [&] {
+    long n_triangles = 0;
     for (std::size_t j = 0; j < items.size(); ++j) {
-      if (item_owner[j] != rank) continue;
-      PatchWork w = items[j].of == 1 ? source.background(items[j].patch)
-                                     : source.background_piece(items[j].patch, items[j].piece);
-      w.report.rank = rank;
-      w.report.expected_quads = item_cost[j];
-      if (items[j].piece == 0) say(source.background_event(items[j].patch, w.report));
-      work.push_back(std::move(w));
-      my_items.push_back(j);
+      if (item_reports[j].rank != 0 && items[j].piece == 0)
+        say(source.background_event(items[j].patch, item_reports[j]));
+      n_triangles += item_reports[j].n_background_triangles;
     }
-  });
-  std::vector<PatchReport> item_reports = gather_item_reports(team, work, my_items, items.size());
-  long n_triangles = 0;
-  for (std::size_t j = 0; j < items.size(); ++j) {
-    if (item_owner[j] != 0 && items[j].piece == 0)
-      say(source.background_event(items[j].patch, item_reports[j]));
-    n_triangles += item_reports[j].n_background_triangles;
-  }
-  report.seconds_background =
-      slowest_rank(item_reports, size, [](const PatchReport& p) { return p.seconds_background; });
-  say(stage_done(first, report.seconds_background,
-                 fmt::format("{} triangles (seconds: the slowest rank)", n_triangles),
-                 {{"triangles", static_cast<double>(n_triangles)}}));
+    report.seconds_background =
+        slowest_rank(item_reports, size, [](const PatchReport& p) { return p.seconds_background; });
+    say(stage_done(first, report.seconds_background,
+                   fmt::format("{} triangles (seconds: the slowest rank)", n_triangles),
+                   {{"triangles", static_cast<double>(n_triangles)}}));
+    if (quads) say(stage_start("quads", on_ranks(n_patches, items.size(), size)));
+  };
+  const auto quads_told = [&](const PatchWork& w) {
+    say(quads_event(w.report));
+    say(post_event(w.report));
+  };
 
-  if (quads) say(stage_start("quads", on_ranks(n_patches, items.size(), size)));
-  team.collective([&] {
-    for (std::size_t k = 0; k < work.size(); ++k) {
-      source.quads(work[k]);
-      if (quads && items[my_items[k]].of == 1) {
-        say(quads_event(work[k].report));
-        say(post_event(work[k].report));
+  double busy = 0.0;  // this rank's seconds on its items
+  if (size == 1 || !source.dynamic_dealing()) {
+    // Stage by stage over the items deal_patches gives this rank.
+    const std::vector<int> item_owner = deal_patches(item_cost, size);
+    team.collective([&] {
+      const auto t0 = Clock::now();
+      for (std::size_t j = 0; j < items.size(); ++j) {
+        if (item_owner[j] != rank) continue;
+        work.push_back(background(j));
+        my_items.push_back(j);
       }
+      busy = seconds_since(t0);
+    });
+    item_reports = gather_item_reports(team, work, my_items, items.size());
+    background_done();
+    team.collective([&] {
+      const auto t1 = Clock::now();
+      for (std::size_t k = 0; k < work.size(); ++k) {
+        source.quads(work[k]);
+        if (quads && items[my_items[k]].of == 1) quads_told(work[k]);
+      }
+      busy += seconds_since(t1);
+    });
+    item_reports = gather_item_reports(team, work, my_items, items.size());
+  } else {
+    // Dealt dynamically: the next item by ticket, largest expected cost first, background and
+    // quads at once; a rank that fails an item goes on with the lower ones only, and the
+    // lowest failing item's error is the one thrown (the same whatever rank met it).
+    std::vector<std::size_t> order(items.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return item_cost[a] > item_cost[b]; });
+    const std::unique_ptr<Tickets> tickets = team.tickets();
+    const auto t0 = Clock::now();
+    team.collective([&] {
+      std::size_t failed = items.size();  // the lowest item this rank failed
+      std::exception_ptr error;
+      for (long t = tickets->next(); t < static_cast<long>(items.size()); t = tickets->next()) {
+        const std::size_t j = order[static_cast<std::size_t>(t)];
+        if (j > failed) continue;
+        try {
+          PatchWork w = background(j);
+          source.quads(w);
+          work.push_back(std::move(w));
+          my_items.push_back(j);
+        } catch (...) {
+          failed = j;
+          error = std::current_exception();
+        }
+      }
+      busy = seconds_since(t0);
+      Packer pk;
+      pk.put(static_cast<std::uint64_t>(failed));
+      std::size_t lowest = failed;
+      for (const auto& bytes : team.allgather(pk.bytes)) {
+        Unpacker up(bytes.data(), bytes.size());
+        lowest = std::min(lowest, static_cast<std::size_t>(up.get<std::uint64_t>()));
+      }
+      if (error && failed == lowest) std::rethrow_exception(error);
+    });
+    // This rank's items in item order.
+    std::vector<std::size_t> by_item(work.size());
+    std::iota(by_item.begin(), by_item.end(), std::size_t{0});
+    std::sort(by_item.begin(), by_item.end(),
+              [&](std::size_t a, std::size_t b) { return my_items[a] < my_items[b]; });
+    std::vector<PatchWork> sorted;
+    std::vector<std::size_t> sorted_items;
+    for (const std::size_t k : by_item) {
+      sorted.push_back(std::move(work[k]));
+      sorted_items.push_back(my_items[k]);
     }
-  });
-  item_reports = gather_item_reports(team, work, my_items, items.size());
+    work = std::move(sorted);
+    my_items = std::move(sorted_items);
+    item_reports = gather_item_reports(team, work, my_items, items.size());
+    background_done();
+    if (quads)
+      for (std::size_t k = 0; k < work.size(); ++k)
+        if (items[my_items[k]].of == 1) quads_told(work[k]);
+  }
+  report.rank_item_seconds = all_ranks(team, busy);
+  // Who keeps each patch: a whole one its maker; a cut one its writer, who stitches it (the
+  // same on every rank).
+  std::vector<double> patch_quads(n_patches, 0.0);
+  for (std::size_t j = 0; j < items.size(); ++j) patch_quads[items[j].patch] += item_cost[j];
+  out.writer = patch_writers(patch_quads, size);
+  for (std::size_t j = 0; j < items.size(); ++j)
+    out.owner[items[j].patch] = items[j].of == 1 ? item_reports[j].rank : out.writer[items[j].patch];
   const bool any_cut = items.size() != n_patches;
   double seam_seconds = 0.0;  // this rank's stitching
   std::vector<PatchWork>& mine = out.mine;
@@ -451,10 +566,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
             PatchWork w = source.stitch(i, parts);
             w.report.rank = rank;
             seam_seconds += w.report.seconds_seam;
-            if (quads) {
-              say(quads_event(w.report));
-              say(post_event(w.report));
-            }
+            if (quads) quads_told(w);
             mine.push_back(std::move(w));
           }
         }

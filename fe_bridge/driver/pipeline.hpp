@@ -5,6 +5,7 @@
 // an MpiTeam (mpi_util.hpp) and writes the result collectively; convert_triangles (given
 // triangles) runs it on its own PatchSource. Assembly: assemble.hpp.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,14 @@ namespace aniquad {
 
 /// The ranks a job runs on, as the pipeline sees them: one (SerialTeam) or an MPI
 /// communicator's (MpiTeam). No MPI type crosses this seam.
+/// Tickets 0, 1, 2, … shared by every rank of a Team: each ticket is handed out once, to the
+/// rank that asks first (the work queue of the dynamic dealing).
+class Tickets {
+ public:
+  virtual ~Tickets() = default;
+  [[nodiscard]] virtual long next() = 0;
+};
+
 class Team {
  public:
   virtual ~Team() = default;
@@ -25,6 +34,8 @@ class Team {
   virtual void collective(const std::function<void()>& f) const = 0;
   /// Every rank's bytes, in rank order, on every rank.
   [[nodiscard]] virtual std::vector<std::vector<char>> allgather(const std::vector<char>& mine) const = 0;
+  /// A fresh ticket counter at 0 (collective: every rank calls it, and every rank destroys it).
+  [[nodiscard]] virtual std::unique_ptr<Tickets> tickets() const = 0;
 };
 
 /// One rank: the serial API's.
@@ -36,12 +47,16 @@ class SerialTeam final : public Team {
   [[nodiscard]] std::vector<std::vector<char>> allgather(const std::vector<char>& mine) const override {
     return {mine};
   }
+  [[nodiscard]] std::unique_ptr<Tickets> tickets() const override;
 };
 
 /// What the stages leave on a rank.
 struct StagesResult {
-  CurveSet curves;              ///< the model's discretised curves (empty for given triangles)
-  std::vector<int> owner;       ///< per patch (source order): the rank that meshed it
+  CurveSet curves;         ///< the model's discretised curves (empty for given triangles)
+  std::vector<int> owner;  ///< per patch (source order): the rank that holds it (mine)
+  /// Per patch: the rank that writes it (patch_writers on the expected quads); a cut patch is
+  /// stitched there (owner == writer), so the largest meshes are not moved again to be written.
+  std::vector<int> writer;
   std::vector<PatchWork> mine;  ///< this rank's patches (source order), compacted
   MeshReport report;            ///< every patch's report (source order), status, stage seconds
   /// The metric the meshes were made in when the surface repair refined it (null: the one
@@ -91,6 +106,9 @@ class PatchSource {
   /// Patch i's pieces after stage 2, in piece order, stitched into the patch's work (report
   /// finished as quads() finishes it).
   [[nodiscard]] virtual PatchWork stitch(std::size_t i, std::vector<PatchWork>& pieces);
+  /// Whether more than one rank take the items by tickets (PipelineOptions::dynamic_dealing),
+  /// else stage by stage as dealt by deal_patches.
+  [[nodiscard]] virtual bool dynamic_dealing() const { return true; }
 };
 
 /// A CAD model's patches: curves + parity, then Gmsh's background triangles in the metric.
@@ -114,6 +132,7 @@ class ModelPatches final : public PatchSource {
   }
   [[nodiscard]] PatchWork background_piece(std::size_t i, int k) override;
   [[nodiscard]] PatchWork stitch(std::size_t i, std::vector<PatchWork>& pieces) override;
+  [[nodiscard]] bool dynamic_dealing() const override { return opt_.dynamic_dealing; }
 
  private:
   const CadModel& model_;
@@ -132,12 +151,30 @@ void check_job_size(const CadModel& model, const MetricField& metric, const Pipe
 /// rank (ties: item order, then the lower rank). Per item, its rank.
 [[nodiscard]] std::vector<int> deal_patches(const std::vector<double>& cost, int n_ranks);
 
+/// The writing ranks: patches in source order in contiguous runs, one run per rank, each
+/// about an equal share of the expected quads (a patch goes to the rank its middle falls in),
+/// so that lower ranks write the lower rows. Per patch, its rank; non-decreasing.
+[[nodiscard]] std::vector<int> patch_writers(const std::vector<double>& expected_quads, int n_ranks);
+
+/// The dynamic dealing on more than one rank, as a model (the pipeline takes tickets instead,
+/// Team::tickets): items taken largest expected cost first, each by the rank that is free
+/// first, when item k takes seconds[k] (ties: the lower rank). Per item, its rank.
+[[nodiscard]] std::vector<int> deal_dynamically(const std::vector<double>& cost,
+                                                const std::vector<double>& seconds, int n_ranks);
+
 /// Runs the stages on every rank of `team` (each must call it): the source prepared (for a
-/// model: the job size checked, the curves discretised, on every rank, identical), the patches
-/// dealt by expected quad count (largest first, to the least loaded rank; the result does not
-/// depend on the dealing), each rank's patches taken stage by stage; every rank learns every
-/// patch's report. `progress` is told on rank 0: its own patches as they are done, the others'
-/// when the stage is done everywhere; stage seconds are the slowest rank's.
+/// model: the job size checked, the curves discretised, on every rank, identical), then the
+/// work items (whole patches and sub-patches). On one rank (or without
+/// PipelineOptions::dynamic_dealing) they are taken stage by stage as deal_patches deals
+/// them. On more, they are dealt dynamically: each rank takes the next item (largest expected quad
+/// count first) from shared tickets as soon as it is free, and makes its background and its
+/// quads at once, so the ranks' loads follow the items' real cost; a whole patch stays on the
+/// rank that made it, a cut patch is stitched by the rank deal_patches gives it (by the
+/// patches' expected quads). The result does not depend on the dealing: each item is made on
+/// its own, the pieces are stitched in piece order. A failure names the lowest failing item
+/// (the same error on every rank, whatever rank met it). Every rank learns every patch's
+/// report. `progress` is told on rank 0: its own items as they are done, the others' when
+/// every rank is done; stage seconds are the slowest rank's sum over its items.
 [[nodiscard]] StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn& progress = {});
 
 /// run_stages on a model's patches (ModelPatches), then, while faces are invalid on the

@@ -26,23 +26,6 @@
 #include "mesher/gmsh/session.hpp"
 
 namespace aniquad {
-namespace {
-
-/// Contiguous runs of patches (model order) per writing rank, balanced by quad count.
-std::vector<int> writer_of(const std::vector<PatchReport>& reports, int n_ranks) {
-  double total = 0.0;
-  for (const auto& r : reports) total += 1.0 + r.quality.n_quads + r.quality.n_triangles;
-  std::vector<int> w(reports.size());
-  double acc = 0.0;
-  for (std::size_t i = 0; i < reports.size(); ++i) {
-    const double mid = acc + 0.5 * (1.0 + reports[i].quality.n_quads + reports[i].quality.n_triangles);
-    w[i] = std::min(n_ranks - 1, static_cast<int>(mid / total * n_ranks));
-    acc += 1.0 + reports[i].quality.n_quads + reports[i].quality.n_triangles;
-  }
-  return w;
-}
-
-}  // namespace
 
 MeshReport run_mesh(const MeshJob& job, MPI_Comm comm, const ProgressFn& progress) {
   GmshSession session;
@@ -138,7 +121,7 @@ MeshReport run_mesh(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm,
     say(stage_start("write", job.output));
     const auto t0 = Clock::now();
     // Move every patch mesh to its writer.
-    const std::vector<int> writer = writer_of(report.patches, size);
+    const std::vector<int>& writer = stages.writer;
     std::vector<Mesh> to_write(n_patches);
     std::vector<std::vector<double>> face_sj(n_patches);  // the report's, so the writer need not measure
     std::vector<std::vector<char>> outgoing(n_patches);

@@ -2,7 +2,8 @@
 # runs and the installed CMake package.
 add_subdirectory(solver)  # the reference FE solver's tests
 file(GLOB fe_bridge_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-list(REMOVE_ITEM fe_bridge_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_errors.cpp   # its own MPI executable
+list(REMOVE_ITEM fe_bridge_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_errors.cpp   # the MPI executable
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_dealing.cpp  # (the same)
                                         ${CMAKE_CURRENT_SOURCE_DIR}/test_process.cpp)     # process_tests
 aniquad_test(NAME fe_bridge_tests FULL_STACKS SOURCES ${fe_bridge_test_sources} mpi_environment.cpp
   DEPS aniquad_cli aniquad::fe aniquad::fe_solver aniquad::io fmt::fmt nlohmann_json::nlohmann_json)
@@ -12,8 +13,9 @@ add_dependencies(fe_bridge_tests aniquad)
 # The programs' process settings (fe_bridge/process).
 aniquad_test(NAME process_tests SOURCES test_process.cpp DEPS aniquad::process aniquad::core)
 
-# An error on one rank only: every rank stops with the same code and message, none hangs.
-add_executable(fe_mpi_errors test_mpi_errors.cpp)
+# An error on one rank only: every rank stops with the same code and message, none hangs; the
+# work items dealt by tickets.
+add_executable(fe_mpi_errors test_mpi_errors.cpp test_mpi_dealing.cpp)
 target_link_libraries(fe_mpi_errors PRIVATE aniquad_cli GTest::gtest MPI::MPI_CXX)
 aniquad_warnings(fe_mpi_errors)
 add_test(NAME fe_mpi_errors_np2 COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe

@@ -83,31 +83,40 @@ print("order 2 nozzle: topology", f[0]["/Mesh/topology"].shape, "differ:", bad)
 sys.exit(1 if bad or f[0]["/Mesh/topology"].shape[1] != 9 else 0)
 PY
 
-# Sub-patches: the cylinder's one patch cut into 16 pieces (--subpatch-quads 5000), dealt over
-# the ranks and stitched by one: the same file at P = 1, 2, 4 (metric and quality included), and a
-# piece's failure on one rank ends every rank with the same message.
-for p in 1 2 4; do
-  timeout 120 "$mpiexec" --oversubscribe -np $p "$exe" --json mesh --case cylinder --param c=0.04 \
-    --subpatch-quads 5000 -o sub_np$p.h5 > sub$p.out 2> sub$p.err || { cat sub$p.err; fail "subpatch np=$p exited $?"; }
+# Sub-patches: the cylinder's one patch cut into 16 pieces (--subpatch-quads 5000), taken by
+# the ranks (tickets; "2s": dealt beforehand, --dealing static) and stitched by one: the same file
+# at P = 1, 2, 4 and 2s (metric and quality included), and a piece's failure on one rank ends
+# every rank with the same message.
+for p in 1 2 4 2s; do
+  n=${p%s}; dealing=dynamic; [ "$p" = 2s ] && dealing=static
+  timeout 120 "$mpiexec" --oversubscribe -np $n "$exe" --json mesh --case cylinder --param c=0.04 \
+    --subpatch-quads 5000 --dealing $dealing -o sub_np$p.h5 > sub$p.out 2> sub$p.err ||
+    { cat sub$p.err; fail "subpatch np=$p exited $?"; }
 done
 /usr/bin/python3 - <<'PY' || fail "subpatch datasets differ"
 import h5py, json, numpy as np, sys
-f = [h5py.File(f"sub_np{p}.h5", "r") for p in (1, 2, 4)]
+runs = ("1", "2", "4", "2s")
+f = [h5py.File(f"sub_np{p}.h5", "r") for p in runs]
 names = ["/Mesh/geometry", "/Mesh/topology", "/Mesh/patch", "/Mesh/metric", "/Mesh/quality", "/Boundary/edges",
          "/Boundary/curve"]
-bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if not np.array_equal(f[0][n][()], g[n][()])]
-r = [json.load(open(f"sub{p}.out")) for p in (1, 2, 4)]
+bad = [(p, n) for p, g in zip(runs[1:], f[1:]) for n in names if not np.array_equal(f[0][n][()], g[n][()])]
+r = [json.load(open(f"sub{p}.out")) for p in runs]
 pieces = [x["patches"][0]["sub_patches"] for x in r]
 ranks = [sorted({q["rank"] for q in x["patches"][0]["pieces"]}) for x in r]
 # The report's quality (joined from the pieces' far sides and the stitch's near side) is the
 # same at every P; every rank's peak memory is reported.
 same_quality = all(x["quality"] == r[0]["quality"] for x in r[1:])
 peaks = [x["peak_rss_bytes"] for x in r]
-peaks_ok = [len(q) for q in peaks] == [1, 2, 4] and all(v > 0 for q in peaks for v in q)
+peaks_ok = [len(q) for q in peaks] == [1, 2, 4, 2] and all(v > 0 for q in peaks for v in q)
+# Every rank's seconds on its items are reported; the pieces were taken by more than one rank
+# (by tickets, which rank takes how many is not fixed; dealt beforehand, both ranks have 8).
+busy = [x["rank_item_seconds"] for x in r]
+busy_ok = [len(b) for b in busy] == [1, 2, 4, 2] and all(v > 0 for b in busy for v in b)
+static_share = sorted(sum(q["rank"] == k for q in r[3]["patches"][0]["pieces"]) for k in (0, 1))
+ranks_ok = ranks[0] == [0] and ranks[1] == [0, 1] and len(ranks[2]) >= 2 and ranks[3] == [0, 1] and static_share == [8, 8]
 print("subpatch cylinder: quads", f[0]["/Mesh/topology"].shape[0], "pieces", pieces, "piece ranks", ranks, "differ:", bad,
-      "same report quality:", same_quality, "peaks:", peaks)
-sys.exit(1 if bad or pieces != [16, 16, 16] or ranks != [[0], [0, 1], [0, 1, 2, 3]] or not same_quality
-         or not peaks_ok else 0)
+      "same report quality:", same_quality, "peaks:", peaks, "busy:", busy, "static share:", static_share)
+sys.exit(1 if bad or pieces != [16] * 4 or not ranks_ok or not same_quality or not peaks_ok or not busy_ok else 0)
 PY
 
 # The MPI batch form of the adaptive loop: `aniquad adapt` on a multi-patch prior (a capped

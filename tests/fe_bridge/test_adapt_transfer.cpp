@@ -112,11 +112,15 @@ TEST(CliAdapt, QuadsObtainedAreWithinTenPerCentOfTheComplexity) {
       const auto second = c["quads_scaled"].get<double>(), third = c["quads_third"].get<double>();
       // a third time only when the second is off too; the mesh written is the nearest N
       EXPECT_EQ(third > 0, std::abs(second / N - 1.0) > 0.05) << c.dump();
-      if (third > 0) EXPECT_GT(c["scale_third"].get<double>(), 0.0);
+      if (third > 0) {
+        EXPECT_GT(c["scale_third"].get<double>(), 0.0);
+      }
       const int kept = c["kept"].get<int>();
       EXPECT_EQ(quads, kept == 1 ? first : kept == 2 ? second : third) << c.dump();
       for (const double q : {first, second, third})
-        if (q > 0) EXPECT_LE(std::abs(quads - N), std::abs(q - N)) << c.dump();
+        if (q > 0) {
+          EXPECT_LE(std::abs(quads - N), std::abs(q - N)) << c.dump();
+        }
       EXPECT_EQ(c["scaled_kept"].get<bool>(), kept > 1);
     } else {
       EXPECT_EQ(scale, 1.0);

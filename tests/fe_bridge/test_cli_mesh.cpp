@@ -251,9 +251,10 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     const CliResult r = run_aniquad("mesh " + f + " --metric-iso " + c.h + " -o out.h5", dir);
     ASSERT_EQ(r.rc, c.valid ? 0 : 2) << r.out << r.err;
     EXPECT_EQ(r.out.find("invalid on the surface: patch ") != std::string::npos, !c.valid) << r.out;
-    if (std::string(c.file) == "MODERN_Sink_1.brep")  // valid after the surface repair's refinement
+    if (std::string(c.file) == "MODERN_Sink_1.brep") {  // valid after the surface repair's refinement
       EXPECT_NE((r.out + r.err).find("meshed again with the sizes divided by up to"), std::string::npos)
           << r.out << r.err;
+    }
     const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
     ASSERT_GT(m.quads.size(), 500u);
     EXPECT_TRUE(m.triangles.empty());

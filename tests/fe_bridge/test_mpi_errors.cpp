@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fe_bridge/cli/cli.hpp"
@@ -87,11 +88,13 @@ TEST(MpiErrors, AFailureOnOneRanksSubPatchStopsEveryRankWithTheSameError) {
   const std::string out = (dir / "c.h5").string();
   const std::vector<std::string> job{
       "-q", "mesh", "--case", "cylinder", "--param", "c=0.06", "--subpatch-quads", "3000", "-o", out};
-  // The cylinder's one patch in 8 pieces dealt over both ranks: pieces 0 and 7 failed in turn.
+  // The cylinder's one patch in 8 pieces taken by both ranks: pieces 0, 7, then several at
+  // once (the error names the lowest failing piece, whatever ranks took them).
   setenv("ANIQUAD_TEST_FAIL_PATCH", "1", 1);
-  for (const int piece : {0, 7}) {
-    SCOPED_TRACE("piece " + std::to_string(piece));
-    setenv("ANIQUAD_TEST_FAIL_PIECE", std::to_string(piece).c_str(), 1);
+  const std::vector<std::pair<std::string, int>> cases{{"0", 0}, {"7", 7}, {"6,3", 3}, {"7,2,5", 2}};
+  for (const auto& [failing, piece] : cases) {
+    SCOPED_TRACE("pieces " + failing);
+    setenv("ANIQUAD_TEST_FAIL_PIECE", failing.c_str(), 1);
     std::string error;
     const int rc = aniquad::cli::run(job, MPI_COMM_WORLD, &error);
     const auto codes = all_strings(std::to_string(rc));
