@@ -156,6 +156,8 @@ struct MeshReport {
   /// and pieces; under the dynamic dealing from its first ticket to the end of its last item,
   /// else its two stage loops), without the stitch; the spread is the dealing's imbalance.
   std::vector<double> rank_item_seconds;
+  /// The ranks' idle share while the slowest of rank_item_seconds works: Σ (max − tᵣ) / (P max).
+  [[nodiscard]] double idle_share() const;
   std::vector<std::string> files;     ///< written
   std::vector<std::string> warnings;  ///< e.g. the metric's (a constant field, N unreachable)
   /// A metric from a prior solution: the complexity N asked (0: none), and the quads and nodes

@@ -24,6 +24,7 @@ struct MpiRun {
   long nq = 0, triangles_left = 0;
   double wall = 0.0, curves = 0.0, background = 0.0, quads = 0.0;
   std::vector<double> busy;  ///< per rank: seconds on its patches (MeshReport::rank_item_seconds)
+  double idle = 0.0;         ///< MeshReport::idle_share
 };
 
 CadModel grid_model(int n) {
@@ -53,6 +54,7 @@ MpiRun timed_run(const MeshJob& job, const ModelAndMetric& mm, MPI_Comm comm) {
   r.nq = rep.quality.n_quads;
   r.triangles_left = rep.quality.n_triangles;
   r.busy = rep.rank_item_seconds;
+  r.idle = rep.idle_share();
   return r;
 }
 
@@ -119,14 +121,10 @@ BenchResult run_bench_mpi(const MpiBenchOptions& opt, MPI_Comm comm,
       size, speedup, serial.background / std::max(par.background, 1e-12),
       serial.wall / std::max(par.wall, 1e-12));
   if (!par.busy.empty()) {
-    const double top = *std::max_element(par.busy.begin(), par.busy.end());
-    double idle = 0.0;
+    const double idle = par.idle;
     std::string busy;
-    for (std::size_t r = 0; r < par.busy.size(); ++r) {
-      idle += top - par.busy[r];
+    for (std::size_t r = 0; r < par.busy.size(); ++r)
       busy += fmt::format("{}{:.2f}", r > 0 ? " / " : "", par.busy[r]);
-    }
-    idle /= std::max(1e-12, top * static_cast<double>(par.busy.size()));
     out.table += fmt::format("P={}: ranks busy {} s (idle {:.1f} %); each row the fastest of {} rounds\n",
                              size, busy, 100 * idle, std::max(1, opt.repeats));
     out.json["idle"] = idle;

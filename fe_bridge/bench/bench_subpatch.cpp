@@ -187,10 +187,7 @@ BenchResult run_bench_subpatch(const SubpatchBenchOptions& opt, MPI_Comm comm,
           {{"rank", r}, {"pieces", n}, {"expected_quads", q}, {"seconds", s}});
     }
     const std::vector<double>& t = last.report.rank_item_seconds;
-    const double top = t.empty() ? 0.0 : *std::max_element(t.begin(), t.end());
-    double idle = 0.0;
-    for (const double x : t) idle += top - x;
-    idle /= std::max(1e-12, top * static_cast<double>(t.size()));
+    const double idle = last.report.idle_share();
     std::string busy;
     for (std::size_t r = 0; r < t.size(); ++r) busy += fmt::format("{}{:.2f}", r > 0 ? " / " : "", t[r]);
     out.table += fmt::format(" ranks busy {} s (idle {:.1f} %); stitch {:.2f} s on rank {}\n", busy,

@@ -108,11 +108,8 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
     std::string ranks;
     for (std::size_t r = 0; r < t.size(); ++r)
       ranks += fmt::format("{}rank {} {:.2f} s", r > 0 ? ", " : "", r, t[r]);
-    const double top = *std::max_element(t.begin(), t.end());
-    double idle = 0.0;
-    for (const double x : t) idle += top - x;
     std::cout << fmt::format("work items per rank: {} (idle while the slowest works: {:.1f} %)\n", ranks,
-                             100 * idle / std::max(1e-12, top * static_cast<double>(t.size())));
+                             100 * report.idle_share());
   }
   for (const PatchReport& p : report.patches)
     if (p.sub_patches > 1) {

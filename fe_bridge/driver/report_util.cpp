@@ -33,6 +33,14 @@ void finish_patch_report(PatchReport& r, const Mesh& mesh, const MetricField& me
     throw InternalError("patch " + std::to_string(r.patch) + ": " + r.smt.message);
 }
 
+double MeshReport::idle_share() const {
+  if (rank_item_seconds.empty()) return 0.0;
+  const double top = *std::max_element(rank_item_seconds.begin(), rank_item_seconds.end());
+  double idle = 0.0;
+  for (const double t : rank_item_seconds) idle += top - t;
+  return idle / std::max(1e-12, top * static_cast<double>(rank_item_seconds.size()));
+}
+
 double default_max_quads() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
   const double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
