@@ -99,9 +99,15 @@ void print_summary(const MeshReport& report, const CommonArgs& common) {
     for (std::size_t r = 0; r < report.peak_rss_bytes.size(); ++r)
       ranks += fmt::format("{}rank {} {:.2f} GB", r > 0 ? ", " : "", r, report.peak_rss_bytes[r] / 1e9);
     const long top = *std::max_element(report.peak_rss_bytes.begin(), report.peak_rss_bytes.end());
-    std::cout << fmt::format(
-        "peak memory: {} ({:.0f} bytes per quad on the largest, its fixed part included)\n", ranks,
-        static_cast<double>(top) / static_cast<double>(std::max<std::int64_t>(1, report.quality.n_quads)));
+    // Per face of the output (quads, or the background's triangles with --stage background).
+    const std::int64_t faces =
+        report.quality.n_quads > 0 ? report.quality.n_quads : report.quality.n_triangles;
+    std::cout << fmt::format("peak memory: {}", ranks);
+    if (faces > 0)
+      std::cout << fmt::format(" ({:.0f} bytes per {} on the largest, its fixed part included)",
+                               static_cast<double>(top) / static_cast<double>(faces),
+                               report.quality.n_quads > 0 ? "quad" : "triangle");
+    std::cout << "\n";
   }
   if (report.rank_item_seconds.size() > 1) {
     const std::vector<double>& t = report.rank_item_seconds;
