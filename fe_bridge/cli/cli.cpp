@@ -49,6 +49,9 @@ constexpr const char* kSubpatch =
     "cut a patch expected above this many quads into sub-patches of about this many, meshed separately "
     "(on several ranks under mpirun) and stitched; the cut depends on the metric, never on the ranks "
     "(0: never; default 50000)";
+constexpr const char* kDealing =
+    "under mpirun: dynamic (default: each patch or piece taken by the rank free first, largest first) or "
+    "static (dealt beforehand by expected quads); the mesh is the same either way";
 constexpr const char* kMaxQuads =
     "refuse a job estimated above this many quads or curve segments, before it allocates (0: half of the "
     "machine's memory at 1500 bytes a quad)";
@@ -115,8 +118,7 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       ->check(CLI::Range(0, 8));
   mesh->add_option_function<std::string>(
           "--dealing", [&job](const std::string& d) { job.pipeline.dynamic_dealing = d == "dynamic"; },
-          "under mpirun: dynamic (default: each patch or piece taken by the rank free first, largest "
-          "first) or static (dealt beforehand by expected quads); the mesh is the same either way")
+          kDealing)
       ->check(CLI::IsMember({"dynamic", "static"}));
 
   // ---- convert ----
@@ -164,6 +166,10 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
   adapt->add_option("--order", ad.order, kOrder)->check(CLI::IsMember({1, 2}));
   adapt->add_option("--subpatch-quads", ad.subpatch_quads, kSubpatch)
       ->check(number_in(0.0, std::numeric_limits<double>::max()));
+  adapt
+      ->add_option_function<std::string>(
+          "--dealing", [&ad](const std::string& d) { ad.dynamic_dealing = d == "dynamic"; }, kDealing)
+      ->check(CLI::IsMember({"dynamic", "static"}));
 
   // ---- quality ----
   QualityArgs qa;

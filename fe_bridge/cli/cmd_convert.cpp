@@ -153,6 +153,7 @@ int run_adapt_command(const AdaptArgs& args, const CommonArgs& common, MPI_Comm 
   job.pipeline.surface_refinements = args.surface_refinements;
   job.pipeline.order = args.order;
   job.pipeline.subpatch_quads = args.subpatch_quads;
+  job.pipeline.dynamic_dealing = args.dynamic_dealing;
   job.picture = args.picture;
   args.smt.apply(job.pipeline.smt);
   const FieldTransfer transfer(prior.mesh);

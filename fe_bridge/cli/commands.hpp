@@ -52,6 +52,7 @@ struct AdaptArgs {
   int surface_refinements = 2;                               ///< PipelineOptions::surface_refinements
   int order = 1;                                             ///< PipelineOptions::order
   double subpatch_quads = PipelineOptions{}.subpatch_quads;  ///< PipelineOptions::subpatch_quads
+  bool dynamic_dealing = true;                               ///< PipelineOptions::dynamic_dealing
 };
 
 struct QualityArgs {

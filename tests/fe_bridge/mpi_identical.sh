@@ -132,20 +132,23 @@ with h5py.File("cyl_prior.h5", "r+") as f:
     f.create_dataset("/Fields/u", data=np.tanh((x[:, 2] + 0.4 * x[:, 0] - 0.6) / 0.04))
     f.create_dataset("/Fields/v", data=np.stack([x[:, 0] ** 2, np.sin(3 * x[:, 1])], 1))
 PY
-for p in 1 2 4; do
-  timeout 120 "$mpiexec" --oversubscribe -np $p "$exe" --json adapt cyl_prior.h5 --geometry cyl.geo --field u \
-    --complexity 5000 -o cyl_np$p.h5 > cyl$p.out 2> cyl$p.err || { cat cyl$p.err; fail "adapt np=$p exited $?"; }
+for p in 1 2 4 2s; do
+  n=${p%s}; dealing=dynamic; [ "$p" = 2s ] && dealing=static
+  timeout 120 "$mpiexec" --oversubscribe -np $n "$exe" --json adapt cyl_prior.h5 --geometry cyl.geo --field u \
+    --complexity 5000 --dealing $dealing -o cyl_np$p.h5 > cyl$p.out 2> cyl$p.err ||
+    { cat cyl$p.err; fail "adapt np=$p exited $?"; }
 done
 /usr/bin/python3 - <<'PY' || fail "adapt datasets differ"
 import h5py, json, numpy as np, sys
-f = [h5py.File(f"cyl_np{p}.h5", "r") for p in (1, 2, 4)]
+runs = ("1", "2", "4", "2s")
+f = [h5py.File(f"cyl_np{p}.h5", "r") for p in runs]
 names = []
 f[0].visit(lambda n: names.append(n) if isinstance(f[0][n], h5py.Dataset) else None)
-bad = [(p, n) for p, g in zip((2, 4), f[1:]) for n in names if n not in g or not np.array_equal(f[0][n][()], g[n][()])]
-c = [json.load(open(f"cyl{p}.out"))["complexity"] for p in (1, 2, 4)]
+bad = [(p, n) for p, g in zip(runs[1:], f[1:]) for n in names if n not in g or not np.array_equal(f[0][n][()], g[n][()])]
+c = [json.load(open(f"cyl{p}.out"))["complexity"] for p in runs]
 print("adapt cylinder: quads", f[0]["/Mesh/topology"].shape[0], "patches", sorted(set(f[0]["/Mesh/patch"][()])),
       "fields", sorted(f[0]["/Fields"].keys()), "complexity", c[0], "differ:", bad)
-sys.exit(1 if bad or c[1] != c[0] or c[2] != c[0] or c[0]["scale"] == 1.0 or len(set(f[0]["/Mesh/patch"][()])) != 3
+sys.exit(1 if bad or any(x != c[0] for x in c[1:]) or c[0]["scale"] == 1.0 or len(set(f[0]["/Mesh/patch"][()])) != 3
          or sorted(f[0]["/Fields"].keys()) != ["u", "v"] else 0)
 PY
 
