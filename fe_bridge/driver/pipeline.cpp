@@ -36,14 +36,24 @@ std::vector<int> patch_writers(const std::vector<double>& expected_quads, int n_
   return w;
 }
 
+namespace {
+
+/// The items by decreasing cost (ties: item order): the order they are dealt or taken in.
+std::vector<std::size_t> largest_first(const std::vector<double>& cost) {
+  std::vector<std::size_t> order(cost.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  return order;
+}
+
+}  // namespace
+
 std::vector<int> deal_dynamically(const std::vector<double>& cost, const std::vector<double>& seconds,
                                   int n_ranks) {
-  std::vector<int> order(cost.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost[a] > cost[b]; });
   std::vector<double> busy(static_cast<std::size_t>(n_ranks), 0.0);  // each rank free from then on
   std::vector<int> owner(cost.size());
-  for (int i : order) {
+  for (const std::size_t i : largest_first(cost)) {
     const auto r = std::min_element(busy.begin(), busy.end()) - busy.begin();
     owner[i] = static_cast<int>(r);
     busy[r] += seconds[i];
@@ -458,10 +468,7 @@ StagesResult run_stages(PatchSource& source, const Team& team, const ProgressFn&
     // Dealt dynamically: the next item by ticket, largest expected cost first, background and
     // quads at once; a rank that fails an item goes on with the lower ones only, and the
     // lowest failing item's error is the one thrown (the same whatever rank met it).
-    std::vector<std::size_t> order(items.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return item_cost[a] > item_cost[b]; });
+    const std::vector<std::size_t> order = largest_first(item_cost);
     const std::unique_ptr<Tickets> tickets = team.tickets();
     const auto t0 = Clock::now();
     team.collective([&] {

@@ -104,10 +104,10 @@ class SkewedPatches final : public aniquad::PatchSource {
 };
 
 TEST(Dealing, TheRankWithTheSlowPatchTakesNoOther) {
-  // The static dealing by expected quads would give each rank three patches; taken by
+  // The static dealing by expected quads would give each of two ranks three patches; taken by
   // tickets, the rank busy with patch 0 for two seconds finds the other five taken.
   const aniquad::MpiTeam team(MPI_COMM_WORLD);
-  if (team.size() != 2) GTEST_SKIP() << "needs two ranks";
+  ASSERT_EQ(team.size(), 2) << "fe_mpi_errors runs under mpirun -np 2 (ctest fe_mpi_errors_np2)";
   SkewedPatches source;
   const aniquad::StagesResult r = aniquad::run_stages(source, team);
   ASSERT_EQ(r.report.patches.size(), 6u);
