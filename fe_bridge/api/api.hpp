@@ -65,7 +65,7 @@ struct PipelineOptions {
   double max_quads = 0.0;
   /// Rounds of the last surface repair (pipeline.hpp): the job meshed again with the sizes
   /// halved round the faces still invalid on the surface; 0: none.
-  int surface_refinements = 2;
+  int surface_refinements = 4;
   /// Geometry order of the output quads: 1 (bilinear, 4 nodes) or 2 (9 nodes, the edge and
   /// centre nodes on the CAD surface; order2.hpp). Stage::Quads with a CAD model only.
   int order = 1;

@@ -82,6 +82,7 @@ double curved_area(const OutputMesh& m) {
 
 struct Row {
   std::string label, size;
+  double h = 0.0;      ///< the isotropic size asked (0: the families' own sizes or the geometry's metric)
   std::string status;  ///< valid | partial | error: …
   long patches = 0, quads = 0, triangles = 0;
   std::array<int, kDefectKinds> defects{};
@@ -214,7 +215,10 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
                                const std::function<void(std::string_view)>& progress) {
   std::vector<Row> rows;
   auto add = [&](Row r) {
-    if (progress) progress(fmt::format("{} {}: {} ({:.2f} s)", r.label, r.size, r.status, r.seconds));
+    if (progress)
+      progress(r.h > 0 ? fmt::format("{} {} (--metric-iso {:.6g}): {} ({:.2f} s)", r.label, r.size, r.h,
+                                     r.status, r.seconds)
+                       : fmt::format("{} {}: {} ({:.2f} s)", r.label, r.size, r.status, r.seconds));
     rows.push_back(std::move(r));
   };
   auto job_for = [&](const std::string& file) {
@@ -273,7 +277,9 @@ BenchResult run_bench_surfaces(const SurfaceBenchOptions& opt,
       MeshJob job = job_for(f);
       job.metric.kind = MetricSpec::Kind::Isotropic;
       job.metric.h = diag / div;
-      add(run_one(fs::path(f).filename().string(), fmt::format("d/{:g}", div), job, 0.0));
+      Row r = run_one(fs::path(f).filename().string(), fmt::format("d/{:g}", div), job, 0.0);
+      r.h = job.metric.h;
+      add(std::move(r));
     }
     if (opt.geometry_metric) {  // no metric option: the geometry's (its default tolerance)
       add(run_one(fs::path(f).filename().string(), "geometry", job_for(f), 0.0));

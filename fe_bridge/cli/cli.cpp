@@ -221,7 +221,7 @@ int run(int argc, char** argv, MPI_Comm comm, std::string* error) {
       "with --surfaces: folders of CAD files (default: OpenCASCADE's samples; none: families only)");
   bench
       ->add_option("--surface-refinements", ba.surface_refinements,
-                   "with --surfaces: every run with mesh's --surface-refinements N (default: its default, 2)")
+                   "with --surfaces: every run with mesh's --surface-refinements N (default: its default, 4)")
       ->check(CLI::Range(0, 8));
   bench->add_option("--order", ba.order, "with --surfaces: every run with mesh's --order (1 or 2)")
       ->check(CLI::IsMember({1, 2}));

@@ -49,7 +49,7 @@ struct AdaptArgs {
   bool picture = false;
   bool trust_geo = false;
   double max_quads = 0.0;                                    ///< PipelineOptions::max_quads
-  int surface_refinements = 2;                               ///< PipelineOptions::surface_refinements
+  int surface_refinements = 4;                               ///< PipelineOptions::surface_refinements
   int order = 1;                                             ///< PipelineOptions::order
   double subpatch_quads = PipelineOptions{}.subpatch_quads;  ///< PipelineOptions::subpatch_quads
   bool dynamic_dealing = true;                               ///< PipelineOptions::dynamic_dealing

@@ -534,7 +534,7 @@ void refill_cavities(CheckedConversion& t, const Surface& surface, const PatchMe
     if (d.what != Defect::NonFinite && (bad.empty() || bad.back() != d.face)) bad.push_back(d.face);
   const std::size_t before = t.surface.n_bad_faces();
   (void)refill_if(
-      t, surface, ids, [&](Mesh& m) { return requad_cavities(m, surface, pm, bad); },
+      t, surface, ids, [&](Mesh& m) { return requad_cavities(m, surface, pm, bad, true); },
       [&](const Mesh&, const SurfaceCheck& check) {
         return static_cast<std::size_t>(check.n_bad_faces()) < before;
       });

@@ -311,18 +311,26 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
   StagesResult best = run_stages(source, team, progress);
   if (opt.stage != Stage::Quads) return best;
   // The last repair: the whole job again with the sizes halved round the faces still invalid
-  // (every rank has every patch's defects, so every rank builds the same metric).
-  std::shared_ptr<const RefinedNear> current;
+  // (every rank has every patch's defects, so every rank builds the same metric). A round that
+  // leaves no fewer invalid faces is not kept, but the next round refines on from it (its
+  // spots and its invalid faces): a defect may need its sizes divided more than once before
+  // the faces round it come out valid.
+  std::shared_ptr<const RefinedNear> current;  // best's metric (null: the one given)
+  std::shared_ptr<const RefinedNear> last;     // the last round's, kept or not
+  StagesResult last_result;                    // its curves and report (not its meshes)
+  last_result.curves = best.curves;
+  last_result.report = best.report;
   const long bad_asked = bad_faces(best.report);
   std::string stopped;
   PipelineOptions refined_opt = opt;  // with the small faces' curves split (min_segments)
+  std::size_t n_split = 0;            // curves split in best's round
   for (int round = 1; round <= opt.surface_refinements; ++round) {
-    const long bad = bad_faces(best.report);
-    if (bad == 0 || bad > kMaxRefinedSpots) break;
+    const long bad = bad_faces(last_result.report);
+    if (bad_faces(best.report) == 0 || bad == 0 || bad > kMaxRefinedSpots) break;
     PipelineOptions round_opt = refined_opt;
-    split_small_patches(model, best, round_opt.background.min_segments);
+    split_small_patches(model, last_result, round_opt.background.min_segments);
     auto refined =
-        std::make_shared<const RefinedNear>(metric, next_spots(best.report, metric, current.get()));
+        std::make_shared<const RefinedNear>(metric, next_spots(last_result.report, metric, last.get()));
     if (progress && team.rank() == 0)
       progress(
           stage_info("repair", fmt::format("{} face{} invalid on the surface: the job again with the sizes "
@@ -355,11 +363,17 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
         split = true;
       }
     }
-    if (bad_faces(next->report) >= bad || triangles_left(next->report) > triangles_left(best.report)) break;
+    if (split) refined_opt = std::move(round_opt);
+    last = refined;
+    last_result.curves = next->curves;
+    last_result.report = next->report;
+    if (triangles_left(next->report) > triangles_left(best.report) ||
+        bad_faces(next->report) >= bad_faces(best.report))
+      continue;  // not kept; the next round refines on from it
     best = std::move(*next);
     best.metric = refined;
     current = std::move(refined);
-    if (split) refined_opt = std::move(round_opt);
+    n_split = refined_opt.background.min_segments.size() - opt.background.min_segments.size();
   }
   if (!current && !stopped.empty())
     best.report.warnings.push_back(
@@ -367,8 +381,6 @@ StagesResult run_stages(const CadModel& model, const MetricField& metric, const 
   if (current) {
     const double f = current->max_factor();
     const long left = bad_faces(best.report);
-    const std::size_t n_split =
-        refined_opt.background.min_segments.size() - opt.background.min_segments.size();
     best.report.warnings.push_back(
         fmt::format("{} face{} invalid on the surface at the sizes asked: meshed again with the sizes "
                     "divided by up to {:g} round {} point{}{} ({} invalid left{})",

@@ -182,7 +182,8 @@ void check_job_size(const CadModel& model, const MetricField& metric, const Pipe
 /// the whole job again in a metric whose sizes are halved round each invalid face (a plateau
 /// of two local sizes, graded to 1 at four, RefinedNear); a round is kept only when it leaves
 /// fewer invalid faces and no more triangles, and then the result's metric is the refined one
-/// and the report warns. Deterministic and the same on every rank (the defects are gathered).
+/// and the report warns; a round not kept is still where the next one starts (its spots, its
+/// invalid faces and its split curves). Deterministic and the same on every rank (the defects are gathered).
 [[nodiscard]] StagesResult run_stages(const CadModel& model, const MetricField& metric,
                                       const PipelineOptions& opt, const Team& team,
                                       const ProgressFn& progress = {});

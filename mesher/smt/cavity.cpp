@@ -25,6 +25,11 @@ constexpr double kFlatSine = 1e-6;
 constexpr double kFlatScore = 2e-3;
 /// The largest cavity boundary looked at (the DP is O(n⁴)).
 constexpr int kMaxLoop = 24;
+/// The largest loop given a ring of quads inside it (each copy searched for on its own).
+constexpr int kMaxRingLoop = 12;
+/// Ring searches in one requad_cavities call (each evaluates the surface some thousand times;
+/// folds of the CAD surface itself, which no filling mends, would otherwise take them all).
+constexpr int kRingSearches = 24;
 
 /// A point of a cavity: a loop node, or the candidate centre of a fan.
 struct Pt {
@@ -192,34 +197,33 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
   return c;
 }
 
-/// A filling of a cavity: quads over loop indices (n = the centre).
+/// A filling of a cavity: quads over loop indices (n, n + 1, …: the new nodes, `added`).
 struct Filling {
   std::vector<std::array<int, 4>> quads;
   Score score = kInvalid;
-  bool has_centre = false;
-  Pt centre;
+  std::vector<Pt> added;
 };
 
-/// The best quadrangulation of the loop polygon with no node inside, by dynamic programming
-/// over its chords: best(i, j) fills the polygon i, i+1, …, j closed by the chord j → i with
-/// one quad (i, a, b, j) and the fillings of (i, a), (a, b), (b, j). A chord must not be an edge
-/// already used outside the cavity. All quads positive and convex in (u,v) ⇒ they tile the
-/// polygon without overlap.
-Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
-  const int n = static_cast<int>(c.loop.size());
-  std::vector<std::uint8_t> chord_ok(static_cast<std::size_t>(n * n), 1);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;
-      const HalfedgeH h =
-          m.find_halfedge(c.loop[static_cast<std::size_t>(i)], c.loop[static_cast<std::size_t>(j)]);
-      const bool inside = h.is_valid() && !m.is_boundary(h) && !m.is_boundary(Mesh::opposite(h)) &&
-                          contains(c.faces, m.face(h)) && contains(c.faces, m.face(Mesh::opposite(h)));
-      if (h.is_valid() && !inside) chord_ok[static_cast<std::size_t>(i * n + j)] = 0;
-    }
-  auto side_ok = [&](int i, int j) {
-    return j == i + 1 || chord_ok[static_cast<std::size_t>(i * n + j)] != 0;
-  };
+/// The new point at (u,v): on the surface, with its metric and normal.
+Pt point_at(const Surface& surface, const PatchMetric& pm, const Vec2& uv) {
+  Pt p;
+  p.uv = uv;
+  Vec3 ru, rv;
+  surface.evaluate({&uv, 1}, {&p.xyz, 1}, {&ru, 1}, {&rv, 1});
+  pm.eval(uv, nullptr, &p.M);
+  p.normal = ru.cross(rv);
+  return p;
+}
+
+/// The best quadrangulation with no node inside of the polygon pts[0], …, pts[n-1] (CCW), by
+/// dynamic programming over its chords: best(i, j) fills the polygon i, i+1, …, j closed by the
+/// chord j → i with one quad (i, a, b, j) and the fillings of (i, a), (a, b), (b, j); a chord
+/// (i, j) is used only where chord_ok(i, j). All quads positive and convex in (u,v) ⇒ they tile
+/// the polygon without overlap. Quads over polygon indices; score invalid when none.
+template <class ChordOk, class FlatOk>
+Filling fill_polygon(const std::vector<const Pt*>& pts, const ChordOk& chord_ok, const FlatOk& flat_ok) {
+  const int n = static_cast<int>(pts.size());
+  auto side_ok = [&](int i, int j) { return j == i + 1 || chord_ok(i, j); };
   std::vector<Score> best(static_cast<std::size_t>(n * n), kInvalid);
   std::vector<std::array<int, 2>> pick(static_cast<std::size_t>(n * n), {-1, -1});
   auto at = [&](int i, int j) -> Score& { return best[static_cast<std::size_t>(i * n + j)]; };
@@ -232,16 +236,16 @@ Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
           if (!side_ok(i, a) || !side_ok(a, b) || !side_ok(b, j)) continue;
           const Score rest = at(i, a).plus(at(a, b)).plus(at(b, j));
           if (!rest.valid()) continue;
-          const double q =
-              quad_score({&c.pts[static_cast<std::size_t>(i)], &c.pts[static_cast<std::size_t>(a)],
-                          &c.pts[static_cast<std::size_t>(b)], &c.pts[static_cast<std::size_t>(j)]},
-                         c.flat_ok({i, a, b, j}));
+          const double q = quad_score({pts[static_cast<std::size_t>(i)], pts[static_cast<std::size_t>(a)],
+                                       pts[static_cast<std::size_t>(b)], pts[static_cast<std::size_t>(j)]},
+                                      flat_ok({i, a, b, j}));
           if (!(q > 0.0)) continue;
           const Score s = rest.plus(Score{q, q});
           if (s > at(i, j)) at(i, j) = s, pick[static_cast<std::size_t>(i * n + j)] = {a, b};
         }
     }
   Filling out;
+  if (n < 4) return out;
   out.score = at(0, n - 1);
   if (!out.score.valid()) return out;
   std::vector<std::array<int, 2>> todo{{0, n - 1}};
@@ -258,6 +262,136 @@ Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
   return out;
 }
 
+/// The best quadrangulation of the loop polygon with no node inside (fill_polygon). A chord
+/// must not be an edge already used outside the cavity.
+Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
+  const int n = static_cast<int>(c.loop.size());
+  std::vector<std::uint8_t> chord_ok(static_cast<std::size_t>(n * n), 1);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      const HalfedgeH h =
+          m.find_halfedge(c.loop[static_cast<std::size_t>(i)], c.loop[static_cast<std::size_t>(j)]);
+      const bool inside = h.is_valid() && !m.is_boundary(h) && !m.is_boundary(Mesh::opposite(h)) &&
+                          contains(c.faces, m.face(h)) && contains(c.faces, m.face(Mesh::opposite(h)));
+      if (h.is_valid() && !inside) chord_ok[static_cast<std::size_t>(i * n + j)] = 0;
+    }
+  std::vector<const Pt*> pts;
+  for (const Pt& p : c.pts) pts.push_back(&p);
+  return fill_polygon(
+      pts, [&](int i, int j) { return chord_ok[static_cast<std::size_t>(i * n + j)] != 0; },
+      [&](const std::array<int, 4>& q) { return c.flat_ok(q); });
+}
+
+/// The loop with a ring of n quads inside it (loop nodes k, k+1 and their inner copies k+1',
+/// k'), the inner polygon filled with no node inside (fill_polygon): the filling a CAD face
+/// smaller than the size needs when its loop has a straight corner (a triangle's side in two
+/// segments: its one quad would have a corner of 180°; a fan of two quads shares two edges).
+/// Each copy starts at a fraction of the way from its loop node to the loop's centroid and is
+/// moved by a compass search in (u,v), node after node, while the filling's score rises.
+Filling fill_with_ring(const Cavity& c, const Surface& surface, const PatchMetric& pm) {
+  const int n = static_cast<int>(c.loop.size());
+  Filling out;
+  if (n < 4 || n > kMaxRingLoop) return out;
+  Vec2 mean = Vec2::Zero();
+  for (const Pt& p : c.pts) mean += p.uv / n;
+  // The search's value of a quad: its score when valid, else below every valid one and graded
+  // by its worst corner (so that a straight corner can be turned by the search).
+  auto value = [](const std::array<const Pt*, 4>& q, bool hard) {
+    const double v = quad_score(q, {});
+    if (v > 0.0 || hard) return v;
+    const std::array<Vec3, 4> xs{q[0]->xyz, q[1]->xyz, q[2]->xyz, q[3]->xyz};
+    const Vec3 area = face_vector_area(xs);
+    double worst = 1.0;
+    for (std::size_t j = 0; j < 4; ++j) {
+      const Pt &p = *q[j], &nx = *q[(j + 1) % 4], &pv = *q[(j + 3) % 4];
+      const Vec2 d1 = nx.uv - p.uv, d2 = pv.uv - p.uv;
+      const double l = d1.norm() * d2.norm();
+      worst = std::min({worst, l > 0.0 ? cross2(d1, d2) / l : -1.0,
+                        corner_sine_on_surface(nx.xyz - p.xyz, pv.xyz - p.xyz, p.normal, area)});
+    }
+    return worst - 2.0;
+  };
+  for (const double t : {0.5, 0.35, 0.65}) {
+    // Points 0 … n-1: the loop; n … 2n-1: the copies.
+    std::vector<Pt> pts = c.pts;
+    for (const Pt& p : c.pts) pts.push_back(point_at(surface, pm, mean + t * (p.uv - mean)));
+    std::vector<const Pt*> inner;
+    for (int k = 0; k < n; ++k) inner.push_back(&pts[static_cast<std::size_t>(n + k)]);
+    // The inner polygon's filling, chosen at the start and kept while its nodes move; where
+    // none is valid at the start (a straight corner copied from the loop), a strip of quads
+    // (k, k+1, n-2-k, n-1-k), whose corners the search then turns.
+    Filling in = fill_polygon(
+        inner, [](int, int) { return true; },
+        [](const std::array<int, 4>&) { return std::array<bool, 4>{}; });
+    if (!in.score.valid()) {
+      in.quads.clear();
+      for (int k = 0; k + 2 <= n / 2; ++k) in.quads.push_back({k, k + 1, n - 2 - k, n - 1 - k});
+    }
+    std::vector<std::array<int, 4>> quads;
+    for (int k = 0; k < n; ++k) quads.push_back({k, (k + 1) % n, n + (k + 1) % n, n + k});
+    for (const auto& q : in.quads) quads.push_back({n + q[0], n + q[1], n + q[2], n + q[3]});
+    std::vector<std::vector<int>> touching(static_cast<std::size_t>(n));  // per copy: its quads
+    for (std::size_t i = 0; i < quads.size(); ++i)
+      for (const int v : quads[i])
+        if (v >= n) touching[static_cast<std::size_t>(v - n)].push_back(static_cast<int>(i));
+    auto quad_value = [&](std::size_t i, bool hard) {
+      const auto& q = quads[i];
+      return value({&pts[static_cast<std::size_t>(q[0])], &pts[static_cast<std::size_t>(q[1])],
+                    &pts[static_cast<std::size_t>(q[2])], &pts[static_cast<std::size_t>(q[3])]},
+                   hard);
+    };
+    std::vector<double> values(quads.size());
+    for (std::size_t i = 0; i < quads.size(); ++i) values[i] = quad_value(i, false);
+    auto total = [&] {
+      Score s;
+      for (const double v : values) s = s.plus(Score{v, v});
+      return s;
+    };
+    Score s = total();
+    // Compass search, copy after copy, each move scored on the quads it touches.
+    for (int sweep = 0; sweep < 2; ++sweep)
+      for (int k = 0; k < n; ++k) {
+        Pt& p = pts[static_cast<std::size_t>(n + k)];
+        const std::vector<int>& mine = touching[static_cast<std::size_t>(k)];
+        std::vector<double> keep_values(mine.size());
+        double step = 0.25 * (c.pts[static_cast<std::size_t>(k)].uv - mean).norm();
+        const double floor = 1e-3 * step;
+        for (int it = 0; it < 16 && step > floor; ++it) {
+          bool moved = false;
+          for (const Vec2& dir : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
+            const Pt keep = p;
+            for (std::size_t j = 0; j < mine.size(); ++j)
+              keep_values[j] = values[static_cast<std::size_t>(mine[j])];
+            p = point_at(surface, pm, keep.uv + step * dir);
+            for (const int i : mine)
+              values[static_cast<std::size_t>(i)] = quad_value(static_cast<std::size_t>(i), false);
+            const Score st = total();
+            if (st > s) {
+              s = st, moved = true;
+            } else {
+              p = keep;
+              for (std::size_t j = 0; j < mine.size(); ++j)
+                values[static_cast<std::size_t>(mine[j])] = keep_values[j];
+            }
+          }
+          if (!moved) step *= 0.5;
+        }
+      }
+    Score hard;
+    for (std::size_t i = 0; i < quads.size() && hard.valid(); ++i) {
+      const double v = quad_value(i, true);
+      hard = v > 0.0 ? hard.plus(Score{v, v}) : kInvalid;
+    }
+    if (!hard.valid() || !(hard > out.score)) continue;
+    out.score = hard;
+    out.added.assign(pts.begin() + n, pts.end());
+    out.quads = quads;
+    break;  // the first start that gives a valid ring
+  }
+  return out;
+}
+
 /// The loop as a fan of n/2 quads round one new node (loop nodes k, k+1, k+2 and the centre,
 /// k of the given parity), the centre placed by a compass search in (u,v) from the loop's
 /// centroid and from each node it replaces.
@@ -266,15 +400,7 @@ Filling fill_with_fan(const Cavity& c, const Mesh& m, const Surface& surface, co
   const int n = static_cast<int>(c.loop.size());
   Filling out;
   if (n < 6) return out;  // a fan of two quads shares two edges
-  auto make = [&](const Vec2& uv) {
-    Pt p;
-    p.uv = uv;
-    Vec3 ru, rv;
-    surface.evaluate({&uv, 1}, {&p.xyz, 1}, {&ru, 1}, {&rv, 1});
-    pm.eval(uv, nullptr, &p.M);
-    p.normal = ru.cross(rv);
-    return p;
-  };
+  auto make = [&](const Vec2& uv) { return point_at(surface, pm, uv); };
   auto score_at = [&](const Pt& centre) {
     Score s;
     for (int k = parity; k < n + parity; k += 2) {
@@ -306,7 +432,7 @@ Filling fill_with_fan(const Cavity& c, const Mesh& m, const Surface& surface, co
       }
       if (!moved) step *= 0.5;
     }
-    if (s > out.score) out.score = s, out.centre = p, out.has_centre = true;
+    if (s > out.score) out.score = s, out.added = {p};
   }
   if (!out.score.valid()) return out;
   for (int k = parity; k < n + parity; k += 2) out.quads.push_back({k % n, (k + 1) % n, (k + 2) % n, n});
@@ -360,24 +486,40 @@ Score current_score(const Mesh& m, const Cavity& c, const Surface& surface) {
   return s;
 }
 
+/// The classification of a node added inside the patch: an inner node's, else any surface
+/// node's of the mesh, else a surface node of unknown tag (as the SMT gives a node it places
+/// from boundary nodes).
+Classification surface_class(const Mesh& m, const Cavity& c) {
+  if (!c.inner.empty()) return m.cls(c.inner.front());
+  for (int i = 0; i < m.n_nodes_allocated(); ++i)
+    if (!m.is_deleted(NodeH(i)) && m.cls(NodeH(i)).kind == NodeKind::Surface) return m.cls(NodeH(i));
+  return Classification{NodeKind::Surface, -1, 0.0};
+}
+
 /// Fills the cavity with its best valid filling when that scores above the faces it holds;
-/// false when there is none.
-bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric* pm) {
+/// false when there is none. While `ring` (a budget: searches left) is positive, a cavity
+/// invalid now that no filling without inner nodes makes valid may get a ring of quads inside
+/// its loop (fill_with_ring; each search takes one from the budget).
+bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric* pm, int& ring) {
   const Score now = current_score(m, c, surface);
   std::vector<Filling> options{fill_without_nodes(m, c)};
   if (pm != nullptr && !c.inner.empty())
     for (const int parity : {0, 1}) options.push_back(fill_with_fan(c, m, surface, *pm, parity));
+  if (pm != nullptr && ring > 0 && !now.valid() && !options.front().score.valid()) {
+    --ring;
+    options.push_back(fill_with_ring(c, surface, *pm));
+  }
   std::sort(options.begin(), options.end(),
             [](const Filling& a, const Filling& b) { return a.score > b.score; });
   for (const Filling& fl : options) {
     if (!fl.score.valid() || !(fl.score.min > now.min) || !leaves_no_doublet(m, c, fl)) continue;
     std::vector<NodeH> nodes = c.loop;
-    if (fl.has_centre) {
+    for (const Pt& p : fl.added) {
       NodeData d;
-      d.uv = fl.centre.uv;
-      d.xyz = fl.centre.xyz;
-      d.M = fl.centre.M;
-      d.cls = m.cls(c.inner.front());
+      d.uv = p.uv;
+      d.xyz = p.xyz;
+      d.M = p.M;
+      d.cls = surface_class(m, c);
       nodes.push_back(m.add_node(d));
     }
     std::vector<std::vector<NodeH>> faces;
@@ -396,36 +538,38 @@ bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric*
 /// Re-fills the cavity of `region`, grown by one ring of faces before each of `rings` tries
 /// (before the first only with grow_first): whether one was re-filled.
 bool refill_growing(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::vector<FaceH> region,
-                    int rings, bool grow_first) {
+                    int rings, bool grow_first, int& with_ring) {
   for (int ring = 0; ring < rings; ++ring) {
     if (grow_first || ring > 0) region = grow(mesh, region);
     const std::optional<Cavity> c = cavity_of(mesh, surface, region);
-    if (c && refill(mesh, *c, surface, metric)) return true;
+    if (c && refill(mesh, *c, surface, metric, with_ring)) return true;
   }
   return false;
 }
 
 }  // namespace
 
-int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
-                    std::span<const int> faces) {
+int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::span<const int> faces,
+                    bool ring) {
   int refilled = 0;
+  int budget = ring ? kRingSearches : 0;
   for (const int fi : faces)
     if (fi >= 0 && fi < mesh.n_faces_allocated() && !mesh.is_deleted(FaceH(fi)) && mesh.is_quad(FaceH(fi)))
-      refilled += refill_growing(mesh, surface, metric, {FaceH(fi)}, 3, true) ? 1 : 0;
+      refilled += refill_growing(mesh, surface, metric, {FaceH(fi)}, 3, true, budget) ? 1 : 0;
   return refilled;
 }
 
 int requad_node_stars(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
                       std::span<const int> nodes) {
   int refilled = 0;
+  int no_ring = 0;
   for (const int ni : nodes) {
     if (ni < 0 || ni >= mesh.n_nodes_allocated() || mesh.is_deleted(NodeH(ni))) continue;
     const NodeH u(ni);
     if (mesh.cls(u).kind != NodeKind::Surface || mesh.is_boundary(u)) continue;
     std::vector<FaceH> star = mesh.faces_around(u);
     std::sort(star.begin(), star.end(), [](FaceH a, FaceH b) { return a.idx < b.idx; });
-    refilled += refill_growing(mesh, surface, metric, std::move(star), 2, false) ? 1 : 0;
+    refilled += refill_growing(mesh, surface, metric, std::move(star), 2, false, no_ring) ? 1 : 0;
   }
   return refilled;
 }

@@ -7,6 +7,12 @@
 //   - a quadrangulation with no node inside (dynamic programming over the loop's chords: the
 //     4 + 1 pattern a tiny CAD face gets becomes its one quad);
 //   - a fan of n/2 quads round one new node, placed by a compass search in (u,v);
+//   - with `ring` (the repair of a cavity invalid now, when no filling without inner nodes is
+//     valid; loops of at most 12 nodes): a ring of n quads inside the loop and the inner
+//     polygon filled without nodes, the n new nodes placed by a compass search in (u,v) — the
+//     filling of a CAD face smaller than the size whose loop has a straight corner (a
+//     triangular face with one side in two segments: its one quad has a corner of 180°, a fan
+//     of two quads shares two edges; the ring gives 4 + 1);
 // where best means the largest smallest score of its quads: corner sines on the surface and
 // in the metric, edge metric length / 0.4. Every new quad is convex in (u,v), turns with the
 // surface normal at each corner (check_on_surface's test) and has no collapsed edge; no chord
@@ -23,10 +29,12 @@
 namespace aniquad {
 
 /// Re-fills the cavity round each face listed (indices into the mesh; those removed by an
-/// earlier cavity are skipped). `metric` (may be null: no fan) gives a new node's metric.
-/// Returns the cavities re-filled. Deterministic; O(faces · 24⁴) in the worst case.
-int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric,
-                    std::span<const int> faces);
+/// earlier cavity are skipped). `metric` (may be null: no fan, no ring) gives a new node's
+/// metric; `ring`: the ring filling is tried where a cavity is invalid now (at most 24 searches
+/// a call). Returns the
+/// cavities re-filled. Deterministic; O(faces · 24⁴) in the worst case.
+int requad_cavities(Mesh& mesh, const Surface& surface, const PatchMetric* metric, std::span<const int> faces,
+                    bool ring = false);
 
 /// The same for the star of each node listed (the faces round it, then one ring more): an
 /// interior node of a bad valence whose quads are slivers gets its star re-filled, with no

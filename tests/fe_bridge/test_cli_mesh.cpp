@@ -7,6 +7,9 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "io/read_mesh.hpp"
 #include "tests/fe_bridge/cli_util.hpp"
@@ -240,10 +243,14 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     bool closed;
     bool valid;  ///< on the surface
   };
-  for (const Case& c : {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, false},
-                        Case{"Bottom.brep", "5.2", true, false}, Case{"face.brep", "5", false, true},
-                        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
-                        Case{"Motor-c.brep", "3.6", true, false}}) {
+  for (const Case& c :
+       {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, true},
+        Case{"Bottom.brep", "5.2", true, true}, Case{"face.brep", "5", false, true},
+        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
+        Case{"Motor-c.brep", "3.6", true, false},
+        // valid by the cavity's ring filling (a triangular face of four segments
+        // with a concave straight corner) and a pole on a seam (1/40 diagonal)
+        Case{"hammer.brep", "1026.16", true, true}, Case{"Ball.brep", "1.00921", true, true}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
     ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
@@ -298,6 +305,31 @@ TEST(CliMesh, SurfaceRefinementsZeroLeavesTheRunPartial) {
   EXPECT_EQ(bad.rc, 1) << bad.out << bad.err;
   EXPECT_NE(bad.err.find("--surface-refinements"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.h5"));
+}
+
+// A refinement round that leaves no fewer invalid faces is not kept, but the next round refines
+// on from it (its spots and its invalid faces): terrain.brep with the geometry's own metric
+// (folds along one boundary row of its B-spline) needs a round after one that was not kept.
+TEST(CliMesh, RefinementRoundsBuildOnARoundNotKept) {
+  const std::string f = "/usr/share/opencascade/data/occ/terrain.brep";
+  ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
+  const auto dir = test_dir();
+  const CliResult r = run_aniquad("mesh " + f + " -o out.h5", dir);
+  ASSERT_EQ(r.rc, 0) << r.out << r.err;
+  EXPECT_NE((r.out + r.err).find("meshed again with the sizes divided by up to"), std::string::npos) << r.err;
+  // The invalid faces each round started from: one round left more than the round before.
+  std::vector<long> bad;
+  std::istringstream in(r.out + r.err);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("repair", 0) == 0) bad.push_back(std::stol(line.substr(line.find_first_of("0123456789"))));
+  ASSERT_GE(bad.size(), 3u) << r.out << r.err;
+  bool worse = false;
+  for (std::size_t i = 1; i < bad.size(); ++i) worse = worse || bad[i] > bad[i - 1];
+  EXPECT_TRUE(worse) << r.out << r.err;
+  const OutputMesh m = io::read_h5_mesh((dir / "out.h5").string());
+  EXPECT_TRUE(m.triangles.empty());
+  expect_valid_ids(m);
+  for (std::size_t i = 0; i < m.quads.size(); ++i) ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;
 }
 
 // The refinement's curve split: Bottom.brep at 1/40 of its diagonal has faces smaller than the

@@ -66,7 +66,8 @@ struct SurfaceRun {
 
 // Each family at four sizes, from about six segments round its smallest circle (the torus tube
 // at 0.5) to fine, and
-// with two anisotropic constant metrics (sizes 0.25 / 0.5 / 0.125 and half that along x, y, z).
+// with two anisotropic constant metrics (sizes 0.25 / 0.5 / 0.125 and half that along x, y, z):
+// all valid; one run without the last repair is partial, named and said in every output form.
 TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
   const auto dir = test_dir();
   std::vector<SurfaceRun> runs;
@@ -74,9 +75,9 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
     for (const char* m : {"--metric-iso 0.5", "--metric-iso 0.25", "--metric-iso 0.12", "--metric-iso 0.06",
                           "--metric-const 16,4,64,0,0,0", "--metric-const 64,16,256,0,0,0"})
       runs.push_back({family, m, true});
-  for (SurfaceRun& r : runs)
-    if (r.family == "cone" && r.metric == "--metric-const 64,16,256,0,0,0")
-      r.valid = false;  // folds at the apex under the stronger anisotropy
+  // The cone under the stronger anisotropy folds at its apex at the sizes asked; the repair's
+  // refinement makes it valid in its fourth round. Without the refinement it ends partial.
+  runs.push_back({"cone", "--metric-const 64,16,256,0,0,0 --surface-refinements 0", false});
   for (const SurfaceRun& r : runs) {
     SCOPED_TRACE(r.family + " " + r.metric);
     const std::string geo = write_geo(dir, r.family);
@@ -105,27 +106,35 @@ TEST(CliSurface, ClosedSurfacesAreValidOrPartialNeverSilent) {
 }
 
 // The bench behind the README's surface figures: its families (the corpus is the slow part)
-// report every run, none silent, and the cone under the stronger anisotropy is the one partial;
-// its --surface-refinements is the mesh option's, with its range.
+// report every run, none silent, all valid (the cone under the stronger anisotropy by the
+// repair's fourth round); with two rounds that cone is the one partial; its
+// --surface-refinements is the mesh option's, with its range.
 TEST(CliSurface, BenchSurfacesFamiliesNoneSilent) {
   const auto dir = test_dir();
-  const CliResult r = run_aniquad("--json bench --surfaces --corpus none", dir);
-  ASSERT_EQ(r.rc, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["runs"].size(), 36u);
-  int valid = 0;
-  for (const auto& run : j["runs"]) {
-    EXPECT_FALSE(run["silent"].get<bool>()) << run.dump();
-    if (run["status"] == "valid") {
-      ++valid;
-      EXPECT_TRUE(run["watertight"].get<bool>()) << run.dump();
-      EXPECT_GT(run["min_sj"].get<double>(), 0.0) << run.dump();
-    } else {
-      EXPECT_EQ(run["status"], "partial") << run.dump();
-      EXPECT_EQ(run["case"], "cone") << run.dump();
+  for (const int rounds : {-1, 2}) {  // the default (4), then two rounds
+    SCOPED_TRACE(rounds);
+    const CliResult r =
+        run_aniquad("--json bench --surfaces --corpus none" +
+                        (rounds < 0 ? std::string() : " --surface-refinements " + std::to_string(rounds)),
+                    dir);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["runs"].size(), 36u);
+    int valid = 0;
+    for (const auto& run : j["runs"]) {
+      EXPECT_FALSE(run["silent"].get<bool>()) << run.dump();
+      if (run["status"] == "valid") {
+        ++valid;
+        EXPECT_TRUE(run["watertight"].get<bool>()) << run.dump();
+        EXPECT_GT(run["min_sj"].get<double>(), 0.0) << run.dump();
+      } else {
+        EXPECT_EQ(run["status"], "partial") << run.dump();
+        EXPECT_EQ(run["case"], "cone") << run.dump();
+        EXPECT_EQ(run["size"], "M 64,16,256") << run.dump();
+      }
     }
+    EXPECT_EQ(valid, rounds < 0 ? 36 : 35);
   }
-  EXPECT_EQ(valid, 35);
   const CliResult bad = run_aniquad("bench --surfaces --corpus none --surface-refinements 9", dir);
   EXPECT_EQ(bad.rc, 1);
   EXPECT_NE(bad.err.find("--surface-refinements"), std::string::npos) << bad.err;

@@ -87,6 +87,39 @@ TEST(SmtCavity, StraightCornerBetweenTwoCurveSegmentsIsAccepted) {
   EXPECT_LT(after.min_sj, 1e-6);  // the straight corner
 }
 
+// The same face with the side's middle node 1e-5 inside (hammer.brep's patch 22 at 1/40 of its
+// diagonal: a curve a hair concave): its one quad folds at that corner and a fan of two quads
+// would share two edges, so only a ring of four quads round a fifth is valid. Without the ring
+// nothing is re-filled; with it the five quads are valid on the surface, the boundary as it was.
+TEST(SmtCavity, ConcaveStraightCornerGetsARingOfQuads) {
+  const std::vector<Vec2> p{{0, 0},     {1, 0},       {0, 1},     {1e-5, 0.5},
+                            {0.3, 0.2}, {0.302, 0.2}, {0.2, 0.4}, {0.1, 0.4}};
+  const std::vector<std::vector<int>> f{{0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}, {4, 5, 6, 7}};
+  Mesh m = test::mesh_from(p, f, {4, 5, 6, 7});
+  distinct_cad_points(m);
+  const PlaneXY plane;
+  const SurfaceCheck before = check_on_surface(m, &plane);
+  ASSERT_GT(before.count(Defect::CollapsedEdge), 0) << before.summary();
+  const auto bsig = test::boundary_signature(m);
+  const auto sig = test::mesh_signature(m);
+  const ConstantMetric pm(Mat2::Identity());
+  EXPECT_EQ(requad_cavities(m, plane, &pm, bad_faces(before)), 0);
+  EXPECT_EQ(test::mesh_signature(m), sig);
+  EXPECT_EQ(requad_cavities(m, plane, &pm, bad_faces(before), true), 1);
+  EXPECT_EQ(m.n_faces(), 5);
+  EXPECT_EQ(m.n_quads(), 5);
+  EXPECT_EQ(m.n_nodes(), 8);
+  const SurfaceCheck after = check_on_surface(m, &plane);
+  EXPECT_TRUE(after.ok()) << after.summary();
+  EXPECT_GT(after.min_sj, 0.05);
+  EXPECT_TRUE(validate(m).ok()) << validate(m).summary();
+  EXPECT_EQ(test::boundary_signature(m), bsig);
+  // Once valid, the ring is not tried again: a second call changes nothing.
+  const auto sig_after = test::mesh_signature(m);
+  EXPECT_EQ(requad_cavities(m, plane, &pm, bad_faces(after), true), 0);
+  EXPECT_EQ(test::mesh_signature(m), sig_after);
+}
+
 // Three quads round a free node of a hexagonal CAD face, the node dragged out past a corner:
 // all three fold; the cavity becomes two quads (or a fan round a new node), valid.
 TEST(SmtCavity, FoldedStarIsRefilled) {
