@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <string>
 
 #include "fe_bridge/api/errors.hpp"
@@ -175,11 +176,24 @@ std::vector<char> band_faces(const Mesh& m, std::span<const int> seeds, int ring
   return in_band;
 }
 
+/// What post_band leaves to put the band back as it was when its result fails the check: the
+/// band before its post-processing (its fixed nodes {Curve, kBandTag, their index in the
+/// result}), and the result's faces outside the band and nodes outside the band's interior
+/// (its first faces and nodes).
+struct BandUndo {
+  Mesh band;
+  std::size_t n_outside_faces = 0;
+  std::size_t n_outside_nodes = 0;
+};
+
 /// The band (band_faces) post-processed as its own mesh, its outer nodes (and the patch's
 /// boundary nodes) fixed; the patch rebuilt from the faces outside and the band's new faces
-/// (those last: `band` gets the result's per-face flags).
-Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOptions& post,
-               const PatchMetric* pm, std::vector<char>& band_flags) {
+/// (those last: `band_flags` gets the result's per-face flags). Takes the patch's mesh and
+/// releases it before the result is built (one whole mesh alive at a time: the stitching
+/// rank's peak memory); `undo` gets what undo_band needs.
+Mesh post_band(Mesh&& patch, const std::vector<char>& in_band, const PostOptions& post, const PatchMetric* pm,
+               std::vector<char>& band_flags, BandUndo& undo) {
+  Mesh m = std::move(patch);
   const auto nn = static_cast<std::size_t>(m.n_nodes_allocated());
   // A node of a band face is fixed when a face outside uses it or it is on the patch boundary.
   std::vector<char> used(nn, 0), outside(nn, 0);
@@ -210,7 +224,9 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
       face[static_cast<std::size_t>(i)] = band ? band_id[static_cast<std::size_t>(fn[i].idx)] : fn[i].idx;
     (band ? faces : kept).push_back(face);
   });
+  band_id = {};
   Mesh band = Mesh::from_face_array(std::move(nodes), faces);
+  undo.band = band;
   (void)post_process(band, post, pm);
   // The patch again: its nodes outside the band's interior, then the band's own.
   std::vector<NodeData> all;
@@ -221,10 +237,21 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
     id[i] = static_cast<int>(all.size());
     all.push_back(m.node_data(u));
   });
+  m = Mesh{};  // everything needed of it is in `all` and `kept`
+  used = {};
+  outside = {};
   for (std::array<int, 4>& f : kept)
     for (int& v : f)
       if (v >= 0) v = id[static_cast<std::size_t>(v)];
   const std::size_t n_outside = kept.size();
+  undo.n_outside_faces = n_outside;
+  undo.n_outside_nodes = all.size();
+  undo.band.for_each_node([&](NodeH u) {
+    const Classification& c = undo.band.cls(u);
+    if (c.kind == NodeKind::Curve && c.tag == kBandTag)
+      undo.band.set_cls(u, Classification{NodeKind::Curve, kBandTag,
+                                          static_cast<double>(id[static_cast<std::size_t>(c.t)])});
+  });
   std::vector<int> from_band(static_cast<std::size_t>(band.n_nodes_allocated()), -1);
   band.for_each_node([&](NodeH u) {
     const Classification& c = band.cls(u);
@@ -235,6 +262,7 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
       all.push_back(band.node_data(u));
     }
   });
+  id = {};
   band.for_each_face([&](FaceH f) {
     const auto fn = band.face_nodes(f);
     std::array<int, 4> face{-1, -1, -1, -1};
@@ -242,9 +270,49 @@ Mesh post_band(const Mesh& m, const std::vector<char>& in_band, const PostOption
       face[static_cast<std::size_t>(i)] = from_band[static_cast<std::size_t>(fn[i].idx)];
     kept.push_back(face);
   });
+  band = Mesh{};
   band_flags.assign(kept.size(), 1);
   std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(n_outside), 0);
   return Mesh::from_face_array(std::move(all), kept);
+}
+
+/// post_band's result with the band put back as it was before its post-processing: the
+/// result's faces outside the band, then the band's former faces (`band_flags` gets the
+/// per-face flags). The same patch as before post_band, numbered as its result is.
+Mesh undo_band(const Mesh& result, const BandUndo& undo, std::vector<char>& band_flags) {
+  std::vector<NodeData> all;
+  all.reserve(undo.n_outside_nodes + static_cast<std::size_t>(undo.band.n_nodes()));
+  for (std::size_t i = 0; i < undo.n_outside_nodes; ++i)
+    all.push_back(result.node_data(NodeH(static_cast<int>(i))));
+  std::vector<std::array<int, 4>> faces;
+  faces.reserve(undo.n_outside_faces + static_cast<std::size_t>(undo.band.n_faces()));
+  result.for_each_face([&](FaceH f) {
+    if (faces.size() >= undo.n_outside_faces) return;
+    const auto fn = result.face_nodes(f);
+    std::array<int, 4> face{-1, -1, -1, -1};
+    for (int i = 0; i < result.face_size(f); ++i) face[static_cast<std::size_t>(i)] = fn[i].idx;
+    faces.push_back(face);
+  });
+  std::vector<int> from_band(static_cast<std::size_t>(undo.band.n_nodes_allocated()), -1);
+  undo.band.for_each_node([&](NodeH u) {
+    const Classification& c = undo.band.cls(u);
+    if (c.kind == NodeKind::Curve && c.tag == kBandTag) {
+      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(c.t);
+    } else {
+      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
+      all.push_back(undo.band.node_data(u));
+    }
+  });
+  undo.band.for_each_face([&](FaceH f) {
+    const auto fn = undo.band.face_nodes(f);
+    std::array<int, 4> face{-1, -1, -1, -1};
+    for (int i = 0; i < undo.band.face_size(f); ++i)
+      face[static_cast<std::size_t>(i)] = from_band[static_cast<std::size_t>(fn[i].idx)];
+    faces.push_back(face);
+  });
+  band_flags.assign(faces.size(), 1);
+  std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(undo.n_outside_faces), 0);
+  return Mesh::from_face_array(std::move(all), faces);
 }
 
 /// PatchReport::Region of the quads flagged 0 and of those flagged 1 (one pass; an edge or a
@@ -434,8 +502,7 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
     meshes.push_back(std::move(p.mesh));
   }
   std::vector<int> cut;
-  w.mesh = on_patch(w.patch, [&] { return stitch_pieces(meshes, w.patch, &cut); });
-  meshes.clear();
+  w.mesh = on_patch(w.patch, [&] { return stitch_pieces(std::move(meshes), w.patch, &cut); });
   const PatchInfo& info = model.patch(w.patch);
   const Surface* surface = info.surface.get();
   bool checked = false;
@@ -447,17 +514,23 @@ PatchWork stitch_patch(std::vector<PatchWork>& pieces, const CadModel& model, co
   if (opt.stage == Stage::Quads && all_quads && seam_rings > 0 && !cut.empty() && opt.smt.post) {
     SurfaceMetric sm(*surface, metric);
     std::vector<char> flags;
-    Mesh banded =
-        on_patch(w.patch, [&] { return post_band(w.mesh, band, opt.smt.post_options, &sm, flags); });
-    SurfaceCheck check = check_on_surface(banded, surface, {}, {});
-    if (check.ok()) {
-      w.mesh = std::move(banded);
+    BandUndo undo;
+    w.mesh = on_patch(
+        w.patch, [&] { return post_band(std::move(w.mesh), band, opt.smt.post_options, &sm, flags, undo); });
+    SurfaceCheck check = check_on_surface(w.mesh, surface, {}, {});
+    // Test hook: ANIQUAD_TEST_REJECT_BAND=1 takes the band's result as failing the check (the
+    // tests show the patch then comes back as it was stitched, valid and measured).
+    const char* reject = std::getenv("ANIQUAD_TEST_REJECT_BAND");
+    if (check.ok() && (reject == nullptr || std::string_view(reject) != "1")) {
       r.surface = std::move(check);
-      w.seam = std::move(flags);
       checked = true;
+    } else {  // the band as it was (the patch numbered as post_band's result)
+      w.mesh = undo_band(w.mesh, undo, flags);
     }
+    w.seam = std::move(flags);
+  } else {
+    w.seam = std::move(band);
   }
-  if (!checked) w.seam = std::move(band);
   if (far_sides && !w.seam.empty())
     on_patch(w.patch, [&] { join_far_sides(w, metric, far_quality, far_sj); });
   if (!w.seam.empty()) {

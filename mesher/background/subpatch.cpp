@@ -234,7 +234,7 @@ SubPatches decompose_patch(const CadModel& model, int patch_tag, const CurveSet&
   return out;
 }
 
-Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>* cut_nodes) {
+Mesh stitch_pieces(std::vector<Mesh>&& pieces, int patch_tag, std::vector<int>* cut_nodes) {
   std::vector<NodeData> nodes;
   std::vector<std::array<int, 4>> faces;
   std::size_t n_nodes = 0, n_faces = 0;
@@ -244,7 +244,7 @@ Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>
   faces.reserve(n_faces);
   std::map<std::tuple<Classification, double, double>, int> shared;  // boundary node → merged id
   std::vector<char> was_cut;
-  for (const Mesh& m : pieces) {
+  for (Mesh& m : pieces) {
     std::vector<int> id(static_cast<std::size_t>(m.n_nodes_allocated()), -1);
     m.for_each_node([&](NodeH u) {
       NodeData d = m.node_data(u);
@@ -269,7 +269,9 @@ Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag, std::vector<int>
         face[static_cast<std::size_t>(i)] = id[static_cast<std::size_t>(fn[i].idx)];
       faces.push_back(face);
     });
+    m = Mesh{};  // released as it is taken (the stitching rank's peak memory)
   }
+  pieces.clear();
   if (cut_nodes != nullptr) {
     cut_nodes->clear();
     for (std::size_t i = 0; i < was_cut.size(); ++i)

@@ -49,7 +49,8 @@ struct SubPatches {
 /// that are the same node (same classification and (u,v)) merged, cut nodes made surface nodes
 /// of the patch (classification {Surface, patch_tag}); `cut_nodes` (when given) gets the merged
 /// mesh's former cut nodes. Throws std::invalid_argument when the result is not manifold.
-[[nodiscard]] Mesh stitch_pieces(std::span<const Mesh> pieces, int patch_tag,
+/// Takes the pieces and releases each as soon as it is taken.
+[[nodiscard]] Mesh stitch_pieces(std::vector<Mesh>&& pieces, int patch_tag,
                                  std::vector<int>* cut_nodes = nullptr);
 
 }  // namespace aniquad

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -56,13 +57,15 @@ void Mesh::link_face(FaceH f, std::span<const HalfedgeH> hs) {
 // the few corners leaving b. Edges are created in the order their first corner appears in the
 // face list, so the edge numbering is that of an incremental construction.
 template <class Size, class Node>
-Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node) {
+Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node, bool exact_edges) {
   Mesh m;
   const int nn = static_cast<int>(nodes.size());
   m.uv_.reserve(nodes.size()), m.xyz_.reserve(nodes.size()), m.M_.reserve(nodes.size());
   m.cls_.reserve(nodes.size()), m.node_he_.reserve(nodes.size()), m.node_deleted_.reserve(nodes.size());
   m.pole_.reserve(nodes.size());
   for (const auto& d : nodes) m.add_node(d);
+  std::vector<NodeData>().swap(nodes);  // released before the corners' arrays (peak memory)
+  const auto nnz = static_cast<std::size_t>(nn);
   // Corners: face f's are [off[f], off[f + 1]).
   std::vector<std::int64_t> off(nf + 1, 0);
   for (std::size_t fi = 0; fi < nf; ++fi) {
@@ -82,6 +85,8 @@ Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node no
     off[fi + 1] = off[fi] + k;
   }
   const auto nc = static_cast<std::size_t>(off[nf]);
+  if (2 * nc > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw std::invalid_argument(std::to_string(nc) + " face corners: more than a mesh holds (2^30)");
   std::vector<int> c_from(nc), c_to(nc);
   std::vector<std::int32_t> c_face(nc);
   for (std::size_t fi = 0; fi < nf; ++fi) {
@@ -91,31 +96,45 @@ Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node no
       c_from[c] = node(fi, i), c_to[c] = node(fi, (i + 1) % k), c_face[c] = static_cast<std::int32_t>(fi);
     }
   }
-  std::vector<std::int64_t> start(static_cast<std::size_t>(nn) + 1, 0);
-  for (std::size_t c = 0; c < nc; ++c) ++start[static_cast<std::size_t>(c_from[c]) + 1];
-  for (int v = 0; v < nn; ++v) start[v + 1] += start[v];
-  std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-  std::vector<std::int64_t> by_origin(nc);
-  for (std::size_t c = 0; c < nc; ++c)
-    by_origin[static_cast<std::size_t>(fill[c_from[c]]++)] = static_cast<std::int64_t>(c);
   // The opposite corner of each corner (−1: a boundary edge); an edge used twice in the same
-  // direction is refused at the later of its two faces.
-  std::vector<std::int64_t> opp(nc, -1);
-  for (std::size_t c = 0; c < nc; ++c) {
-    const int a = c_from[c], b = c_to[c];
-    for (std::int64_t q = start[a]; q < start[a + 1]; ++q) {
-      const auto d = static_cast<std::size_t>(by_origin[q]);
-      if (d != c && c_to[d] == b)
-        throw std::invalid_argument("face " + std::to_string(std::max(c_face[c], c_face[d])) + ": edge " +
-                                    std::to_string(a) + "-" + std::to_string(b) +
-                                    " is used twice in the same direction (non-manifold or inconsistent "
-                                    "orientation)");
+  // direction is refused at the later of its two faces. (Corner indices fit in 32 bits: checked
+  // above.)
+  std::vector<std::int32_t> opp(nc, -1);
+  {
+    std::vector<std::int32_t> start(nnz + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) ++start[static_cast<std::size_t>(c_from[c]) + 1];
+    for (int v = 0; v < nn; ++v) start[v + 1] += start[v];
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    std::vector<std::int32_t> by_origin(nc);
+    for (std::size_t c = 0; c < nc; ++c)
+      by_origin[static_cast<std::size_t>(fill[c_from[c]]++)] = static_cast<std::int32_t>(c);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const int a = c_from[c], b = c_to[c];
+      for (std::int32_t q = start[a]; q < start[a + 1]; ++q) {
+        const auto d = static_cast<std::size_t>(by_origin[q]);
+        if (d != c && c_to[d] == b)
+          throw std::invalid_argument("face " + std::to_string(std::max(c_face[c], c_face[d])) + ": edge " +
+                                      std::to_string(a) + "-" + std::to_string(b) +
+                                      " is used twice in the same direction (non-manifold or inconsistent "
+                                      "orientation)");
+      }
+      for (std::int32_t q = start[b]; q < start[b + 1]; ++q)
+        if (c_to[by_origin[q]] == a) opp[c] = by_origin[q];
     }
-    for (std::int64_t q = start[b]; q < start[b + 1]; ++q)
-      if (c_to[by_origin[q]] == a) opp[c] = by_origin[q];
   }
-  m.he_to_.reserve(2 * nc), m.he_next_.reserve(2 * nc), m.he_prev_.reserve(2 * nc),
-      m.he_face_.reserve(2 * nc);
+  std::vector<std::int32_t>().swap(c_face);
+  // exact_edges: one edge per corner without an opposite and per pair of opposite corners, the
+  // half-edge arrays reserved at their size (a mesh built to be kept: a stitched patch); else
+  // two half-edges per corner, room for the edges the SMT adds (a background: growing past the
+  // reserve would copy every array once more at twice the size).
+  std::size_t ne = nc;
+  if (exact_edges) {
+    ne = 0;
+    for (std::size_t c = 0; c < nc; ++c) ne += opp[c] < 0 || static_cast<std::size_t>(opp[c]) > c ? 1 : 0;
+    m.edge_deleted_.reserve(ne);
+  }
+  m.he_to_.reserve(2 * ne), m.he_next_.reserve(2 * ne), m.he_prev_.reserve(2 * ne),
+      m.he_face_.reserve(2 * ne);
   m.face_he_.reserve(nf), m.face_size_.reserve(nf), m.face_deleted_.reserve(nf);
   std::vector<HalfedgeH> c_he(nc);
   for (std::size_t fi = 0; fi < nf; ++fi) {
@@ -138,7 +157,7 @@ Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node no
   }
   // Boundary half-edges: link them along their loops; a node with two outgoing boundary
   // half-edges is a bow-tie (non-manifold vertex).
-  std::vector<HalfedgeH> bnd_out(nodes.size());
+  std::vector<HalfedgeH> bnd_out(nnz);
   for (int h = 0; h < m.n_halfedges_allocated(); ++h) {
     if (m.he_face_[h].is_valid()) continue;
     const NodeH a = m.from_node(HalfedgeH(h));
@@ -153,7 +172,7 @@ Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node no
     m.he_next_[h] = hn;
     m.he_prev_[hn.idx] = HalfedgeH(h);
   }
-  std::vector<int> n_out(nodes.size(), 0);
+  std::vector<int> n_out(nnz, 0);
   for (int h = 0; h < m.n_halfedges_allocated(); ++h) {
     const NodeH a = m.from_node(HalfedgeH(h));
     ++n_out[a.idx];
@@ -180,25 +199,25 @@ Mesh Mesh::build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node no
 Mesh Mesh::from_index_faces(std::vector<NodeData> nodes, std::span<const std::vector<int>> faces) {
   return build(
       std::move(nodes), faces.size(), [&](std::size_t f) { return static_cast<int>(faces[f].size()); },
-      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)]; });
+      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)]; }, false);
 }
 
 Mesh Mesh::from_faces(std::vector<NodeData> nodes, std::span<const std::vector<NodeH>> faces) {
   return build(
       std::move(nodes), faces.size(), [&](std::size_t f) { return static_cast<int>(faces[f].size()); },
-      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)].idx; });
+      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)].idx; }, false);
 }
 
 Mesh Mesh::from_triangles(std::vector<NodeData> nodes, std::span<const std::array<int, 3>> tris) {
   return build(
       std::move(nodes), tris.size(), [](std::size_t) { return 3; },
-      [&](std::size_t f, int i) { return tris[f][static_cast<std::size_t>(i)]; });
+      [&](std::size_t f, int i) { return tris[f][static_cast<std::size_t>(i)]; }, false);
 }
 
 Mesh Mesh::from_face_array(std::vector<NodeData> nodes, std::span<const std::array<int, 4>> faces) {
   return build(
       std::move(nodes), faces.size(), [&](std::size_t f) { return faces[f][3] < 0 ? 3 : 4; },
-      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)]; });
+      [&](std::size_t f, int i) { return faces[f][static_cast<std::size_t>(i)]; }, true);
 }
 
 HalfedgeH Mesh::find_halfedge(NodeH a, NodeH b) const {
@@ -391,7 +410,14 @@ CompactionMaps Mesh::compact() {
   auto mn = [&](NodeH n) { return n.is_valid() ? NodeH(maps.node_old2new[n.idx]) : n; };
   auto mf = [&](FaceH f) { return f.is_valid() ? FaceH(maps.face_old2new[f.idx]) : f; };
 
-  Mesh out;
+  Mesh out;  // reserved at its size: a compacted mesh is mostly kept as it is
+  const auto nn = static_cast<std::size_t>(n_live_nodes_), ne = static_cast<std::size_t>(n_live_edges_),
+             nf = static_cast<std::size_t>(n_live_faces_);
+  out.uv_.reserve(nn), out.xyz_.reserve(nn), out.M_.reserve(nn), out.cls_.reserve(nn), out.pole_.reserve(nn);
+  out.node_he_.reserve(nn), out.node_deleted_.reserve(nn);
+  out.he_to_.reserve(2 * ne), out.he_next_.reserve(2 * ne), out.he_prev_.reserve(2 * ne);
+  out.he_face_.reserve(2 * ne), out.edge_deleted_.reserve(ne);
+  out.face_he_.reserve(nf), out.face_size_.reserve(nf), out.face_deleted_.reserve(nf);
   for (int i = 0; i < n_nodes_allocated(); ++i) {
     if (node_deleted_[i]) continue;
     out.uv_.push_back(uv_[i]);

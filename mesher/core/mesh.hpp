@@ -59,7 +59,8 @@ class Mesh {
   /// Same as from_faces, for triangles only (no per-face allocation: the background stage).
   static Mesh from_triangles(std::vector<NodeData> nodes, std::span<const std::array<int, 3>> tris);
   /// Same as from_faces, each face four node ids, a triangle's fourth −1 (no per-face
-  /// allocation: the stitch of sub-patches, a patch rebuilt).
+  /// allocation: the stitch of sub-patches, a patch rebuilt); its half-edge arrays are reserved
+  /// at their size (a mesh to keep as it is: one that grows reallocates them).
   static Mesh from_face_array(std::vector<NodeData> nodes, std::span<const std::array<int, 4>> faces);
 
   // ---- sizes (allocated = including deleted) ----
@@ -183,9 +184,10 @@ class Mesh {
  private:
   friend struct MeshCorruptor;  ///< tests/core/test_validate.cpp breaks invariants on purpose
 
-  /// from_faces' work: nf faces, face f has size(f) nodes, its i-th is node(f, i).
+  /// from_faces' work: nf faces, face f has size(f) nodes, its i-th is node(f, i); half-edge
+  /// arrays reserved at their size (exact_edges) or with room for as many edges again.
   template <class Size, class Node>
-  static Mesh build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node);
+  static Mesh build(std::vector<NodeData> nodes, std::size_t nf, Size size, Node node, bool exact_edges);
   HalfedgeH new_edge(NodeH a, NodeH b);  ///< returns a→b; opposite is b→a
   void link_face(FaceH f, std::span<const HalfedgeH> hs);
   void repair_node_halfedge(NodeH n);

@@ -72,7 +72,7 @@ void check_decomposition(const CadModel& model, const MetricField& field, double
     EXPECT_TRUE(validate(meshes.back()).ok()) << validate(meshes.back()).summary();
   }
   std::vector<int> former;
-  const Mesh m = stitch_pieces(meshes, tag, &former);
+  const Mesh m = stitch_pieces(std::move(meshes), tag, &former);
   EXPECT_TRUE(validate(m).ok()) << validate(m).summary();
   std::size_t whole_segments = 0;
   for (const auto& l : whole) whole_segments += l.size();

@@ -3,6 +3,9 @@
 // is as good as the rest, the same every time. (P = 1, 2, 4 identical: mpi_identical.sh.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "fe_bridge/api/api.hpp"
 #include "fe_bridge/driver/pipeline.hpp"
 #include "fe_bridge/quality/output_quality.hpp"
@@ -100,6 +103,41 @@ TEST(SubPatchPipeline, StitchedQualityFromThePiecesEqualsTheWholePatchsMeasure) 
   EXPECT_NEAR(q.mean_scaled_jacobian(), whole.mean_scaled_jacobian(), 1e-12);
   EXPECT_NEAR(q.angle.mean(), whole.angle.mean(), 1e-9);
   EXPECT_EQ(w.face_sj, whole.face_scaled_jacobian);
+}
+
+// The band round the cuts is post-processed as its own mesh and the patch rebuilt without the
+// stitched mesh kept beside it (peak memory); when the result fails the check on the surface the
+// band is put back as it was stitched (ANIQUAD_TEST_REJECT_BAND forces that branch): the
+// pieces' quads unchanged, valid on the surface, the band flags and the far sides' quality in
+// step with the rebuilt numbering.
+TEST(SubPatchPipeline, ABandThatFailsItsCheckIsPutBackAsStitched) {
+  GmshSession session;
+  const Case c = make_case("cylinder", {{"c", 0.04}});
+  ASSERT_EQ(::setenv("ANIQUAD_TEST_REJECT_BAND", "1", 1), 0);
+  const StagesResult s = cut_case(c, 5000.0);
+  ASSERT_EQ(::unsetenv("ANIQUAD_TEST_REJECT_BAND"), 0);
+  ASSERT_FALSE(s.mine.empty());
+  const PatchWork& w = s.mine[0];
+  ASSERT_GE(w.report.sub_patches, 8);
+  long pieces_quads = 0;
+  for (const auto& p : w.report.pieces) pieces_quads += p.quads;
+  EXPECT_EQ(w.mesh.n_quads(), pieces_quads);
+  EXPECT_EQ(w.mesh.n_triangles(), 0);
+  EXPECT_TRUE(w.report.surface.ok()) << w.report.surface.summary();
+  ASSERT_EQ(w.seam.size(), static_cast<std::size_t>(w.mesh.n_faces()));
+  const auto in_band = static_cast<long>(std::count(w.seam.begin(), w.seam.end(), 1));
+  EXPECT_GT(in_band, 0);
+  EXPECT_EQ(w.report.seam.quads, in_band);
+  EXPECT_TRUE(w.quality_from_sides);
+  const QualityReport whole = patch_quality_on_surface(w.mesh, w.patch, *c.metric, {}, true);
+  EXPECT_EQ(w.report.quality.n_quads, whole.n_quads);
+  EXPECT_EQ(w.face_sj, whole.face_scaled_jacobian);
+  // The band post-processed (no hook) changes the band and keeps the rest of the patch.
+  const StagesResult t = cut_case(c, 5000.0);
+  ASSERT_FALSE(t.mine.empty());
+  EXPECT_TRUE(t.mine[0].report.surface.ok());
+  EXPECT_EQ(t.mine[0].report.off_seam.quads, w.report.off_seam.quads);
+  EXPECT_NE(t.mine[0].face_sj, w.face_sj);  // so the hook did keep the band as stitched
 }
 
 // A planar patch is measured in its best-fit plane as a whole, cut or not (its pieces, smaller,
