@@ -8,8 +8,8 @@
 #include <map>
 #include <optional>
 #include <sstream>
-#include <string_view>
 #include <string>
+#include <string_view>
 
 #include "fe_bridge/api/errors.hpp"
 #include "fe_bridge/quality/output_quality.hpp"
