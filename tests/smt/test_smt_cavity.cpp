@@ -67,15 +67,22 @@ TEST(SmtCavity, RingRoundACollapsedQuadBecomesOneQuad) {
   EXPECT_EQ(test::boundary_signature(m), bsig);
 }
 
-// A triangular CAD face with a boundary node in the middle of one side (1e-8 out: convex in
-// (u,v), as every face must be): its one quad has a corner straight to 2e-8 there, which the
-// check counts as the curves' discretisation.
-TEST(SmtCavity, StraightCornerBetweenTwoCurveSegmentsIsAccepted) {
-  const std::vector<Vec2> p{{0, 0},     {1, 0},       {0, 1},     {-1e-8, 0.5},
+/// The triangle (0,0), (1,0), (0,1) with a boundary node at (x, 0.5) on its third side, meshed
+/// as four quads round a fifth whose edge 4–5 has collapsed.
+Mesh triangle_with_side_node(double x) {
+  const std::vector<Vec2> p{{0, 0},     {1, 0},       {0, 1},     {x, 0.5},
                             {0.3, 0.2}, {0.302, 0.2}, {0.2, 0.4}, {0.1, 0.4}};
   const std::vector<std::vector<int>> f{{0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}, {4, 5, 6, 7}};
   Mesh m = test::mesh_from(p, f, {4, 5, 6, 7});
   distinct_cad_points(m);
+  return m;
+}
+
+// A triangular CAD face with a boundary node in the middle of one side (1e-8 out: convex in
+// (u,v), as every face must be): its one quad has a corner straight to 2e-8 there, which the
+// check counts as the curves' discretisation.
+TEST(SmtCavity, StraightCornerBetweenTwoCurveSegmentsIsAccepted) {
+  Mesh m = triangle_with_side_node(-1e-8);
   const PlaneXY plane;
   const SurfaceCheck before = check_on_surface(m, &plane);
   ASSERT_FALSE(before.ok());
@@ -92,11 +99,7 @@ TEST(SmtCavity, StraightCornerBetweenTwoCurveSegmentsIsAccepted) {
 // would share two edges, so only a ring of four quads round a fifth is valid. Without the ring
 // nothing is re-filled; with it the five quads are valid on the surface, the boundary as it was.
 TEST(SmtCavity, ConcaveStraightCornerGetsARingOfQuads) {
-  const std::vector<Vec2> p{{0, 0},     {1, 0},       {0, 1},     {1e-5, 0.5},
-                            {0.3, 0.2}, {0.302, 0.2}, {0.2, 0.4}, {0.1, 0.4}};
-  const std::vector<std::vector<int>> f{{0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}, {4, 5, 6, 7}};
-  Mesh m = test::mesh_from(p, f, {4, 5, 6, 7});
-  distinct_cad_points(m);
+  Mesh m = triangle_with_side_node(1e-5);
   const PlaneXY plane;
   const SurfaceCheck before = check_on_surface(m, &plane);
   ASSERT_GT(before.count(Defect::CollapsedEdge), 0) << before.summary();
