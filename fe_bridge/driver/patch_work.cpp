@@ -186,6 +186,34 @@ struct BandUndo {
   std::size_t n_outside_nodes = 0;
 };
 
+/// Appends a band's faces to a patch being rebuilt (`all`, `faces`): a fixed node of the band
+/// ({Curve, kBandTag, t}) is the patch's node fixed(t), every other node is appended to `all`;
+/// `band_flags` gets 0 for the faces already there, 1 for the band's.
+template <class Fixed>
+void append_band(const Mesh& band, const Fixed& fixed, std::vector<NodeData>& all,
+                 std::vector<std::array<int, 4>>& faces, std::vector<char>& band_flags) {
+  const std::size_t n_before = faces.size();
+  std::vector<int> from_band(static_cast<std::size_t>(band.n_nodes_allocated()), -1);
+  band.for_each_node([&](NodeH u) {
+    const Classification& c = band.cls(u);
+    if (c.kind == NodeKind::Curve && c.tag == kBandTag) {
+      from_band[static_cast<std::size_t>(u.idx)] = fixed(c.t);
+    } else {
+      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
+      all.push_back(band.node_data(u));
+    }
+  });
+  band.for_each_face([&](FaceH f) {
+    const auto fn = band.face_nodes(f);
+    std::array<int, 4> face{-1, -1, -1, -1};
+    for (int i = 0; i < band.face_size(f); ++i)
+      face[static_cast<std::size_t>(i)] = from_band[static_cast<std::size_t>(fn[i].idx)];
+    faces.push_back(face);
+  });
+  band_flags.assign(faces.size(), 1);
+  std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(n_before), 0);
+}
+
 /// The band (band_faces) post-processed as its own mesh, its outer nodes (and the patch's
 /// boundary nodes) fixed; the patch rebuilt from the faces outside and the band's new faces
 /// (those last: `band_flags` gets the result's per-face flags). Takes the patch's mesh and
@@ -243,8 +271,7 @@ Mesh post_band(Mesh&& patch, const std::vector<char>& in_band, const PostOptions
   for (std::array<int, 4>& f : kept)
     for (int& v : f)
       if (v >= 0) v = id[static_cast<std::size_t>(v)];
-  const std::size_t n_outside = kept.size();
-  undo.n_outside_faces = n_outside;
+  undo.n_outside_faces = kept.size();
   undo.n_outside_nodes = all.size();
   undo.band.for_each_node([&](NodeH u) {
     const Classification& c = undo.band.cls(u);
@@ -252,27 +279,10 @@ Mesh post_band(Mesh&& patch, const std::vector<char>& in_band, const PostOptions
       undo.band.set_cls(u, Classification{NodeKind::Curve, kBandTag,
                                           static_cast<double>(id[static_cast<std::size_t>(c.t)])});
   });
-  std::vector<int> from_band(static_cast<std::size_t>(band.n_nodes_allocated()), -1);
-  band.for_each_node([&](NodeH u) {
-    const Classification& c = band.cls(u);
-    if (c.kind == NodeKind::Curve && c.tag == kBandTag) {
-      from_band[static_cast<std::size_t>(u.idx)] = id[static_cast<std::size_t>(c.t)];
-    } else {
-      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
-      all.push_back(band.node_data(u));
-    }
-  });
+  append_band(
+      band, [&](double t) { return id[static_cast<std::size_t>(t)]; }, all, kept, band_flags);
   id = {};
-  band.for_each_face([&](FaceH f) {
-    const auto fn = band.face_nodes(f);
-    std::array<int, 4> face{-1, -1, -1, -1};
-    for (int i = 0; i < band.face_size(f); ++i)
-      face[static_cast<std::size_t>(i)] = from_band[static_cast<std::size_t>(fn[i].idx)];
-    kept.push_back(face);
-  });
   band = Mesh{};
-  band_flags.assign(kept.size(), 1);
-  std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(n_outside), 0);
   return Mesh::from_face_array(std::move(all), kept);
 }
 
@@ -293,25 +303,8 @@ Mesh undo_band(const Mesh& result, const BandUndo& undo, std::vector<char>& band
     for (int i = 0; i < result.face_size(f); ++i) face[static_cast<std::size_t>(i)] = fn[i].idx;
     faces.push_back(face);
   });
-  std::vector<int> from_band(static_cast<std::size_t>(undo.band.n_nodes_allocated()), -1);
-  undo.band.for_each_node([&](NodeH u) {
-    const Classification& c = undo.band.cls(u);
-    if (c.kind == NodeKind::Curve && c.tag == kBandTag) {
-      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(c.t);
-    } else {
-      from_band[static_cast<std::size_t>(u.idx)] = static_cast<int>(all.size());
-      all.push_back(undo.band.node_data(u));
-    }
-  });
-  undo.band.for_each_face([&](FaceH f) {
-    const auto fn = undo.band.face_nodes(f);
-    std::array<int, 4> face{-1, -1, -1, -1};
-    for (int i = 0; i < undo.band.face_size(f); ++i)
-      face[static_cast<std::size_t>(i)] = from_band[static_cast<std::size_t>(fn[i].idx)];
-    faces.push_back(face);
-  });
-  band_flags.assign(faces.size(), 1);
-  std::fill(band_flags.begin(), band_flags.begin() + static_cast<std::ptrdiff_t>(undo.n_outside_faces), 0);
+  append_band(
+      undo.band, [](double t) { return static_cast<int>(t); }, all, faces, band_flags);
   return Mesh::from_face_array(std::move(all), faces);
 }
 
