@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 #include "mesher/gmsh/boundary_loops.hpp"
+#include "mesher/gmsh/curve_ends.hpp"
 #include "mesher/gmsh/detail.hpp"
 #include "mesher/gmsh/gmsh_entities.hpp"
 #include "mesher/gmsh/gmsh_model.hpp"
@@ -35,17 +37,6 @@ std::vector<PointInfo> read_points(const std::string& ctx) {
   return points;
 }
 
-/// The end point of a curve: the adjacent point closest to r(t), if close enough.
-int match_point(const std::vector<PointInfo>& points, const std::vector<int>& down, const Vec3& x,
-                double tol) {
-  int best = -1;
-  double best_d = tol;
-  for (int p : down)
-    for (const auto& info : points)
-      if (info.tag == p && (info.xyz - x).norm() <= best_d) best = p, best_d = (info.xyz - x).norm();
-  return best;
-}
-
 CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo>& points, double size,
                      std::shared_ptr<GmshCurve>& geom) {
   const std::string ctx = model->source() + ": curve " + entity(1, tag);
@@ -69,13 +60,19 @@ CurveInfo read_curve(const ModelPtr& model, int tag, const std::vector<PointInfo
   double length = 0.0;
   for (int k = 1; k < n; ++k)
     length += (x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(k - 1)]).norm();
-  c.start_point = match_point(points, down, x.front(), 1e-6 * size);
-  c.end_point = match_point(points, down, x.back(), 1e-6 * size);
-  // Degenerate: no length (1e-9 of the model), or under 1e-7 of it from a CAD point back to
-  // the same point (shell1.brep: 1.5e-6 along a collapsed side, model 40). A tiny curve between
-  // two CAD points stays a curve: making it one pole would give those points one node in this
-  // patch and two in the patches that meet them through other curves.
-  c.is_degenerate = length <= 1e-9 * size || (length <= 1e-7 * size && c.start_point == c.end_point);
+  // Its end points: the nearest of Gmsh's adjacent points within 1e-5 of the model, the
+  // tolerance the loops are chained with (shell1.brep's curve 35 ends 8.8e-5 from its point,
+  // 1.06e-6 of the model: with 1e-6 it had one end point and not the other, and its end node
+  // took the number of another curve's node).
+  std::tie(c.start_point, c.end_point) =
+      curve_end_points(points, down, x.front(), x.back(), 1e-5 * size, ctx);
+  // Degenerate: no length (1e-9 of the model), or under 1e-6 of it from a CAD point back to
+  // the same point (shell1.brep, model 83: 1.5e-6, 9.1e-6 and 1.3e-5 along collapsed sides of
+  // BSpline faces; as curves, their segments put several nodes at one 3D point and the quads
+  // on them folded). A tiny curve between two CAD points stays a curve: making it one pole
+  // would give those points one node in this patch and two in the patches that meet them
+  // through other curves.
+  c.is_degenerate = length <= 1e-9 * size || (length <= 1e-6 * size && c.start_point == c.end_point);
   return c;
 }
 

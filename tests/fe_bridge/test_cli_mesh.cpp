@@ -232,10 +232,10 @@ TEST(CliMesh, IgesBearingAllQuads) {
 // other side at a coarse size (MODERN_Sink_1: "boundary segment 0 was not recovered"; such
 // curves get more segments now), a corner where r_u ∥ r_v (Motor-c: the metric there is
 // singular and no side collapses; it is regularised). Every one is all quads, none inverted in
-// (u,v); the solids are closed (every edge in two quads). On the surface fuse, face and Sink
-// (after the refinement repair) are valid (exit 0); the others have folds or collapsed edges
-// where a feature is thinner than the size (exit 2, every bad face named, as measured; Motor-c:
-// four one-quad faces between a fillet and a plane are twisted).
+// (u,v); the solids are closed (every edge in two quads). On the surface all but Motor-c are
+// valid (exit 0; Sink after the refinement repair; shell1 since its collapsed sides of up to
+// 1e-6 of the model are poles); Motor-c is partial (exit 2, every bad face named: four
+// one-quad faces between a fillet and a plane are twisted).
 TEST(CliMesh, OccSampleBrepsAllQuads) {
   struct Case {
     const char* file;
@@ -246,7 +246,7 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
   for (const Case& c :
        {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, true},
         Case{"Bottom.brep", "5.2", true, true}, Case{"face.brep", "5", false, true},
-        Case{"shell1.brep", "1", false, false}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
+        Case{"shell1.brep", "1", false, true}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
         Case{"Motor-c.brep", "3.6", true, false},
         // valid by the cavity's ring filling (a triangular face of four segments
         // with a concave straight corner) and a pole on a seam (1/40 diagonal)
@@ -271,14 +271,15 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
       for (std::size_t i = 0; i < m.quads.size(); ++i)
         ASSERT_GT(m.quad_quality[i], -1e-6) << "quad " << i;  // a straight corner between curve segments: 0
     }
-    if (c.closed) {
-      std::map<std::array<std::int64_t, 2>, int> uses;
-      for (const auto& q : m.quads)
-        for (int k = 0; k < 4; ++k) ++uses[{std::min(q[k], q[(k + 1) % 4]), std::max(q[k], q[(k + 1) % 4])}];
-      long open = 0;
-      for (const auto& [e, n] : uses) open += n == 1 ? 1 : 0;
-      EXPECT_EQ(open, 0);
-    }
+    std::map<std::array<std::int64_t, 2>, int> uses;
+    for (const auto& q : m.quads)
+      for (int k = 0; k < 4; ++k) ++uses[{std::min(q[k], q[(k + 1) % 4]), std::max(q[k], q[(k + 1) % 4])}];
+    std::set<std::array<std::int64_t, 2>> on_curves;
+    for (const auto& e : m.boundary_edges) on_curves.insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+    long open = 0, open_inside = 0;  // in one quad; of those, on no CAD curve (a hole in the mesh)
+    for (const auto& [e, n] : uses) open += n == 1 ? 1 : 0, open_inside += n == 1 && !on_curves.contains(e);
+    EXPECT_EQ(open_inside, 0);  // shell1: two, where a curve's end node had another curve's number
+    if (c.closed) EXPECT_EQ(open, 0);
   }
 }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "mesher/gmsh/curve_ends.hpp"
 #include "mesher/gmsh/gmsh_error.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"
@@ -275,6 +276,66 @@ TEST(LoadGeometry, DegenerateCurvesConeApexAndSpherePoles) {
       EXPECT_NEAR(loop_area(m, p.tag, p.loops[0]), (p.uv_max - p.uv_min).prod(), 1e-9) << path;
     }
   }
+}
+
+// A curve's end points: the nearest of its adjacent CAD points within the tolerance; a curve
+// with a point at one end only is refused (its last node would take another curve's number).
+TEST(CurveEndPoints, NearestAdjacentPointWithinTheToleranceOrOneClearError) {
+  using gmsh_detail::curve_end_points;
+  const std::vector<PointInfo> pts{{1, Vec3(0, 0, 0)}, {2, Vec3(1, 0, 0)}, {3, Vec3(1e-6, 0, 0)}};
+  const Vec3 a(0, 0, 0), b(1, 0, 0);
+  EXPECT_EQ(curve_end_points(pts, {1, 2}, a, b, 1e-4, "c"), std::make_pair(1, 2));
+  EXPECT_EQ(curve_end_points(pts, {2, 1}, b, a, 1e-4, "c"), std::make_pair(2, 1));
+  // Only the adjacent points count (3 is nearer to a but not on the curve), within tol.
+  EXPECT_EQ(curve_end_points(pts, {1, 2}, Vec3(1e-6, 0, 0), Vec3(1, 5e-5, 0), 1e-4, "c"),
+            std::make_pair(1, 2));
+  // A tiny curve: both ends nearest the same point (made one pole when it is short enough).
+  EXPECT_EQ(curve_end_points(pts, {1, 3}, a, Vec3(2e-7, 0, 0), 1e-4, "c"), std::make_pair(1, 1));
+  // A closed curve without points.
+  EXPECT_EQ(curve_end_points(pts, {}, a, a, 1e-4, "c"), std::make_pair(-1, -1));
+  try {
+    (void)curve_end_points(pts, {1, 2}, a, Vec3(1, 2e-4, 0), 1e-4, "m.brep: curve (1, 7)");
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "m.brep: curve (1, 7): its end is on none of its CAD points (the nearest is 0.0002 away, tolerance "
+        "0.0001)");
+  }
+  try {
+    (void)curve_end_points(pts, {2}, Vec3(0.5, 0, 0), b, 1e-4, "c");
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("c: its start is on none of its CAD points (the nearest is 0.5 away"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
+// OCC's shell1.brep: seven curves of 1.5e-6 to 1.3e-5 (model 83) along collapsed sides of
+// BSpline faces come back to their CAD point: degenerate, one pole each (82 and 160, of 9.1e-6
+// and 1.3e-5, were curves: their segments put nodes at one 3D point and the quads on them
+// folded); curve 35 ends 8.8e-5 from its CAD
+// point (1.06e-6 of the model), within the loops' tolerance: both its ends are on points.
+TEST(LoadGeometry, Shell1TinyCollapsedSidesAreDegenerateAndEveryOpenCurveEndsOnPoints) {
+  GmshSession session;
+  const std::string f = "/usr/share/opencascade/data/occ/shell1.brep";
+  ASSERT_TRUE(fs::exists(f)) << f << " (package occt-misc)";
+  const CadModel m = load_geometry(f);
+  for (const int tag : {73, 82, 95, 102, 108, 160, 183}) {
+    EXPECT_TRUE(m.curve(tag).is_degenerate) << "curve " << tag;
+    EXPECT_EQ(m.curve(tag).start_point, m.curve(tag).end_point) << "curve " << tag;
+  }
+  EXPECT_GE(m.curve(35).start_point, 0);
+  EXPECT_GE(m.curve(35).end_point, 0);
+  EXPECT_NE(m.curve(35).start_point, m.curve(35).end_point);
+  int degenerate = 0;
+  for (const CurveInfo& c : m.curves) {
+    degenerate += c.is_degenerate ? 1 : 0;
+    EXPECT_EQ(c.start_point < 0, c.end_point < 0) << "curve " << c.tag;
+  }
+  EXPECT_EQ(degenerate, 7);
 }
 
 TEST(LoadGeometry, ErrorsNameTheFile) {
