@@ -80,6 +80,7 @@ ModelAndMetric load_model(const MeshJob& job) {
   } else if (!job.geometry.empty()) {
     if (!job.params.empty()) throw std::invalid_argument("--param applies to built-in cases only");
     out.model = load_geometry(job.geometry, job.trust_geo);
+    out.warnings.insert(out.warnings.end(), out.model.notes.begin(), out.model.notes.end());
     out.description = "geometry " + std::filesystem::path(job.geometry).filename().string();
   } else {
     throw std::invalid_argument("no input: give --case NAME or a geometry file");

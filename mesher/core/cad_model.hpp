@@ -78,6 +78,8 @@ struct CadModel {
   std::vector<CurveInfo> curves;
   std::vector<PatchInfo> patches;
   std::vector<ModelName> names;  ///< entity names and physical groups of curves and surfaces
+  /// What the loader had to repair to read the file (one line each, printed as warnings).
+  std::vector<std::string> notes;
 
   [[nodiscard]] const CurveInfo& curve(int tag) const;  ///< throws std::out_of_range naming the tag
   [[nodiscard]] const PatchInfo& patch(int tag) const;

@@ -107,13 +107,38 @@ Vec2 wrapped(Vec2 d, const Vec2& period) {
   return d;
 }
 
+/// Whether the straight (u,v) segment from a to b stays within tol of x on the surface.
+bool collapsed_side(const Surface& s, const Vec2& a, const Vec2& b, const Vec3& x, double tol) {
+  constexpr int n = 7;
+  std::vector<Vec2> uv(n);
+  for (int k = 0; k < n; ++k) uv[static_cast<std::size_t>(k)] = a + (b - a) * (k + 1.0) / (n + 1.0);
+  std::vector<Vec3> xyz(n);
+  s.evaluate(uv, xyz, {}, {});
+  return std::all_of(xyz.begin(), xyz.end(), [&](const Vec3& y) { return (y - x).norm() <= tol; });
+}
+
 /// Greedy chaining by (u,v) end points; ties break on the piece index. Where no piece starts
 /// or ends at the loop's end, one (not a seam) that does so a whole period away is moved by
 /// that period (Gmsh gives such curves of periodic patches: OCC's Pump_Nut.brep, Top.brep,
-/// Motor-c.brep).
+/// Motor-c.brep). Where nothing continues it, a collapsed side without a curve becomes a pole
+/// piece (derive_loops).
 std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& period, double gap3d,
+                        const Surface& surface, int& next_tag, std::vector<PoleSide>& poles,
                         const std::string& ctx) {
   std::vector<bool> used(pieces.size(), false);
+  // A collapsed side from the loop's end to `to` (3D point x) as a piece of its own.
+  auto add_pole = [&](const Vec2& from, const Vec2& to, const Vec3& x) {
+    Piece p;
+    p.use.curve = next_tag;
+    p.use.forward = true;
+    p.uv = {from, to};
+    p.x_front = p.x_back = x;
+    poles.push_back({next_tag++, from, to, x});
+    p.info.is_seam = false;
+    pieces.push_back(std::move(p));
+    used.push_back(false);
+    return pieces.size() - 1;
+  };
   std::vector<Loop> loops;
   // Moves piece p by the whole periods that bring its end (front or back) nearest to `to`.
   auto move_by_periods = [&](Piece& p, bool front, const Vec2& to) {
@@ -172,6 +197,39 @@ std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& peri
           break;
         }
       }
+      // 4. A collapsed side without a curve: the surface stays at the loop end's 3D point
+      //    along the straight (u,v) segment to an end of another piece (or the loop's start).
+      if (best == pieces.size()) {
+        const Vec3& x_end = pieces[last].x_back;
+        double best_uv = std::numeric_limits<double>::infinity();
+        Vec2 to = end;
+        bool to_start = false;
+        auto try_end = [&](std::size_t j, bool front, const Vec2& uv, const Vec3& x) {
+          const double d = (uv - end).norm();
+          if (!((x - x_end).norm() <= gap3d) || !(d < best_uv) ||
+              !collapsed_side(surface, end, uv, x_end, gap3d))
+            return;
+          best_uv = d, to = uv, best = j, best_forward = front, to_start = j == pieces.size();
+        };
+        const std::size_t n_pieces = pieces.size();
+        for (std::size_t j = 0; j < n_pieces; ++j)
+          if (!used[j]) {
+            try_end(j, true, pieces[j].uv.front(), pieces[j].x_front);
+            try_end(j, false, pieces[j].uv.back(), pieces[j].x_back);
+          }
+        try_end(n_pieces, true, start, pieces[first].x_front);
+        if (best < n_pieces || to_start) {
+          const std::size_t next = best, k = add_pole(end, to, x_end);
+          loop.uses.push_back(pieces[k].use);
+          loop.pieces.push_back(k);
+          loop.poly.push_back(end);
+          used[k] = true;
+          end = to;
+          last = k;
+          if (to_start) break;
+          best = next;
+        }
+      }
       if (best == pieces.size())
         throw GmshError(ctx + ": boundary curves do not close in (u,v) at (" + std::to_string(end.x()) +
                         ", " + std::to_string(end.y()) + ")");
@@ -193,7 +251,7 @@ std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& peri
 
 std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const PatchInfo& patch,
                                                 const std::map<int, std::shared_ptr<GmshCurve>>& curves,
-                                                double gap3d) {
+                                                double gap3d, int& next_tag, std::vector<PoleSide>& poles) {
   const std::string ctx = model.source() + ": surface " + entity(2, patch.tag);
   gmsh::vectorpair boundary;
   model.make_current();
@@ -222,7 +280,8 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
   if (pieces.empty()) throw GmshError(ctx + ": has no boundary curve");
 
   const double tol = loop_closure_tolerance(patch);
-  std::vector<Loop> loops = chain(pieces, tol, period, gap3d, ctx);
+  const std::size_t first_pole = poles.size();
+  std::vector<Loop> loops = chain(pieces, tol, period, gap3d, *patch.surface, next_tag, poles, ctx);
   // A loop chained from a curve given one period off lies off the patch's (u,v) box: move it
   // back by whole periods (not a loop with a seam, which spans the period).
   for (Loop& l : loops) {
@@ -236,7 +295,13 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
     for (Vec2& q : l.poly) q += shift;
     for (std::size_t j : l.pieces) pieces[j].info.shift += shift;
   }
-  for (const Piece& p : pieces) p.curve->set_on_patch(patch.tag, p.info);
+  for (const Piece& p : pieces)
+    if (p.curve != nullptr) p.curve->set_on_patch(patch.tag, p.info);
+  // The pole sides made by chain(), with their loop's whole-period shift.
+  for (std::size_t k = first_pole; k < poles.size(); ++k)
+    for (const Piece& p : pieces)
+      if (p.curve == nullptr && p.use.curve == poles[k].tag)
+        poles[k].a += p.info.shift, poles[k].b += p.info.shift;
   std::vector<double> area(loops.size());
   for (std::size_t l = 0; l < loops.size(); ++l) area[l] = signed_area(loops[l].poly);
   // The outer loop encloses the largest area; ties break on the loop order (curve order).

@@ -168,6 +168,10 @@ CadModel extract_model(const ModelPtr& model) {
   for (const auto& [dim, tag] : curve_ents)
     out.curves.push_back(read_curve(model, tag, out.points, size, curves[tag]));
 
+  int next_tag = 1;
+  for (const auto& c : out.curves) next_tag = std::max(next_tag, c.tag + 1);
+  std::vector<PoleSide> poles;
+  std::vector<int> pole_patches;
   for (const auto& [dim, tag] : surfaces) {
     const std::string ctx = src + ": surface " + entity(2, tag);
     PatchInfo p;
@@ -189,11 +193,25 @@ CadModel extract_model(const ModelPtr& model) {
     p.orientation = orientation(*model, *surface, tag, p.uv_min, p.uv_max);
     p.surface = surface;
     // 1e-5 of the model: OCC's sample Bottom.brep has edges 1e-3 apart at a vertex (5e-6 of it).
-    p.loops = derive_loops(*model, p, curves, 1e-5 * size);
+    p.loops = derive_loops(*model, p, curves, 1e-5 * size, next_tag, poles);
+    for (; pole_patches.size() < poles.size();) pole_patches.push_back(tag);
     out.patches.push_back(std::move(p));
   }
   // The evaluators are complete (seam sides recorded): share them read-only.
   for (auto& c : out.curves) c.geom = curves.at(c.tag);
+  // Collapsed sides without a curve in the file: degenerate curves on their CAD point.
+  for (std::size_t k = 0; k < poles.size(); ++k) {
+    CurveInfo c;
+    c.tag = poles[k].tag;
+    c.geom = std::make_shared<PoleCurve>(pole_patches[k], poles[k].a, poles[k].b, poles[k].x);
+    c.patches = {pole_patches[k]};
+    double best = 1e-5 * size;
+    for (const auto& pt : out.points)
+      if ((pt.xyz - poles[k].x).norm() <= best) best = (pt.xyz - poles[k].x).norm(), c.start_point = pt.tag;
+    c.end_point = c.start_point;
+    c.is_degenerate = true;
+    out.curves.push_back(std::move(c));
+  }
   out.names = gmsh_detail::read_names(src);
   return out;
 }

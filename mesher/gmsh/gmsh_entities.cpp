@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mesher/gmsh/detail.hpp"
@@ -96,6 +98,18 @@ Vec2 GmshCurve::uv_on(int patch, double t, int which) const {
     uv += info.shift;
   }
   return uv;
+}
+
+void PoleCurve::evaluate(std::span<const double> t, std::span<Vec3> xyz, std::span<Vec3> dxdt) const {
+  for (std::size_t k = 0; k < xyz.size() && k < t.size(); ++k) xyz[k] = x_;
+  for (std::size_t k = 0; k < dxdt.size() && k < t.size(); ++k) dxdt[k] = Vec3::Zero();
+}
+
+Vec2 PoleCurve::uv_on(int patch, double t, int /*which*/) const {
+  if (patch != patch_)
+    throw std::logic_error("a pole side of surface " + std::to_string(patch_) + " asked on surface " +
+                           std::to_string(patch));
+  return a_ + t * (b_ - a_);
 }
 
 }  // namespace aniquad::gmsh_detail

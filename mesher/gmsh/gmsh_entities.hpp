@@ -57,4 +57,21 @@ class GmshCurve final : public CurveGeometry {
   std::map<int, CurveOnPatch> on_patch_;
 };
 
+/// A collapsed side of a patch's (u,v) domain that the file has no curve for (a sphere whose
+/// pole edges were dropped: OCC's Axis_of_bearing.brep, read with its faces sewn): a degenerate
+/// curve made by the loader, t ∈ [0, 1], r(t) the one 3D point, (u,v) the straight side from
+/// a to b on its one patch.
+class PoleCurve final : public CurveGeometry {
+ public:
+  PoleCurve(int patch, const Vec2& a, const Vec2& b, const Vec3& x) : patch_(patch), a_(a), b_(b), x_(x) {}
+  [[nodiscard]] std::pair<double, double> range() const override { return {0.0, 1.0}; }
+  void evaluate(std::span<const double> t, std::span<Vec3> xyz, std::span<Vec3> dxdt) const override;
+  [[nodiscard]] Vec2 uv_on(int patch, double t, int which) const override;
+
+ private:
+  int patch_;
+  Vec2 a_, b_;
+  Vec3 x_;
+};
+
 }  // namespace aniquad::gmsh_detail

@@ -90,22 +90,48 @@ CadModel load_geometry(const std::string& path, bool trust_geo) {
                     "' (expected .step, .stp, .brep, .iges, .igs or .geo)");
   if (!unreadable.empty()) throw GmshError(path + ": " + unreadable);
   if (ext == ".geo" && !trust_geo) check_geo_commands(path);
-  auto model = std::make_shared<gmsh_detail::ModelHandle>(path);
-  // merge (not open) loads into the fresh current model and throws on failure.
-  gmsh_detail::guarded(path + ": reading", [&] {
-    model->make_current();
-    // IGES carries faces without their shared topology, and its curves meet within the file's
-    // tolerance only: OpenCASCADE sews the faces and repairs degenerate and tiny edges on
-    // import (OCC's sample hammer.iges left a surface whose boundary did not close in (u,v)
-    // without it, and meshes with it). Not for BREP/STEP, which carry their topology: healing
-    // made OCC's sample BREP files worse (Motor-c, Pump_Nut, Top, fuse then failed to close).
-    const bool iges = ext == ".iges" || ext == ".igs";
-    const HealingOptions healing(iges);
-    const std::unique_ptr<QuietStdout> quiet = iges ? std::make_unique<QuietStdout>() : nullptr;
-    gmsh::merge(path);
-    if (ext == ".geo") gmsh::model::geo::synchronize();
-  });
-  return gmsh_detail::extract_model(model);
+  // IGES carries faces without their shared topology, and its curves meet within the file's
+  // tolerance only: OpenCASCADE sews the faces and repairs degenerate and tiny edges on
+  // import (OCC's sample hammer.iges left a surface whose boundary did not close in (u,v)
+  // without it, and meshes with it). Not for BREP/STEP, which carry their topology: healing
+  // made OCC's sample BREP files worse (Motor-c, Pump_Nut, Top, fuse then failed to close);
+  // such a file is read again with it only where OpenCASCADE fails on it as it is (OCC's
+  // Axis_of_bearing.brep: Standard_ConstructionError in Gmsh's OCCRegion::bounds; sewn, its
+  // 63 faces load).
+  const bool iges = ext == ".iges" || ext == ".igs";
+  auto read = [&](bool heal) {
+    auto model = std::make_shared<gmsh_detail::ModelHandle>(path);
+    // merge (not open) loads into the fresh current model and throws on failure.
+    gmsh_detail::guarded(path + ": reading", [&] {
+      model->make_current();
+      const HealingOptions healing(heal);
+      const std::unique_ptr<QuietStdout> quiet = iges ? std::make_unique<QuietStdout>() : nullptr;
+      gmsh::merge(path);
+      if (ext == ".geo") gmsh::model::geo::synchronize();
+    });
+    return model;
+  };
+  std::shared_ptr<gmsh_detail::ModelHandle> model;
+  std::string note;
+  try {
+    model = read(iges);
+  } catch (const GmshError& e) {
+    if (iges || ext == ".geo") throw;
+    try {
+      model = read(true);
+    } catch (const GmshError&) {
+      throw GmshError(std::string(e.what()) + "; also with OpenCASCADE's sewing and repair");
+    }
+    std::string why = e.what();
+    if (const std::string prefix = path + ": reading: "; why.rfind(prefix, 0) == 0)
+      why.erase(0, prefix.size());
+    note = path +
+           ": read with OpenCASCADE's faces sewn and small and degenerate edges repaired (as it is: " + why +
+           ")";
+  }
+  CadModel out = gmsh_detail::extract_model(model);
+  if (!note.empty()) out.notes.push_back(note);
+  return out;
 }
 
 }  // namespace aniquad

@@ -126,14 +126,22 @@ TEST(CliErrors, ConvertOddBoundary) {
                    {"tri.h5", "tri.xdmf", "tri.mesh.xdmf"}, dir);
 }
 
-// An OpenCASCADE exception inside Gmsh's reader (Gmsh 4.8 lets Standard_Failure through its
-// API) is a one-line error naming the file and the exception, not std::terminate (it was:
-// OCC's sample Axis_of_bearing.brep, Standard_ConstructionError in OCCRegion::bounds).
-TEST(CliErrors, OpenCascadeExceptionInTheReader) {
+// A BREP file OpenCASCADE fails on as it is and with its faces sewn (the first 2000 bytes of
+// OCC's Axis_of_bearing.brep: "gp_Trsf::SetValues, null determinant") is a one-line error
+// naming the file, OpenCASCADE and both tries, and leaves no output. (Axis_of_bearing.brep
+// itself, once an OpenCASCADE exception Gmsh 4.8 let through its API, is read sewn:
+// CliMesh.OccSampleBrepsAllQuads; the conversion of such exceptions: GmshGuarded.*.)
+TEST(CliErrors, OpenCascadeFailsInTheReaderEitherWay) {
   const std::string f = "/usr/share/opencascade/data/occ/Axis_of_bearing.brep";
   ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
-  expect_bad_input("mesh " + f + " --metric-iso 5 -o out.h5",
-                   {"Axis_of_bearing.brep", "Standard_ConstructionError"});
+  const auto dir = test_dir();
+  std::ifstream in(f, std::ios::binary);
+  std::string head(2000, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  std::ofstream(dir / "cut.brep", std::ios::binary) << head;
+  expect_bad_input("mesh cut.brep --metric-iso 5 -o out.h5",
+                   {"cut.brep: reading: ", "OpenCASCADE", "; also with OpenCASCADE's sewing and repair"},
+                   {"cut.brep"}, dir);
 }
 
 // A metric failure inside a patch's work (metric:: knows no patch) names the patch; other

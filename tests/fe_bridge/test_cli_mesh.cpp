@@ -243,14 +243,16 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     bool closed;
     bool valid;  ///< on the surface
   };
-  for (const Case& c :
-       {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, true},
-        Case{"Bottom.brep", "5.2", true, true}, Case{"face.brep", "5", false, true},
-        Case{"shell1.brep", "1", false, true}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
-        Case{"Motor-c.brep", "3.6", true, false},
-        // valid by the cavity's ring filling (a triangular face of four segments
-        // with a concave straight corner) and a pole on a seam (1/40 diagonal)
-        Case{"hammer.brep", "1026.16", true, true}, Case{"Ball.brep", "1.00921", true, true}}) {
+  for (const Case& c : {Case{"fuse.brep", "0.045", true, true}, Case{"Pump_Nut.brep", "2", true, true},
+                        Case{"Bottom.brep", "5.2", true, true}, Case{"face.brep", "5", false, true},
+                        Case{"shell1.brep", "1", false, true}, Case{"MODERN_Sink_1.brep", "7.4", true, true},
+                        Case{"Motor-c.brep", "3.6", true, false},
+                        // valid by the cavity's ring filling (a triangular face of four segments
+                        // with a concave straight corner) and a pole on a seam (1/40 diagonal)
+                        Case{"hammer.brep", "1026.16", true, true}, Case{"Ball.brep", "1.00921", true, true},
+                        // OpenCASCADE fails on it as it is: read sewn (a warning says so), its sphere's poles
+                        // without curves get degenerate ones (1/40 diagonal)
+                        Case{"Axis_of_bearing.brep", "3.55862", true, true}}) {
     SCOPED_TRACE(c.file);
     const std::string f = std::string("/usr/share/opencascade/data/occ/") + c.file;
     ASSERT_TRUE(std::filesystem::exists(f)) << f << " (package occt-misc)";
@@ -258,6 +260,9 @@ TEST(CliMesh, OccSampleBrepsAllQuads) {
     const CliResult r = run_aniquad("mesh " + f + " --metric-iso " + c.h + " -o out.h5", dir);
     ASSERT_EQ(r.rc, c.valid ? 0 : 2) << r.out << r.err;
     EXPECT_EQ(r.out.find("invalid on the surface: patch ") != std::string::npos, !c.valid) << r.out;
+    EXPECT_EQ((r.out + r.err).find("read with OpenCASCADE's faces sewn") != std::string::npos,
+              std::string(c.file) == "Axis_of_bearing.brep")
+        << r.out << r.err;
     if (std::string(c.file) == "MODERN_Sink_1.brep") {  // valid after the surface repair's refinement
       EXPECT_NE((r.out + r.err).find("meshed again with the sizes divided by up to"), std::string::npos)
           << r.out << r.err;

@@ -3,13 +3,18 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "mesher/gmsh/curve_ends.hpp"
+#include "mesher/gmsh/detail.hpp"
 #include "mesher/gmsh/gmsh_error.hpp"
 #include "mesher/gmsh/load_geometry.hpp"
 #include "mesher/gmsh/session.hpp"
@@ -336,6 +341,82 @@ TEST(LoadGeometry, Shell1TinyCollapsedSidesAreDegenerateAndEveryOpenCurveEndsOnP
     EXPECT_EQ(c.start_point < 0, c.end_point < 0) << "curve " << c.tag;
   }
   EXPECT_EQ(degenerate, 7);
+}
+
+// OCC's Axis_of_bearing.brep: OpenCASCADE fails on it as it is (Standard_ConstructionError in
+// Gmsh's OCCRegion::bounds); read again with its faces sewn it loads, with a note saying so.
+// Its sphere (surface 24) then has its seam alone as boundary: the two collapsed sides at the
+// poles get a degenerate curve each, made by the loader (tags after the file's), on the
+// seam's CAD points, and the loop closes over the whole (u,v) box.
+TEST(LoadGeometry, SewnWhereOpenCascadeFailsAndPoleSidesWithoutCurves) {
+  GmshSession session;
+  const std::string f = "/usr/share/opencascade/data/occ/Axis_of_bearing.brep";
+  ASSERT_TRUE(fs::exists(f)) << f << " (package occt-misc)";
+  const CadModel m = load_geometry(f);
+  EXPECT_EQ(m.patches.size(), 63u);
+  ASSERT_EQ(m.notes.size(), 1u);
+  EXPECT_EQ(m.notes[0],
+            f + ": read with OpenCASCADE's faces sewn and small and degenerate edges repaired (as it "
+                "is: Gmsh failed with an OpenCASCADE exception (Standard_ConstructionError))");
+  const PatchInfo& sphere = m.patch(24);
+  ASSERT_EQ(sphere.loops.size(), 1u);
+  ASSERT_EQ(sphere.loops[0].size(), 4u);  // seam, pole, seam, pole
+  int file_tags = 0;
+  for (const CurveInfo& c : m.curves) file_tags = std::max(file_tags, c.is_degenerate ? 0 : c.tag);
+  int poles = 0;
+  for (const CurveUse& u : sphere.loops[0]) {
+    const CurveInfo& c = m.curve(u.curve);
+    if (!c.is_degenerate) continue;
+    ++poles;
+    EXPECT_GT(c.tag, file_tags);
+    EXPECT_EQ(c.patches, std::vector<int>{24});
+    ASSERT_GE(c.start_point, 0);
+    EXPECT_EQ(c.start_point, c.end_point);
+    Vec3 x;
+    const double t = 0.5;
+    c.geom->evaluate({&t, 1}, {&x, 1}, {});
+    EXPECT_LT((x - m.point(c.start_point).xyz).norm(), 1e-6);
+  }
+  EXPECT_EQ(poles, 2);
+  expect_closed(m, 24, sphere.loops[0]);
+  EXPECT_NEAR(loop_area(m, 24, sphere.loops[0]), (sphere.uv_max - sphere.uv_min).prod(), 1e-6);
+  // A file OpenCASCADE fails on either way: one error naming both tries. Its first 2000 bytes.
+  std::ifstream in(f, std::ios::binary);
+  std::string head(2000, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  const std::string cut = write_text("cut.brep", head);
+  try {
+    (void)load_geometry(cut);
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(cut + ": reading: ", 0), 0u) << what;
+    EXPECT_NE(what.find("OpenCASCADE"), std::string::npos) << what;
+    EXPECT_NE(what.find("; also with OpenCASCADE's sewing and repair"), std::string::npos) << what;
+  }
+}
+
+struct Standard_ConstructionError {};  // as OpenCASCADE throws: not a std::exception
+
+// What Gmsh 4.8 lets through its API from OpenCASCADE becomes one GmshError naming the context
+// and the exception's type; Gmsh's own string errors too; std::exceptions pass unchanged.
+TEST(GmshGuarded, ForeignExceptionsBecomeOneLineGmshErrors) {
+  try {
+    gmsh_detail::guarded("m.brep: reading", [] { throw Standard_ConstructionError{}; });
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("m.brep: reading: Gmsh failed with an OpenCASCADE exception (", 0), 0u) << what;
+    EXPECT_NE(what.find("Standard_ConstructionError)"), std::string::npos) << what;
+  }
+  try {
+    gmsh_detail::guarded("m.brep: reading", [] { throw std::string("unknown entity"); });
+    FAIL() << "no throw";
+  } catch (const GmshError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.brep: reading: unknown entity");
+  }
+  EXPECT_THROW(gmsh_detail::guarded("x", [] { throw std::out_of_range("y"); }), std::out_of_range);
+  EXPECT_EQ(gmsh_detail::guarded("x", [] { return 7; }), 7);
 }
 
 TEST(LoadGeometry, ErrorsNameTheFile) {
