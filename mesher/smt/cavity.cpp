@@ -38,7 +38,33 @@ struct Pt {
   Vec3 normal = Vec3::UnitZ();  ///< r_u × r_v
   Mat2 M = Mat2::Identity();
   bool cad = false;  ///< on a CAD curve or point
+  /// A pole's free coordinate (Mesh::pole; -1: not a pole): in a quad it sits where its
+  /// collapsed line is seen from the quad's other corners; `normal` is the surface's just
+  /// inside the cavity.
+  int pole = -1;
 };
+
+/// The corners of a quad in (u,v) as the quad sees them (a pole along its collapsed line at
+/// the other corners' mean), with the metric of each (a pole's: its neighbour's in the quad,
+/// as the surface check measures an edge at a pole).
+struct LocalQuad {
+  std::array<Vec2, 4> uv;
+  std::array<Mat2, 4> M;
+};
+LocalQuad local_quad(const std::array<const Pt*, 4>& q) {
+  LocalQuad l;
+  for (std::size_t j = 0; j < 4; ++j) {
+    l.uv[j] = q[j]->uv;
+    l.M[j] = q[j]->M;
+    const int f = q[j]->pole;
+    if (f < 0) continue;
+    double c = 0.0;
+    for (std::size_t i = 1; i < 4; ++i) c += q[(j + i) % 4]->uv[f] / 3.0;
+    l.uv[j][f] = c;
+    l.M[j] = q[(j + 1) % 4]->M;
+  }
+  return l;
+}
 
 /// (smallest face score, sum of face scores): compared lexicographically, larger is better.
 struct Score {
@@ -64,19 +90,18 @@ constexpr Score kInvalid{-1.0, 0.0};
 /// kFlatScore, so that such a quad is taken only where nothing else is valid.
 [[nodiscard]] double quad_score(const std::array<const Pt*, 4>& q, const std::array<bool, 4>& flat_ok) {
   double s = 1.0;
+  const LocalQuad lq = local_quad(q);
   std::array<double, 4> len{};
-  for (int j = 0; j < 4; ++j) {
-    const Pt& a = *q[static_cast<std::size_t>(j)];
-    const Pt& b = *q[static_cast<std::size_t>((j + 1) % 4)];
-    len[static_cast<std::size_t>(j)] = metric::length(a.uv, b.uv, a.M, b.M);
-  }
+  for (std::size_t j = 0; j < 4; ++j)
+    len[j] = metric::length(lq.uv[j], lq.uv[(j + 1) % 4], lq.M[j], lq.M[(j + 1) % 4]);
   const std::array<Vec3, 4> xs{q[0]->xyz, q[1]->xyz, q[2]->xyz, q[3]->xyz};
   const Vec3 area = face_vector_area(xs);
   for (int j = 0; j < 4; ++j) {
     const Pt& p = *q[static_cast<std::size_t>(j)];
     const Pt& nx = *q[static_cast<std::size_t>((j + 1) % 4)];
     const Pt& pv = *q[static_cast<std::size_t>((j + 3) % 4)];
-    const Vec2 d1 = nx.uv - p.uv, d2 = pv.uv - p.uv;
+    const auto uj = static_cast<std::size_t>(j);
+    const Vec2 d1 = lq.uv[(uj + 1) % 4] - lq.uv[uj], d2 = lq.uv[(uj + 3) % 4] - lq.uv[uj];
     const double c = cross2(d1, d2);
     const Vec3 e1 = nx.xyz - p.xyz, e2 = pv.xyz - p.xyz;
     const double ss = corner_sine_on_surface(e1, e2, p.normal, area);
@@ -85,9 +110,10 @@ constexpr Score kInvalid{-1.0, 0.0};
       s = std::min(s, kFlatScore);  // allowed, but any other valid filling is preferred
     } else {
       if (!(ss > kMinCornerSine)) return -1.0;
-      const double l1 = metric::length(d1, p.M), l2 = metric::length(d2, p.M);
+      const Mat2& Mp = lq.M[uj];
+      const double l1 = metric::length(d1, Mp), l2 = metric::length(d2, Mp);
       const double sm =
-          l1 > 0.0 && l2 > 0.0 ? c * std::sqrt(std::max(0.0, p.M.determinant())) / (l1 * l2) : 0.0;
+          l1 > 0.0 && l2 > 0.0 ? c * std::sqrt(std::max(0.0, Mp.determinant())) / (l1 * l2) : 0.0;
       s = std::min({s, ss, sm});
     }
     const double l = len[static_cast<std::size_t>(j)];
@@ -181,10 +207,18 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
       c.inner.push_back(u);
     }
   }
+  // A pole of the loop (a strip's tip at a collapsed side: CrankArm) is evaluated just inside
+  // the cavity, where it is seen from the loop's centroid.
+  Vec2 centre = Vec2::Zero();
+  for (const NodeH u : c.loop) centre += m.uv(u) / static_cast<double>(c.loop.size());
   std::vector<Vec2> uv;
   for (const NodeH u : c.loop) {
-    if (m.is_pole(u)) return std::nullopt;
-    uv.push_back(m.uv(u));
+    Vec2 p = m.uv(u);
+    if (m.is_pole(u)) {
+      p[m.pole(u)] = centre[m.pole(u)];
+      p += 1e-3 * (centre - p);
+    }
+    uv.push_back(p);
   }
   std::vector<Vec3> ru(uv.size()), rv(uv.size());
   surface.evaluate(uv, {}, ru, rv);
@@ -192,7 +226,7 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
     const Vec3 n = ru[i].cross(rv[i]);
     if (!(n.norm() > 1e-7 * ru[i].norm() * rv[i].norm())) return std::nullopt;  // chart collapses
     const NodeH u = c.loop[i];
-    c.pts.push_back({uv[i], m.xyz(u), n, m.metric(u), m.cls(u).kind != NodeKind::Surface});
+    c.pts.push_back({m.uv(u), m.xyz(u), n, m.metric(u), m.cls(u).kind != NodeKind::Surface, m.pole(u)});
   }
   return c;
 }
@@ -283,6 +317,92 @@ Filling fill_without_nodes(const Mesh& m, const Cavity& c) {
       [&](const std::array<int, 4>& q) { return c.flat_ok(q); });
 }
 
+/// The search's value of a quad: its score when valid, else below every valid one and graded
+/// by its worst corner (so that a straight corner can be turned by the search); `hard`: the
+/// score alone.
+double search_value(const std::array<const Pt*, 4>& q, bool hard) {
+  const double v = quad_score(q, {});
+  if (v > 0.0 || hard) return v;
+  const std::array<Vec3, 4> xs{q[0]->xyz, q[1]->xyz, q[2]->xyz, q[3]->xyz};
+  const Vec3 area = face_vector_area(xs);
+  const LocalQuad lq = local_quad(q);
+  double worst = 1.0;
+  for (std::size_t j = 0; j < 4; ++j) {
+    const Pt &p = *q[j], &nx = *q[(j + 1) % 4], &pv = *q[(j + 3) % 4];
+    const Vec2 d1 = lq.uv[(j + 1) % 4] - lq.uv[j], d2 = lq.uv[(j + 3) % 4] - lq.uv[j];
+    const double l = d1.norm() * d2.norm();
+    worst = std::min({worst, l > 0.0 ? cross2(d1, d2) / l : -1.0,
+                      corner_sine_on_surface(nx.xyz - p.xyz, pv.xyz - p.xyz, p.normal, area)});
+  }
+  return worst - 2.0;
+}
+
+/// The quads over pts (the loop's n points, then the new ones) with the new points moved by a
+/// compass search in (u,v), point after point (first steps `steps`), while the filling's value
+/// rises, each move scored on the quads it touches. The filling when every quad is valid then.
+Filling search_filling(const Cavity& c, const Surface& surface, const PatchMetric& pm, std::vector<Pt> pts,
+                       const std::vector<std::array<int, 4>>& quads, const std::vector<double>& steps) {
+  const int n = static_cast<int>(c.loop.size());
+  const int added = static_cast<int>(pts.size()) - n;
+  std::vector<std::vector<int>> touching(static_cast<std::size_t>(added));  // per new point: its quads
+  for (std::size_t i = 0; i < quads.size(); ++i)
+    for (const int v : quads[i])
+      if (v >= n) touching[static_cast<std::size_t>(v - n)].push_back(static_cast<int>(i));
+  auto quad_value = [&](std::size_t i, bool hard) {
+    const auto& q = quads[i];
+    return search_value({&pts[static_cast<std::size_t>(q[0])], &pts[static_cast<std::size_t>(q[1])],
+                         &pts[static_cast<std::size_t>(q[2])], &pts[static_cast<std::size_t>(q[3])]},
+                        hard);
+  };
+  std::vector<double> values(quads.size());
+  for (std::size_t i = 0; i < quads.size(); ++i) values[i] = quad_value(i, false);
+  auto total = [&] {
+    Score s;
+    for (const double v : values) s = s.plus(Score{v, v});
+    return s;
+  };
+  Score s = total();
+  for (int sweep = 0; sweep < 2; ++sweep)
+    for (int k = 0; k < added; ++k) {
+      Pt& p = pts[static_cast<std::size_t>(n + k)];
+      const std::vector<int>& mine = touching[static_cast<std::size_t>(k)];
+      std::vector<double> keep_values(mine.size());
+      double step = steps[static_cast<std::size_t>(k)];
+      const double floor = 1e-3 * step;
+      for (int it = 0; it < 16 && step > floor; ++it) {
+        bool moved = false;
+        for (const Vec2& dir : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
+          const Pt keep = p;
+          for (std::size_t j = 0; j < mine.size(); ++j)
+            keep_values[j] = values[static_cast<std::size_t>(mine[j])];
+          p = point_at(surface, pm, keep.uv + step * dir);
+          for (const int i : mine)
+            values[static_cast<std::size_t>(i)] = quad_value(static_cast<std::size_t>(i), false);
+          const Score st = total();
+          if (st > s) {
+            s = st, moved = true;
+          } else {
+            p = keep;
+            for (std::size_t j = 0; j < mine.size(); ++j)
+              values[static_cast<std::size_t>(mine[j])] = keep_values[j];
+          }
+        }
+        if (!moved) step *= 0.5;
+      }
+    }
+  Filling out;
+  Score hard;
+  for (std::size_t i = 0; i < quads.size() && hard.valid(); ++i) {
+    const double v = quad_value(i, true);
+    hard = v > 0.0 ? hard.plus(Score{v, v}) : kInvalid;
+  }
+  if (!hard.valid()) return out;
+  out.score = hard;
+  out.added.assign(pts.begin() + n, pts.end());
+  out.quads = quads;
+  return out;
+}
+
 /// The loop with a ring of n quads inside it (loop nodes k, k+1 and their inner copies k+1',
 /// k'), the inner polygon filled with no node inside (fill_polygon): the filling a CAD face
 /// smaller than the size needs when its loop has a straight corner (a triangle's side in two
@@ -295,23 +415,8 @@ Filling fill_with_ring(const Cavity& c, const Surface& surface, const PatchMetri
   if (n < 4 || n > kMaxRingLoop) return out;
   Vec2 mean = Vec2::Zero();
   for (const Pt& p : c.pts) mean += p.uv / n;
-  // The search's value of a quad: its score when valid, else below every valid one and graded
-  // by its worst corner (so that a straight corner can be turned by the search).
-  auto value = [](const std::array<const Pt*, 4>& q, bool hard) {
-    const double v = quad_score(q, {});
-    if (v > 0.0 || hard) return v;
-    const std::array<Vec3, 4> xs{q[0]->xyz, q[1]->xyz, q[2]->xyz, q[3]->xyz};
-    const Vec3 area = face_vector_area(xs);
-    double worst = 1.0;
-    for (std::size_t j = 0; j < 4; ++j) {
-      const Pt &p = *q[j], &nx = *q[(j + 1) % 4], &pv = *q[(j + 3) % 4];
-      const Vec2 d1 = nx.uv - p.uv, d2 = pv.uv - p.uv;
-      const double l = d1.norm() * d2.norm();
-      worst = std::min({worst, l > 0.0 ? cross2(d1, d2) / l : -1.0,
-                        corner_sine_on_surface(nx.xyz - p.xyz, pv.xyz - p.xyz, p.normal, area)});
-    }
-    return worst - 2.0;
-  };
+  std::vector<double> steps;
+  for (const Pt& p : c.pts) steps.push_back(0.25 * (p.uv - mean).norm());
   for (const double t : {0.5, 0.35, 0.65}) {
     // Points 0 … n-1: the loop; n … 2n-1: the copies.
     std::vector<Pt> pts = c.pts;
@@ -331,63 +436,42 @@ Filling fill_with_ring(const Cavity& c, const Surface& surface, const PatchMetri
     std::vector<std::array<int, 4>> quads;
     for (int k = 0; k < n; ++k) quads.push_back({k, (k + 1) % n, n + (k + 1) % n, n + k});
     for (const auto& q : in.quads) quads.push_back({n + q[0], n + q[1], n + q[2], n + q[3]});
-    std::vector<std::vector<int>> touching(static_cast<std::size_t>(n));  // per copy: its quads
-    for (std::size_t i = 0; i < quads.size(); ++i)
-      for (const int v : quads[i])
-        if (v >= n) touching[static_cast<std::size_t>(v - n)].push_back(static_cast<int>(i));
-    auto quad_value = [&](std::size_t i, bool hard) {
-      const auto& q = quads[i];
-      return value({&pts[static_cast<std::size_t>(q[0])], &pts[static_cast<std::size_t>(q[1])],
-                    &pts[static_cast<std::size_t>(q[2])], &pts[static_cast<std::size_t>(q[3])]},
-                   hard);
-    };
-    std::vector<double> values(quads.size());
-    for (std::size_t i = 0; i < quads.size(); ++i) values[i] = quad_value(i, false);
-    auto total = [&] {
-      Score s;
-      for (const double v : values) s = s.plus(Score{v, v});
-      return s;
-    };
-    Score s = total();
-    // Compass search, copy after copy, each move scored on the quads it touches.
-    for (int sweep = 0; sweep < 2; ++sweep)
-      for (int k = 0; k < n; ++k) {
-        Pt& p = pts[static_cast<std::size_t>(n + k)];
-        const std::vector<int>& mine = touching[static_cast<std::size_t>(k)];
-        std::vector<double> keep_values(mine.size());
-        double step = 0.25 * (c.pts[static_cast<std::size_t>(k)].uv - mean).norm();
-        const double floor = 1e-3 * step;
-        for (int it = 0; it < 16 && step > floor; ++it) {
-          bool moved = false;
-          for (const Vec2& dir : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)}) {
-            const Pt keep = p;
-            for (std::size_t j = 0; j < mine.size(); ++j)
-              keep_values[j] = values[static_cast<std::size_t>(mine[j])];
-            p = point_at(surface, pm, keep.uv + step * dir);
-            for (const int i : mine)
-              values[static_cast<std::size_t>(i)] = quad_value(static_cast<std::size_t>(i), false);
-            const Score st = total();
-            if (st > s) {
-              s = st, moved = true;
-            } else {
-              p = keep;
-              for (std::size_t j = 0; j < mine.size(); ++j)
-                values[static_cast<std::size_t>(mine[j])] = keep_values[j];
-            }
-          }
-          if (!moved) step *= 0.5;
-        }
-      }
-    Score hard;
-    for (std::size_t i = 0; i < quads.size() && hard.valid(); ++i) {
-      const double v = quad_value(i, true);
-      hard = v > 0.0 ? hard.plus(Score{v, v}) : kInvalid;
-    }
-    if (!hard.valid() || !(hard > out.score)) continue;
-    out.score = hard;
-    out.added.assign(pts.begin() + n, pts.end());
-    out.quads = quads;
-    break;  // the first start that gives a valid ring
+    Filling f = search_filling(c, surface, pm, std::move(pts), quads, steps);
+    if (f.score.valid()) return f;  // the first start that gives a valid ring
+  }
+  return out;
+}
+
+/// A hexagonal loop h0 … h5 as four quads round two new nodes a, b, with h_r and h_{r+3} in one
+/// quad each and the other four loop nodes in two: (h_{r+2}, h_{r+3}, h_{r+4}, a),
+/// (h_{r+1}, h_{r+2}, a, b), (h_r, h_{r+1}, b, h_{r+5}), (b, a, h_{r+4}, h_{r+5}). The tip of a
+/// strip one quad wide needs it where the tip's quad has a straight corner on a side (CrankArm
+/// at 1/80: a corner 0.004 concave on the surface; no ring fits in an 11° tip): the straight
+/// node gets an edge inside. Best of the three r, the new nodes placed by the compass search.
+Filling fill_with_ladder(const Cavity& c, const Surface& surface, const PatchMetric& pm) {
+  Filling out;
+  if (c.loop.size() != 6) return out;
+  Vec2 mean = Vec2::Zero();
+  for (const Pt& p : c.pts) mean += p.uv / 6.0;
+  double radius = 0.0;
+  for (const Pt& p : c.pts) radius += (p.uv - mean).norm() / 6.0;
+  auto h = [](int r, int k) { return (r + k) % 6; };
+  for (int r = 0; r < 3; ++r) {
+    std::vector<Pt> pts = c.pts;
+    const Vec2 a =
+        (c.pts[static_cast<std::size_t>(h(r, 2))].uv + c.pts[static_cast<std::size_t>(h(r, 4))].uv + mean) /
+        3.0;
+    const Vec2 b =
+        (c.pts[static_cast<std::size_t>(h(r, 1))].uv + c.pts[static_cast<std::size_t>(h(r, 5))].uv + mean) /
+        3.0;
+    pts.push_back(point_at(surface, pm, a));
+    pts.push_back(point_at(surface, pm, b));
+    const std::vector<std::array<int, 4>> quads{{h(r, 2), h(r, 3), h(r, 4), 6},
+                                                {h(r, 1), h(r, 2), 6, 7},
+                                                {h(r, 0), h(r, 1), 7, h(r, 5)},
+                                                {7, 6, h(r, 4), h(r, 5)}};
+    Filling f = search_filling(c, surface, pm, std::move(pts), quads, {0.25 * radius, 0.25 * radius});
+    if (f.score > out.score) out = std::move(f);
   }
   return out;
 }
@@ -508,6 +592,7 @@ bool refill(Mesh& m, const Cavity& c, const Surface& surface, const PatchMetric*
   if (pm != nullptr && ring > 0 && !now.valid() && !options.front().score.valid()) {
     --ring;
     options.push_back(fill_with_ring(c, surface, *pm));
+    options.push_back(fill_with_ladder(c, surface, *pm));
   }
   std::sort(options.begin(), options.end(),
             [](const Filling& a, const Filling& b) { return a.score > b.score; });

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -121,6 +122,68 @@ TEST(SmtCavity, ConcaveStraightCornerGetsARingOfQuads) {
   const auto sig_after = test::mesh_signature(m);
   EXPECT_EQ(requad_cavities(m, plane, &pm, bad_faces(after), true), 0);
   EXPECT_EQ(test::mesh_signature(m), sig_after);
+}
+
+/// The triangle (-w,0), (w,0), (0,1) in the plane, w = 0.1 (an 11° tip), charted with its tip as
+/// a collapsed side: r(u,v) = (w u (1 - v), v, 0) on [-1,1] x [0,1] (v = 1 is one point, the
+/// pole; u runs along it).
+class Wedge final : public Surface {
+ public:
+  void evaluate(std::span<const Vec2> uv, std::span<Vec3> xyz, std::span<Vec3> ru,
+                std::span<Vec3> rv) const override {
+    for (std::size_t i = 0; i < uv.size(); ++i) {
+      const double u = uv[i].x(), v = uv[i].y();
+      if (!xyz.empty()) xyz[i] = Vec3(kW * u * (1.0 - v), v, 0.0);
+      if (!ru.empty()) ru[i] = Vec3(kW * (1.0 - v), 0.0, 0.0);
+      if (!rv.empty()) rv[i] = Vec3(-kW * u, 1.0, 0.0);
+    }
+  }
+  static constexpr double kW = 0.1;
+};
+
+// The tip of a strip one quad wide at a pole (CrankArm.brep's patch 40 at 1/80 of its
+// diagonal: an 11° tip where the BSpline face collapses a side): the tip's quad (T, L1, L2, R1)
+// has a straight corner at L1, 1e-5 concave, and the strip's other quad is (L2, L0, R0, R1).
+// No filling without new nodes is valid and no ring fits; the ladder (four quads round two
+// new nodes, L1 given an edge inside) is, with the pole in one quad. Without the ring's
+// budget nothing is re-filled.
+TEST(SmtCavity, StripTipAtAPoleGetsALadderOfQuads) {
+  const double w = Wedge::kW, e = 1e-6;
+  // (x, y) of T, L1, L2, L0, R0, R1; (u, v) = (x / (w (1 - y)), y), the pole at the middle of
+  // v = 1.
+  const std::vector<Vec2> xy{{0, 1}, {-0.25 * w + e, 0.75}, {-0.5 * w, 0.5}, {-w, 0}, {w, 0}, {0.5 * w, 0.5}};
+  std::vector<NodeData> nd(xy.size());
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    nd[i].uv = i == 0 ? Vec2(0, 1) : Vec2(xy[i].x() / (w * (1.0 - xy[i].y())), xy[i].y());
+    nd[i].xyz = Vec3(xy[i].x(), xy[i].y(), 0.0);
+    nd[i].cls = Classification{NodeKind::Curve, 1, 1.0 * static_cast<double>(i)};
+  }
+  nd[0].cls = Classification{NodeKind::Vertex, 1, 0.0};
+  nd[0].pole = 0;
+  const std::vector<std::vector<int>> faces{{0, 1, 2, 5}, {2, 3, 4, 5}};
+  Mesh m = Mesh::from_index_faces(nd, faces);
+  const Wedge wedge;
+  const SurfaceCheck before = check_on_surface(m, &wedge);
+  ASSERT_EQ(before.count(Defect::Folded), 1) << before.summary();
+  const auto bsig = test::boundary_signature(m);
+  const auto sig = test::mesh_signature(m);
+  const ConstantMetric pm(Mat2::Identity() * 4.0);
+  EXPECT_EQ(requad_cavities(m, wedge, &pm, bad_faces(before)), 0);
+  EXPECT_EQ(test::mesh_signature(m), sig);
+  EXPECT_EQ(requad_cavities(m, wedge, &pm, bad_faces(before), true), 1);
+  EXPECT_EQ(m.n_quads(), 4);
+  EXPECT_EQ(m.n_faces(), 4);
+  EXPECT_EQ(m.n_nodes(), 8);
+  const SurfaceCheck after = check_on_surface(m, &wedge);
+  EXPECT_TRUE(after.ok()) << after.summary();
+  EXPECT_GT(after.min_sj, 0.05);
+  EXPECT_EQ(test::boundary_signature(m), bsig);
+  int at_pole = 0, at_l1 = 0;
+  m.for_each_face([&](FaceH f) {
+    for (const NodeH u : m.face_nodes(f)) at_pole += u.idx == 0, at_l1 += u.idx == 1;
+  });
+  EXPECT_EQ(at_pole, 1);
+  EXPECT_EQ(at_l1, 2);
 }
 
 // Three quads round a free node of a hexagonal CAD face, the node dragged out past a corner:
