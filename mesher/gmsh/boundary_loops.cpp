@@ -123,7 +123,7 @@ bool collapsed_side(const Surface& s, const Vec2& a, const Vec2& b, const Vec3& 
 /// Motor-c.brep). Where nothing continues it, a collapsed side without a curve becomes a pole
 /// piece (derive_loops).
 std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& period, double gap3d,
-                        const Surface& surface, int& next_tag, std::vector<PoleSide>& poles,
+                        const Surface& surface, int patch_tag, int& next_tag, std::vector<PoleSide>& poles,
                         const std::string& ctx) {
   std::vector<bool> used(pieces.size(), false);
   // A collapsed side from the loop's end to `to` (3D point x) as a piece of its own.
@@ -133,8 +133,7 @@ std::vector<Loop> chain(std::vector<Piece>& pieces, double tol, const Vec2& peri
     p.use.forward = true;
     p.uv = {from, to};
     p.x_front = p.x_back = x;
-    poles.push_back({next_tag++, from, to, x});
-    p.info.is_seam = false;
+    poles.push_back({next_tag++, patch_tag, from, to, x});
     pieces.push_back(std::move(p));
     used.push_back(false);
     return pieces.size() - 1;
@@ -281,7 +280,8 @@ std::vector<std::vector<CurveUse>> derive_loops(const ModelHandle& model, const 
 
   const double tol = loop_closure_tolerance(patch);
   const std::size_t first_pole = poles.size();
-  std::vector<Loop> loops = chain(pieces, tol, period, gap3d, *patch.surface, next_tag, poles, ctx);
+  std::vector<Loop> loops =
+      chain(pieces, tol, period, gap3d, *patch.surface, patch.tag, next_tag, poles, ctx);
   // A loop chained from a curve given one period off lies off the patch's (u,v) box: move it
   // back by whole periods (not a loop with a seam, which spans the period).
   for (Loop& l : loops) {

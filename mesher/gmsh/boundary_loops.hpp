@@ -14,8 +14,9 @@ namespace aniquad::gmsh_detail {
 /// the loader adds to the model.
 struct PoleSide {
   int tag = -1;
-  Vec2 a, b;  ///< its (u,v) ends, from t = 0 to t = 1
-  Vec3 x;     ///< the one 3D point
+  int patch = -1;  ///< the patch whose side it is
+  Vec2 a, b;       ///< its (u,v) ends, from t = 0 to t = 1
+  Vec3 x;          ///< the one 3D point
 };
 
 /// Chains the boundary curves of `patch` (tag, uv bounds and periodicity already set) into

@@ -171,7 +171,6 @@ CadModel extract_model(const ModelPtr& model) {
   int next_tag = 1;
   for (const auto& c : out.curves) next_tag = std::max(next_tag, c.tag + 1);
   std::vector<PoleSide> poles;
-  std::vector<int> pole_patches;
   for (const auto& [dim, tag] : surfaces) {
     const std::string ctx = src + ": surface " + entity(2, tag);
     PatchInfo p;
@@ -194,7 +193,6 @@ CadModel extract_model(const ModelPtr& model) {
     p.surface = surface;
     // 1e-5 of the model: OCC's sample Bottom.brep has edges 1e-3 apart at a vertex (5e-6 of it).
     p.loops = derive_loops(*model, p, curves, 1e-5 * size, next_tag, poles);
-    for (; pole_patches.size() < poles.size();) pole_patches.push_back(tag);
     out.patches.push_back(std::move(p));
   }
   // The evaluators are complete (seam sides recorded): share them read-only.
@@ -203,8 +201,8 @@ CadModel extract_model(const ModelPtr& model) {
   for (std::size_t k = 0; k < poles.size(); ++k) {
     CurveInfo c;
     c.tag = poles[k].tag;
-    c.geom = std::make_shared<PoleCurve>(pole_patches[k], poles[k].a, poles[k].b, poles[k].x);
-    c.patches = {pole_patches[k]};
+    c.geom = std::make_shared<PoleCurve>(poles[k].patch, poles[k].a, poles[k].b, poles[k].x);
+    c.patches = {poles[k].patch};
     double best = 1e-5 * size;
     for (const auto& pt : out.points)
       if ((pt.xyz - poles[k].x).norm() <= best) best = (pt.xyz - poles[k].x).norm(), c.start_point = pt.tag;

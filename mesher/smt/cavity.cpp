@@ -207,25 +207,19 @@ std::optional<Cavity> cavity_of(const Mesh& m, const Surface& surface, std::vect
       c.inner.push_back(u);
     }
   }
-  // A pole of the loop (a strip's tip at a collapsed side: CrankArm) is evaluated just inside
-  // the cavity, where it is seen from the loop's centroid.
-  Vec2 centre = Vec2::Zero();
-  for (const NodeH u : c.loop) centre += m.uv(u) / static_cast<double>(c.loop.size());
   std::vector<Vec2> uv;
-  for (const NodeH u : c.loop) {
-    Vec2 p = m.uv(u);
-    if (m.is_pole(u)) {
-      p[m.pole(u)] = centre[m.pole(u)];
-      p += 1e-3 * (centre - p);
-    }
-    uv.push_back(p);
-  }
+  for (const NodeH u : c.loop) uv.push_back(m.uv(u));
   std::vector<Vec3> ru(uv.size()), rv(uv.size());
   surface.evaluate(uv, {}, ru, rv);
   for (std::size_t i = 0; i < uv.size(); ++i) {
-    const Vec3 n = ru[i].cross(rv[i]);
-    if (!(n.norm() > 1e-7 * ru[i].norm() * rv[i].norm())) return std::nullopt;  // chart collapses
     const NodeH u = c.loop[i];
+    // A pole of the loop (a strip's tip at a collapsed side: CrankArm): the surface check's
+    // normal just inside its cavity face.
+    const Vec3 n = m.is_pole(u) ? normal_inside(m, surface, m.face(out_of.at(u.idx)), u, m.pole(u))
+                                : Vec3(ru[i].cross(rv[i]));
+    if (!m.is_pole(u) && !(n.norm() > 1e-7 * ru[i].norm() * rv[i].norm()))
+      return std::nullopt;  // chart collapses
+    if (!(n.norm() > 0.0)) return std::nullopt;
     c.pts.push_back({m.uv(u), m.xyz(u), n, m.metric(u), m.cls(u).kind != NodeKind::Surface, m.pole(u)});
   }
   return c;
